@@ -1,0 +1,57 @@
+# bonepose: the user's entry point.  A thin front end over CMake.
+#
+#   make              build everything (installs missing Debian packages)
+#   make check        build and run every test through ctest
+#   make check SANITIZE=1   the same under AddressSanitizer and UBSan
+#   make paper        the paper's study, end to end (see README.md)
+#   make install PREFIX=/usr/local DESTDIR=...
+#   make bench        benchmarks (not part of check)
+#   make clean
+
+PREFIX ?= /usr/local
+SANITIZE ?= 0
+WERROR ?= 0
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+ifeq ($(SANITIZE),1)
+BUILD ?= build-sanitize
+else
+BUILD ?= build
+endif
+CMAKE_FLAGS = -DCMAKE_INSTALL_PREFIX=$(PREFIX) \
+	-DBONEPOSE_SANITIZE=$(if $(filter 1,$(SANITIZE)),ON,OFF) \
+	-DBONEPOSE_WERROR=$(if $(filter 1,$(WERROR)),ON,OFF)
+
+.PHONY: all deps configure build check test paper install bench clean distclean
+
+all: build
+
+deps:
+	@tools/install-deps --check >/dev/null 2>&1 || tools/install-deps
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+
+configure: deps
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+check: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test: check
+
+paper: build
+	tools/paper-study --bindir $(BUILD) $(PAPER_FLAGS)
+
+install: build
+	DESTDIR=$(DESTDIR) cmake --install $(BUILD)
+
+bench: build
+	tools/bench --bindir $(BUILD)
+
+clean:
+	rm -rf build build-sanitize
+
+distclean: clean

@@ -1,0 +1,49 @@
+/*
+ * cli.h - what every program's main() shares: start-up, strict option
+ * values, --version, provenance lines and name selection.
+ */
+#ifndef BONEPOSE_CLI_H
+#define BONEPOSE_CLI_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* Set the program name from argv[0], turn GSL's aborting error handler off
+ * and keep numbers in the C locale (programs never adopt the user's). */
+void bp_cli_init(const char *argv0);
+
+/* "PROG (bonepose) VERSION" and the licence line on stdout, then exit 0. */
+void bp_cli_version(void)
+#if defined(__GNUC__)
+	__attribute__((noreturn))
+#endif
+	;
+
+/* The provenance value "PROG VERSION ARG...", malloc'd: the command line
+ * as given, with control characters replaced by '?'. */
+char *bp_cli_provenance(int argc, char **argv);
+
+/* Strict option values: the whole argument must be a number in [lo, hi];
+ * anything else is a usage error naming the option ("--sd"). */
+double bp_opt_double(const char *opt, const char *arg, double lo, double hi);
+long bp_opt_long(const char *opt, const char *arg, long lo, long hi);
+/* A seed: a decimal integer from 0 to 2^64 - 1. */
+uint64_t bp_opt_seed(const char *opt, const char *arg);
+
+/*
+ * Name selection: a comma-separated list of names or glob patterns
+ * ("ATH*,LTH3").  bp_select_match() tells whether name matches any of them.
+ */
+struct bp_select {
+	size_t n;
+	char **pat;
+};
+int bp_select_parse(struct bp_select *s, const char *list);
+int bp_select_match(const struct bp_select *s, const char *name);
+void bp_select_free(struct bp_select *s);
+
+/* Split a comma-separated list into its items (empty items are refused:
+ * returns 0 words and sets *words to NULL).  Free with bp_words_free(). */
+size_t bp_list_split(const char *list, char ***words);
+
+#endif

@@ -1,0 +1,267 @@
+/*
+ * addnoise - add instrumental (stereophotogrammetric) noise to a marker
+ * stream: independent zero-mean Gaussian noise on every coordinate of the
+ * selected points.  See addnoise(1).
+ */
+#include "bonepose/bonepose.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void usage(void)
+{
+	printf(
+"Usage: addnoise [OPTION]... [FILE]\n"
+"Add zero-mean Gaussian noise to the points of a bonepose marker stream.\n"
+"Reads FILE (or standard input) and writes standard output.\n"
+"\n"
+"  -s, --sd=MM           standard deviation of the noise per coordinate [1]\n"
+"  -p, --points=LIST     points to corrupt: comma-separated names or globs\n"
+"                        [every point not named in '# landmarks:']\n"
+"  -S, --seed=N          seed of the random numbers [chosen and reported]\n"
+"  -n, --trials=N        write N independent realisations of a single-table\n"
+"                        input, as a sequence of N tables [1]\n"
+"      --first-trial=K   number the trials from K (to split a Monte Carlo\n"
+"                        run over machines) [0]\n"
+"  -o, --output=FILE     write to FILE instead of standard output\n"
+"  -q, --quiet           no warnings or notes on standard error\n"
+"  -h, --help            this help, then exit\n"
+"  -V, --version         version, then exit\n"
+"\n"
+"Trial k draws from GSL's mt19937 seeded from (seed, k), so it is the same\n"
+"whether computed alone or among others.  See addnoise(1), bonepose(7).\n");
+	exit(BP_EXIT_OK);
+}
+
+struct cmdline {
+	double sd;
+	const char *points;
+	int have_seed;
+	uint64_t seed;
+	long trials;
+	long first_trial;
+	const char *output;
+	const char *input;
+};
+
+static void parse_args(struct cmdline *c, int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{"sd", required_argument, NULL, 's'},
+		{"points", required_argument, NULL, 'p'},
+		{"seed", required_argument, NULL, 'S'},
+		{"trials", required_argument, NULL, 'n'},
+		{"first-trial", required_argument, NULL, 'F'},
+		{"output", required_argument, NULL, 'o'},
+		{"quiet", no_argument, NULL, 'q'},
+		{"help", no_argument, NULL, 'h'},
+		{"version", no_argument, NULL, 'V'},
+		{NULL, 0, NULL, 0}};
+	int ch;
+	c->sd = 1.0;
+	c->points = NULL;
+	c->have_seed = 0;
+	c->seed = 0;
+	c->trials = 0;
+	c->first_trial = 0;
+	c->output = NULL;
+	c->input = NULL;
+	while ((ch = getopt_long(argc, argv, "s:p:S:n:o:qhV", longopts, NULL)) !=
+	       -1) {
+		switch (ch) {
+		case 'F':
+			c->first_trial = bp_opt_long("--first-trial", optarg, 0,
+			                             1000000000L);
+			break;
+		case 'h':
+			usage();
+			break;
+		case 'n':
+			c->trials = bp_opt_long("--trials", optarg, 1, 10000000L);
+			break;
+		case 'o':
+			c->output = optarg;
+			break;
+		case 'p':
+			c->points = optarg;
+			break;
+		case 'q':
+			bp_set_quiet(1);
+			break;
+		case 'S':
+			c->seed = bp_opt_seed("--seed", optarg);
+			c->have_seed = 1;
+			break;
+		case 's':
+			c->sd = bp_opt_double("--sd", optarg, 0, 1e6);
+			break;
+		case 'V':
+			bp_cli_version();
+			break;
+		default:
+			bp_usage_error("invalid option");
+		}
+	}
+	if (optind < argc)
+		c->input = argv[optind++];
+	if (optind < argc)
+		bp_usage_error("too many operands (one FILE at most)");
+}
+
+/* The columns to corrupt in the current table; returns their count. */
+static size_t select_columns(const struct cmdline *c, struct bp_reader *r,
+                             size_t *cols)
+{
+	char **names, **lm = NULL;
+	size_t np = bp_reader_points(r, &names), nlm = 0, i, j, n = 0;
+	struct bp_select sel = {0, NULL};
+	if (c->points && bp_select_parse(&sel, c->points) != BP_OK)
+		bp_usage_error("invalid --points list '%s'", c->points);
+	if (!c->points)
+		nlm = bp_words_split(bp_meta_get(bp_reader_meta(r), "landmarks"),
+		                     &lm);
+	for (i = 0; i < np; i++) {
+		int take;
+		if (c->points) {
+			take = bp_select_match(&sel, names[i]);
+		} else {
+			take = 1;
+			for (j = 0; j < nlm; j++)
+				if (strcmp(lm[j], names[i]) == 0)
+					take = 0;
+		}
+		if (take) {
+			long idx[3];
+			bp_reader_find_point(r, names[i], idx);
+			cols[n++] = (size_t)idx[0];
+			cols[n++] = (size_t)idx[1];
+			cols[n++] = (size_t)idx[2];
+		}
+	}
+	if (c->points) {
+		/* A name (not a glob) that matches no point is an error. */
+		for (j = 0; j < sel.n; j++) {
+			if (strpbrk(sel.pat[j], "*?["))
+				continue;
+			for (i = 0; i < np; i++)
+				if (strcmp(sel.pat[j], names[i]) == 0)
+					break;
+			if (i == np)
+				bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+				            "point '%s' (from --points) is not in "
+				            "the stream", sel.pat[j]);
+		}
+	}
+	if (n == 0)
+		bp_warn_at(bp_reader_name(r), bp_reader_line(r),
+		           "no point selected: the table passes unchanged");
+	bp_select_free(&sel);
+	bp_words_free(names, np);
+	bp_words_free(lm, nlm);
+	return n;
+}
+
+/* Write one noisy copy of the current table (rows from the reader). */
+static void noisy_table(const struct cmdline *c, struct bp_reader *r,
+                        struct bp_writer *w, struct bp_rng *rng,
+                        const char *prov, long trial, const size_t *cols,
+                        size_t ncorr)
+{
+	struct bp_meta meta;
+	size_t i, nc = bp_reader_ncols(r);
+	const char **names = malloc(nc * sizeof *names);
+	if (!names)
+		bp_fatal("out of memory");
+	for (i = 0; i < nc; i++)
+		names[i] = bp_reader_colname(r, i);
+	bp_meta_init(&meta);
+	bp_meta_copy(&meta, bp_reader_meta(r));
+	bp_meta_setf(&meta, "trial", "%ld", trial);
+	bp_meta_setf(&meta, "addnoise.seed", "%llu",
+	             (unsigned long long)c->seed);
+	bp_meta_setf(&meta, "addnoise.sd", "%g", c->sd);
+	bp_meta_add(&meta, "provenance", prov);
+	bp_writer_begin(w, bp_reader_kind(r), &meta, nc, names);
+	bp_rng_reseed(rng, bp_seed_derive(c->seed, "addnoise", (uint64_t)trial));
+	while (bp_reader_row_or_die(r)) {
+		double *v = bp_reader_values(r);
+		for (i = 0; i < ncorr; i++)
+			v[cols[i]] += bp_rng_gauss(rng, c->sd);
+		bp_writer_row(w, v, nc);
+	}
+	bp_writer_end(w);
+	bp_meta_free(&meta);
+	free(names);
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	struct bp_reader *r;
+	struct bp_writer *w;
+	struct bp_rng *rng;
+	char *prov;
+	size_t *cols;
+	int st;
+
+	bp_cli_init(argv[0]);
+	parse_args(&c, argc, argv);
+	prov = bp_cli_provenance(argc, argv);
+	if (!c.have_seed) {
+		c.seed = bp_seed_auto();
+		if (!bp_quiet())
+			fprintf(stderr, "%s: no --seed given: using --seed %llu\n",
+			        bp_progname(), (unsigned long long)c.seed);
+	}
+	r = bp_reader_open_or_die(c.input, c.trials ? BP_READ_REWINDABLE : 0);
+	w = bp_writer_open_or_die(c.output);
+	rng = bp_rng_new(1);
+	if (!rng)
+		bp_fatal("out of memory");
+
+	bp_reader_next_table_or_die(r);
+	do {
+		size_t ncorr;
+		bp_reader_expect_kind(r, "markers");
+		cols = malloc(bp_reader_ncols(r) * sizeof *cols);
+		if (!cols)
+			bp_fatal("out of memory");
+		ncorr = select_columns(&c, r, cols);
+		if (c.trials) {
+			long k;
+			for (k = 0; k < c.trials; k++) {
+				if (k && bp_reader_rewind_table(r) != BP_OK)
+					bp_reader_die(r);
+				noisy_table(&c, r, w, rng, prov, c.first_trial + k,
+				            cols, ncorr);
+			}
+		} else {
+			const char *t = bp_meta_get(bp_reader_meta(r), "trial");
+			long trial = c.first_trial + (long)bp_reader_table_index(r);
+			if (t) {
+				char *end;
+				trial = strtol(t, &end, 10);
+				if (*end || trial < 0)
+					bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+					            "malformed '# trial:' value '%s'", t);
+			}
+			noisy_table(&c, r, w, rng, prov, trial, cols, ncorr);
+		}
+		free(cols);
+		st = bp_reader_next_table(r);
+		if (st == BP_OK && c.trials)
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+			            "--trials needs an input of a single table");
+	} while (st == BP_OK);
+	if (st != BP_EOF)
+		bp_reader_die(r);
+
+	bp_rng_free(rng);
+	bp_reader_close(r);
+	free(prov);
+	return bp_writer_close(w) == BP_OK ? BP_EXIT_OK : BP_EXIT_FAILURE;
+}

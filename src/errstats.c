@@ -1,0 +1,653 @@
+/*
+ * errstats - errors of an estimated stream against the nominal one, frame
+ * by frame, as a stats stream (or the paper's "mean (SD)" table); and the
+ * exact merge of stats computed in separate runs.  See errstats(1).
+ */
+#include "bonepose/bonepose.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void usage(void)
+{
+	printf(
+"Usage: errstats [OPTION]... --nominal=NOMINAL [ESTIMATED]\n"
+"       errstats [OPTION]... --merge STATS...\n"
+"Compare an estimated stream (ESTIMATED or standard input) with the nominal\n"
+"one frame by frame (rows matched on 'frame') and write a stats stream: for\n"
+"every component C the error estimated - nominal as C.mean, C.sd (divisor\n"
+"n - 1), C.rms and C.maxabs, per trial (table) and pooled over trials with\n"
+"95 %% intervals across trials.\n"
+"\n"
+"  -r, --nominal=FILE    the nominal stream (one table, or one per trial)\n"
+"  -m, --merge           operands are stats streams: pool their trials\n"
+"  -l, --label=TEXT      the row label [metadata 'label', or 'estimate']\n"
+"  -c, --columns=LIST    components to compare [kinematics: flexion,\n"
+"                        abduction,internal,anterior,proximal,medial;\n"
+"                        other kinds: every shared column but frame, time]\n"
+"  -a, --angles=LIST     components whose errors wrap into [-180, 180)\n"
+"                        [kinematics: flexion,abduction,internal; else none]\n"
+"  -s, --summary         pooled rows only (no per-trial rows)\n"
+"  -t, --table           the paper's layout, 'mean (SD)' per component, as\n"
+"                        text for people instead of a stream\n"
+"  -d, --digits=N        decimals in --table [1]\n"
+"  -o, --output=FILE     write to FILE instead of standard output\n"
+"  -q, --quiet           no warnings on standard error\n"
+"  -h, --help            this help, then exit\n"
+"  -V, --version         version, then exit\n"
+"\n"
+"See errstats(1) for the exact meaning of every column.\n");
+	exit(BP_EXIT_OK);
+}
+
+static const char *const kin_cols[6] = {"flexion",  "abduction", "internal",
+                                        "anterior", "proximal",  "medial"};
+static const char *const stat_names[4] = {"mean", "sd", "rms", "maxabs"};
+static const char *const ci_names[4] = {"mean.lo", "mean.hi", "sd.lo",
+                                        "sd.hi"};
+
+struct cmdline {
+	const char *nominal;
+	int merge, summary, table, digits;
+	const char *label, *columns, *angles, *output;
+	char **operands;
+	int noperands;
+};
+
+/* Pooling over trials: one accumulator per label. */
+struct pool {
+	char *label;
+	size_t ncomp;
+	unsigned long trials, frames, skipped;
+	struct bp_acc *means, *sds;  /* per component, over trials */
+	double *sumsq, *maxabs;      /* per component: sum n rms^2, max */
+};
+
+struct state {
+	const struct cmdline *c;
+	struct bp_writer *w;
+	size_t ncomp;
+	char **comp;                 /* component names */
+	int header_done;
+	struct bp_meta meta;
+	struct pool *pools;
+	size_t npools;
+	char *prov;
+};
+
+static void parse_args(struct cmdline *c, int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{"nominal", required_argument, NULL, 'r'},
+		{"merge", no_argument, NULL, 'm'},
+		{"label", required_argument, NULL, 'l'},
+		{"columns", required_argument, NULL, 'c'},
+		{"angles", required_argument, NULL, 'a'},
+		{"summary", no_argument, NULL, 's'},
+		{"table", no_argument, NULL, 't'},
+		{"digits", required_argument, NULL, 'd'},
+		{"output", required_argument, NULL, 'o'},
+		{"quiet", no_argument, NULL, 'q'},
+		{"help", no_argument, NULL, 'h'},
+		{"version", no_argument, NULL, 'V'},
+		{NULL, 0, NULL, 0}};
+	int ch;
+	memset(c, 0, sizeof *c);
+	c->digits = 1;
+	while ((ch = getopt_long(argc, argv, "r:ml:c:a:std:o:qhV", longopts,
+	                         NULL)) != -1) {
+		switch (ch) {
+		case 'a':
+			c->angles = optarg;
+			break;
+		case 'c':
+			c->columns = optarg;
+			break;
+		case 'd':
+			c->digits = (int)bp_opt_long("--digits", optarg, 0, 12);
+			break;
+		case 'h':
+			usage();
+			break;
+		case 'l':
+			c->label = optarg;
+			break;
+		case 'm':
+			c->merge = 1;
+			break;
+		case 'o':
+			c->output = optarg;
+			break;
+		case 'q':
+			bp_set_quiet(1);
+			break;
+		case 'r':
+			c->nominal = optarg;
+			break;
+		case 's':
+			c->summary = 1;
+			break;
+		case 't':
+			c->table = 1;
+			break;
+		case 'V':
+			bp_cli_version();
+			break;
+		default:
+			bp_usage_error("invalid option");
+		}
+	}
+	c->operands = argv + optind;
+	c->noperands = argc - optind;
+	if (c->merge) {
+		if (c->nominal)
+			bp_usage_error("--merge and --nominal exclude each other");
+		if (c->noperands < 1)
+			bp_usage_error("--merge needs at least one stats stream");
+	} else {
+		if (!c->nominal)
+			bp_usage_error("missing --nominal=FILE");
+		if (c->noperands > 1)
+			bp_usage_error("too many operands (one ESTIMATED at most)");
+	}
+}
+
+static struct pool *get_pool(struct state *s, const char *label)
+{
+	size_t i, k;
+	struct pool *p;
+	for (i = 0; i < s->npools; i++)
+		if (strcmp(s->pools[i].label, label) == 0)
+			return &s->pools[i];
+	p = realloc(s->pools, (s->npools + 1) * sizeof *p);
+	if (!p)
+		bp_fatal("out of memory");
+	s->pools = p;
+	p = &s->pools[s->npools++];
+	memset(p, 0, sizeof *p);
+	p->label = strdup(label);
+	p->ncomp = s->ncomp;
+	p->means = malloc(s->ncomp * sizeof *p->means);
+	p->sds = malloc(s->ncomp * sizeof *p->sds);
+	p->sumsq = calloc(s->ncomp, sizeof *p->sumsq);
+	p->maxabs = calloc(s->ncomp, sizeof *p->maxabs);
+	if (!p->label || !p->means || !p->sds || !p->sumsq || !p->maxabs)
+		bp_fatal("out of memory");
+	for (k = 0; k < s->ncomp; k++) {
+		bp_acc_init(&p->means[k]);
+		bp_acc_init(&p->sds[k]);
+	}
+	return p;
+}
+
+static void write_header(struct state *s)
+{
+	size_t nc = 3 + 4 * s->ncomp + 2 + 4 * s->ncomp, i, k, j = 0;
+	char **names = malloc(nc * sizeof *names);
+	if (!names)
+		bp_fatal("out of memory");
+	names[j++] = strdup("label");
+	names[j++] = strdup("trials");
+	names[j++] = strdup("frames");
+	for (i = 0; i < s->ncomp; i++)
+		for (k = 0; k < 4; k++) {
+			size_t l = strlen(s->comp[i]) + 12;
+			names[j] = malloc(l);
+			snprintf(names[j++], l, "%s.%s", s->comp[i], stat_names[k]);
+		}
+	names[j++] = strdup("trial");
+	names[j++] = strdup("skipped");
+	for (i = 0; i < s->ncomp; i++)
+		for (k = 0; k < 4; k++) {
+			size_t l = strlen(s->comp[i]) + 12;
+			names[j] = malloc(l);
+			snprintf(names[j++], l, "%s.%s", s->comp[i], ci_names[k]);
+		}
+	bp_meta_set(&s->meta, "sd-divisor", "n-1");
+	bp_meta_set(&s->meta, "interval",
+	            "95% Student t interval across trials of the per-trial "
+	            "mean and sd");
+	bp_meta_add(&s->meta, "provenance", s->prov);
+	bp_writer_begin(s->w, "stats", &s->meta, nc,
+	                (const char *const *)names);
+	for (i = 0; i < nc; i++)
+		free(names[i]);
+	free(names);
+	s->header_done = 1;
+}
+
+/*
+ * Account one trial's statistics (already quantised to their printed
+ * values, so that a merge of printed rows gives the same bits) and write
+ * its row.  v holds mean, sd, rms, maxabs per component.
+ */
+static void trial_row(struct state *s, const char *label, double trial,
+                      unsigned long frames, unsigned long skipped,
+                      const double *v)
+{
+	struct pool *p = get_pool(s, label);
+	size_t k;
+	p->trials++;
+	p->frames += frames;
+	p->skipped += skipped;
+	for (k = 0; k < s->ncomp; k++) {
+		const double *x = v + 4 * k;
+		bp_acc_add(&p->means[k], x[0]);
+		bp_acc_add(&p->sds[k], x[1]);
+		if (!isnan(x[2]))
+			p->sumsq[k] += (double)frames * x[2] * x[2];
+		if (x[3] > p->maxabs[k])
+			p->maxabs[k] = x[3];
+	}
+	if (s->c->summary || s->c->table)
+		return;
+	if (!s->header_done)
+		write_header(s);
+	bp_writer_text(s->w, label);
+	bp_writer_num(s->w, 1);
+	bp_writer_num(s->w, (double)frames);
+	for (k = 0; k < 4 * s->ncomp; k++)
+		bp_writer_num(s->w, v[k]);
+	bp_writer_num(s->w, trial);
+	bp_writer_num(s->w, (double)skipped);
+	for (k = 0; k < 4 * s->ncomp; k++)
+		bp_writer_num(s->w, NAN);
+	bp_writer_endrow(s->w);
+}
+
+/* The pooled values of p: mean, sd, rms, maxabs, then the intervals. */
+static void pooled(const struct pool *p, size_t k, double out[8])
+{
+	double m = bp_acc_mean(&p->means[k]), sd = bp_acc_mean(&p->sds[k]);
+	double hm = bp_ci95_halfwidth(bp_acc_sd(&p->means[k]), p->means[k].n);
+	double hs = bp_ci95_halfwidth(bp_acc_sd(&p->sds[k]), p->sds[k].n);
+	out[0] = m;
+	out[1] = sd;
+	out[2] = p->frames ? sqrt(p->sumsq[k] / (double)p->frames) : NAN;
+	out[3] = p->frames ? p->maxabs[k] : NAN;
+	out[4] = m - hm;
+	out[5] = m + hm;
+	out[6] = sd - hs;
+	out[7] = sd + hs;
+}
+
+static void finish_stream(struct state *s)
+{
+	size_t i, k;
+	if (!s->header_done)
+		write_header(s);
+	for (i = 0; i < s->npools; i++) {
+		const struct pool *p = &s->pools[i];
+		double ci[8 * 64], *cv = ci;
+		if (s->ncomp > 64)
+			cv = malloc(8 * s->ncomp * sizeof *cv);
+		if (!cv)
+			bp_fatal("out of memory");
+		bp_writer_text(s->w, p->label);
+		bp_writer_num(s->w, (double)p->trials);
+		bp_writer_num(s->w, (double)p->frames);
+		for (k = 0; k < s->ncomp; k++) {
+			size_t j;
+			pooled(p, k, cv + 8 * k);
+			for (j = 0; j < 4; j++)
+				bp_writer_num(s->w, cv[8 * k + j]);
+		}
+		bp_writer_num(s->w, NAN);
+		bp_writer_num(s->w, (double)p->skipped);
+		for (k = 0; k < s->ncomp; k++) {
+			size_t j;
+			for (j = 4; j < 8; j++)
+				bp_writer_num(s->w, cv[8 * k + j]);
+		}
+		bp_writer_endrow(s->w);
+		if (cv != ci)
+			free(cv);
+	}
+	bp_writer_end(s->w);
+}
+
+/* The human table: "mean (SD)" per component, one line per label. */
+static void finish_table(struct state *s, FILE *out)
+{
+	size_t i, k, lw = 5;
+	for (i = 0; i < s->npools; i++)
+		if (strlen(s->pools[i].label) > lw)
+			lw = strlen(s->pools[i].label);
+	fprintf(out, "%-*s  %6s", (int)lw, "label", "trials");
+	for (k = 0; k < s->ncomp; k++)
+		fprintf(out, "  %-14s", s->comp[k]);
+	fputc('\n', out);
+	for (i = 0; i < s->npools; i++) {
+		const struct pool *p = &s->pools[i];
+		fprintf(out, "%-*s  %6lu", (int)lw, p->label, p->trials);
+		for (k = 0; k < s->ncomp; k++) {
+			double v[8];
+			char cell[64];
+			pooled(p, k, v);
+			snprintf(cell, sizeof cell, "%.*f (%.*f)", s->c->digits,
+			         v[0] == 0 ? 0.0 : v[0], s->c->digits, v[1]);
+			fprintf(out, "  %-14s", cell);
+		}
+		fputc('\n', out);
+	}
+}
+
+static int in_list(char **list, size_t n, const char *name)
+{
+	size_t i;
+	for (i = 0; i < n; i++)
+		if (strcmp(list[i], name) == 0)
+			return 1;
+	return 0;
+}
+
+/* Decide the components from the options and the two streams' headers. */
+static void choose_components(struct state *s, struct bp_reader *est,
+                              struct bp_reader *nom)
+{
+	size_t i;
+	int kin = strcmp(bp_reader_kind(est), "kinematics") == 0;
+	if (s->c->columns) {
+		s->ncomp = bp_list_split(s->c->columns, &s->comp);
+		if (!s->ncomp)
+			bp_usage_error("invalid --columns list '%s'", s->c->columns);
+	} else if (kin) {
+		s->comp = malloc(6 * sizeof *s->comp);
+		for (i = 0; i < 6; i++)
+			s->comp[i] = strdup(kin_cols[i]);
+		s->ncomp = 6;
+	} else {
+		s->comp = malloc(bp_reader_ncols(est) * sizeof *s->comp);
+		for (i = 0; i < bp_reader_ncols(est); i++) {
+			const char *n = bp_reader_colname(est, i);
+			if (strcmp(n, "frame") && strcmp(n, "time") &&
+			    bp_reader_find(nom, n) >= 0)
+				s->comp[s->ncomp++] = strdup(n);
+		}
+		if (!s->ncomp)
+			bp_fatal_at(bp_reader_name(est), bp_reader_line(est),
+			            "no column to compare with the nominal stream");
+	}
+}
+
+static void compare(struct state *s)
+{
+	const struct cmdline *c = s->c;
+	struct bp_reader *est = bp_reader_open_or_die(
+		c->noperands ? c->operands[0] : NULL, 0);
+	struct bp_reader *nom = bp_reader_open_or_die(c->nominal,
+	                                              BP_READ_REWINDABLE);
+	size_t *ie, *in, k;
+	unsigned char *isang;
+	char **angles = NULL;
+	size_t nang = 0;
+	int single_nominal = -1;   /* unknown until the second table */
+	int st;
+
+	bp_reader_next_table_or_die(est);
+	bp_reader_next_table_or_die(nom);
+	choose_components(s, est, nom);
+	if (c->angles)
+		nang = bp_list_split(c->angles, &angles);
+	else if (strcmp(bp_reader_kind(est), "kinematics") == 0)
+		nang = bp_list_split("flexion,abduction,internal", &angles);
+	bp_meta_copy(&s->meta, bp_reader_meta(est));
+	bp_meta_remove(&s->meta, "trial");
+	ie = malloc(s->ncomp * sizeof *ie);
+	in = malloc(s->ncomp * sizeof *in);
+	isang = malloc(s->ncomp);
+	if (!ie || !in || !isang)
+		bp_fatal("out of memory");
+	for (k = 0; k < s->ncomp; k++)
+		isang[k] = (unsigned char)in_list(angles, nang, s->comp[k]);
+
+	do {
+		struct bp_acc *acc = malloc(s->ncomp * sizeof *acc);
+		double *v = malloc(4 * s->ncomp * sizeof *v);
+		const char *label = c->label;
+		const char *ts = bp_meta_get(bp_reader_meta(est), "trial");
+		double trial = (double)bp_reader_table_index(est);
+		unsigned long skipped = 0;
+		size_t fe, fn;
+		int have_n = 0, more_n = 1;
+		double last_e = -INFINITY, last_n = -INFINITY;
+		if (!acc || !v)
+			bp_fatal("out of memory");
+		if (ts) {
+			double t;
+			if (bp_num_parse(ts, strlen(ts), &t) != BP_OK || isnan(t))
+				bp_fatal_at(bp_reader_name(est), bp_reader_line(est),
+				            "malformed '# trial:' value '%s'", ts);
+			trial = t;
+		}
+		if (!label)
+			label = bp_meta_get(bp_reader_meta(est), "label");
+		if (!label)
+			label = "estimate";
+		if (strcmp(bp_reader_kind(est), bp_reader_kind(nom)) != 0)
+			bp_fatal_at(bp_reader_name(nom), bp_reader_line(nom),
+			            "the nominal stream is a '%s' stream, the "
+			            "estimated one a '%s' stream",
+			            bp_reader_kind(nom), bp_reader_kind(est));
+		fe = bp_reader_require(est, "frame");
+		fn = bp_reader_require(nom, "frame");
+		for (k = 0; k < s->ncomp; k++) {
+			ie[k] = bp_reader_require(est, s->comp[k]);
+			in[k] = bp_reader_require(nom, s->comp[k]);
+			bp_acc_init(&acc[k]);
+		}
+		/* Merge join on frame: both tables ascend. */
+		while (bp_reader_row_or_die(est)) {
+			const double *ve = bp_reader_values(est);
+			double f = ve[fe];
+			int ok = 1;
+			if (isnan(f) || f <= last_e)
+				bp_fatal_at(bp_reader_name(est), bp_reader_line(est),
+				            "frame numbers must ascend (frame %g)", f);
+			last_e = f;
+			while (more_n && (!have_n ||
+			                  bp_reader_values(nom)[fn] < f)) {
+				more_n = bp_reader_row_or_die(nom);
+				if (more_n) {
+					double g = bp_reader_values(nom)[fn];
+					if (isnan(g) || g <= last_n)
+						bp_fatal_at(bp_reader_name(nom),
+						            bp_reader_line(nom),
+						            "frame numbers must ascend "
+						            "(frame %g)", g);
+					last_n = g;
+					have_n = 1;
+				}
+			}
+			if (!more_n || bp_reader_values(nom)[fn] != f) {
+				skipped++;
+				continue;
+			}
+			for (k = 0; k < s->ncomp; k++) {
+				double d = ve[ie[k]] - bp_reader_values(nom)[in[k]];
+				if (isnan(d))
+					ok = 0;
+			}
+			if (!ok) {
+				skipped++;
+				continue;
+			}
+			for (k = 0; k < s->ncomp; k++) {
+				double d = ve[ie[k]] - bp_reader_values(nom)[in[k]];
+				bp_acc_add(&acc[k], isang[k] ? bp_wrap_deg(d) : d);
+			}
+		}
+		while (more_n)
+			more_n = bp_reader_row_or_die(nom);
+		if (acc[0].n == 0 && s->ncomp)
+			bp_warn_at(bp_reader_name(est), bp_reader_line(est),
+			           "trial %g: no frame to compare", trial);
+		for (k = 0; k < s->ncomp; k++) {
+			v[4 * k] = bp_num_quantize(bp_acc_mean(&acc[k]));
+			v[4 * k + 1] = bp_num_quantize(bp_acc_sd(&acc[k]));
+			v[4 * k + 2] = bp_num_quantize(bp_acc_rms(&acc[k]));
+			v[4 * k + 3] = bp_num_quantize(bp_acc_maxabs(&acc[k]));
+		}
+		trial_row(s, label, trial, s->ncomp ? acc[0].n : 0, skipped, v);
+		free(acc);
+		free(v);
+
+		st = bp_reader_next_table(est);
+		if (st == BP_OK) {
+			int sn;
+			if (single_nominal != 1) {
+				sn = bp_reader_next_table(nom);
+				if (sn == BP_EOF && single_nominal == -1)
+					single_nominal = 1;
+				else if (sn == BP_EOF)
+					bp_fatal_at(bp_reader_name(nom),
+					            bp_reader_line(nom),
+					            "the nominal stream has fewer "
+					            "tables than the estimated one");
+				else if (sn != BP_OK)
+					bp_reader_die(nom);
+				else
+					single_nominal = 0;
+			}
+			if (single_nominal == 1 &&
+			    bp_reader_rewind_table(nom) != BP_OK)
+				bp_reader_die(nom);
+		}
+	} while (st == BP_OK);
+	if (st != BP_EOF)
+		bp_reader_die(est);
+	if (single_nominal != 1) {
+		st = bp_reader_next_table(nom);
+		if (st == BP_OK && single_nominal == 0)
+			bp_fatal_at(bp_reader_name(nom), bp_reader_line(nom),
+			            "the nominal stream has more tables than the "
+			            "estimated one");
+		if (st != BP_OK && st != BP_EOF)
+			bp_reader_die(nom);
+	}
+	bp_words_free(angles, nang);
+	free(ie);
+	free(in);
+	free(isang);
+	bp_reader_close(est);
+	bp_reader_close(nom);
+}
+
+/* Read the per-trial rows of stats streams and pool them again. */
+static void merge(struct state *s)
+{
+	const struct cmdline *c = s->c;
+	int f;
+	for (f = 0; f < c->noperands; f++) {
+		struct bp_reader *r = bp_reader_open_or_die(c->operands[f], 0);
+		int st;
+		while ((st = bp_reader_next_table(r)) == BP_OK) {
+			size_t il, it, ifr, itr, isk, k, j;
+			size_t *cols;
+			double *v;
+			char **comp;
+			bp_reader_expect_kind(r, "stats");
+			il = bp_reader_require(r, "label");
+			bp_reader_set_text(r, il);
+			it = bp_reader_require(r, "trials");
+			ifr = bp_reader_require(r, "frames");
+			itr = bp_reader_require(r, "trial");
+			isk = bp_reader_require(r, "skipped");
+			(void)it;
+			if (!s->comp) {
+				/* Components: every C with C.mean in the header. */
+				size_t n = 0;
+				comp = malloc(bp_reader_ncols(r) * sizeof *comp);
+				for (k = 0; k < bp_reader_ncols(r); k++) {
+					const char *nm = bp_reader_colname(r, k);
+					size_t l = strlen(nm);
+					if (l > 5 && strcmp(nm + l - 5, ".mean") == 0)
+						comp[n++] = strndup(nm, l - 5);
+				}
+				s->comp = comp;
+				s->ncomp = n;
+				bp_meta_copy(&s->meta, bp_reader_meta(r));
+				bp_meta_remove(&s->meta, "sd-divisor");
+				bp_meta_remove(&s->meta, "interval");
+			}
+			cols = malloc(4 * s->ncomp * sizeof *cols);
+			v = malloc(4 * s->ncomp * sizeof *v);
+			for (k = 0; k < s->ncomp; k++)
+				for (j = 0; j < 4; j++) {
+					char name[512];
+					snprintf(name, sizeof name, "%s.%s", s->comp[k],
+					         stat_names[j]);
+					cols[4 * k + j] = bp_reader_require(r, name);
+				}
+			while (bp_reader_row_or_die(r)) {
+				const double *x = bp_reader_values(r);
+				size_t ll;
+				const char *lt = bp_reader_field(r, il, &ll);
+				char *label;
+				if (isnan(x[itr]))
+					continue;   /* a pooled row: recomputed */
+				label = strndup(lt, ll);
+				for (k = 0; k < 4 * s->ncomp; k++)
+					v[k] = x[cols[k]];
+				trial_row(s, label, x[itr], (unsigned long)x[ifr],
+				          (unsigned long)x[isk], v);
+				free(label);
+			}
+			free(cols);
+			free(v);
+		}
+		if (st != BP_EOF)
+			bp_reader_die(r);
+		bp_reader_close(r);
+	}
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	struct state s;
+	size_t i;
+	int rc;
+
+	bp_cli_init(argv[0]);
+	parse_args(&c, argc, argv);
+	memset(&s, 0, sizeof s);
+	s.c = &c;
+	s.prov = bp_cli_provenance(argc, argv);
+	bp_meta_init(&s.meta);
+	if (!c.table)
+		s.w = bp_writer_open_or_die(c.output);
+	if (c.merge)
+		merge(&s);
+	else
+		compare(&s);
+	rc = BP_EXIT_OK;
+	if (c.table) {
+		FILE *out = c.output ? fopen(c.output, "w") : stdout;
+		if (!out)
+			bp_fatal("%s: %s", c.output, strerror(errno));
+		finish_table(&s, out);
+		if (fflush(out) || ferror(out) || fclose(out))
+			bp_fatal("write error: %s", strerror(errno));
+	} else {
+		finish_stream(&s);
+		if (bp_writer_close(s.w) != BP_OK)
+			rc = BP_EXIT_FAILURE;
+	}
+	for (i = 0; i < s.npools; i++) {
+		free(s.pools[i].label);
+		free(s.pools[i].means);
+		free(s.pools[i].sds);
+		free(s.pools[i].sumsq);
+		free(s.pools[i].maxabs);
+	}
+	free(s.pools);
+	bp_words_free(s.comp, s.ncomp);
+	bp_meta_free(&s.meta);
+	free(s.prov);
+	return rc;
+}

@@ -1,0 +1,145 @@
+/*
+ * cli.c - start-up, strict option values, provenance and name selection.
+ */
+#include "bonepose/bonepose.h"
+
+#include <errno.h>
+#include <fnmatch.h>
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void bp_cli_init(const char *argv0)
+{
+	bp_set_progname(argv0);
+	/* GSL's default handler aborts: report through return codes. */
+	gsl_set_error_handler_off();
+	/* The locale is never set from the environment: the C library stays
+	 * in the "C" locale, so numbers read and print the same everywhere. */
+}
+
+void bp_cli_version(void)
+{
+	printf("%s (bonepose) %s\n", bp_progname(), BP_VERSION);
+	printf("Licence: MIT.  There is NO WARRANTY, to the extent permitted by law.\n");
+	if (fflush(stdout) || ferror(stdout))
+		bp_fatal("write error");
+	exit(BP_EXIT_OK);
+}
+
+char *bp_cli_provenance(int argc, char **argv)
+{
+	size_t n = strlen(bp_progname()) + strlen(BP_VERSION) + 2;
+	int i;
+	char *s, *p;
+	for (i = 1; i < argc; i++)
+		n += strlen(argv[i]) + 1;
+	s = malloc(n + 1);
+	if (!s)
+		bp_fatal("out of memory");
+	p = s + sprintf(s, "%s %s", bp_progname(), BP_VERSION);
+	for (i = 1; i < argc; i++) {
+		const char *a;
+		*p++ = ' ';
+		for (a = argv[i]; *a; a++)
+			*p++ = ((unsigned char)*a < 0x20 || *a == 0x7f) ? '?' : *a;
+	}
+	*p = '\0';
+	return s;
+}
+
+double bp_opt_double(const char *opt, const char *arg, double lo, double hi)
+{
+	double v;
+	int st = bp_num_parse(arg, strlen(arg), &v);
+	if (st != BP_OK || !*arg || isnan(v))
+		bp_usage_error("invalid number '%s' for %s", arg, opt);
+	if (v < lo || v > hi)
+		bp_usage_error("%s %s is out of range [%g, %g]", opt, arg, lo, hi);
+	return v;
+}
+
+long bp_opt_long(const char *opt, const char *arg, long lo, long hi)
+{
+	char *end;
+	long v;
+	errno = 0;
+	v = strtol(arg, &end, 10);
+	if (!*arg || *end || errno == ERANGE || arg[0] == ' ')
+		bp_usage_error("invalid integer '%s' for %s", arg, opt);
+	if (v < lo || v > hi)
+		bp_usage_error("%s %s is out of range [%ld, %ld]", opt, arg, lo, hi);
+	return v;
+}
+
+uint64_t bp_opt_seed(const char *opt, const char *arg)
+{
+	char *end;
+	unsigned long long v;
+	errno = 0;
+	if (!*arg || arg[0] == '-' || arg[0] == '+' || arg[0] == ' ')
+		bp_usage_error("invalid seed '%s' for %s", arg, opt);
+	v = strtoull(arg, &end, 10);
+	if (*end || errno == ERANGE)
+		bp_usage_error("invalid seed '%s' for %s (a decimal integer "
+		               "from 0 to 18446744073709551615)", arg, opt);
+	return (uint64_t)v;
+}
+
+size_t bp_list_split(const char *list, char ***words)
+{
+	size_t n = 0, cap = 0;
+	char **w = NULL;
+	const char *p = list;
+	*words = NULL;
+	for (;;) {
+		const char *s = p;
+		while (*p && *p != ',')
+			p++;
+		if (p == s) {   /* empty item */
+			bp_words_free(w, n);
+			return 0;
+		}
+		if (n == cap) {
+			char **nw;
+			cap = cap ? 2 * cap : 8;
+			nw = realloc(w, cap * sizeof *nw);
+			if (!nw)
+				bp_fatal("out of memory");
+			w = nw;
+		}
+		w[n] = strndup(s, (size_t)(p - s));
+		if (!w[n])
+			bp_fatal("out of memory");
+		n++;
+		if (!*p)
+			break;
+		p++;
+	}
+	*words = w;
+	return n;
+}
+
+int bp_select_parse(struct bp_select *s, const char *list)
+{
+	s->n = bp_list_split(list, &s->pat);
+	return s->n ? BP_OK : BP_EINVAL;
+}
+
+int bp_select_match(const struct bp_select *s, const char *name)
+{
+	size_t i;
+	for (i = 0; i < s->n; i++)
+		if (fnmatch(s->pat[i], name, 0) == 0)
+			return 1;
+	return 0;
+}
+
+void bp_select_free(struct bp_select *s)
+{
+	bp_words_free(s->pat, s->n);
+	s->pat = NULL;
+	s->n = 0;
+}

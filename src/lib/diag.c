@@ -1,0 +1,109 @@
+/*
+ * diag.c - program messages in the GNU form "PROG: FILE:LINE: message".
+ */
+#include "bonepose/bonepose.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *progname = "bonepose";
+static int quiet;
+static unsigned long nwarn;
+
+void bp_set_progname(const char *name)
+{
+	const char *slash = name ? strrchr(name, '/') : NULL;
+	if (name && *name)
+		progname = slash ? slash + 1 : name;
+}
+
+const char *bp_progname(void) { return progname; }
+void bp_set_quiet(int q) { quiet = q; }
+int bp_quiet(void) { return quiet; }
+unsigned long bp_warning_count(void) { return nwarn; }
+
+static void vmsg(const char *file, long line, const char *kind,
+                 const char *fmt, va_list ap)
+{
+	fflush(stdout);
+	fprintf(stderr, "%s: ", progname);
+	if (file) {
+		if (line > 0)
+			fprintf(stderr, "%s:%ld: ", file, line);
+		else
+			fprintf(stderr, "%s: ", file);
+	}
+	if (kind)
+		fprintf(stderr, "%s: ", kind);
+	vfprintf(stderr, fmt, ap);
+	fputc('\n', stderr);
+}
+
+void bp_warn(const char *fmt, ...)
+{
+	va_list ap;
+	nwarn++;
+	if (quiet)
+		return;
+	va_start(ap, fmt);
+	vmsg(NULL, 0, "warning", fmt, ap);
+	va_end(ap);
+}
+
+void bp_warn_at(const char *file, long line, const char *fmt, ...)
+{
+	va_list ap;
+	nwarn++;
+	if (quiet)
+		return;
+	va_start(ap, fmt);
+	vmsg(file, line, "warning", fmt, ap);
+	va_end(ap);
+}
+
+void bp_fatal(const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vmsg(NULL, 0, NULL, fmt, ap);
+	va_end(ap);
+	exit(BP_EXIT_FAILURE);
+}
+
+void bp_fatal_at(const char *file, long line, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vmsg(file, line, NULL, fmt, ap);
+	va_end(ap);
+	exit(BP_EXIT_FAILURE);
+}
+
+void bp_usage_error(const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vmsg(NULL, 0, NULL, fmt, ap);
+	va_end(ap);
+	fprintf(stderr, "Try '%s --help' for more information.\n", progname);
+	exit(BP_EXIT_USAGE);
+}
+
+const char *bp_strstatus(int status)
+{
+	switch (status) {
+	case BP_OK: return "success";
+	case BP_EINVAL: return "invalid argument";
+	case BP_EPARSE: return "malformed input";
+	case BP_ERANGE: return "number out of range";
+	case BP_EIO: return "input/output error";
+	case BP_ENOMEM: return "out of memory";
+	case BP_ETRUNC: return "stream cut short";
+	case BP_EDEGEN: return "degenerate geometry";
+	case BP_ENOCONV: return "did not converge";
+	case BP_EOF: return "end of input";
+	}
+	return "unknown status";
+}

@@ -1,0 +1,24 @@
+# Tests: Check unit tests (tests/unit/check_*.c), one executable each, and
+# end-to-end scripts (tests/cli/*.sh), all registered with ctest.
+pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+
+file(GLOB BP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/check_*.c)
+foreach(src ${BP_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE bonepose PkgConfig::CHECK)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
+  add_test(NAME unit.${name} COMMAND ${name})
+  set_tests_properties(unit.${name} PROPERTIES
+    ENVIRONMENT "BP_SRC=${PROJECT_SOURCE_DIR};BP_SHARED=${PROJECT_SOURCE_DIR}/../shared")
+endforeach()
+
+file(GLOB BP_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${BP_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script})
+  set_tests_properties(cli.${name} PROPERTIES
+    ENVIRONMENT "BP_BIN=${CMAKE_BINARY_DIR};BP_SRC=${PROJECT_SOURCE_DIR};LC_ALL=C"
+    SKIP_RETURN_CODE 77
+    TIMEOUT 600)
+endforeach()
