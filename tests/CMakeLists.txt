@@ -14,6 +14,7 @@ foreach(src ${BP_UNIT_TESTS})
 endforeach()
 
 file(GLOB BP_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+list(FILTER BP_CLI_TESTS EXCLUDE REGEX "/lib\\.sh$")
 foreach(script ${BP_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script})

@@ -1,0 +1,84 @@
+# lib.sh - shared helpers of the end-to-end tests in tests/cli/.
+# Source it first thing:  . "$(dirname "$0")/lib.sh"
+# Environment (set by ctest): BP_BIN (the build directory with the
+# programs), BP_SRC (the source tree).  Each script runs in a fresh
+# temporary directory ($T), removed at exit; it exits 0 on success, 1 on
+# the first failure, 77 to be reported as skipped.
+set -eu
+BP_BIN=${BP_BIN:?BP_BIN must name the build directory}
+BP_SRC=${BP_SRC:-$(cd "$(dirname "$0")/../.." && pwd)}
+BP_SHARED=${BP_SHARED:-$BP_SRC/../shared}
+PATH=$BP_BIN:$PATH
+export LC_ALL=C
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+NCHECK=0
+
+fail() { printf 'FAIL: %s\n' "$*" >&2; exit 1; }
+ok() { NCHECK=$((NCHECK + 1)); }
+skip() { printf 'SKIP: %s\n' "$*" >&2; exit 77; }
+done_ok() { printf '%s: %d checks passed\n' "$(basename "$0")" "$NCHECK"; exit 0; }
+
+# expect_err STATUS PREFIX CMD...: CMD must exit with STATUS and the first
+# line of its standard error must start with PREFIX.
+expect_err() {
+	want=$1; prefix=$2; shift 2
+	set +e
+	"$@" >"$T/.out" 2>"$T/.err" </dev/null
+	got=$?
+	set -e
+	[ "$got" = "$want" ] || fail "'$*' exited $got, expected $want (stderr: $(head -c 300 "$T/.err"))"
+	first=$(head -n 1 "$T/.err")
+	case $first in
+	"$prefix"*) ;;
+	*) fail "'$*': stderr '$first' does not start with '$prefix'" ;;
+	esac
+	ok
+}
+
+# expect_err_in STATUS PREFIX INPUT CMD...: as expect_err with INPUT as stdin.
+expect_err_in() {
+	want=$1; prefix=$2; input=$3; shift 3
+	set +e
+	"$@" >"$T/.out" 2>"$T/.err" <"$input"
+	got=$?
+	set -e
+	[ "$got" = "$want" ] || fail "'$* < $input' exited $got, expected $want (stderr: $(head -c 300 "$T/.err"))"
+	first=$(head -n 1 "$T/.err")
+	case $first in
+	"$prefix"*) ;;
+	*) fail "'$* < $input': stderr '$first' does not start with '$prefix'" ;;
+	esac
+	ok
+}
+
+# assert_close A B TOL WHAT: |A - B| <= TOL (numbers as text).
+assert_close() {
+	awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d;
+		exit !(d <= t + 0) }' || fail "$4: $1 vs $2 (tolerance $3)"
+	ok
+}
+
+# assert_eq A B WHAT: the same text.
+assert_eq() {
+	[ "$1" = "$2" ] || fail "$3: '$1' != '$2'"
+	ok
+}
+
+# col FILE NAME: the values of column NAME of a single-table stream.
+col() {
+	awk -F '\t' -v name="$2" '/^#/ { next } !h { for (i = 1; i <= NF; i++)
+		if ($i == name) c = i; h = 1; if (!c) exit 1; next } { print $c }' "$1"
+}
+
+# maxabsdiff FILE1 FILE2 COLUMN...: the largest |difference| of the named
+# columns between two single-table streams of the same rows.
+maxabsdiff() {
+	f1=$1; f2=$2; shift 2
+	for c in "$@"; do
+		paste <(col "$f1" "$c") <(col "$f2" "$c")
+	done | awk -F '\t' 'BEGIN { m = 0 } { d = $1 - $2; if (d < 0) d = -d;
+		if ($1 == "NaN" || $2 == "NaN") { if ($1 != $2) m = 1e300; next }
+		if (d > m) m = d } END { printf "%.17g\n", m }'
+}
