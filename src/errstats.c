@@ -390,6 +390,11 @@ static void compare(struct state *s)
 
 	bp_reader_next_table_or_die(est);
 	bp_reader_next_table_or_die(nom);
+	if (strcmp(bp_reader_kind(est), bp_reader_kind(nom)) != 0)
+		bp_fatal_at(bp_reader_name(nom), 1,
+		            "the nominal stream is a '%s' stream, the estimated "
+		            "one a '%s' stream", bp_reader_kind(nom),
+		            bp_reader_kind(est));
 	choose_components(s, est, nom);
 	if (c->angles)
 		nang = bp_list_split(c->angles, &angles);

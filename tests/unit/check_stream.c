@@ -1,0 +1,466 @@
+/*
+ * check_stream.c - unit tests of the stream reader and writer, metadata
+ * lists, statistics accumulators and small geometry.
+ */
+#include "bonepose/bonepose.h"
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Write text to a temporary file and return its path (static buffer). */
+static const char *tmpwrite_n(const char *text, size_t n);
+static const char *tmpwrite(const char *text)
+{
+	return tmpwrite_n(text, strlen(text));
+}
+
+static const char *tmpwrite_n(const char *text, size_t len)
+{
+	static char path[64];
+	FILE *f;
+	snprintf(path, sizeof path, "/tmp/check_stream_XXXXXX");
+	{
+		int fd = mkstemp(path);
+		ck_assert_int_ge(fd, 0);
+		f = fdopen(fd, "wb");
+	}
+	ck_assert_ptr_nonnull(f);
+	fwrite(text, 1, len, f);
+	fclose(f);
+	return path;
+}
+
+/* Read a whole single-table stream; return the status of the first error
+ * (or BP_OK) and the error message in msg, its line in *line. */
+static int read_all_n(const char *text, size_t n, char *msg, size_t msz,
+                      long *line)
+{
+	const char *p = tmpwrite_n(text, n);
+	struct bp_reader *r;
+	int st;
+	ck_assert_int_eq(bp_reader_open(&r, p, 0), BP_OK);
+	while ((st = bp_reader_next_table(r)) == BP_OK) {
+		while ((st = bp_reader_row(r)) == BP_OK)
+			;
+		if (st != BP_EOF)
+			break;
+	}
+	if (st == BP_EOF)
+		st = BP_OK;
+	snprintf(msg, msz, "%s", bp_reader_error(r));
+	*line = bp_reader_error_line(r);
+	bp_reader_close(r);
+	unlink(p);
+	return st;
+}
+
+static int read_all(const char *text, char *msg, size_t msz, long *line)
+{
+	return read_all_n(text, strlen(text), msg, msz, line);
+}
+
+#define EXPECT_ERR(text, want_line, substr)                                  \
+	do {                                                                 \
+		char m_[700];                                                \
+		long l_ = 0;                                                 \
+		int s_ = read_all(text, m_, sizeof m_, &l_);                 \
+		ck_assert_msg(s_ != BP_OK, "accepted: %s", text);            \
+		ck_assert_msg(strstr(m_, substr) != NULL,                    \
+		              "message '%s' lacks '%s'", m_, substr);         \
+		ck_assert_int_eq(l_, want_line);                             \
+	} while (0)
+
+START_TEST(test_read_basic)
+{
+	const char *p = tmpwrite("# bonepose markers 1\r\n# landmarks: FH LE\r\n"
+	                         "# a free comment\r\n"
+	                         "frame\ttime\tA.x\tA.y\tA.z\tnote\r\n"
+	                         "0\t0\t1.5\t\tnan\tx y\r\n"
+	                         "1\t0.01\t-2e3\tNaN\t3\t\r\n# end 2\r\n");
+	struct bp_reader *r;
+	const double *v;
+	long idx[3];
+	char **pts;
+	size_t n, len;
+	const char *t;
+	ck_assert_int_eq(bp_reader_open(&r, p, 0), BP_OK);
+	ck_assert_int_eq(bp_reader_next_table(r), BP_OK);
+	ck_assert_str_eq(bp_reader_kind(r), "markers");
+	ck_assert_uint_eq(bp_reader_ncols(r), 6);
+	ck_assert_str_eq(bp_meta_get(bp_reader_meta(r), "landmarks"), "FH LE");
+	ck_assert_int_eq(bp_reader_meta(r)->n, 2);
+	ck_assert_int_eq(bp_reader_find(r, "A.y"), 3);
+	ck_assert_int_eq(bp_reader_find(r, "B.y"), -1);
+	ck_assert_int_eq(bp_reader_find_point(r, "A", idx), BP_OK);
+	ck_assert_int_eq(idx[2], 4);
+	n = bp_reader_points(r, &pts);
+	ck_assert_uint_eq(n, 1);
+	ck_assert_str_eq(pts[0], "A");
+	bp_words_free(pts, n);
+	bp_reader_set_text(r, 5);
+	ck_assert_int_eq(bp_reader_row(r), BP_OK);
+	v = bp_reader_values(r);
+	ck_assert_double_eq(v[2], 1.5);
+	ck_assert(isnan(v[3]) && isnan(v[4]) && isnan(v[5]));
+	t = bp_reader_field(r, 5, &len);
+	ck_assert_uint_eq(len, 3);
+	ck_assert(memcmp(t, "x y", 3) == 0);
+	ck_assert_int_eq(bp_reader_row(r), BP_OK);
+	ck_assert_double_eq(bp_reader_values(r)[2], -2000.0);
+	ck_assert_int_eq(bp_reader_row(r), BP_EOF);
+	ck_assert_uint_eq(bp_reader_nrows(r), 2);
+	ck_assert_int_eq(bp_reader_next_table(r), BP_EOF);
+	bp_reader_close(r);
+	unlink(p);
+}
+END_TEST
+
+START_TEST(test_errors)
+{
+	EXPECT_ERR("", 0, "empty input");
+	EXPECT_ERR("frame\ttime\n0\t0\n", 1, "not a bonepose stream");
+	EXPECT_ERR("\x7f" "ELF\x01\x02\n", 1, "not a bonepose stream");
+	{
+		static const char bin[] = "# bonepose markers 1\nfr\0me\n";
+		char m[700];
+		long l = 0;
+		ck_assert_int_eq(read_all_n(bin, sizeof bin - 1, m, sizeof m, &l),
+		                 BP_EPARSE);
+		ck_assert_ptr_nonnull(strstr(m, "NUL byte"));
+		ck_assert_int_eq(l, 2);
+	}
+	EXPECT_ERR("# bonepose pictures 1\nframe\n# end 0\n", 1,
+	           "unknown stream kind 'pictures'");
+	EXPECT_ERR("# bonepose markers 2\nframe\n# end 0\n", 1,
+	           "unsupported version 2");
+	EXPECT_ERR("# bonepose markers\nframe\n# end 0\n", 1,
+	           "malformed first line");
+	EXPECT_ERR("# bonepose markers 1\n# k: v\n", 2, "no header row");
+	EXPECT_ERR("# bonepose markers 1\n# end 0\n", 2, "no header row");
+	EXPECT_ERR("# bonepose markers 1\na\tb\ta\n# end 0\n", 2,
+	           "duplicate column name 'a' (columns 1 and 3)");
+	EXPECT_ERR("# bonepose markers 1\na\t\tb\n# end 0\n", 2,
+	           "empty column name (column 2");
+	EXPECT_ERR("# bonepose markers 1\na\tb\n1\n# end 1\n", 3,
+	           "row has 1 fields, the header has 2");
+	EXPECT_ERR("# bonepose markers 1\na\tb\n1\t2\t3\t4\n# end 1\n", 3,
+	           "row has 4 fields, the header has 2");
+	EXPECT_ERR("# bonepose markers 1\na\tb\n1\tx1\n# end 1\n", 3,
+	           "column 'b': invalid number 'x1'");
+	EXPECT_ERR("# bonepose markers 1\na\tb\n1\t1e999\n# end 1\n", 3,
+	           "column 'b': number out of range '1e999'");
+	EXPECT_ERR("# bonepose markers 1\na\tb\n1\tinf\n# end 1\n", 3,
+	           "number out of range 'inf'");
+	EXPECT_ERR("# bonepose markers 1\na\tb\n1\t2\n", 3, "stream cut short");
+	EXPECT_ERR("# bonepose markers 1\na\tb\n1\t2", 3, "no newline");
+	EXPECT_ERR("# bonepose markers 1\na\tb\n1\t2\n# end 3\n", 4,
+	           "the end line says 3 rows, but the table has 1");
+	EXPECT_ERR("# bonepose markers 1\na\n1\n# note\n# end 1\n", 4,
+	           "a '#' line inside the table's data");
+	EXPECT_ERR("# bonepose markers 1\na\n1\n# bonepose markers 1\n", 4,
+	           "a new table starts before");
+	EXPECT_ERR("# bonepose markers 1\na\n1\n# end 1\nextra\n", 5,
+	           "unexpected line after the end of a table");
+	EXPECT_ERR("# bonepose markers 1\na\n1\n# end x\n", 4,
+	           "malformed end line");
+}
+END_TEST
+
+START_TEST(test_long_line)
+{
+	/* A header line longer than the limit is refused, not swallowed. */
+	size_t n = (size_t)BP_STREAM_MAX_LINE + 100, i;
+	char *text = malloc(n + 64);
+	char m[700];
+	long l;
+	strcpy(text, "# bonepose markers 1\n");
+	for (i = strlen(text); i < n; i++)
+		text[i] = 'a';
+	text[n] = '\n';
+	text[n + 1] = '\0';
+	ck_assert_int_ne(read_all(text, m, sizeof m, &l), BP_OK);
+	ck_assert_msg(strstr(m, "line longer than") != NULL, "got '%s'", m);
+	ck_assert_int_eq(l, 2);
+	free(text);
+}
+END_TEST
+
+START_TEST(test_too_many_columns)
+{
+	size_t nc = BP_STREAM_MAX_COLS + 1, i;
+	char *text = malloc(nc * 8 + 64), *p;
+	char m[700];
+	long l;
+	p = text + sprintf(text, "# bonepose markers 1\n");
+	for (i = 0; i < nc; i++)
+		p += sprintf(p, i ? "\tc%zu" : "c%zu", i);
+	strcpy(p, "\n# end 0\n");
+	ck_assert_int_ne(read_all(text, m, sizeof m, &l), BP_OK);
+	ck_assert_ptr_nonnull(strstr(m, "too many columns"));
+	free(text);
+}
+END_TEST
+
+START_TEST(test_round_trip)
+{
+	/* Write tables with the writer, read them back: values within the
+	 * printed precision, text and metadata identical. */
+	char path[] = "/tmp/check_stream_rtXXXXXX";
+	int fd = mkstemp(path);
+	struct bp_writer *w;
+	struct bp_reader *r;
+	struct bp_meta m;
+	const char *names[4] = {"frame", "time", "P.x", "label"};
+	double vals[1000];
+	int t, i;
+	ck_assert_int_ge(fd, 0);
+	close(fd);
+	srand(7);
+	for (i = 0; i < 1000; i++)
+		vals[i] = ((double)rand() / RAND_MAX - 0.5) * 4000.0 *
+		          pow(10.0, (i % 7) - 3);
+	vals[3] = NAN;
+	bp_meta_init(&m);
+	bp_meta_add(&m, "landmarks", "FH");
+	bp_meta_add_line(&m, "# plain comment");
+	ck_assert_int_eq(bp_writer_open(&w, path, 0), BP_OK);
+	for (t = 0; t < 2; t++) {
+		bp_meta_setf(&m, "trial", "%d", t);
+		bp_writer_begin(w, "markers", &m, 4, names);
+		for (i = 0; i < 1000; i++) {
+			bp_writer_num(w, i);
+			bp_writer_num(w, i * 0.01);
+			bp_writer_num(w, vals[i]);
+			bp_writer_text(w, "a\tb");
+			bp_writer_endrow(w);
+		}
+		bp_writer_end(w);
+	}
+	ck_assert_int_eq(bp_writer_close(w), BP_OK);
+	ck_assert_int_eq(bp_reader_open(&r, path, BP_READ_REWINDABLE), BP_OK);
+	for (t = 0; t < 2; t++) {
+		int pass;
+		ck_assert_int_eq(bp_reader_next_table(r), BP_OK);
+		ck_assert_uint_eq(bp_reader_table_index(r), (size_t)t);
+		ck_assert_str_eq(bp_meta_get(bp_reader_meta(r), "trial"),
+		                 t ? "1" : "0");
+		ck_assert_str_eq(bp_reader_meta(r)->lines[1], "# plain comment");
+		bp_reader_set_text(r, 3);
+		for (pass = 0; pass < 2; pass++) {
+			if (pass)
+				ck_assert_int_eq(bp_reader_rewind_table(r), BP_OK);
+			for (i = 0; i < 1000; i++) {
+				const double *v;
+				size_t len;
+				const char *txt;
+				ck_assert_int_eq(bp_reader_row(r), BP_OK);
+				v = bp_reader_values(r);
+				ck_assert_double_eq(v[0], i);
+				if (isnan(vals[i]))
+					ck_assert(isnan(v[2]));
+				else
+					ck_assert_double_eq_tol(v[2], vals[i], 1e-9);
+				txt = bp_reader_field(r, 3, &len);
+				ck_assert_uint_eq(len, 3);
+				ck_assert(memcmp(txt, "a b", 3) == 0);
+			}
+			ck_assert_int_eq(bp_reader_row(r), BP_EOF);
+		}
+	}
+	ck_assert_int_eq(bp_reader_next_table(r), BP_EOF);
+	bp_reader_close(r);
+	bp_meta_free(&m);
+	unlink(path);
+}
+END_TEST
+
+START_TEST(test_rewind_pipe)
+{
+	/* A pipe is spooled to a temporary file when rewinding is asked. */
+	int fds[2];
+	struct bp_reader *r;
+	const char *text = "# bonepose stats 1\nx\n1\n2\n# end 2\n";
+	ck_assert_int_eq(pipe(fds), 0);
+	ck_assert_int_eq(write(fds[1], text, strlen(text)), (int)strlen(text));
+	close(fds[1]);
+	ck_assert_int_eq(dup2(fds[0], 0), 0);
+	close(fds[0]);
+	clearerr(stdin);
+	ck_assert_int_eq(bp_reader_open(&r, "-", BP_READ_REWINDABLE), BP_OK);
+	ck_assert_str_eq(bp_reader_name(r), "<stdin>");
+	ck_assert_int_eq(bp_reader_next_table(r), BP_OK);
+	ck_assert_int_eq(bp_reader_row(r), BP_OK);
+	ck_assert_int_eq(bp_reader_row(r), BP_OK);
+	ck_assert_double_eq(bp_reader_values(r)[0], 2.0);
+	ck_assert_int_eq(bp_reader_rewind_table(r), BP_OK);
+	ck_assert_int_eq(bp_reader_row(r), BP_OK);
+	ck_assert_double_eq(bp_reader_values(r)[0], 1.0);
+	ck_assert_int_eq(bp_reader_line(r), 3);
+	bp_reader_close(r);
+}
+END_TEST
+
+START_TEST(test_write_error)
+{
+	struct bp_writer *w;
+	const char *names[1] = {"x"};
+	int i;
+	ck_assert_int_eq(bp_writer_open(&w, "/dev/full", 0), BP_OK);
+	bp_writer_begin(w, "stats", NULL, 1, names);
+	for (i = 0; i < 100000; i++)
+		bp_writer_row(w, (double[]){1.0}, 1);
+	bp_writer_end(w);
+	ck_assert_int_eq(bp_writer_close(w), BP_EIO);
+}
+END_TEST
+
+START_TEST(test_meta)
+{
+	struct bp_meta m, c;
+	char **w;
+	size_t n;
+	bp_meta_init(&m);
+	bp_meta_init(&c);
+	ck_assert_int_eq(bp_meta_add_line(&m, "not a comment"), BP_EINVAL);
+	ck_assert_int_eq(bp_meta_add_line(&m, "# two\nlines"), BP_EINVAL);
+	bp_meta_add(&m, "a", "1");
+	bp_meta_add(&m, "provenance", "x 1");
+	bp_meta_add(&m, "provenance", "y 2");
+	bp_meta_set(&m, "a", "one");
+	bp_meta_set(&m, "b", "line\nbreak");
+	ck_assert_str_eq(bp_meta_get(&m, "a"), "one");
+	ck_assert_str_eq(bp_meta_get(&m, "b"), "line break");
+	ck_assert_str_eq(bp_meta_get(&m, "provenance"), "x 1");
+	ck_assert_ptr_null(bp_meta_get(&m, "ab"));
+	ck_assert_str_eq(m.lines[0], "# a: one");
+	bp_meta_copy(&c, &m);
+	ck_assert_uint_eq(bp_meta_remove(&c, "provenance"), 2);
+	ck_assert_uint_eq(c.n, 2);
+	ck_assert_uint_eq(m.n, 4);
+	n = bp_words_split(" FH, LE  ME\t", &w);
+	ck_assert_uint_eq(n, 3);
+	ck_assert_str_eq(w[2], "ME");
+	bp_words_free(w, n);
+	bp_meta_free(&m);
+	bp_meta_free(&c);
+}
+END_TEST
+
+START_TEST(test_stats)
+{
+	/* Against a two-pass computation, and a merge of two halves. */
+	struct bp_acc a, b, c;
+	double x[101], s = 0, q = 0, mean, sd, mx = 0;
+	int i;
+	bp_acc_init(&a);
+	bp_acc_init(&b);
+	bp_acc_init(&c);
+	for (i = 0; i < 101; i++) {
+		x[i] = sin(i * 0.37) * 10 + 3 + (i == 50 ? NAN : 0);
+		bp_acc_add(&a, x[i]);
+		bp_acc_add(i < 40 ? &b : &c, x[i]);
+		if (!isnan(x[i])) {
+			s += x[i];
+			if (fabs(x[i]) > mx)
+				mx = fabs(x[i]);
+		}
+	}
+	mean = s / 100;
+	for (i = 0; i < 101; i++)
+		if (!isnan(x[i]))
+			q += (x[i] - mean) * (x[i] - mean);
+	sd = sqrt(q / 99);
+	ck_assert_uint_eq(a.n, 100);
+	ck_assert_uint_eq(a.nan, 1);
+	ck_assert_double_eq_tol(bp_acc_mean(&a), mean, 1e-12);
+	ck_assert_double_eq_tol(bp_acc_sd(&a), sd, 1e-12);
+	ck_assert_double_eq(bp_acc_maxabs(&a), mx);
+	bp_acc_merge(&b, &c);
+	ck_assert_uint_eq(b.n, 100);
+	ck_assert_uint_eq(b.nan, 1);
+	ck_assert_double_eq_tol(bp_acc_mean(&b), mean, 1e-12);
+	ck_assert_double_eq_tol(bp_acc_sd(&b), sd, 1e-12);
+	ck_assert_double_eq_tol(bp_acc_rms(&b), bp_acc_rms(&a), 1e-12);
+	bp_acc_init(&c);
+	ck_assert(isnan(bp_acc_mean(&c)) && isnan(bp_acc_sd(&c)));
+	/* t(0.975, 9) = 2.262157 */
+	ck_assert_double_eq_tol(bp_ci95_halfwidth(1.0, 10),
+	                        2.2621571628 / sqrt(10.0), 1e-9);
+	ck_assert(isnan(bp_ci95_halfwidth(1.0, 1)));
+	ck_assert_double_eq(bp_wrap_deg(180.0), -180.0);
+	ck_assert_double_eq(bp_wrap_deg(-180.0), -180.0);
+	ck_assert_double_eq_tol(bp_wrap_deg(370.0), 10.0, 1e-12);
+	ck_assert_double_eq_tol(bp_wrap_deg(-190.0), 170.0, 1e-12);
+	ck_assert(isnan(bp_wrap_deg(INFINITY)));
+}
+END_TEST
+
+START_TEST(test_geom)
+{
+	double R[9], ax[3] = {1, 2, 2}, v[3] = {3, -1, 2}, w[3], u[3];
+	struct bp_pose P, Q, I;
+	bp_vec_normalize(ax);
+	bp_mat_rot_axis(R, ax, 0.7);
+	ck_assert_double_le(bp_mat_orth_error(R), 1e-15);
+	/* The axis is fixed by its rotation. */
+	bp_mat_vec(w, R, ax);
+	ck_assert_double_le(bp_vec_dist(w, ax), 1e-15);
+	/* Rotation about z by 90 deg sends x to y. */
+	bp_mat_rot_z(R, 1.57079632679489661923);
+	bp_mat_vec(w, R, (double[]){1, 0, 0});
+	ck_assert_double_le(bp_vec_dist(w, (double[]){0, 1, 0}), 1e-15);
+	/* Pose and its inverse. */
+	bp_mat_rot_axis(P.R, ax, -1.2);
+	bp_vec_set(P.o, 10, -20, 5);
+	bp_pose_apply(w, &P, v);
+	bp_pose_apply_inv(u, &P, w);
+	ck_assert_double_le(bp_vec_dist(u, v), 1e-12);
+	bp_pose_invert(&Q, &P);
+	bp_pose_compose(&I, &P, &Q);
+	ck_assert_double_le(bp_vec_norm(I.o), 1e-12);
+	ck_assert_double_le(fabs(I.R[0] - 1) + fabs(I.R[4] - 1) +
+	                    fabs(I.R[8] - 1), 1e-14);
+	/* The frame builder. */
+	ck_assert_int_eq(bp_frame_yz(&P, v, (double[]){0, 2, 0},
+	                             (double[]){0, 1, 5}), BP_OK);
+	ck_assert_double_le(bp_mat_orth_error(P.R), 1e-15);
+	ck_assert_double_le(fabs(P.R[8] - 1), 1e-15);  /* Z = (0,0,1) */
+	ck_assert_double_le(fabs(P.R[1 * 3 + 1] - 1), 1e-15); /* Y = (0,1,0) */
+	ck_assert_int_eq(bp_frame_yz(&P, v, (double[]){0, 2, 0},
+	                             (double[]){0, 5, 0}), BP_EDEGEN);
+	ck_assert(isnan(P.R[0]));
+}
+END_TEST
+
+static Suite *suite(void)
+{
+	Suite *s = suite_create("stream");
+	TCase *tc = tcase_create("core");
+	tcase_set_timeout(tc, 60);
+	tcase_add_test(tc, test_read_basic);
+	tcase_add_test(tc, test_errors);
+	tcase_add_test(tc, test_long_line);
+	tcase_add_test(tc, test_too_many_columns);
+	tcase_add_test(tc, test_round_trip);
+	tcase_add_test(tc, test_rewind_pipe);
+	tcase_add_test(tc, test_write_error);
+	tcase_add_test(tc, test_meta);
+	tcase_add_test(tc, test_stats);
+	tcase_add_test(tc, test_geom);
+	suite_add_tcase(s, tc);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *sr = srunner_create(suite());
+	int nf;
+	srunner_run_all(sr, CK_NORMAL);
+	nf = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+}
