@@ -49,6 +49,9 @@ static const char *const kin_cols[6] = {"flexion",  "abduction", "internal",
 static const char *const stat_names[4] = {"mean", "sd", "rms", "maxabs"};
 static const char *const ci_names[4] = {"mean.lo", "mean.hi", "sd.lo",
                                         "sd.hi"};
+/* Per component and trial: mean, sd, rms, maxabs, then mae (mean absolute
+ * error, written after the intervals). */
+#define NSTAT 5
 
 struct cmdline {
 	const char *nominal;
@@ -63,7 +66,7 @@ struct pool {
 	char *label;
 	size_t ncomp;
 	unsigned long trials, frames, skipped;
-	struct bp_acc *means, *sds;  /* per component, over trials */
+	struct bp_acc *means, *sds, *maes;  /* per component, over trials */
 	double *sumsq, *maxabs;      /* per component: sum n rms^2, max */
 };
 
@@ -173,20 +176,23 @@ static struct pool *get_pool(struct state *s, const char *label)
 	p->ncomp = s->ncomp;
 	p->means = malloc(s->ncomp * sizeof *p->means);
 	p->sds = malloc(s->ncomp * sizeof *p->sds);
+	p->maes = malloc(s->ncomp * sizeof *p->maes);
 	p->sumsq = calloc(s->ncomp, sizeof *p->sumsq);
 	p->maxabs = calloc(s->ncomp, sizeof *p->maxabs);
-	if (!p->label || !p->means || !p->sds || !p->sumsq || !p->maxabs)
+	if (!p->label || !p->means || !p->sds || !p->maes || !p->sumsq ||
+	    !p->maxabs)
 		bp_fatal("out of memory");
 	for (k = 0; k < s->ncomp; k++) {
 		bp_acc_init(&p->means[k]);
 		bp_acc_init(&p->sds[k]);
+		bp_acc_init(&p->maes[k]);
 	}
 	return p;
 }
 
 static void write_header(struct state *s)
 {
-	size_t nc = 3 + 4 * s->ncomp + 2 + 4 * s->ncomp, i, k, j = 0;
+	size_t nc = 3 + 4 * s->ncomp + 2 + 5 * s->ncomp, i, k, j = 0;
 	char **names = malloc(nc * sizeof *names);
 	if (!names)
 		bp_fatal("out of memory");
@@ -207,6 +213,11 @@ static void write_header(struct state *s)
 			names[j] = malloc(l);
 			snprintf(names[j++], l, "%s.%s", s->comp[i], ci_names[k]);
 		}
+	for (i = 0; i < s->ncomp; i++) {
+		size_t l = strlen(s->comp[i]) + 12;
+		names[j] = malloc(l);
+		snprintf(names[j++], l, "%s.mae", s->comp[i]);
+	}
 	bp_meta_set(&s->meta, "sd-divisor", "n-1");
 	bp_meta_set(&s->meta, "interval",
 	            "95% Student t interval across trials of the per-trial "
@@ -223,7 +234,7 @@ static void write_header(struct state *s)
 /*
  * Account one trial's statistics (already quantised to their printed
  * values, so that a merge of printed rows gives the same bits) and write
- * its row.  v holds mean, sd, rms, maxabs per component.
+ * its row.  v holds NSTAT values per component.
  */
 static void trial_row(struct state *s, const char *label, double trial,
                       unsigned long frames, unsigned long skipped,
@@ -235,9 +246,10 @@ static void trial_row(struct state *s, const char *label, double trial,
 	p->frames += frames;
 	p->skipped += skipped;
 	for (k = 0; k < s->ncomp; k++) {
-		const double *x = v + 4 * k;
+		const double *x = v + NSTAT * k;
 		bp_acc_add(&p->means[k], x[0]);
 		bp_acc_add(&p->sds[k], x[1]);
+		bp_acc_add(&p->maes[k], x[4]);
 		if (!isnan(x[2]))
 			p->sumsq[k] += (double)frames * x[2] * x[2];
 		if (x[3] > p->maxabs[k])
@@ -250,17 +262,22 @@ static void trial_row(struct state *s, const char *label, double trial,
 	bp_writer_text(s->w, label);
 	bp_writer_num(s->w, 1);
 	bp_writer_num(s->w, (double)frames);
-	for (k = 0; k < 4 * s->ncomp; k++)
-		bp_writer_num(s->w, v[k]);
+	for (k = 0; k < s->ncomp; k++) {
+		size_t j;
+		for (j = 0; j < 4; j++)
+			bp_writer_num(s->w, v[NSTAT * k + j]);
+	}
 	bp_writer_num(s->w, trial);
 	bp_writer_num(s->w, (double)skipped);
 	for (k = 0; k < 4 * s->ncomp; k++)
 		bp_writer_num(s->w, NAN);
+	for (k = 0; k < s->ncomp; k++)
+		bp_writer_num(s->w, v[NSTAT * k + 4]);
 	bp_writer_endrow(s->w);
 }
 
-/* The pooled values of p: mean, sd, rms, maxabs, then the intervals. */
-static void pooled(const struct pool *p, size_t k, double out[8])
+/* The pooled values of p: mean, sd, rms, maxabs, the intervals, mae. */
+static void pooled(const struct pool *p, size_t k, double out[9])
 {
 	double m = bp_acc_mean(&p->means[k]), sd = bp_acc_mean(&p->sds[k]);
 	double hm = bp_ci95_halfwidth(bp_acc_sd(&p->means[k]), p->means[k].n);
@@ -273,6 +290,7 @@ static void pooled(const struct pool *p, size_t k, double out[8])
 	out[5] = m + hm;
 	out[6] = sd - hs;
 	out[7] = sd + hs;
+	out[8] = bp_acc_mean(&p->maes[k]);
 }
 
 static void finish_stream(struct state *s)
@@ -282,9 +300,9 @@ static void finish_stream(struct state *s)
 		write_header(s);
 	for (i = 0; i < s->npools; i++) {
 		const struct pool *p = &s->pools[i];
-		double ci[8 * 64], *cv = ci;
+		double ci[9 * 64], *cv = ci;
 		if (s->ncomp > 64)
-			cv = malloc(8 * s->ncomp * sizeof *cv);
+			cv = malloc(9 * s->ncomp * sizeof *cv);
 		if (!cv)
 			bp_fatal("out of memory");
 		bp_writer_text(s->w, p->label);
@@ -292,17 +310,19 @@ static void finish_stream(struct state *s)
 		bp_writer_num(s->w, (double)p->frames);
 		for (k = 0; k < s->ncomp; k++) {
 			size_t j;
-			pooled(p, k, cv + 8 * k);
+			pooled(p, k, cv + 9 * k);
 			for (j = 0; j < 4; j++)
-				bp_writer_num(s->w, cv[8 * k + j]);
+				bp_writer_num(s->w, cv[9 * k + j]);
 		}
 		bp_writer_num(s->w, NAN);
 		bp_writer_num(s->w, (double)p->skipped);
 		for (k = 0; k < s->ncomp; k++) {
 			size_t j;
 			for (j = 4; j < 8; j++)
-				bp_writer_num(s->w, cv[8 * k + j]);
+				bp_writer_num(s->w, cv[9 * k + j]);
 		}
+		for (k = 0; k < s->ncomp; k++)
+			bp_writer_num(s->w, cv[9 * k + 8]);
 		bp_writer_endrow(s->w);
 		if (cv != ci)
 			free(cv);
@@ -325,7 +345,7 @@ static void finish_table(struct state *s, FILE *out)
 		const struct pool *p = &s->pools[i];
 		fprintf(out, "%-*s  %6lu", (int)lw, p->label, p->trials);
 		for (k = 0; k < s->ncomp; k++) {
-			double v[8];
+			double v[9];
 			char cell[64];
 			pooled(p, k, v);
 			snprintf(cell, sizeof cell, "%.*f (%.*f)", s->c->digits,
@@ -412,7 +432,8 @@ static void compare(struct state *s)
 
 	do {
 		struct bp_acc *acc = malloc(s->ncomp * sizeof *acc);
-		double *v = malloc(4 * s->ncomp * sizeof *v);
+		double *sabs = calloc(s->ncomp, sizeof *sabs);
+		double *v = malloc(NSTAT * s->ncomp * sizeof *v);
 		const char *label = c->label;
 		const char *ts = bp_meta_get(bp_reader_meta(est), "trial");
 		double trial = (double)bp_reader_table_index(est);
@@ -420,7 +441,7 @@ static void compare(struct state *s)
 		size_t fe, fn;
 		int have_n = 0, more_n = 1;
 		double last_e = -INFINITY, last_n = -INFINITY;
-		if (!acc || !v)
+		if (!acc || !v || !sabs)
 			bp_fatal("out of memory");
 		if (ts) {
 			double t;
@@ -483,7 +504,10 @@ static void compare(struct state *s)
 			}
 			for (k = 0; k < s->ncomp; k++) {
 				double d = ve[ie[k]] - bp_reader_values(nom)[in[k]];
-				bp_acc_add(&acc[k], isang[k] ? bp_wrap_deg(d) : d);
+				if (isang[k])
+					d = bp_wrap_deg(d);
+				bp_acc_add(&acc[k], d);
+				sabs[k] += fabs(d);
 			}
 		}
 		while (more_n)
@@ -492,13 +516,17 @@ static void compare(struct state *s)
 			bp_warn_at(bp_reader_name(est), bp_reader_line(est),
 			           "trial %g: no frame to compare", trial);
 		for (k = 0; k < s->ncomp; k++) {
-			v[4 * k] = bp_num_quantize(bp_acc_mean(&acc[k]));
-			v[4 * k + 1] = bp_num_quantize(bp_acc_sd(&acc[k]));
-			v[4 * k + 2] = bp_num_quantize(bp_acc_rms(&acc[k]));
-			v[4 * k + 3] = bp_num_quantize(bp_acc_maxabs(&acc[k]));
+			double *x = v + NSTAT * k;
+			x[0] = bp_num_quantize(bp_acc_mean(&acc[k]));
+			x[1] = bp_num_quantize(bp_acc_sd(&acc[k]));
+			x[2] = bp_num_quantize(bp_acc_rms(&acc[k]));
+			x[3] = bp_num_quantize(bp_acc_maxabs(&acc[k]));
+			x[4] = bp_num_quantize(acc[k].n ? sabs[k] / (double)acc[k].n
+			                                : NAN);
 		}
 		trial_row(s, label, trial, s->ncomp ? acc[0].n : 0, skipped, v);
 		free(acc);
+		free(sabs);
 		free(v);
 
 		st = bp_reader_next_table(est);
@@ -579,14 +607,16 @@ static void merge(struct state *s)
 				bp_meta_remove(&s->meta, "sd-divisor");
 				bp_meta_remove(&s->meta, "interval");
 			}
-			cols = malloc(4 * s->ncomp * sizeof *cols);
-			v = malloc(4 * s->ncomp * sizeof *v);
+			cols = malloc(NSTAT * s->ncomp * sizeof *cols);
+			v = malloc(NSTAT * s->ncomp * sizeof *v);
+			if (!cols || !v)
+				bp_fatal("out of memory");
 			for (k = 0; k < s->ncomp; k++)
-				for (j = 0; j < 4; j++) {
+				for (j = 0; j < NSTAT; j++) {
 					char name[512];
 					snprintf(name, sizeof name, "%s.%s", s->comp[k],
-					         stat_names[j]);
-					cols[4 * k + j] = bp_reader_require(r, name);
+					         j < 4 ? stat_names[j] : "mae");
+					cols[NSTAT * k + j] = bp_reader_require(r, name);
 				}
 			while (bp_reader_row_or_die(r)) {
 				const double *x = bp_reader_values(r);
@@ -596,7 +626,7 @@ static void merge(struct state *s)
 				if (isnan(x[itr]))
 					continue;   /* a pooled row: recomputed */
 				label = strndup(lt, ll);
-				for (k = 0; k < 4 * s->ncomp; k++)
+				for (k = 0; k < NSTAT * s->ncomp; k++)
 					v[k] = x[cols[k]];
 				trial_row(s, label, x[itr], (unsigned long)x[ifr],
 				          (unsigned long)x[isk], v);
@@ -647,6 +677,7 @@ int main(int argc, char **argv)
 		free(s.pools[i].label);
 		free(s.pools[i].means);
 		free(s.pools[i].sds);
+		free(s.pools[i].maes);
 		free(s.pools[i].sumsq);
 		free(s.pools[i].maxabs);
 	}

@@ -47,12 +47,12 @@ for t in 0 1 2; do
 			  if (skip || !($1 in nom)) next;
 			  d = $k - nom[$1];
 			  if (wrap) { while (d >= 180) d -= 360; while (d < -180) d += 360 }
-			  e[++n] = d; s += d; q += d * d; a = d < 0 ? -d : d; if (a > m) m = a }
+			  e[++n] = d; s += d; q += d * d; a = d < 0 ? -d : d; if (a > m) m = a; sa += a }
 			END { mean = s / n; for (i = 1; i <= n; i++) v += (e[i] - mean) ^ 2;
-			  printf "%.12f %.12f %.12f %.12f\n", mean, sqrt(v / (n - 1)), sqrt(q / n), m }' nom.tsv est$t.tsv)
+			  printf "%.12f %.12f %.12f %.12f %.12f\n", mean, sqrt(v / (n - 1)), sqrt(q / n), m, sa / n }' nom.tsv est$t.tsv)
 		set -- $ref
 		row=$((t + 1))
-		for s in mean sd rms maxabs; do
+		for s in mean sd rms maxabs mae; do
 			got=$(col stats.tsv $c.$s | sed -n ${row}p)
 			assert_close "$got" "$1" 1e-9 "trial $t $c.$s"
 			shift
