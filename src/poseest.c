@@ -1,0 +1,829 @@
+/*
+ * poseest - bone pose estimation with anatomical landmark calibration: from
+ * the trajectories of a segment's marker cluster and a static (reference)
+ * configuration, estimate the pose of a technical frame at every frame
+ * (geometric, SVD, PCTu or PCTa) and carry the segment's anatomical
+ * landmarks, calibrated in the static posture, with it.  See poseest(1).
+ */
+#include "bonepose/bonepose.h"
+#include "bonepose/pose.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <nlopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* PCTa is refused on clusters smaller than this (see poseest(1)). */
+#define PCTA_MIN_MARKERS 5
+
+enum method { M_GEOMETRIC, M_SVD, M_PCTU, M_PCTA };
+static const char *const method_names[] = {"geometric", "svd", "pctu",
+                                           "pcta"};
+
+static void usage(void)
+{
+	printf(
+"Usage: poseest [OPTION]... --static=FILE [FILE]\n"
+"Estimate the pose of a segment's technical frame from its marker cluster\n"
+"and carry the segment's anatomical landmarks, calibrated in the static\n"
+"posture, with it.  Reads a marker stream (FILE or standard input) and\n"
+"writes it with the landmark columns replaced by their estimates.\n"
+"\n"
+"  -m, --method=NAME     geometric, svd, pctu or pcta [svd]\n"
+"  -s, --static=FILE     the reference: cluster markers and landmarks in the\n"
+"                        static posture (mean of the first table's rows)\n"
+"  -c, --cluster=LIST    cluster markers: comma-separated names or globs, or\n"
+"                        a '# cluster.NAME:' name of the metadata\n"
+"                        [geometric: the --roles; else ATH*,LTH*,PTH*]\n"
+"  -l, --landmarks=LIST  landmarks to estimate [the '# segment.SEG:' points\n"
+"                        that '# landmarks:' names; femur: FH,LE,ME]\n"
+"  -g, --segment=SEG     the segment [femur]\n"
+"  -w, --weights=LIST    svd: NAME=W,... marker weights [all 1]\n"
+"  -r, --roles=A,B,C,D   geometric: the markers in the roles of ATH1, ATH2,\n"
+"                        LTH3, PTH1 [ATH1,ATH2,LTH3,PTH1]\n"
+"  -p, --pose=FILE       also write the technical frame's pose stream\n"
+"  -R, --residual        add diagnostic columns: poseest.rms, poseest.nused;\n"
+"                        PCT: poseest.eig1-3, poseest.close; PCTa:\n"
+"                        poseest.pcta_resid, poseest.pcta_evals\n"
+"  -o, --output=FILE     write to FILE instead of standard output\n"
+"  -q, --quiet           no warnings on standard error\n"
+"  -h, --help            this help, then exit\n"
+"  -V, --version         version, then exit\n"
+"\n"
+"A frame that cannot be solved is written NaN with a warning; the stream\n"
+"goes on.  See poseest(1), bonepose(7).\n");
+	exit(BP_EXIT_OK);
+}
+
+struct cmdline {
+	enum method method;
+	const char *static_path, *cluster, *landmarks, *segment, *weights;
+	const char *roles, *pose_path, *output, *input;
+	int residual;
+};
+
+static void parse_args(struct cmdline *c, int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{"cluster", required_argument, NULL, 'c'},
+		{"segment", required_argument, NULL, 'g'},
+		{"help", no_argument, NULL, 'h'},
+		{"landmarks", required_argument, NULL, 'l'},
+		{"method", required_argument, NULL, 'm'},
+		{"output", required_argument, NULL, 'o'},
+		{"pose", required_argument, NULL, 'p'},
+		{"quiet", no_argument, NULL, 'q'},
+		{"residual", no_argument, NULL, 'R'},
+		{"roles", required_argument, NULL, 'r'},
+		{"static", required_argument, NULL, 's'},
+		{"version", no_argument, NULL, 'V'},
+		{"weights", required_argument, NULL, 'w'},
+		{NULL, 0, NULL, 0}};
+	int ch, i, found;
+	memset(c, 0, sizeof *c);
+	c->method = M_SVD;
+	c->segment = "femur";
+	while ((ch = getopt_long(argc, argv, "c:g:hl:m:o:p:qRr:s:Vw:", longopts,
+	                         NULL)) != -1) {
+		switch (ch) {
+		case 'c':
+			c->cluster = optarg;
+			break;
+		case 'g':
+			c->segment = optarg;
+			break;
+		case 'h':
+			usage();
+			break;
+		case 'l':
+			c->landmarks = optarg;
+			break;
+		case 'm':
+			found = 0;
+			for (i = 0; i < 4; i++)
+				if (strcmp(optarg, method_names[i]) == 0) {
+					c->method = (enum method)i;
+					found = 1;
+				}
+			if (!found)
+				bp_usage_error("--method: unknown estimator '%s' "
+				               "(geometric, svd, pctu or pcta)",
+				               optarg);
+			break;
+		case 'o':
+			c->output = optarg;
+			break;
+		case 'p':
+			c->pose_path = optarg;
+			break;
+		case 'q':
+			bp_set_quiet(1);
+			break;
+		case 'R':
+			c->residual = 1;
+			break;
+		case 'r':
+			c->roles = optarg;
+			break;
+		case 's':
+			c->static_path = optarg;
+			break;
+		case 'V':
+			bp_cli_version();
+			break;
+		case 'w':
+			c->weights = optarg;
+			break;
+		default:
+			bp_usage_error("invalid option");
+		}
+	}
+	if (optind < argc)
+		c->input = argv[optind++];
+	if (optind < argc)
+		bp_usage_error("too many operands (one FILE at most)");
+	if (!c->static_path)
+		bp_usage_error("--static=FILE is required (the reference "
+		               "configuration)");
+	if (c->weights && c->method != M_SVD)
+		bp_usage_error("--weights applies to --method=svd only");
+	if (c->roles && c->method != M_GEOMETRIC)
+		bp_usage_error("--roles applies to --method=geometric only");
+	if (c->method == M_GEOMETRIC && c->roles && c->cluster)
+		bp_usage_error("--method=geometric: give --roles or --cluster, "
+		               "not both");
+	if (!*c->segment || strpbrk(c->segment, " \t.,"))
+		bp_usage_error("--segment: invalid name '%s'", c->segment);
+}
+
+/* ---- the static (reference) configuration ---------------------------- */
+
+struct staticref {
+	const char *path;
+	size_t n;
+	char **names;
+	double *xyz;          /* n x 3, the mean over the static's rows */
+	struct bp_meta meta;
+};
+
+static void static_read(struct staticref *s, const char *path)
+{
+	struct bp_reader *r = bp_reader_open_or_die(path, 0);
+	long (*idx)[3];
+	unsigned long *cnt;
+	size_t i, k;
+	s->path = path;
+	bp_reader_next_table_or_die(r);
+	bp_reader_expect_kind(r, "markers");
+	bp_meta_init(&s->meta);
+	bp_meta_copy(&s->meta, bp_reader_meta(r));
+	s->n = bp_reader_points(r, &s->names);
+	s->xyz = calloc(3 * s->n + 1, sizeof *s->xyz);
+	idx = malloc((s->n + 1) * sizeof *idx);
+	cnt = calloc(3 * s->n + 1, sizeof *cnt);
+	if (!s->xyz || !idx || !cnt)
+		bp_fatal("out of memory");
+	for (i = 0; i < s->n; i++)
+		bp_reader_find_point(r, s->names[i], idx[i]);
+	while (bp_reader_row_or_die(r)) {
+		const double *v = bp_reader_values(r);
+		for (i = 0; i < s->n; i++)
+			for (k = 0; k < 3; k++) {
+				double x = v[idx[i][k]];
+				if (isfinite(x)) {
+					s->xyz[3 * i + k] += x;
+					cnt[3 * i + k]++;
+				}
+			}
+	}
+	for (i = 0; i < 3 * s->n; i++)
+		s->xyz[i] = cnt[i] ? s->xyz[i] / (double)cnt[i] : NAN;
+	free(cnt);
+	free(idx);
+	bp_reader_close(r);
+}
+
+/* The static position of point name, or a fatal error naming what it is
+ * needed as. */
+static const double *static_point(const struct staticref *s, const char *name,
+                                  const char *what)
+{
+	size_t i;
+	for (i = 0; i < s->n; i++)
+		if (strcmp(s->names[i], name) == 0) {
+			if (!bp_vec_isfinite(s->xyz + 3 * i))
+				bp_fatal_at(s->path, 0, "%s '%s' has no finite "
+				            "position in the static", what, name);
+			return s->xyz + 3 * i;
+		}
+	bp_fatal_at(s->path, 0, "%s '%s' missing from the static", what, name);
+}
+
+static void static_free(struct staticref *s)
+{
+	bp_words_free(s->names, s->n);
+	free(s->xyz);
+	bp_meta_free(&s->meta);
+}
+
+/* ---- per table: the cluster, the landmarks, the calibration ---------- */
+
+struct table {
+	size_t ncl;           /* cluster markers */
+	char **cl;            /* their names */
+	long (*clidx)[3];     /* their columns */
+	double *x;            /* their static positions, ncl x 3 */
+	double *w;            /* svd weights */
+	size_t nlm;
+	char **lm;            /* landmark names */
+	long (*lmout)[3];     /* their output columns */
+	double *lmloc;        /* in the static technical frame, nlm x 3 */
+	struct bp_pose T0;    /* the static technical frame */
+	double lambda0;       /* PCTa: sum of squared static eigenvalues */
+	size_t nin, nout;     /* input and output columns */
+	long rescol;          /* first diagnostic column, or -1 */
+	long framecol, timecol;
+};
+
+static int has_glob(const char *s) { return strpbrk(s, "*?[") != NULL; }
+
+static int in_words(char **w, size_t n, const char *name)
+{
+	size_t i;
+	for (i = 0; i < n; i++)
+		if (strcmp(w[i], name) == 0)
+			return 1;
+	return 0;
+}
+
+static void add_name(char ***v, size_t *n, const char *name)
+{
+	char **nv;
+	size_t i;
+	for (i = 0; i < *n; i++)
+		if (strcmp((*v)[i], name) == 0)
+			return;
+	nv = realloc(*v, (*n + 1) * sizeof *nv);
+	if (!nv || !(nv[*n] = malloc(strlen(name) + 1)))
+		bp_fatal("out of memory");
+	strcpy(nv[*n], name);
+	*v = nv;
+	(*n)++;
+}
+
+/* A metadata value from the stream table, or else from the static. */
+static const char *meta_either(const struct bp_reader *r,
+                               const struct staticref *s, const char *key)
+{
+	const char *v = bp_meta_get(bp_reader_meta(r), key);
+	return v ? v : bp_meta_get(&s->meta, key);
+}
+
+static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
+                            const struct staticref *s, struct table *t)
+{
+	const char *list = c->cluster;
+	char **items = NULL, **pts = NULL;
+	size_t nitems, npts, i, j;
+	const char *file = bp_reader_name(r);
+	long line = bp_reader_line(r);
+	if (c->method == M_GEOMETRIC && !list)
+		list = c->roles ? c->roles : "ATH1,ATH2,LTH3,PTH1";
+	if (!list)
+		list = "ATH*,LTH*,PTH*";
+	nitems = bp_list_split(list, &items);
+	if (nitems == 0)
+		bp_usage_error("--cluster: invalid list '%s'", list);
+	/* A single cluster name of the metadata ("thigh12"). */
+	if (nitems == 1 && !has_glob(items[0])) {
+		char key[256];
+		const char *v;
+		snprintf(key, sizeof key, "cluster.%s", items[0]);
+		v = meta_either(r, s, key);
+		if (v) {
+			bp_words_free(items, nitems);
+			nitems = bp_words_split(v, &items);
+			if (nitems == 0)
+				bp_fatal_at(file, line, "metadata '%s' names no "
+				            "markers", key);
+		}
+	}
+	npts = bp_reader_points(r, &pts);
+	t->ncl = 0;
+	t->cl = NULL;
+	for (i = 0; i < nitems; i++) {
+		if (has_glob(items[i])) {
+			struct bp_select sel;
+			size_t before = t->ncl;
+			if (bp_select_parse(&sel, items[i]) != BP_OK)
+				bp_usage_error("--cluster: invalid pattern '%s'",
+				               items[i]);
+			for (j = 0; j < npts; j++)
+				if (bp_select_match(&sel, pts[j]))
+					add_name(&t->cl, &t->ncl, pts[j]);
+			bp_select_free(&sel);
+			if (t->ncl == before && c->cluster)
+				bp_fatal_at(file, line, "cluster pattern '%s' "
+				            "matches no point of the stream",
+				            items[i]);
+		} else {
+			if (!in_words(pts, npts, items[i]))
+				bp_fatal_at(file, line, "cluster marker '%s' is "
+				            "not in the stream", items[i]);
+			add_name(&t->cl, &t->ncl, items[i]);
+		}
+	}
+	bp_words_free(items, nitems);
+	bp_words_free(pts, npts);
+	if (c->method == M_GEOMETRIC && t->ncl != 4)
+		bp_fatal_at(file, line, "--method=geometric needs exactly 4 "
+		            "markers (roles of ATH1, ATH2, LTH3, PTH1), got %zu",
+		            t->ncl);
+	if (t->ncl < 3)
+		bp_fatal_at(file, line, "the cluster has %zu markers: at least 3 "
+		            "are needed", t->ncl);
+	if (c->method == M_PCTA && t->ncl < PCTA_MIN_MARKERS)
+		bp_fatal_at(file, line, "--method=pcta needs at least %d cluster "
+		            "markers, got %zu: with four markers the mass "
+		            "adjustment is not a usable estimator (Cereatti et "
+		            "al. 2006: the minimisation did not succeed); use "
+		            "pctu or svd", PCTA_MIN_MARKERS, t->ncl);
+	t->clidx = malloc(t->ncl * sizeof *t->clidx);
+	t->x = malloc(3 * t->ncl * sizeof *t->x);
+	t->w = malloc(t->ncl * sizeof *t->w);
+	if (!t->clidx || !t->x || !t->w)
+		bp_fatal("out of memory");
+	for (i = 0; i < t->ncl; i++) {
+		bp_reader_find_point(r, t->cl[i], t->clidx[i]);
+		bp_vec_copy(t->x + 3 * i,
+		            static_point(s, t->cl[i], "cluster marker"));
+		t->w[i] = 1;
+	}
+	if (c->weights) {
+		char **wl;
+		size_t nw = bp_list_split(c->weights, &wl);
+		if (nw == 0)
+			bp_usage_error("--weights: invalid list '%s'", c->weights);
+		for (i = 0; i < nw; i++) {
+			char *eq = strchr(wl[i], '=');
+			double wv;
+			if (!eq || eq == wl[i] ||
+			    bp_num_parse(eq + 1, strlen(eq + 1), &wv) != BP_OK ||
+			    !(wv >= 0) || !isfinite(wv))
+				bp_usage_error("--weights: '%s' is not NAME=W with "
+				               "W >= 0", wl[i]);
+			*eq = '\0';
+			for (j = 0; j < t->ncl; j++)
+				if (strcmp(t->cl[j], wl[i]) == 0)
+					break;
+			if (j == t->ncl)
+				bp_fatal_at(file, line, "--weights: '%s' is not a "
+				            "cluster marker", wl[i]);
+			t->w[j] = wv;
+		}
+		bp_words_free(wl, nw);
+	}
+}
+
+static void resolve_landmarks(const struct cmdline *c, struct bp_reader *r,
+                              const struct staticref *s, struct table *t)
+{
+	char key[256], **seg = NULL, **lml = NULL, **items = NULL;
+	size_t nseg = 0, nlml = 0, nitems, i;
+	const char *v;
+	t->nlm = 0;
+	t->lm = NULL;
+	if (c->landmarks) {
+		nitems = bp_list_split(c->landmarks, &items);
+		if (nitems == 0)
+			bp_usage_error("--landmarks: invalid list '%s'",
+			               c->landmarks);
+		for (i = 0; i < nitems; i++)
+			add_name(&t->lm, &t->nlm, items[i]);
+		bp_words_free(items, nitems);
+		return;
+	}
+	snprintf(key, sizeof key, "segment.%s", c->segment);
+	v = meta_either(r, s, key);
+	nlml = bp_words_split(meta_either(r, s, "landmarks"), &lml);
+	if (v) {
+		nseg = bp_words_split(v, &seg);
+	} else if (strcmp(c->segment, "femur") == 0) {
+		nseg = bp_words_split("FH LE ME", &seg);
+	} else if (strcmp(c->segment, "tibia") == 0) {
+		nseg = bp_words_split("MC LC MM LM", &seg);
+	}
+	for (i = 0; i < nseg; i++)
+		if (nlml == 0 || in_words(lml, nlml, seg[i]))
+			add_name(&t->lm, &t->nlm, seg[i]);
+	bp_words_free(seg, nseg);
+	bp_words_free(lml, nlml);
+	if (t->nlm == 0)
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+		            "no landmarks of segment '%s' found in the metadata "
+		            "('# %s:' and '# landmarks:'): give --landmarks",
+		            c->segment, key);
+}
+
+/* The static technical frame and the landmarks in it. */
+static void calibrate(const struct cmdline *c, const struct staticref *s,
+                      struct table *t)
+{
+	size_t i;
+	int st = BP_OK;
+	switch (c->method) {
+	case M_GEOMETRIC:
+		st = bp_pose_geometric(&t->T0, t->x, t->x + 3, t->x + 6,
+		                       t->x + 9);
+		break;
+	case M_SVD:
+		/* The reference is the technical frame: identity. */
+		bp_pose_identity(&t->T0);
+		{
+			struct bp_pose P;
+			st = bp_pose_svd(&P, t->x, t->x, t->w, t->ncl, NULL);
+		}
+		break;
+	case M_PCTU:
+	case M_PCTA:
+		st = bp_pct_frame(&t->T0, t->x, NULL, t->ncl, NULL, NULL);
+		t->lambda0 = bp_pct_lambda(t->x, NULL, t->ncl);
+		break;
+	}
+	if (st != BP_OK)
+		bp_fatal_at(s->path, 0, "the static cluster defines no %s frame "
+		            "(%s: coincident, collinear or too few markers)",
+		            method_names[c->method], bp_strstatus(st));
+	t->lmloc = malloc(3 * t->nlm * sizeof *t->lmloc + 1);
+	if (!t->lmloc)
+		bp_fatal("out of memory");
+	for (i = 0; i < t->nlm; i++)
+		bp_pose_apply_inv(t->lmloc + 3 * i, &t->T0,
+		                  static_point(s, t->lm[i], "landmark"));
+}
+
+static void table_free(struct table *t)
+{
+	bp_words_free(t->cl, t->ncl);
+	bp_words_free(t->lm, t->nlm);
+	free(t->clidx);
+	free(t->x);
+	free(t->w);
+	free(t->lmout);
+	free(t->lmloc);
+}
+
+static const char *const pose_suffix[12] = {"ox",  "oy",  "oz",  "r11",
+                                            "r12", "r13", "r21", "r22",
+                                            "r23", "r31", "r32", "r33"};
+
+/* ---- the estimation of one table ------------------------------------- */
+
+struct outputs {
+	struct bp_writer *w, *pw;
+	const char *prov;
+};
+
+static char *xstrcat3(const char *a, const char *b, const char *c)
+{
+	size_t n = strlen(a) + strlen(b) + strlen(c) + 1;
+	char *s = malloc(n);
+	if (!s)
+		bp_fatal("out of memory");
+	snprintf(s, n, "%s%s%s", a, b, c);
+	return s;
+}
+
+static char *join_words(char **w, size_t n)
+{
+	size_t len = 1, i;
+	char *s;
+	for (i = 0; i < n; i++)
+		len += strlen(w[i]) + 1;
+	s = malloc(len);
+	if (!s)
+		bp_fatal("out of memory");
+	s[0] = '\0';
+	for (i = 0; i < n; i++) {
+		if (i)
+			strcat(s, " ");
+		strcat(s, w[i]);
+	}
+	return s;
+}
+
+static void process_table(const struct cmdline *c, struct bp_reader *r,
+                          const struct staticref *s, struct outputs *o)
+{
+	struct table t;
+	struct bp_meta meta;
+	const char **names;
+	char **owned = NULL, *clj, *lmj;
+	size_t nowned = 0, nres = 0, i, k;
+	double *out, *y, *m = NULL;
+	struct bp_pose prev;
+	unsigned long nfail = 0, nclose = 0, nnoconv = 0, nframes = 0;
+	const char *file = bp_reader_name(r);
+	static const char *const res_svd[] = {"poseest.rms", "poseest.nused"};
+	static const char *const res_pct[] = {
+		"poseest.rms",  "poseest.nused", "poseest.eig1",
+		"poseest.eig2", "poseest.eig3",  "poseest.close",
+		"poseest.pcta_resid", "poseest.pcta_evals"};
+
+	memset(&t, 0, sizeof t);
+	bp_reader_expect_kind(r, "markers");
+	resolve_cluster(c, r, s, &t);
+	resolve_landmarks(c, r, s, &t);
+	calibrate(c, s, &t);
+	t.framecol = bp_reader_find(r, "frame");
+	t.timecol = bp_reader_find(r, "time");
+
+	/* Output columns: the input's, then landmarks absent from it, then
+	 * the diagnostics. */
+	t.nin = bp_reader_ncols(r);
+	t.lmout = malloc((t.nlm + 1) * sizeof *t.lmout);
+	names = malloc((t.nin + 3 * t.nlm + 8) * sizeof *names);
+	owned = malloc((3 * t.nlm + 1) * sizeof *owned);
+	if (!t.lmout || !names || !owned)
+		bp_fatal("out of memory");
+	for (i = 0; i < t.nin; i++)
+		names[i] = bp_reader_colname(r, i);
+	t.nout = t.nin;
+	for (i = 0; i < t.nlm; i++) {
+		if (bp_reader_find_point(r, t.lm[i], t.lmout[i]) == BP_OK)
+			continue;
+		for (k = 0; k < 3; k++) {
+			owned[nowned] = xstrcat3(t.lm[i], ".",
+			                         k == 0 ? "x" : k == 1 ? "y" : "z");
+			if (bp_reader_find(r, owned[nowned]) >= 0)
+				bp_fatal_at(file, bp_reader_line(r),
+				            "landmark '%s' has only some of its "
+				            "x, y, z columns", t.lm[i]);
+			names[t.nout] = owned[nowned++];
+			t.lmout[i][k] = (long)t.nout++;
+		}
+	}
+	t.rescol = -1;
+	if (c->residual) {
+		const char *const *rn = c->method == M_SVD ||
+		                                c->method == M_GEOMETRIC
+		                                ? res_svd
+		                                : res_pct;
+		nres = c->method == M_SVD || c->method == M_GEOMETRIC ? 2
+		       : c->method == M_PCTU                          ? 6
+		                                                      : 8;
+		t.rescol = (long)t.nout;
+		for (i = 0; i < nres; i++)
+			names[t.nout++] = rn[i];
+	}
+
+	clj = join_words(t.cl, t.ncl);
+	lmj = join_words(t.lm, t.nlm);
+	bp_meta_init(&meta);
+	bp_meta_copy(&meta, bp_reader_meta(r));
+	bp_meta_set(&meta, "poseest.method", method_names[c->method]);
+	bp_meta_set(&meta, "poseest.segment", c->segment);
+	bp_meta_set(&meta, "poseest.cluster", clj);
+	bp_meta_set(&meta, "poseest.landmarks", lmj);
+	bp_meta_set(&meta, "poseest.static", s->path);
+	bp_meta_add(&meta, "provenance", o->prov);
+	bp_writer_begin(o->w, bp_reader_kind(r), &meta, t.nout, names);
+	if (o->pw) {
+		const char *pn[14];
+		char *pnames[12];
+		size_t np = 0;
+		if (t.framecol >= 0)
+			pn[np++] = "frame";
+		if (t.timecol >= 0)
+			pn[np++] = "time";
+		for (k = 0; k < 12; k++) {
+			pnames[k] = xstrcat3(c->segment, ".", pose_suffix[k]);
+			pn[np++] = pnames[k];
+		}
+		bp_meta_setf(&meta, "poseest.frame",
+		             "technical frame of %s (%s)", c->segment,
+		             c->method == M_SVD
+		                     ? "the static laboratory frame carried "
+		                       "by the fit"
+		             : c->method == M_GEOMETRIC
+		                     ? "the four-marker geometric frame"
+		                     : "principal axes of inertia");
+		bp_writer_begin(o->pw, "pose", &meta, np, pn);
+		for (k = 0; k < 12; k++)
+			free(pnames[k]);
+	}
+	bp_meta_free(&meta);
+
+	out = malloc((t.nout + 1) * sizeof *out);
+	y = malloc(3 * t.ncl * sizeof *y);
+	if (c->method == M_PCTA)
+		m = malloc(t.ncl * sizeof *m);
+	if (!out || !y || (c->method == M_PCTA && !m))
+		bp_fatal("out of memory");
+	bp_pose_set_nan(&prev);
+
+	while (bp_reader_row_or_die(r)) {
+		const double *v = bp_reader_values(r);
+		struct bp_pose P;
+		long line = bp_reader_line(r);
+		long frame = t.framecol >= 0 && isfinite(v[t.framecol])
+		                     ? (long)v[t.framecol]
+		                     : (long)bp_reader_nrows(r) - 1;
+		size_t nfin = 0;
+		const char *miss = NULL;
+		double res[8];
+		int st = BP_OK;
+		for (i = 0; i < 8; i++)
+			res[i] = NAN;
+		nframes++;
+		for (i = 0; i < t.ncl; i++) {
+			for (k = 0; k < 3; k++)
+				y[3 * i + k] = v[t.clidx[i][k]];
+			if (bp_vec_isfinite(y + 3 * i))
+				nfin++;
+			else if (!miss)
+				miss = t.cl[i];
+		}
+		switch (c->method) {
+		case M_GEOMETRIC:
+			if (miss) {
+				bp_pose_set_nan(&P);
+				bp_warn_at(file, line, "frame %ld: marker '%s' "
+				           "missing", frame, miss);
+				st = -1;
+				break;
+			}
+			st = bp_pose_geometric(&P, y, y + 3, y + 6, y + 9);
+			if (st != BP_OK)
+				bp_warn_at(file, line, "frame %ld: the markers "
+				           "define no geometric frame (collinear)",
+				           frame);
+			break;
+		case M_SVD: {
+			struct bp_svd_info info;
+			st = bp_pose_svd(&P, t.x, y, t.w, t.ncl, &info);
+			if (st != BP_OK) {
+				if (info.nused < 3)
+					bp_warn_at(file, line, "frame %ld: %zu "
+					           "usable markers, need 3", frame,
+					           info.nused);
+				else
+					bp_warn_at(file, line, "frame %ld: the "
+					           "usable markers are (nearly) "
+					           "collinear", frame);
+			}
+			break;
+		}
+		case M_PCTU:
+		case M_PCTA: {
+			struct bp_pct_info pi;
+			const double *mm = NULL;
+			if (miss) {
+				bp_pose_set_nan(&P);
+				bp_warn_at(file, line, "frame %ld: marker '%s' "
+				           "missing (PCT needs the whole "
+				           "cluster)", frame, miss);
+				st = -1;
+				break;
+			}
+			if (c->method == M_PCTA) {
+				struct bp_pcta_info ai;
+				st = bp_pcta_masses(m, y, t.ncl, t.lambda0, NULL,
+				                    &ai);
+				res[6] = ai.resid;
+				res[7] = ai.nevals;
+				if (st != BP_OK) {
+					bp_pose_set_nan(&P);
+					nnoconv++;
+					bp_warn_at(file, line, "frame %ld: pcta: the "
+					           "mass adjustment did not converge "
+					           "(nlopt: %s, relative residual "
+					           "%.3g)", frame,
+					           nlopt_result_to_string(
+					                   (nlopt_result)ai.nlopt_status),
+					           ai.resid);
+					break;
+				}
+				mm = m;
+			}
+			st = bp_pct_frame(&P, y, mm, t.ncl,
+			                  isfinite(prev.R[0]) ? &prev : NULL, &pi);
+			if (st != BP_OK) {
+				bp_warn_at(file, line, "frame %ld: the markers "
+				           "define no principal axes (coincident "
+				           "or collinear)", frame);
+				break;
+			}
+			for (k = 0; k < 3; k++)
+				res[2 + k] = pi.lambda[k];
+			res[5] = pi.close;
+			nclose += (unsigned long)pi.close;
+			prev = P;
+			break;
+		}
+		}
+		if (st != BP_OK) {
+			bp_pose_set_nan(&P);
+			nfail++;
+		}
+		/* Output row. */
+		for (i = 0; i < t.nin; i++)
+			out[i] = v[i];
+		for (i = 0; i < t.nlm; i++) {
+			double L[3];
+			bp_pose_apply(L, &P, t.lmloc + 3 * i);
+			for (k = 0; k < 3; k++)
+				out[t.lmout[i][k]] = L[k];
+		}
+		if (c->residual) {
+			/* RMS distance of the static cluster, carried by the
+			 * estimated technical frame, from the markers. */
+			double ssq = 0, sw = 0;
+			for (i = 0; i < t.ncl && st == BP_OK; i++) {
+				double loc[3], e[3];
+				if (!bp_vec_isfinite(y + 3 * i) || t.w[i] == 0)
+					continue;
+				bp_pose_apply_inv(loc, &t.T0, t.x + 3 * i);
+				bp_pose_apply(e, &P, loc);
+				bp_vec_sub(e, e, y + 3 * i);
+				ssq += t.w[i] * bp_vec_dot(e, e);
+				sw += t.w[i];
+			}
+			res[0] = st == BP_OK && sw > 0 ? sqrt(ssq / sw) : NAN;
+			res[1] = (double)nfin;
+			for (i = 0; i < nres; i++)
+				out[t.rescol + (long)i] = res[i];
+		}
+		bp_writer_row(o->w, out, t.nout);
+		if (o->pw) {
+			if (t.framecol >= 0)
+				bp_writer_num(o->pw, v[t.framecol]);
+			if (t.timecol >= 0)
+				bp_writer_num(o->pw, v[t.timecol]);
+			for (k = 0; k < 3; k++)
+				bp_writer_num(o->pw, P.o[k]);
+			for (k = 0; k < 9; k++)
+				bp_writer_num(o->pw, P.R[k]);
+			bp_writer_endrow(o->pw);
+		}
+	}
+	bp_writer_end(o->w);
+	if (o->pw)
+		bp_writer_end(o->pw);
+	if (nfail)
+		bp_warn_at(file, bp_reader_line(r), "%lu of %lu frames could not "
+		           "be estimated (written NaN)", nfail, nframes);
+	if (nnoconv)
+		bp_warn_at(file, bp_reader_line(r), "pcta: %lu of %lu frames did "
+		           "not converge", nnoconv, nframes);
+	if (nclose)
+		bp_warn_at(file, bp_reader_line(r), "%lu of %lu frames have two "
+		           "inertia eigenvalues within a ratio of %g: their axes "
+		           "are poorly defined (see poseest.close with "
+		           "--residual)", nclose, nframes, BP_PCT_CLOSE);
+	for (i = 0; i < nowned; i++)
+		free(owned[i]);
+	free(owned);
+	free(names);
+	free(out);
+	free(y);
+	free(m);
+	free(clj);
+	free(lmj);
+	table_free(&t);
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	struct staticref s;
+	struct bp_reader *r;
+	struct outputs o;
+	char *prov;
+	int st, ok;
+
+	bp_cli_init(argv[0]);
+	parse_args(&c, argc, argv);
+	prov = bp_cli_provenance(argc, argv);
+	static_read(&s, c.static_path);
+	r = bp_reader_open_or_die(c.input, 0);
+	o.w = bp_writer_open_or_die(c.output);
+	o.pw = c.pose_path ? bp_writer_open_or_die(c.pose_path) : NULL;
+	o.prov = prov;
+	bp_reader_next_table_or_die(r);
+	do {
+		process_table(&c, r, &s, &o);
+		st = bp_reader_next_table(r);
+	} while (st == BP_OK);
+	if (st != BP_EOF)
+		bp_reader_die(r);
+	bp_reader_close(r);
+	static_free(&s);
+	free(prov);
+	ok = bp_writer_close(o.w) == BP_OK;
+	if (o.pw)
+		ok = bp_writer_close(o.pw) == BP_OK && ok;
+	return ok ? BP_EXIT_OK : BP_EXIT_FAILURE;
+}
