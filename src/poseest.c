@@ -43,6 +43,7 @@ static void usage(void)
 "  -w, --weights=LIST    svd: NAME=W,... marker weights [all 1]\n"
 "  -r, --roles=A,B,C,D   geometric: the markers in the roles of ATH1, ATH2,\n"
 "                        LTH3, PTH1 [ATH1,ATH2,LTH3,PTH1]\n"
+"  -M, --pcta-min=N      pcta: the fewest cluster markers accepted [5]\n"
 "  -p, --pose=FILE       also write the technical frame's pose stream\n"
 "  -R, --residual        add diagnostic columns: poseest.rms, poseest.nused;\n"
 "                        PCT: poseest.eig1-3, poseest.close; PCTa:\n"
@@ -62,6 +63,7 @@ struct cmdline {
 	const char *static_path, *cluster, *landmarks, *segment, *weights;
 	const char *roles, *pose_path, *output, *input;
 	int residual;
+	long pcta_min;
 };
 
 static void parse_args(struct cmdline *c, int argc, char **argv)
@@ -73,6 +75,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"landmarks", required_argument, NULL, 'l'},
 		{"method", required_argument, NULL, 'm'},
 		{"output", required_argument, NULL, 'o'},
+		{"pcta-min", required_argument, NULL, 'M'},
 		{"pose", required_argument, NULL, 'p'},
 		{"quiet", no_argument, NULL, 'q'},
 		{"residual", no_argument, NULL, 'R'},
@@ -85,7 +88,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	memset(c, 0, sizeof *c);
 	c->method = M_SVD;
 	c->segment = "femur";
-	while ((ch = getopt_long(argc, argv, "c:g:hl:m:o:p:qRr:s:Vw:", longopts,
+	c->pcta_min = PCTA_MIN_MARKERS;
+	while ((ch = getopt_long(argc, argv, "c:g:hl:M:m:o:p:qRr:s:Vw:", longopts,
 	                         NULL)) != -1) {
 		switch (ch) {
 		case 'c':
@@ -99,6 +103,9 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			break;
 		case 'l':
 			c->landmarks = optarg;
+			break;
+		case 'M':
+			c->pcta_min = bp_opt_long("--pcta-min", optarg, 3, 1000000);
 			break;
 		case 'm':
 			found = 0;
@@ -344,12 +351,12 @@ static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
 	if (t->ncl < 3)
 		bp_fatal_at(file, line, "the cluster has %zu markers: at least 3 "
 		            "are needed", t->ncl);
-	if (c->method == M_PCTA && t->ncl < PCTA_MIN_MARKERS)
-		bp_fatal_at(file, line, "--method=pcta needs at least %d cluster "
-		            "markers, got %zu: with four markers the mass "
-		            "adjustment is not a usable estimator (Cereatti et "
-		            "al. 2006: the minimisation did not succeed); use "
-		            "pctu or svd", PCTA_MIN_MARKERS, t->ncl);
+	if (c->method == M_PCTA && t->ncl < (size_t)c->pcta_min)
+		bp_fatal_at(file, line, "--method=pcta needs at least %ld cluster "
+		            "markers, got %zu: the paper found the PCTa "
+		            "minimisation unsuccessful with four (Cereatti et al. "
+		            "2006); use pctu or svd, or --pcta-min", c->pcta_min,
+		            t->ncl);
 	t->clidx = malloc(t->ncl * sizeof *t->clidx);
 	t->x = malloc(3 * t->ncl * sizeof *t->x);
 	t->w = malloc(t->ncl * sizeof *t->w);
