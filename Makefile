@@ -6,6 +6,7 @@
 #   make paper        the paper's study, end to end (see README.md)
 #   make install PREFIX=/usr/local DESTDIR=...
 #   make bench        benchmarks (not part of check)
+#   make fuzz FUZZ_SECONDS=600   libFuzzer harnesses under ASan + UBSan
 #   make clean
 
 PREFIX ?= /usr/local
@@ -21,7 +22,9 @@ CMAKE_FLAGS = -DCMAKE_INSTALL_PREFIX=$(PREFIX) \
 	-DBONEPOSE_SANITIZE=$(if $(filter 1,$(SANITIZE)),ON,OFF) \
 	-DBONEPOSE_WERROR=$(if $(filter 1,$(WERROR)),ON,OFF)
 
-.PHONY: all deps configure build check test paper install bench clean distclean
+FUZZ_SECONDS ?= 60
+
+.PHONY: all deps configure build check test paper install bench fuzz clean distclean
 
 all: build
 
@@ -51,7 +54,10 @@ install: build
 bench: build
 	tools/bench --bindir $(BUILD)
 
+fuzz: deps
+	tools/fuzz --seconds $(FUZZ_SECONDS)
+
 clean:
-	rm -rf build build-sanitize
+	rm -rf build build-sanitize build-fuzz
 
 distclean: clean
