@@ -24,7 +24,7 @@ CMAKE_FLAGS = -DCMAKE_INSTALL_PREFIX=$(PREFIX) \
 
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build check test paper install bench fuzz clean distclean
+.PHONY: all deps configure build check check-valgrind test paper install bench fuzz clean distclean
 
 all: build
 
@@ -44,6 +44,10 @@ check: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test: check
+
+# The end-to-end tests with every program under valgrind memcheck.
+check-valgrind: build
+	cd $(BUILD) && BP_VALGRIND=1 ctest --output-on-failure -j $(JOBS) -R '^cli\.'
 
 paper: build
 	tools/paper-study --bindir $(BUILD) $(PAPER_FLAGS)

@@ -13,6 +13,18 @@ export LC_ALL=C
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
+# BP_VALGRIND=1: every program runs under valgrind memcheck; a memory error
+# or a definite leak makes it exit 99, which fails the test.
+if [ "${BP_VALGRIND:-0}" = 1 ]; then
+	command -v valgrind >/dev/null || skip "valgrind is not installed"
+	mkdir -p "$T/.vg"
+	for p in "$BP_BIN"/*; do
+		[ -f "$p" ] && [ -x "$p" ] || continue
+		printf '#!/bin/sh\nPATH="%s:$PATH" exec valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite "%s" "$@"\n' "$BP_BIN" "${p##*/}" > "$T/.vg/${p##*/}"
+		chmod +x "$T/.vg/${p##*/}"
+	done
+	PATH=$T/.vg:$PATH
+fi
 NCHECK=0
 
 fail() { printf 'FAIL: %s\n' "$*" >&2; exit 1; }
