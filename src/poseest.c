@@ -486,6 +486,49 @@ static const char *const pose_suffix[12] = {"ox",  "oy",  "oz",  "r11",
                                             "r12", "r13", "r21", "r22",
                                             "r23", "r31", "r32", "r33"};
 
+/*
+ * PCT at a first frame (no previous frame to follow): eigenvalue order and
+ * the third-moment sign rule are body-fixed only while the eigenvalues are
+ * well apart.  Choose, among the 24 right-handed relabellings of the axes
+ * (signed permutations of determinant +1), the one that carries the static
+ * cluster closest to the current markers.
+ */
+static void pct_first_frame(struct bp_pose *P, const struct table *t,
+                            const double *y)
+{
+	static const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+	                                {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+	struct bp_pose best = *P, cand;
+	double bestssq = HUGE_VAL;
+	int k, sg, j;
+	size_t i;
+	for (k = 0; k < 6; k++)
+		for (sg = 0; sg < 8; sg++) {
+			double ssq = 0;
+			for (j = 0; j < 3; j++) {
+				int col = perms[k][j], r;
+				double sign = (sg >> j) & 1 ? -1.0 : 1.0;
+				for (r = 0; r < 3; r++)
+					cand.R[3 * r + j] = sign * P->R[3 * r + col];
+			}
+			if (bp_mat_det(cand.R) < 0)
+				continue;
+			bp_vec_copy(cand.o, P->o);
+			for (i = 0; i < t->ncl; i++) {
+				double loc[3], e[3];
+				bp_pose_apply_inv(loc, &t->T0, t->x + 3 * i);
+				bp_pose_apply(e, &cand, loc);
+				bp_vec_sub(e, e, y + 3 * i);
+				ssq += bp_vec_dot(e, e);
+			}
+			if (ssq < bestssq) {
+				bestssq = ssq;
+				best = cand;
+			}
+		}
+	*P = best;
+}
+
 /* ---- the estimation of one table ------------------------------------- */
 
 struct outputs {
@@ -723,8 +766,17 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 				           "or collinear)", frame);
 				break;
 			}
-			for (k = 0; k < 3; k++)
-				res[2 + k] = pi.lambda[k];
+			if (!isfinite(prev.R[0]))
+				pct_first_frame(&P, &t, y);
+			/* Eigenvalues along the frame's axes. */
+			{
+				double I[9], cc[3], IR[9], D[9];
+				bp_pct_tensor(I, cc, y, mm, t.ncl);
+				bp_mat_mul(IR, I, P.R);
+				bp_mat_tmul(D, P.R, IR);
+				for (k = 0; k < 3; k++)
+					res[2 + k] = D[4 * k];
+			}
 			res[5] = pi.close;
 			nclose += (unsigned long)pi.close;
 			prev = P;
