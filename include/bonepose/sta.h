@@ -1,0 +1,125 @@
+/*
+ * sta.h - soft tissue artifact model of stagen(1): the table of per-marker
+ * artifact means and SDs (the paper's Table 2 by default), the joint-angle
+ * drivers and their statistics, the zero-mean unit-SD waveforms built from
+ * them, and the anatomical landmark mislocation.
+ *
+ * The artifact of marker i along femoral axis j at frame t is
+ *
+ *     a_ij(t) = K (m_ij + s_ij z_ij(t)),
+ *
+ * in the femoral anatomical frame, with m, s from the table, K the scale,
+ * and z_ij = (wk zk(t) + wh zh(t)) / sqrt(wk^2 + wh^2 + 2 wk wh rho), where
+ * zk, zh are the knee and hip flexion standardised over the frames of the
+ * table (divisor n - 1) and rho their correlation: z has mean 0 and SD 1
+ * over those frames exactly (up to rounding), so a has mean K m and SD K s.
+ */
+#ifndef BONEPOSE_STA_H
+#define BONEPOSE_STA_H
+
+#include <stddef.h>
+
+#include "bonepose/geom.h"
+
+struct bp_rng;
+
+/* The file kind of an artifact table ("# bonepose artifacts-table 1"). */
+#define BP_STA_TABLE_KIND "artifacts-table"
+/* The default table's file name, looked for in the data directory. */
+#define BP_STA_DEFAULT_TABLE "stagen-table2.tsv"
+/* The environment variable naming the data directory (first choice). */
+#define BP_STA_DATADIR_ENV "BONEPOSE_DATADIR"
+
+struct bp_sta_marker {
+	char *name;      /* marker name, as in the marker stream */
+	double mean[3];  /* mean artifact along X, Y, Z of the femur, mm */
+	double sd[3];    /* SD (divisor n - 1) along X, Y, Z, mm */
+};
+
+struct bp_sta_table {
+	size_t n;                  /* markers */
+	struct bp_sta_marker *m;   /* in file order */
+	int side;                  /* BP_RIGHT or BP_LEFT: the leg of the data */
+};
+
+/*
+ * Load an artifact table (a bonepose table of kind artifacts-table with
+ * columns marker, x.mean, x.sd, y.mean, y.sd, z.mean, z.sd; optional
+ * metadata "# side: right|left", default right).  Returns BP_OK, or an
+ * error status with a message in err (errsz bytes) and its line in *line
+ * (0 when not tied to a line).  SDs must be >= 0 and finite, means finite,
+ * names unique.
+ */
+int bp_sta_table_load(struct bp_sta_table *t, const char *path, char *err,
+                      size_t errsz, long *line);
+void bp_sta_table_free(struct bp_sta_table *t);
+/* The index of marker name in the table, or -1. */
+long bp_sta_table_find(const struct bp_sta_table *t, const char *name);
+
+/*
+ * The default table's path, malloc'd: $BONEPOSE_DATADIR/FILE if the
+ * variable is set, else the installed data directory (BP_DATADIR) if the
+ * file is there, else the source tree's data directory (BP_SRCDATADIR).
+ */
+char *bp_sta_default_table_path(void);
+
+/* Drivers of the waveforms. */
+enum bp_sta_model { BP_STA_KNEE, BP_STA_HIP, BP_STA_MIX };
+/* Shared (every coordinate the same waveform) or marker-specific ones. */
+enum bp_sta_share { BP_STA_SHARED, BP_STA_MARKER };
+
+/* Running statistics of the two drivers over the valid frames. */
+struct bp_sta_stats {
+	unsigned long n;   /* frames added */
+	double mk, mh;     /* means (deg) */
+	double m2k, m2h;   /* sums of squared deviations */
+	double ckh;        /* sum of the products of the deviations */
+};
+
+void bp_sta_stats_init(struct bp_sta_stats *s);
+/* Add one frame (pass 0 for a driver the model does not use). */
+void bp_sta_stats_add(struct bp_sta_stats *s, double knee, double hip);
+
+/* A waveform z = ck (knee - mk) + ch (hip - mh). */
+struct bp_sta_wave {
+	double ck, ch;   /* per degree */
+	double mk, mh;   /* the drivers' means */
+};
+
+/*
+ * The unit-SD waveform from the weights wk, wh of the standardised knee
+ * and hip drivers.  BP_OK, or BP_EDEGEN when fewer than two frames were
+ * added, a driver with a non-zero weight has no variation, or the
+ * combination has none (the wave is then all zero).
+ */
+int bp_sta_wave_make(struct bp_sta_wave *w, const struct bp_sta_stats *s,
+                     double wk, double wh);
+double bp_sta_wave_eval(const struct bp_sta_wave *w, double knee, double hip);
+
+/*
+ * The weights of one coordinate's waveform.  Shared drivers: knee (1, 0),
+ * hip (0, 1), mix (mixw, 1 - mixw), no random numbers used.  Marker
+ * drivers: knee (+-1, 0) and hip (0, +-1) with a random sign, mix
+ * (cos th, sin th) with th uniform in [0, 2 pi): one uniform deviate from
+ * rng per call in every case.
+ */
+void bp_sta_weights(double *wk, double *wh, enum bp_sta_model model,
+                    enum bp_sta_share share, double mixw, struct bp_rng *rng);
+
+/* Hip flexion as the femur's sagittal angle in the laboratory (deg): the
+ * angle of Y_f from the vertical in the X-Y plane, positive when the knee is
+ * anterior of the hip: atan2(-Y_f.x, Y_f.y).  Assumes an upright pelvis. */
+double bp_sta_hip_flexion(const struct bp_pose *femur);
+
+/*
+ * Landmark mislocation: rotate LE and ME (in place) about the femoral long
+ * axis Y_f (from O_f, their midpoint, to FH) through O_f by deg degrees.
+ * Positive deg rotates the anatomical frame internally: about +Y_f on a
+ * right leg, about -Y_f on a left leg (side BP_RIGHT or BP_LEFT).  FH and
+ * O_f do not move, so Y_f does not either and Z_f, X_f turn by exactly deg.
+ * BP_OK, BP_EINVAL (NaN input) or BP_EDEGEN (FH at O_f).
+ */
+int bp_sta_mislocate(double LE[3], double ME[3], const double FH[3],
+                     double deg, int side);
+
+#endif

@@ -1,0 +1,322 @@
+/*
+ * sta.c - the soft tissue artifact model of stagen(1) (sta.h): artifact
+ * tables, driver statistics, unit-SD waveforms, and landmark mislocation.
+ */
+#include "bonepose/bonepose.h"
+#include "bonepose/sta.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define PI 3.14159265358979323846
+#define RAD (PI / 180.0)
+
+/* ---- tables ---------------------------------------------------------- */
+
+static int seterr(char *err, size_t errsz, long *line, long l, int st,
+                  const char *fmt, ...) BP_PRINTF(6, 7);
+
+static int seterr(char *err, size_t errsz, long *line, long l, int st,
+                  const char *fmt, ...)
+{
+	va_list ap;
+	if (err && errsz) {
+		va_start(ap, fmt);
+		vsnprintf(err, errsz, fmt, ap);
+		va_end(ap);
+	}
+	if (line)
+		*line = l;
+	return st;
+}
+
+void bp_sta_table_free(struct bp_sta_table *t)
+{
+	size_t i;
+	if (!t)
+		return;
+	for (i = 0; i < t->n; i++)
+		free(t->m[i].name);
+	free(t->m);
+	t->m = NULL;
+	t->n = 0;
+}
+
+long bp_sta_table_find(const struct bp_sta_table *t, const char *name)
+{
+	size_t i;
+	for (i = 0; i < t->n; i++)
+		if (strcmp(t->m[i].name, name) == 0)
+			return (long)i;
+	return -1;
+}
+
+int bp_sta_table_load(struct bp_sta_table *t, const char *path, char *err,
+                      size_t errsz, long *line)
+{
+	static const char *cols[6] = {"x.mean", "x.sd", "y.mean",
+	                              "y.sd",   "z.mean", "z.sd"};
+	struct bp_reader *r;
+	size_t cap = 0, k;
+	long ci[6], cm;
+	const char *side;
+	int st;
+
+	t->n = 0;
+	t->m = NULL;
+	t->side = BP_RIGHT;
+	if (line)
+		*line = 0;
+	st = bp_reader_open(&r, path, 0);
+	if (st != BP_OK)
+		return seterr(err, errsz, line, 0, st, "%s", strerror(errno));
+	st = bp_reader_next_table(r);
+	if (st != BP_OK) {
+		if (st == BP_EOF)
+			seterr(err, errsz, line, bp_reader_line(r), BP_EPARSE,
+			       "empty artifact table");
+		else
+			seterr(err, errsz, line, bp_reader_error_line(r), st, "%s",
+			       bp_reader_error(r));
+		bp_reader_close(r);
+		return st == BP_EOF ? BP_EPARSE : st;
+	}
+	if (strcmp(bp_reader_kind(r), BP_STA_TABLE_KIND) != 0) {
+		st = seterr(err, errsz, line, 1, BP_EPARSE,
+		            "expected a '%s' file, got a '%s' stream",
+		            BP_STA_TABLE_KIND, bp_reader_kind(r));
+		goto out;
+	}
+	side = bp_meta_get(bp_reader_meta(r), "side");
+	if (side && strcmp(side, "left") == 0) {
+		t->side = BP_LEFT;
+	} else if (side && strcmp(side, "right") != 0) {
+		st = seterr(err, errsz, line, bp_reader_line(r), BP_EPARSE,
+		            "'# side:' must be 'right' or 'left', not '%s'", side);
+		goto out;
+	}
+	cm = bp_reader_find(r, "marker");
+	if (cm < 0) {
+		st = seterr(err, errsz, line, bp_reader_line(r), BP_EPARSE,
+		            "required column 'marker' missing");
+		goto out;
+	}
+	bp_reader_set_text(r, (size_t)cm);
+	for (k = 0; k < 6; k++) {
+		ci[k] = bp_reader_find(r, cols[k]);
+		if (ci[k] < 0) {
+			st = seterr(err, errsz, line, bp_reader_line(r), BP_EPARSE,
+			            "required column '%s' missing", cols[k]);
+			goto out;
+		}
+	}
+	while ((st = bp_reader_row(r)) == BP_OK) {
+		const double *v = bp_reader_values(r);
+		struct bp_sta_marker *m;
+		size_t len;
+		const char *nm = bp_reader_field(r, (size_t)cm, &len);
+		if (len == 0) {
+			st = seterr(err, errsz, line, bp_reader_line(r), BP_EPARSE,
+			            "empty marker name");
+			goto out;
+		}
+		if (t->n == cap) {
+			struct bp_sta_marker *nw;
+			cap = cap ? 2 * cap : 16;
+			nw = realloc(t->m, cap * sizeof *nw);
+			if (!nw) {
+				st = seterr(err, errsz, line, 0, BP_ENOMEM,
+				            "out of memory");
+				goto out;
+			}
+			t->m = nw;
+		}
+		m = &t->m[t->n];
+		m->name = malloc(len + 1);
+		if (!m->name) {
+			st = seterr(err, errsz, line, 0, BP_ENOMEM, "out of memory");
+			goto out;
+		}
+		memcpy(m->name, nm, len);
+		m->name[len] = '\0';
+		t->n++;
+		if (bp_sta_table_find(t, m->name) != (long)t->n - 1) {
+			st = seterr(err, errsz, line, bp_reader_line(r), BP_EPARSE,
+			            "marker '%s' listed twice", m->name);
+			goto out;
+		}
+		for (k = 0; k < 3; k++) {
+			m->mean[k] = v[ci[2 * k]];
+			m->sd[k] = v[ci[2 * k + 1]];
+			if (!isfinite(m->mean[k]) || !isfinite(m->sd[k]) ||
+			    m->sd[k] < 0) {
+				st = seterr(err, errsz, line, bp_reader_line(r),
+				            BP_EPARSE,
+				            "marker '%s': %s and %s must be finite "
+				            "numbers and the SD >= 0", m->name,
+				            cols[2 * k], cols[2 * k + 1]);
+				goto out;
+			}
+		}
+	}
+	if (st != BP_EOF) {
+		seterr(err, errsz, line, bp_reader_error_line(r), st, "%s",
+		       bp_reader_error(r));
+		goto out;
+	}
+	if (t->n == 0) {
+		st = seterr(err, errsz, line, bp_reader_line(r), BP_EPARSE,
+		            "no marker in the artifact table");
+		goto out;
+	}
+	st = bp_reader_next_table(r);
+	if (st != BP_EOF) {
+		st = seterr(err, errsz, line, bp_reader_line(r), BP_EPARSE,
+		            "an artifact table file holds one table");
+		goto out;
+	}
+	st = BP_OK;
+out:
+	bp_reader_close(r);
+	if (st != BP_OK)
+		bp_sta_table_free(t);
+	return st;
+}
+
+static char *join(const char *dir, const char *file)
+{
+	size_t n = strlen(dir) + strlen(file) + 2;
+	char *p = malloc(n);
+	if (p)
+		snprintf(p, n, "%s/%s", dir, file);
+	return p;
+}
+
+char *bp_sta_default_table_path(void)
+{
+	const char *env = getenv(BP_STA_DATADIR_ENV);
+	char *p;
+	if (env && *env)
+		return join(env, BP_STA_DEFAULT_TABLE);
+	p = join(BP_DATADIR, BP_STA_DEFAULT_TABLE);
+	if (p && access(p, R_OK) == 0)
+		return p;
+	free(p);
+	return join(BP_SRCDATADIR, BP_STA_DEFAULT_TABLE);
+}
+
+/* ---- drivers and waveforms --------------------------------------------- */
+
+void bp_sta_stats_init(struct bp_sta_stats *s)
+{
+	s->n = 0;
+	s->mk = s->mh = s->m2k = s->m2h = s->ckh = 0;
+}
+
+void bp_sta_stats_add(struct bp_sta_stats *s, double knee, double hip)
+{
+	/* Welford's update, with the co-moment of the two drivers. */
+	double dk = knee - s->mk, dh = hip - s->mh;
+	s->n++;
+	s->mk += dk / (double)s->n;
+	s->mh += dh / (double)s->n;
+	s->m2k += dk * (knee - s->mk);
+	s->m2h += dh * (hip - s->mh);
+	s->ckh += dk * (hip - s->mh);
+}
+
+int bp_sta_wave_make(struct bp_sta_wave *w, const struct bp_sta_stats *s,
+                     double wk, double wh)
+{
+	double sk, sh, rho = 0, var, norm;
+	w->ck = w->ch = 0;
+	w->mk = s->mk;
+	w->mh = s->mh;
+	if (s->n < 2)
+		return BP_EDEGEN;
+	sk = sqrt(s->m2k / (double)(s->n - 1));
+	sh = sqrt(s->m2h / (double)(s->n - 1));
+	/* A driver's variation below 1e-9 deg is taken as none. */
+	if ((wk != 0 && !(sk > 1e-9)) || (wh != 0 && !(sh > 1e-9)))
+		return BP_EDEGEN;
+	if (wk != 0 && wh != 0)
+		rho = s->ckh / sqrt(s->m2k * s->m2h);
+	var = wk * wk + wh * wh + 2 * wk * wh * rho;
+	if (!(var > 1e-12 * (wk * wk + wh * wh)))
+		return BP_EDEGEN;
+	norm = sqrt(var);
+	if (wk != 0)
+		w->ck = wk / (sk * norm);
+	if (wh != 0)
+		w->ch = wh / (sh * norm);
+	return BP_OK;
+}
+
+double bp_sta_wave_eval(const struct bp_sta_wave *w, double knee, double hip)
+{
+	double z = 0;
+	if (w->ck != 0)
+		z += w->ck * (knee - w->mk);
+	if (w->ch != 0)
+		z += w->ch * (hip - w->mh);
+	return z;
+}
+
+void bp_sta_weights(double *wk, double *wh, enum bp_sta_model model,
+                    enum bp_sta_share share, double mixw, struct bp_rng *rng)
+{
+	double u = bp_rng_uniform(rng);
+	if (share == BP_STA_SHARED) {
+		*wk = model == BP_STA_HIP ? 0 : model == BP_STA_KNEE ? 1 : mixw;
+		*wh = model == BP_STA_KNEE ? 0 : model == BP_STA_HIP ? 1
+		                                                    : 1 - mixw;
+		return;
+	}
+	switch (model) {
+	case BP_STA_KNEE:
+		*wk = u < 0.5 ? -1 : 1;
+		*wh = 0;
+		break;
+	case BP_STA_HIP:
+		*wk = 0;
+		*wh = u < 0.5 ? -1 : 1;
+		break;
+	default:
+		*wk = cos(2 * PI * u);
+		*wh = sin(2 * PI * u);
+		break;
+	}
+}
+
+double bp_sta_hip_flexion(const struct bp_pose *f)
+{
+	/* Column 1 of the row-major R is Y_f: R[1], R[4], R[7]. */
+	return atan2(-f->R[1], f->R[4]) / RAD;
+}
+
+int bp_sta_mislocate(double LE[3], double ME[3], const double FH[3],
+                     double deg, int side)
+{
+	double o[3], y[3], R[9], d[3], e[3];
+	if (!bp_vec_isfinite(LE) || !bp_vec_isfinite(ME) || !bp_vec_isfinite(FH) ||
+	    !isfinite(deg))
+		return BP_EINVAL;
+	bp_vec_add(o, LE, ME);
+	bp_vec_scale(o, o, 0.5);
+	bp_vec_sub(y, FH, o);
+	if (!(bp_vec_normalize(y) > 0))
+		return BP_EDEGEN;
+	bp_mat_rot_axis(R, y, (side == BP_LEFT ? -deg : deg) * RAD);
+	bp_vec_sub(d, LE, o);
+	bp_mat_vec(e, R, d);
+	bp_vec_add(LE, o, e);
+	bp_vec_sub(d, ME, o);
+	bp_mat_vec(e, R, d);
+	bp_vec_add(ME, o, e);
+	return BP_OK;
+}

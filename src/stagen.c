@@ -1,0 +1,621 @@
+/*
+ * stagen - add soft tissue artifacts to the thigh markers of a marker
+ * stream: per-marker displacements in the femoral anatomical frame whose
+ * mean and SD over the table are those of an artifact table (the paper's
+ * Table 2 by default), with waveforms driven by the knee and hip flexion;
+ * and, for static (calibration) streams, the anatomical landmark
+ * mislocation.  See stagen(1).
+ */
+#include "bonepose/bonepose.h"
+#include "bonepose/sta.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Located warnings about unsolvable frames, per table, before a summary. */
+#define MAX_FRAME_WARNINGS 10
+
+static void usage(void)
+{
+	printf(
+"Usage: stagen [OPTION]... [FILE]\n"
+"Add soft tissue artifacts to the thigh markers of a bonepose marker stream.\n"
+"Reads FILE (or standard input) and writes standard output.\n"
+"\n"
+"  -m, --model=MODEL     driver of the waveforms: knee, hip or mix [knee]\n"
+"  -d, --drivers=KIND    shared (one waveform for all: a mostly rigid\n"
+"                        artifact) or marker (one per marker and axis: a\n"
+"                        deforming cluster) [shared]\n"
+"  -w, --weight=W        knee weight of the shared mix driver, 0..1 [0.5]\n"
+"  -k, --scale=K         multiply the artifacts (mean and SD) by K [1]\n"
+"  -t, --table=FILE      artifact table [" BP_STA_DEFAULT_TABLE
+" in the data directory]\n"
+"  -S, --seed=N          seed of the marker-specific drivers [chosen and\n"
+"                        reported]\n"
+"  -n, --trials=N        write N realisations of a single-table input [1]\n"
+"      --first-trial=K   number the trials from K [0]\n"
+"  -s, --static          a static (upright) stream: no artifact, the\n"
+"                        markers pass unchanged\n"
+"  -l, --mislocate=DEG   with --static: rotate LE and ME about the femoral\n"
+"                        long axis by DEG (positive: the femoral frame\n"
+"                        rotated internally) [0]\n"
+"  -a, --artifacts       write the artifacts (femoral frame, mm) and the\n"
+"                        drivers instead of the markers\n"
+"  -o, --output=FILE     write to FILE instead of standard output\n"
+"  -q, --quiet           no warnings or notes on standard error\n"
+"  -h, --help            this help, then exit\n"
+"  -V, --version         version, then exit\n"
+"\n"
+"The femur pose comes from the landmarks FH, LE, ME; the knee flexion from\n"
+"them and MC, LC, MM, LM (Grood & Suntay).  See stagen(1), bonepose(7).\n");
+	exit(BP_EXIT_OK);
+}
+
+struct cmdline {
+	enum bp_sta_model model;
+	enum bp_sta_share share;
+	double weight;
+	double scale;
+	const char *table;
+	int have_seed;
+	uint64_t seed;
+	long trials;
+	long first_trial;
+	int is_static;
+	int have_mislocate;
+	double mislocate;
+	int artifacts;
+	const char *output;
+	const char *input;
+};
+
+static const char *model_names[] = {"knee", "hip", "mix"};
+static const char *share_names[] = {"shared", "marker"};
+
+static void parse_args(struct cmdline *c, int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{"artifacts", no_argument, NULL, 'a'},
+		{"drivers", required_argument, NULL, 'd'},
+		{"first-trial", required_argument, NULL, 'F'},
+		{"help", no_argument, NULL, 'h'},
+		{"mislocate", required_argument, NULL, 'l'},
+		{"model", required_argument, NULL, 'm'},
+		{"scale", required_argument, NULL, 'k'},
+		{"trials", required_argument, NULL, 'n'},
+		{"output", required_argument, NULL, 'o'},
+		{"quiet", no_argument, NULL, 'q'},
+		{"static", no_argument, NULL, 's'},
+		{"seed", required_argument, NULL, 'S'},
+		{"table", required_argument, NULL, 't'},
+		{"version", no_argument, NULL, 'V'},
+		{"weight", required_argument, NULL, 'w'},
+		{NULL, 0, NULL, 0}};
+	int ch, have_weight = 0;
+	memset(c, 0, sizeof *c);
+	c->model = BP_STA_KNEE;
+	c->share = BP_STA_SHARED;
+	c->weight = 0.5;
+	c->scale = 1;
+	while ((ch = getopt_long(argc, argv, "ad:hk:l:m:n:o:qsS:t:Vw:", longopts,
+	                         NULL)) != -1) {
+		switch (ch) {
+		case 'a':
+			c->artifacts = 1;
+			break;
+		case 'd':
+			if (strcmp(optarg, "shared") == 0)
+				c->share = BP_STA_SHARED;
+			else if (strcmp(optarg, "marker") == 0)
+				c->share = BP_STA_MARKER;
+			else
+				bp_usage_error("invalid --drivers '%s' (shared or "
+				               "marker)", optarg);
+			break;
+		case 'F':
+			c->first_trial = bp_opt_long("--first-trial", optarg, 0,
+			                             1000000000L);
+			break;
+		case 'h':
+			usage();
+			break;
+		case 'k':
+			c->scale = bp_opt_double("--scale", optarg, 0, 1000);
+			break;
+		case 'l':
+			c->mislocate = bp_opt_double("--mislocate", optarg, -90, 90);
+			c->have_mislocate = 1;
+			break;
+		case 'm':
+			if (strcmp(optarg, "knee") == 0)
+				c->model = BP_STA_KNEE;
+			else if (strcmp(optarg, "hip") == 0)
+				c->model = BP_STA_HIP;
+			else if (strcmp(optarg, "mix") == 0)
+				c->model = BP_STA_MIX;
+			else
+				bp_usage_error("invalid --model '%s' (knee, hip or "
+				               "mix)", optarg);
+			break;
+		case 'n':
+			c->trials = bp_opt_long("--trials", optarg, 1, 10000000L);
+			break;
+		case 'o':
+			c->output = optarg;
+			break;
+		case 'q':
+			bp_set_quiet(1);
+			break;
+		case 's':
+			c->is_static = 1;
+			break;
+		case 'S':
+			c->seed = bp_opt_seed("--seed", optarg);
+			c->have_seed = 1;
+			break;
+		case 't':
+			c->table = optarg;
+			break;
+		case 'V':
+			bp_cli_version();
+			break;
+		case 'w':
+			c->weight = bp_opt_double("--weight", optarg, 0, 1);
+			have_weight = 1;
+			break;
+		default:
+			bp_usage_error("invalid option");
+		}
+	}
+	if (optind < argc)
+		c->input = argv[optind++];
+	if (optind < argc)
+		bp_usage_error("too many operands (one FILE at most)");
+	if (c->have_mislocate && !c->is_static)
+		bp_usage_error("--mislocate applies to the static (calibration) "
+		               "stream: give --static too");
+	if (c->artifacts && c->is_static)
+		bp_usage_error("--artifacts and --static exclude each other");
+	if (have_weight && !(c->model == BP_STA_MIX && c->share == BP_STA_SHARED))
+		bp_usage_error("--weight needs --model mix --drivers shared");
+}
+
+/* What a table's columns are to stagen. */
+struct layout {
+	long fh[3], le[3], me[3];          /* femoral landmarks */
+	long mc[3], lc[3], mm[3], lm[3];   /* tibial landmarks (if needed) */
+	size_t nmov;                       /* markers moved */
+	size_t *tab;                       /* their index in the table */
+	long (*col)[3];                    /* their columns */
+	int side;
+};
+
+static int is_landmark(const char *name, char **lm, size_t nlm)
+{
+	size_t i;
+	for (i = 0; i < nlm; i++)
+		if (strcmp(lm[i], name) == 0)
+			return 1;
+	return 0;
+}
+
+static void need_point(struct bp_reader *r, const char *name, long idx[3],
+                       const char *why)
+{
+	if (bp_reader_find_point(r, name, idx) != BP_OK)
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+		            "landmark '%s' (%s.x, %s.y, %s.z) missing: %s", name,
+		            name, name, name, why);
+}
+
+static void layout_make(struct layout *L, const struct cmdline *c,
+                        struct bp_reader *r, const struct bp_sta_table *tab)
+{
+	const char *side = bp_meta_get(bp_reader_meta(r), "side");
+	char **lm = NULL;
+	size_t nlm, i;
+	int knee = c->model != BP_STA_HIP;
+
+	memset(L, 0, sizeof *L);
+	L->side = BP_RIGHT;
+	if (side && strcmp(side, "left") == 0)
+		L->side = BP_LEFT;
+	else if (side && strcmp(side, "right") != 0)
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+		            "'# side:' must be 'right' or 'left', not '%s'", side);
+	if (c->is_static && !c->have_mislocate)
+		return;
+	need_point(r, "FH", L->fh, "the femur pose needs FH, LE, ME");
+	need_point(r, "LE", L->le, "the femur pose needs FH, LE, ME");
+	need_point(r, "ME", L->me, "the femur pose needs FH, LE, ME");
+	if (c->is_static)
+		return;
+	if (knee) {
+		const char *why = "the knee driver needs MC, LC, MM, LM";
+		need_point(r, "MC", L->mc, why);
+		need_point(r, "LC", L->lc, why);
+		need_point(r, "MM", L->mm, why);
+		need_point(r, "LM", L->lm, why);
+	}
+	nlm = bp_words_split(bp_meta_get(bp_reader_meta(r), "landmarks"), &lm);
+	L->tab = malloc(tab->n * sizeof *L->tab);
+	L->col = malloc(tab->n * sizeof *L->col);
+	if (!L->tab || !L->col)
+		bp_fatal("out of memory");
+	for (i = 0; i < tab->n; i++) {
+		long idx[3];
+		const char *nm = tab->m[i].name;
+		if (bp_reader_find_point(r, nm, idx) != BP_OK)
+			continue;
+		if (is_landmark(nm, lm, nlm) || strcmp(nm, "FH") == 0 ||
+		    strcmp(nm, "LE") == 0 || strcmp(nm, "ME") == 0) {
+			bp_warn_at(bp_reader_name(r), bp_reader_line(r),
+			           "'%s' is a landmark: not displaced", nm);
+			continue;
+		}
+		L->tab[L->nmov] = i;
+		memcpy(L->col[L->nmov], idx, sizeof idx);
+		L->nmov++;
+	}
+	if (L->nmov == 0)
+		bp_warn_at(bp_reader_name(r), bp_reader_line(r),
+		           "no marker of the artifact table is in the stream: the "
+		           "table passes unchanged");
+	bp_words_free(lm, nlm);
+}
+
+static void layout_free(struct layout *L)
+{
+	free(L->tab);
+	free(L->col);
+}
+
+static void get3(double p[3], const double *v, const long idx[3])
+{
+	p[0] = v[idx[0]];
+	p[1] = v[idx[1]];
+	p[2] = v[idx[2]];
+}
+
+/*
+ * The femur pose and the drivers of the current row.  Returns 1 if the
+ * frame is usable (femur frame defined, the model's drivers finite).
+ */
+static int frame_drivers(const struct cmdline *c, const struct layout *L,
+                         const double *v, struct bp_pose *F, double *knee,
+                         double *hip)
+{
+	double fh[3], le[3], me[3];
+	get3(fh, v, L->fh);
+	get3(le, v, L->le);
+	get3(me, v, L->me);
+	*knee = *hip = 0;
+	if (!bp_vec_isfinite(fh) || !bp_vec_isfinite(le) ||
+	    !bp_vec_isfinite(me) ||
+	    bp_femur_frame(F, fh, le, me, L->side) != BP_OK)
+		return 0;
+	if (c->model != BP_STA_KNEE) {
+		*hip = bp_sta_hip_flexion(F);
+		if (!isfinite(*hip))
+			return 0;
+	}
+	if (c->model != BP_STA_HIP) {
+		double mc[3], lc[3], mm[3], lm[3];
+		struct bp_pose Tb;
+		struct bp_jcs j;
+		get3(mc, v, L->mc);
+		get3(lc, v, L->lc);
+		get3(mm, v, L->mm);
+		get3(lm, v, L->lm);
+		if (bp_tibia_frame(&Tb, mc, lc, mm, lm, L->side) != BP_OK ||
+		    bp_grood_suntay(&j, F, &Tb, L->side) != BP_OK ||
+		    !isfinite(j.flexion))
+			return 0;
+		*knee = j.flexion;
+	}
+	return 1;
+}
+
+/* Metadata of an output table. */
+static void out_meta(struct bp_meta *meta, const struct cmdline *c,
+                     struct bp_reader *r, const char *prov, long trial,
+                     const char *tabpath)
+{
+	bp_meta_init(meta);
+	bp_meta_copy(meta, bp_reader_meta(r));
+	if (c->trials || bp_meta_get(bp_reader_meta(r), "trial"))
+		bp_meta_setf(meta, "trial", "%ld", trial);
+	if (c->is_static) {
+		bp_meta_set(meta, "stagen.static", "no artifact (the upright "
+		            "reference posture)");
+		if (c->have_mislocate)
+			bp_meta_setf(meta, "stagen.mislocate", "%.17g deg (LE, ME "
+			             "about Y_f; positive: femoral frame rotated "
+			             "internally)", c->mislocate);
+	} else {
+		bp_meta_set(meta, "stagen.table", tabpath);
+		bp_meta_set(meta, "stagen.model", model_names[c->model]);
+		bp_meta_set(meta, "stagen.drivers", share_names[c->share]);
+		if (c->model == BP_STA_MIX && c->share == BP_STA_SHARED)
+			bp_meta_setf(meta, "stagen.weight", "%.17g", c->weight);
+		bp_meta_setf(meta, "stagen.scale", "%.17g", c->scale);
+		if (c->share == BP_STA_MARKER)
+			bp_meta_setf(meta, "stagen.seed", "%llu",
+			             (unsigned long long)c->seed);
+		bp_meta_set(meta, "stagen.sd-divisor", "n - 1");
+	}
+	if (c->artifacts)
+		bp_meta_set(meta, "stagen.artifacts", "displacement of each marker "
+		            "in the femoral anatomical frame (X anterior, Y "
+		            "proximal, Z right), mm; knee, hip: the drivers, deg");
+	bp_meta_add(meta, "provenance", prov);
+}
+
+/* A static table: markers unchanged, LE and ME mislocated if asked. */
+static void static_table(const struct cmdline *c, struct bp_reader *r,
+                         struct bp_writer *w, const char *prov, long trial,
+                         const struct layout *L)
+{
+	struct bp_meta meta;
+	size_t i, nc = bp_reader_ncols(r);
+	const char **names = malloc(nc * sizeof *names);
+	unsigned long bad = 0;
+	if (!names)
+		bp_fatal("out of memory");
+	for (i = 0; i < nc; i++)
+		names[i] = bp_reader_colname(r, i);
+	out_meta(&meta, c, r, prov, trial, NULL);
+	bp_writer_begin(w, bp_reader_kind(r), &meta, nc, names);
+	while (bp_reader_row_or_die(r)) {
+		double *v = bp_reader_values(r);
+		if (c->have_mislocate && c->mislocate != 0) {
+			double fh[3], le[3], me[3];
+			get3(fh, v, L->fh);
+			get3(le, v, L->le);
+			get3(me, v, L->me);
+			if (bp_sta_mislocate(le, me, fh, c->mislocate, L->side) ==
+			    BP_OK) {
+				for (i = 0; i < 3; i++) {
+					v[L->le[i]] = le[i];
+					v[L->me[i]] = me[i];
+				}
+			} else {
+				for (i = 0; i < 3; i++)
+					v[L->le[i]] = v[L->me[i]] = NAN;
+				if (++bad <= MAX_FRAME_WARNINGS)
+					bp_warn_at(bp_reader_name(r), bp_reader_line(r),
+					           "cannot mislocate: FH, LE, ME "
+					           "undefined or degenerate (LE, ME "
+					           "written NaN)");
+			}
+		}
+		bp_writer_row(w, v, nc);
+	}
+	bp_writer_end(w);
+	bp_meta_free(&meta);
+	free(names);
+}
+
+/* One table with artifacts: pass 1 (drivers' statistics), rewind, pass 2. */
+static void artifact_table(const struct cmdline *c, struct bp_reader *r,
+                           struct bp_writer *w, struct bp_rng *rng,
+                           const char *prov, long trial, const struct layout *L,
+                           const struct bp_sta_table *tab, const char *tabpath)
+{
+	struct bp_meta meta;
+	struct bp_sta_stats st;
+	struct bp_sta_wave *wave;
+	size_t i, j, nc = bp_reader_ncols(r), nout;
+	const char **names;
+	char **owned = NULL;
+	unsigned long bad = 0;
+	double mirror = L->side == tab->side ? 1 : -1;
+	long tcol = bp_reader_find(r, "time"), fcol = bp_reader_find(r, "frame");
+
+	/* Pass 1: the drivers' statistics over the usable frames. */
+	bp_sta_stats_init(&st);
+	while (bp_reader_row_or_die(r)) {
+		struct bp_pose F;
+		double k, h;
+		if (frame_drivers(c, L, bp_reader_values(r), &F, &k, &h))
+			bp_sta_stats_add(&st, k, h);
+	}
+	if (bp_reader_rewind_table(r) != BP_OK)
+		bp_reader_die(r);
+
+	/* The waveforms: every table marker draws its weights, present or
+	 * not, so that a marker's artifact does not depend on the others. */
+	bp_rng_reseed(rng, bp_seed_derive(c->seed, "stagen", (uint64_t)trial));
+	wave = malloc((tab->n * 3 + 1) * sizeof *wave);
+	if (!wave)
+		bp_fatal("out of memory");
+	for (i = 0; i < tab->n * 3; i++) {
+		double wk, wh;
+		bp_sta_weights(&wk, &wh, c->model, c->share, c->weight, rng);
+		if (bp_sta_wave_make(&wave[i], &st, wk, wh) != BP_OK &&
+		    L->nmov > 0)
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+			            "the %s driver does not vary over the %lu usable "
+			            "frames of the table: no waveform of unit SD (a "
+			            "static trial? use --static)",
+			            c->model == BP_STA_MIX ? "mixed" :
+			            model_names[c->model], st.n);
+	}
+
+	/* Output columns. */
+	if (c->artifacts) {
+		nout = 4 + 3 * L->nmov;
+		names = malloc(nout * sizeof *names);
+		owned = malloc(3 * L->nmov * sizeof *owned + 1);
+		if (!names || !owned)
+			bp_fatal("out of memory");
+		names[0] = "frame";
+		names[1] = "time";
+		names[2] = "knee";
+		names[3] = "hip";
+		for (i = 0; i < L->nmov; i++)
+			for (j = 0; j < 3; j++) {
+				const char *nm = tab->m[L->tab[i]].name;
+				size_t n = strlen(nm) + 3;
+				owned[3 * i + j] = malloc(n);
+				if (!owned[3 * i + j])
+					bp_fatal("out of memory");
+				snprintf(owned[3 * i + j], n, "%s.%c", nm, "xyz"[j]);
+				names[4 + 3 * i + j] = owned[3 * i + j];
+			}
+	} else {
+		nout = nc;
+		names = malloc(nc * sizeof *names);
+		if (!names)
+			bp_fatal("out of memory");
+		for (i = 0; i < nc; i++)
+			names[i] = bp_reader_colname(r, i);
+	}
+	out_meta(&meta, c, r, prov, trial, tabpath);
+	bp_writer_begin(w, c->artifacts ? "artifacts" : bp_reader_kind(r), &meta,
+	                nout, names);
+
+	/* Pass 2. */
+	while (bp_reader_row_or_die(r)) {
+		double *v = bp_reader_values(r);
+		struct bp_pose F;
+		double k, h;
+		int okf = frame_drivers(c, L, v, &F, &k, &h);
+		if (!okf && L->nmov > 0 && ++bad <= MAX_FRAME_WARNINGS)
+			bp_warn_at(bp_reader_name(r), bp_reader_line(r),
+			           "femur pose or driver undefined (landmarks "
+			           "missing or degenerate): thigh markers written "
+			           "NaN");
+		if (c->artifacts) {
+			bp_writer_num(w, fcol >= 0 ? v[fcol] : NAN);
+			bp_writer_num(w, tcol >= 0 ? v[tcol] : NAN);
+			bp_writer_num(w, okf && c->model != BP_STA_HIP ? k : NAN);
+			bp_writer_num(w, okf && c->model != BP_STA_KNEE ? h : NAN);
+		}
+		for (i = 0; i < L->nmov; i++) {
+			const struct bp_sta_marker *m = &tab->m[L->tab[i]];
+			double a[3], d[3];
+			for (j = 0; j < 3; j++) {
+				double z = bp_sta_wave_eval(&wave[3 * L->tab[i] + j],
+				                            k, h);
+				a[j] = c->scale * (m->mean[j] + m->sd[j] * z);
+			}
+			a[2] *= mirror;
+			if (!okf)
+				a[0] = a[1] = a[2] = NAN;
+			if (c->artifacts) {
+				for (j = 0; j < 3; j++)
+					bp_writer_num(w, a[j]);
+				continue;
+			}
+			bp_mat_vec(d, F.R, a);
+			for (j = 0; j < 3; j++)
+				v[L->col[i][j]] = okf ? v[L->col[i][j]] + d[j] : NAN;
+		}
+		if (c->artifacts)
+			bp_writer_endrow(w);
+		else
+			bp_writer_row(w, v, nc);
+	}
+	if (bad > MAX_FRAME_WARNINGS)
+		bp_warn_at(bp_reader_name(r), bp_reader_line(r),
+		           "%lu frames in all without a femur pose or driver", bad);
+	bp_writer_end(w);
+	bp_meta_free(&meta);
+	if (owned)
+		for (i = 0; i < 3 * L->nmov; i++)
+			free(owned[i]);
+	free(owned);
+	free(names);
+	free(wave);
+}
+
+static long table_trial(const struct cmdline *c, struct bp_reader *r)
+{
+	const char *t = bp_meta_get(bp_reader_meta(r), "trial");
+	long trial = c->first_trial + (long)bp_reader_table_index(r);
+	if (t) {
+		char *end;
+		trial = strtol(t, &end, 10);
+		if (*end || end == t || trial < 0)
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+			            "malformed '# trial:' value '%s'", t);
+	}
+	return trial;
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	struct bp_reader *r;
+	struct bp_writer *w;
+	struct bp_rng *rng;
+	struct bp_sta_table tab = {0, NULL, BP_RIGHT};
+	char *prov, *tabpath = NULL;
+	int st;
+
+	bp_cli_init(argv[0]);
+	parse_args(&c, argc, argv);
+	prov = bp_cli_provenance(argc, argv);
+	if (!c.is_static) {
+		char err[512];
+		long line;
+		tabpath = c.table ? strdup(c.table) : bp_sta_default_table_path();
+		if (!tabpath)
+			bp_fatal("out of memory");
+		if (bp_sta_table_load(&tab, tabpath, err, sizeof err, &line) !=
+		    BP_OK) {
+			if (line > 0)
+				bp_fatal_at(tabpath, line, "%s", err);
+			bp_fatal("%s: %s", tabpath, err);
+		}
+		if (c.share == BP_STA_MARKER && !c.have_seed) {
+			c.seed = bp_seed_auto();
+			if (!bp_quiet())
+				fprintf(stderr, "%s: no --seed given: using --seed "
+				        "%llu\n", bp_progname(),
+				        (unsigned long long)c.seed);
+		}
+	}
+	r = bp_reader_open_or_die(c.input, c.is_static && !c.trials
+	                                       ? 0 : BP_READ_REWINDABLE);
+	w = bp_writer_open_or_die(c.output);
+	rng = bp_rng_new(1);
+	if (!rng)
+		bp_fatal("out of memory");
+
+	bp_reader_next_table_or_die(r);
+	do {
+		struct layout L;
+		long k, ntab = c.trials ? c.trials : 1;
+		bp_reader_expect_kind(r, "markers");
+		layout_make(&L, &c, r, &tab);
+		for (k = 0; k < ntab; k++) {
+			long trial = c.trials ? c.first_trial + k : table_trial(&c, r);
+			if (k && bp_reader_rewind_table(r) != BP_OK)
+				bp_reader_die(r);
+			if (c.is_static)
+				static_table(&c, r, w, prov, trial, &L);
+			else
+				artifact_table(&c, r, w, rng, prov, trial, &L, &tab,
+				               tabpath);
+		}
+		layout_free(&L);
+		st = bp_reader_next_table(r);
+		if (st == BP_OK && c.trials)
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+			            "--trials needs an input of a single table");
+	} while (st == BP_OK);
+	if (st != BP_EOF)
+		bp_reader_die(r);
+
+	bp_rng_free(rng);
+	bp_reader_close(r);
+	bp_sta_table_free(&tab);
+	free(tabpath);
+	free(prov);
+	return bp_writer_close(w) == BP_OK ? BP_EXIT_OK : BP_EXIT_FAILURE;
+}
