@@ -326,8 +326,7 @@ static void out_meta(struct bp_meta *meta, const struct cmdline *c,
 {
 	bp_meta_init(meta);
 	bp_meta_copy(meta, bp_reader_meta(r));
-	if (c->trials || bp_meta_get(bp_reader_meta(r), "trial"))
-		bp_meta_setf(meta, "trial", "%ld", trial);
+	bp_meta_setf(meta, "trial", "%ld", trial);
 	if (c->is_static) {
 		bp_meta_set(meta, "stagen.static", "no artifact (the upright "
 		            "reference posture)");

@@ -1,0 +1,203 @@
+#!/bin/bash
+# stagen end to end on a synthetic gait cycle (tools/synth-markers: a rigid
+# femur, a hinged tibia, normative knee and hip curves): the artifact of
+# every marker, expressed in the true femoral frame, has the table's mean
+# and SD; landmarks, shank and other points untouched; static and
+# mislocation; seeds, trials, options and bad input.
+. "$(dirname "$0")/lib.sh"
+TABLE=$BP_SRC/data/stagen-table2.tsv
+"$BP_SRC/tools/synth-markers" > in.tsv
+"$BP_SRC/tools/synth-markers" --static > static.tsv
+
+# femstats IN OUT TABLE K: per table marker and axis, the mean and SD
+# (n - 1) of R_f^T (p_out - p_in), R_f from IN's FH, LE, ME; prints the
+# largest |mean - K m| and |SD - K s| and the number of coordinates checked.
+femstats() {
+	awk -F '\t' -v K="$4" '
+	FNR == 1 { file++ }
+	/^#/ { next }
+	file == 1 { if (!h1) { h1 = 1; next } nt++; tm[nt] = $1
+		for (j = 0; j < 3; j++) { M[$1, j] = $(2 + 2 * j); S[$1, j] = $(3 + 2 * j) }
+		next }
+	file == 2 { if (!h2) { h2 = 1; for (i = 1; i <= NF; i++) c[$i] = i; next }
+		nr++; for (i = 1; i <= NF; i++) IN[nr, i] = $i; next }
+	file == 3 { if (!h3) { h3 = 1; next } r++
+		for (k = 1; k <= 3; k++) { a = substr("xyz", k, 1)
+			fh[k] = IN[r, c["FH." a]]; le[k] = IN[r, c["LE." a]]; me[k] = IN[r, c["ME." a]]
+			o[k] = (le[k] + me[k]) / 2; y[k] = fh[k] - o[k]; zz[k] = le[k] - me[k] }
+		n = sqrt(y[1]^2 + y[2]^2 + y[3]^2); for (k = 1; k <= 3; k++) y[k] /= n
+		p = zz[1]*y[1] + zz[2]*y[2] + zz[3]*y[3]
+		for (k = 1; k <= 3; k++) zz[k] -= p * y[k]
+		n = sqrt(zz[1]^2 + zz[2]^2 + zz[3]^2); for (k = 1; k <= 3; k++) zz[k] /= n
+		x[1] = y[2]*zz[3] - y[3]*zz[2]; x[2] = y[3]*zz[1] - y[1]*zz[3]; x[3] = y[1]*zz[2] - y[2]*zz[1]
+		for (t = 1; t <= nt; t++) { m = tm[t]; if (!((m ".x") in c)) continue
+			for (k = 1; k <= 3; k++) { a = substr("xyz", k, 1)
+				d[k] = $(c[m "." a]) - IN[r, c[m "." a]] }
+			v[0] = d[1]*x[1] + d[2]*x[2] + d[3]*x[3]
+			v[1] = d[1]*y[1] + d[2]*y[2] + d[3]*y[3]
+			v[2] = d[1]*zz[1] + d[2]*zz[2] + d[3]*zz[3]
+			for (j = 0; j < 3; j++) { s1[m, j] += v[j]; s2[m, j] += v[j] * v[j] } }
+	}
+	END { em = es = 0; nc = 0
+		for (t = 1; t <= nt; t++) { m = tm[t]; if (!((m ".x") in c)) continue
+			for (j = 0; j < 3; j++) { mu = s1[m, j] / r
+				sd = sqrt((s2[m, j] - r * mu * mu) / (r - 1))
+				e = mu - K * M[m, j]; if (e < 0) e = -e; if (e > em) em = e
+				e = sd - K * S[m, j]; if (e < 0) e = -e; if (e > es) es = e; nc++ } }
+		printf "%.3g %.3g %d\n", em, es, nc }' "$3" "$1" "$2"
+}
+
+# unchanged_except IN OUT GLOB: every column of OUT not matching GLOB (and
+# every data field) is the same text as in IN.
+unchanged_except() {
+	paste <(grep -v '^#' "$1") <(grep -v '^#' "$2") | awk -F '\t' -v pat="$3" '
+	NR == 1 { n = NF / 2; for (i = 1; i <= n; i++) keep[i] = ($i !~ pat); next }
+	{ for (i = 1; i <= n; i++) if (keep[i] && $i != $(i + n)) { print "row " NR " col " i; exit 1 } }'
+}
+
+# The twelve markers, every model and driver kind, two scales.
+for model in knee hip mix; do
+	for drv in shared marker; do
+		for K in 1 2.5; do
+			stagen -q -S 7 --model $model --drivers $drv --scale $K in.tsv > out.tsv
+			set -- $(femstats in.tsv out.tsv "$TABLE" $K)
+			assert_eq "$3" 36 "$model/$drv: twelve markers, three axes"
+			assert_close "$1" 0 0.05 "$model/$drv/K=$K: max |mean - table|"
+			assert_close "$2" 0 0.05 "$model/$drv/K=$K: max |SD - table|"
+			# They agree far better than 0.05 mm: only rounding.
+			assert_close "$1" 0 1e-6 "$model/$drv/K=$K: mean, exact"
+			assert_close "$2" 0 1e-6 "$model/$drv/K=$K: SD, exact"
+			unchanged_except in.tsv out.tsv '^(ATH|LTH|PTH)[1-4][.]' ||
+				fail "$model/$drv: landmarks, shank or time changed"; ok
+		done
+	done
+done
+echo "default table, knee/shared: $(femstats in.tsv out.tsv "$TABLE" 2.5)" >&2
+
+# The default table is found without --table; the same as the explicit one.
+stagen in.tsv | grep -v '^# provenance' > d1.tsv
+stagen --table "$TABLE" in.tsv | grep -v '^# provenance' > d2.tsv
+cmp -s d1.tsv d2.tsv || fail "default table differs from data/stagen-table2.tsv"; ok
+BONEPOSE_DATADIR=$BP_SRC/data stagen in.tsv | grep -v '^# provenance' > d3.tsv
+cmp -s d1.tsv d3.tsv || fail "BONEPOSE_DATADIR"; ok
+
+# --artifacts writes the same displacements as the femoral-frame ones.
+stagen -S 3 -d marker -m mix -a in.tsv > art.tsv
+stagen -S 3 -d marker -m mix in.tsv > mov.tsv
+grep -q '^# bonepose artifacts 1$' art.tsv || fail "artifacts kind"; ok
+assert_eq "$(col art.tsv knee | head -n 1)" "5.6" "knee driver = G&S flexion (frame 0)"
+assert_eq "$(col art.tsv knee | sed -n 71p)" "58.2" "knee driver at 70 % (frame 70)"
+m=$(col art.tsv ATH1.x | awk '{ s += $1; n++ } END { printf "%.6f", s / n }')
+assert_close "$m" -1.7 1e-6 "artifacts output: ATH1.x mean"
+
+# Shared drivers: every coordinate the same standardised waveform; marker
+# drivers: different ones (a deforming cluster).
+zcorr() { # correlation of two columns of an artifacts stream
+	paste <(col "$1" "$2") <(col "$1" "$3") | awk '{ n++; a += $1; b += $2;
+		aa += $1 * $1; bb += $2 * $2; ab += $1 * $2 } END {
+		print (ab - a * b / n) / sqrt((aa - a * a / n) * (bb - b * b / n)) }'
+}
+stagen -a in.tsv > sh.tsv
+assert_close "$(zcorr sh.tsv ATH1.x PTH4.z)" 1 1e-9 "shared: same waveform"
+assert_close "$(zcorr sh.tsv ATH1.x knee)" 1 1e-9 "shared knee: waveform = knee flexion"
+stagen -a -m hip in.tsv > shh.tsv
+assert_close "$(zcorr shh.tsv LTH2.y hip)" 1 1e-9 "shared hip: waveform = hip flexion"
+r=$(zcorr art.tsv ATH1.x PTH4.z)
+awk -v r="$r" 'BEGIN { exit !(r < 0.99 && r > -0.99) }' || fail "marker drivers: waveforms differ ($r)"; ok
+# Hip driver: the femur's sagittal angle; synth-markers swings it by the
+# normative hip flexion about lab Z (plus fixed 3 and 5 deg tilts).
+h0=$(col shh.tsv hip | head -n 1)
+assert_close "$h0" 35.8 0.5 "hip driver at frame 0"
+
+# Reproducible: same seed same bytes (also in another locale); other seed
+# other bytes; shared drivers need no seed.
+stagen -S 11 -d marker -m mix in.tsv > a.tsv
+LC_ALL=de_DE.UTF-8 stagen -S 11 -d marker -m mix in.tsv > b.tsv
+cmp -s a.tsv b.tsv || fail "same seed, different bytes"; ok
+stagen -S 12 -d marker -m mix in.tsv > c.tsv
+cmp -s a.tsv c.tsv && fail "another seed, same bytes"; ok
+grep -q '^# stagen.seed: 11$' a.tsv || fail "seed recorded"; ok
+stagen in.tsv 2> e.txt > /dev/null
+[ ! -s e.txt ] || fail "shared drivers: no seed note expected ($(cat e.txt))"; ok
+
+# Trials: --trials N, derived seeds; a multi-table stream is processed
+# table by table, trial k the same as computed alone.
+stagen -S 5 -d marker -n 3 in.tsv > t3.tsv
+assert_eq "$(grep -c '^# bonepose markers 1' t3.tsv)" 3 "three tables"
+assert_eq "$(grep '^# trial:' t3.tsv | tr '\n' ' ')" "# trial: 0 # trial: 1 # trial: 2 " "trial numbers"
+stagen -S 5 -d marker --first-trial 2 in.tsv | grep -v '^# provenance' > alone.tsv
+awk '/^# bonepose/ { t++ } t == 3' t3.tsv | grep -v '^# provenance' > third.tsv
+cmp -s alone.tsv third.tsv || fail "trial 2 differs when computed alone"; ok
+addnoise -S 1 -n 2 --sd 0 in.tsv > two.tsv
+stagen -S 5 -d marker two.tsv > two-out.tsv
+assert_eq "$(grep -c '^# end 101$' two-out.tsv)" 2 "multi-table input"
+awk '/^# bonepose/ { t++ } t == 2' two-out.tsv | grep -v '^# provenance' | grep -v '^# addnoise' > t2.tsv
+stagen -S 5 -d marker --first-trial 1 in.tsv | grep -v '^# provenance' | grep -v '^# trial' > t2b.tsv
+diff <(grep -v '^# trial' t2.tsv) t2b.tsv > /dev/null || fail "trial 1 from '# trial:' metadata"; ok
+
+# Static: no artifact, the stream passes unchanged.
+stagen --static static.tsv > st.tsv
+unchanged_except static.tsv st.tsv '^$' || fail "static changed"; ok
+grep -q '^# stagen.static:' st.tsv || fail "static metadata"; ok
+# A static (one-frame) stream without --static is refused with a hint.
+expect_err 1 "stagen: static.tsv:" stagen static.tsv
+grep -q 'use --static' "$T/.err" || fail "static hint"; ok
+
+# Mislocation: LE and ME rotated about Y_f by DEG, FH, O_f and the
+# epicondylar distance kept; Z_f turned by DEG towards anterior (+X_f) =
+# the femoral frame rotated internally (right leg).
+stagen --static --mislocate 5 static.tsv > ml.tsv
+unchanged_except static.tsv ml.tsv '^(LE|ME)[.]' || fail "mislocate moves only LE, ME"; ok
+read -r ang dist dmid < <(paste <(grep -v '^#' static.tsv) <(grep -v '^#' ml.tsv) | awk -F '\t' '
+	NR == 1 { n = NF / 2; for (i = 1; i <= n; i++) c[$i] = i; next }
+	{ for (k = 0; k < 3; k++) { le0[k] = $(c["LE.x"] + k); me0[k] = $(c["ME.x"] + k)
+		le1[k] = $(n + c["LE.x"] + k); me1[k] = $(n + c["ME.x"] + k) } }
+	END { # synth-markers static: femur frame = Rx(3) Ry(5) of the lab axes
+		d = atan2(0, -1) / 180
+		# Z_f and X_f of the true frame (columns 3 and 1 of Rx(3 deg) Ry(5 deg))
+		zf[0] = sin(5*d); zf[1] = -sin(3*d)*cos(5*d); zf[2] = cos(3*d)*cos(5*d)
+		xf[0] = cos(5*d); xf[1] = sin(3*d)*sin(5*d); xf[2] = -cos(3*d)*sin(5*d)
+		for (k = 0; k < 3; k++) { a[k] = le1[k] - me1[k]; b[k] = le0[k] - me0[k] }
+		ax = a[0]*xf[0] + a[1]*xf[1] + a[2]*xf[2]; az = a[0]*zf[0] + a[1]*zf[1] + a[2]*zf[2]
+		printf "%.9f %.9f %.9f\n", atan2(ax, az) / d,
+			sqrt(a[0]^2+a[1]^2+a[2]^2) - sqrt(b[0]^2+b[1]^2+b[2]^2),
+			sqrt((le1[0]+me1[0]-le0[0]-me0[0])^2 + (le1[1]+me1[1]-le0[1]-me0[1])^2 + (le1[2]+me1[2]-le0[2]-me0[2])^2) }')
+assert_close "$ang" 5 1e-6 "mislocate +5: Z_f turned 5 deg towards X_f"
+assert_close "$dist" 0 1e-6 "mislocate keeps |LE - ME|"
+assert_close "$dmid" 0 1e-6 "mislocate keeps O_f"
+stagen --static --mislocate -5 static.tsv > mlm.tsv
+read -r ang < <(paste <(grep -v '^#' static.tsv) <(grep -v '^#' mlm.tsv) | awk -F '\t' '
+	NR == 1 { n = NF / 2; for (i = 1; i <= n; i++) c[$i] = i; next }
+	{ d = atan2(0, -1) / 180
+	  ax = ($(n+c["LE.x"]) - $(n+c["ME.x"])) * cos(5*d) - ($(n+c["LE.z"]) - $(n+c["ME.z"])) * cos(3*d) * sin(5*d) + ($(n+c["LE.y"]) - $(n+c["ME.y"])) * sin(3*d)*sin(5*d)
+	  az = ($(n+c["LE.x"]) - $(n+c["ME.x"])) * sin(5*d) + ($(n+c["LE.z"]) - $(n+c["ME.z"])) * cos(3*d) * cos(5*d) - ($(n+c["LE.y"]) - $(n+c["ME.y"])) * sin(3*d)*cos(5*d)
+	  printf "%.9f\n", atan2(ax, az) / d }')
+assert_close "$ang" -5 1e-6 "mislocate -5"
+
+# Bad options and input.
+expect_err 2 "stagen: --mislocate applies to the static" stagen --mislocate 5 in.tsv
+expect_err 2 "stagen: invalid --model 'elbow'" stagen --model elbow in.tsv
+expect_err 2 "stagen: invalid --drivers 'x'" stagen --drivers x in.tsv
+expect_err 2 "stagen: invalid number 'x' for --scale" stagen --scale x in.tsv
+expect_err 2 "stagen: --weight needs" stagen --weight 0.3 in.tsv
+expect_err 1 "stagen: nosuch.tsv:" stagen --table nosuch.tsv in.tsv
+printf '# bonepose artifacts-table 1\nmarker\tx.mean\tx.sd\ty.mean\ty.sd\tz.mean\tz.sd\nATH1\t1\t-2\t0\t0\t0\t0\n# end 1\n' > badtab.tsv
+expect_err 1 "stagen: badtab.tsv:3: marker 'ATH1'" stagen --table badtab.tsv in.tsv
+printf '# bonepose artifacts-table 1\nmarker\tx.mean\tx.sd\ty.mean\ty.sd\n# end 0\n' > badtab2.tsv
+expect_err 1 "stagen: badtab2.tsv:2: required column 'z.mean' missing" stagen --table badtab2.tsv in.tsv
+cut -f 1-38 in.tsv > notib.tsv
+expect_err 1 "stagen: notib.tsv:" stagen notib.tsv
+grep -q "landmark 'LE'\|landmark 'FH'\|landmark 'MC'" "$T/.err" || fail "missing landmark named ($(cat "$T/.err"))"; ok
+printf '# bonepose kinematics 1\nframe\n0\n# end 1\n' > kin.tsv
+expect_err 1 "stagen: kin.tsv:1: expected a 'markers' stream" stagen kin.tsv
+expect_err 1 "stagen: write error" stagen -o /dev/full in.tsv
+# A frame without the femoral landmarks: thigh markers NaN, warning, goes on.
+awk -F '\t' -v OFS='\t' '/^#/ { print; next } !h { h = 1; for (i = 1; i <= NF; i++) if ($i == "FH.x") c = i; print; next }
+	{ if ($1 == 50) $c = "NaN"; print }' in.tsv > hole.tsv
+stagen hole.tsv > hole-out.tsv 2> hole.err
+grep -q 'stagen: hole.tsv:56: warning: femur pose' hole.err || fail "located warning ($(cat hole.err))"; ok
+assert_eq "$(col hole-out.tsv ATH1.x | sed -n 51p)" NaN "unsolvable frame: NaN"
+assert_eq "$(col hole-out.tsv MC.x | sed -n 51p)" "$(col in.tsv MC.x | sed -n 51p)" "shank kept there"
+stagen --help | grep -q '^Usage: stagen' || fail "--help"; ok
+stagen --version | grep -q '^stagen (bonepose) ' || fail "--version"; ok
+done_ok
