@@ -1,0 +1,309 @@
+/*
+ * check_sta.c - unit tests of the soft tissue artifact module (sta.h):
+ * table loading (the shipped Table 2 and malformed files), the exactness
+ * of the unit-SD waveforms, the weights, the hip driver, and the landmark
+ * mislocation with its effect on the Grood & Suntay angles (closed forms of
+ * a hinge knee seen through a femoral frame turned about its long axis).
+ */
+#include "bonepose/bonepose.h"
+#include "bonepose/sta.h"
+
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define PI 3.14159265358979323846
+#define D (PI / 180)
+
+static const char *tmpwrite(const char *text)
+{
+	static char path[64];
+	FILE *f;
+	int fd;
+	snprintf(path, sizeof path, "/tmp/check_sta_XXXXXX");
+	fd = mkstemp(path);
+	ck_assert_int_ge(fd, 0);
+	f = fdopen(fd, "wb");
+	ck_assert_ptr_nonnull(f);
+	fputs(text, f);
+	fclose(f);
+	return path;
+}
+
+START_TEST(test_table2)
+{
+	struct bp_sta_table t;
+	char err[256], path[1024];
+	long line;
+	const char *src = getenv("BP_SRC");
+	long i;
+	snprintf(path, sizeof path, "%s/data/stagen-table2.tsv", src ? src : ".");
+	ck_assert_int_eq(bp_sta_table_load(&t, path, err, sizeof err, &line), BP_OK);
+	ck_assert_uint_eq(t.n, 12);
+	ck_assert_int_eq(t.side, BP_RIGHT);
+	i = bp_sta_table_find(&t, "ATH2");
+	ck_assert_int_eq(i, 1);
+	ck_assert_double_eq(t.m[i].mean[0], -7.7);
+	ck_assert_double_eq(t.m[i].sd[0], 7.3);    /* the doubtful "(73)" */
+	i = bp_sta_table_find(&t, "LTH3");
+	ck_assert_double_eq(t.m[i].mean[1], 4.0);  /* the lost mean */
+	ck_assert_double_eq(t.m[i].sd[1], 1.2);
+	i = bp_sta_table_find(&t, "PTH4");
+	ck_assert_double_eq(t.m[i].mean[2], -2.7);
+	ck_assert_double_eq(t.m[i].sd[2], 2.5);
+	ck_assert_int_eq(bp_sta_table_find(&t, "FH"), -1);
+	bp_sta_table_free(&t);
+}
+END_TEST
+
+START_TEST(test_table_bad)
+{
+	struct bp_sta_table t;
+	char err[256];
+	long line;
+	const char *hdr = "# bonepose artifacts-table 1\n"
+	                  "marker\tx.mean\tx.sd\ty.mean\ty.sd\tz.mean\tz.sd\n";
+	char buf[512];
+	snprintf(buf, sizeof buf, "%sA\t1\t1\t1\t1\t1\t1\nA\t1\t1\t1\t1\t1\t1\n"
+	         "# end 2\n", hdr);
+	ck_assert_int_eq(bp_sta_table_load(&t, tmpwrite(buf), err, sizeof err,
+	                                   &line), BP_EPARSE);
+	ck_assert_int_eq(line, 4);
+	ck_assert_ptr_nonnull(strstr(err, "twice"));
+	snprintf(buf, sizeof buf, "%sA\t1\tNaN\t1\t1\t1\t1\n# end 1\n", hdr);
+	ck_assert_int_eq(bp_sta_table_load(&t, tmpwrite(buf), err, sizeof err,
+	                                   &line), BP_EPARSE);
+	ck_assert_int_eq(line, 3);
+	snprintf(buf, sizeof buf, "%s# end 0\n", hdr);
+	ck_assert_int_eq(bp_sta_table_load(&t, tmpwrite(buf), err, sizeof err,
+	                                   &line), BP_EPARSE);
+	ck_assert_ptr_nonnull(strstr(err, "no marker"));
+	ck_assert_int_eq(bp_sta_table_load(&t, tmpwrite("# bonepose markers 1\n"
+	                 "frame\n# end 0\n"), err, sizeof err, &line), BP_EPARSE);
+	ck_assert_ptr_nonnull(strstr(err, "artifacts-table"));
+	snprintf(buf, sizeof buf, "# bonepose artifacts-table 1\n# side: left\n"
+	         "marker\tx.mean\tx.sd\ty.mean\ty.sd\tz.mean\tz.sd\n"
+	         "A\t1\t2\t3\t4\t5\t6\n# end 1\n");
+	ck_assert_int_eq(bp_sta_table_load(&t, tmpwrite(buf), err, sizeof err,
+	                                   &line), BP_OK);
+	ck_assert_int_eq(t.side, BP_LEFT);
+	ck_assert_double_eq(t.m[0].sd[2], 6);
+	bp_sta_table_free(&t);
+	ck_assert_int_ne(bp_sta_table_load(&t, "/nonexistent/x.tsv", err,
+	                                   sizeof err, &line), BP_OK);
+}
+END_TEST
+
+/* Mean and SD (n - 1) of m + s z over a set of correlated drivers. */
+START_TEST(test_wave_exact)
+{
+	struct bp_sta_stats st;
+	struct bp_sta_wave w;
+	struct bp_rng *rng = bp_rng_new(3);
+	double k[200], h[200];
+	int i, c;
+	bp_sta_stats_init(&st);
+	for (i = 0; i < 200; i++) {
+		double t = i / 200.0;
+		k[i] = 30 - 25 * cos(2 * PI * t) + 5 * sin(6 * PI * t);
+		h[i] = 10 + 25 * cos(2 * PI * t + 0.8);  /* correlated with k */
+		bp_sta_stats_add(&st, k[i], h[i]);
+	}
+	for (c = 0; c < 50; c++) {
+		double wk, wh, s1 = 0, s2 = 0, mu, sd;
+		bp_sta_weights(&wk, &wh, BP_STA_MIX, BP_STA_MARKER, 0.5, rng);
+		ck_assert_double_eq_tol(wk * wk + wh * wh, 1, 1e-12);
+		ck_assert_int_eq(bp_sta_wave_make(&w, &st, wk, wh), BP_OK);
+		for (i = 0; i < 200; i++) {
+			double a = -3.7 + 2.2 * bp_sta_wave_eval(&w, k[i], h[i]);
+			s1 += a;
+		}
+		mu = s1 / 200;
+		for (i = 0; i < 200; i++) {
+			double a = -3.7 + 2.2 * bp_sta_wave_eval(&w, k[i], h[i]);
+			s2 += (a - mu) * (a - mu);
+		}
+		sd = sqrt(s2 / 199);
+		ck_assert_double_eq_tol(mu, -3.7, 1e-12);
+		ck_assert_double_eq_tol(sd, 2.2, 1e-12);
+	}
+	/* Knee only: z is the standardised knee flexion (hip ignored, even
+	 * NaN). */
+	ck_assert_int_eq(bp_sta_wave_make(&w, &st, 1, 0), BP_OK);
+	ck_assert_double_eq_tol(bp_sta_wave_eval(&w, st.mk, NAN), 0, 1e-15);
+	/* A constant driver has no unit-SD waveform. */
+	bp_sta_stats_init(&st);
+	for (i = 0; i < 10; i++)
+		bp_sta_stats_add(&st, 12, i);
+	ck_assert_int_eq(bp_sta_wave_make(&w, &st, 1, 0), BP_EDEGEN);
+	ck_assert_int_eq(bp_sta_wave_make(&w, &st, 0, 1), BP_OK);
+	/* Perfectly anticorrelated drivers cancel with equal weights. */
+	bp_sta_stats_init(&st);
+	for (i = 0; i < 10; i++)
+		bp_sta_stats_add(&st, i, -2.0 * i);
+	ck_assert_int_eq(bp_sta_wave_make(&w, &st, 1, 1), BP_EDEGEN);
+	bp_sta_stats_init(&st);
+	bp_sta_stats_add(&st, 1, 1);
+	ck_assert_int_eq(bp_sta_wave_make(&w, &st, 1, 0), BP_EDEGEN);
+	bp_rng_free(rng);
+}
+END_TEST
+
+START_TEST(test_weights)
+{
+	struct bp_rng *rng = bp_rng_new(5);
+	double wk, wh;
+	int i, pos = 0;
+	bp_sta_weights(&wk, &wh, BP_STA_KNEE, BP_STA_SHARED, 0.5, rng);
+	ck_assert(wk == 1 && wh == 0);
+	bp_sta_weights(&wk, &wh, BP_STA_HIP, BP_STA_SHARED, 0.5, rng);
+	ck_assert(wk == 0 && wh == 1);
+	bp_sta_weights(&wk, &wh, BP_STA_MIX, BP_STA_SHARED, 0.3, rng);
+	ck_assert(wk == 0.3 && wh == 0.7);
+	for (i = 0; i < 1000; i++) {
+		bp_sta_weights(&wk, &wh, BP_STA_KNEE, BP_STA_MARKER, 0.5, rng);
+		ck_assert(fabs(wk) == 1 && wh == 0);
+		pos += wk > 0;
+	}
+	ck_assert_int_gt(pos, 430);
+	ck_assert_int_lt(pos, 570);
+	bp_rng_free(rng);
+}
+END_TEST
+
+START_TEST(test_hip)
+{
+	struct bp_pose P;
+	double R[9];
+	bp_pose_identity(&P);
+	ck_assert_double_eq_tol(bp_sta_hip_flexion(&P), 0, 1e-12);
+	/* Femur swung forwards by 30 deg about lab Z: knee anterior of hip. */
+	bp_mat_rot_z(R, 30 * D);
+	memcpy(P.R, R, sizeof R);
+	ck_assert_double_eq_tol(bp_sta_hip_flexion(&P), 30, 1e-12);
+	/* A rotation about the femur's own long axis changes nothing. */
+	{
+		double A[9], B[9];
+		bp_mat_rot_y(A, 20 * D);
+		bp_mat_mul(B, R, A);
+		memcpy(P.R, B, sizeof B);
+		ck_assert_double_eq_tol(bp_sta_hip_flexion(&P), 30, 1e-12);
+	}
+}
+END_TEST
+
+/* A femur in a general pose, its landmarks, and a hinged tibia. */
+static void hinge(struct bp_pose *F, struct bp_pose *Tb, double fh[3],
+                  double le[3], double me[3], double flex)
+{
+	double A[9], B[9], C[9], lfh[3] = {0, 420, 0}, lle[3] = {0, 4, 42},
+	       lme[3] = {0, -4, -42}, o[3] = {100, 500, -30};
+	bp_mat_rot_z(A, 25 * D);
+	bp_mat_rot_x(B, -4 * D);
+	bp_mat_mul(C, A, B);
+	bp_mat_rot_y(A, 7 * D);
+	bp_mat_mul(F->R, C, A);
+	bp_vec_copy(F->o, o);
+	bp_pose_apply(fh, F, lfh);
+	bp_pose_apply(le, F, lle);
+	bp_pose_apply(me, F, lme);
+	bp_mat_rot_z(A, -flex * D);
+	bp_mat_mul(Tb->R, F->R, A);
+	bp_vec_copy(Tb->o, o);
+	Tb->o[1] -= 10;
+}
+
+START_TEST(test_mislocate)
+{
+	struct bp_pose F, Tb, Fm, Fr;
+	struct bp_jcs j0, j1;
+	double fh[3], le[3], me[3], le0[3], Ry[9];
+	double flex, deg;
+	for (deg = -5; deg <= 5; deg += 10) {
+		for (flex = 0; flex <= 60; flex += 15) {
+			hinge(&F, &Tb, fh, le, me, flex);
+			bp_vec_copy(le0, le);
+			ck_assert_int_eq(bp_sta_mislocate(le, me, fh, deg, BP_RIGHT),
+			                 BP_OK);
+			ck_assert_double_eq_tol(bp_vec_dist(le, me), 2 * sqrt(16 + 42 * 42),
+			                        1e-9);
+			ck_assert_int_eq(bp_femur_frame(&Fm, fh, le, me, BP_RIGHT), BP_OK);
+			/* The mislocated frame is the true one turned by deg about
+			 * +Y_f (internal rotation, right leg). */
+			bp_mat_rot_y(Ry, deg * D);
+			bp_mat_mul(Fr.R, F.R, Ry);
+			{
+				int i;
+				for (i = 0; i < 9; i++)
+					ck_assert_double_eq_tol(Fm.R[i], Fr.R[i], 1e-12);
+				for (i = 0; i < 3; i++)
+					ck_assert_double_eq_tol(Fm.o[i], F.o[i], 1e-9);
+			}
+			ck_assert_int_eq(bp_grood_suntay(&j0, &F, &Tb, BP_RIGHT), BP_OK);
+			ck_assert_int_eq(bp_grood_suntay(&j1, &Fm, &Tb, BP_RIGHT), BP_OK);
+			ck_assert_double_eq_tol(j0.flexion, flex, 1e-9);
+			/* Closed forms of a hinge seen through the turned frame:
+			 * abduction = -asin(sin deg sin flex), tan(internal) =
+			 * -tan(deg) cos(flex) (-deg at full extension), and
+			 * tan(flexion') = tan(flex) cos(deg). */
+			ck_assert_double_eq_tol(j1.abduction,
+			                        -asin(sin(deg * D) * sin(flex * D)) / D,
+			                        1e-9);
+			ck_assert_double_eq_tol(j1.flexion,
+			                        atan(tan(flex * D) * cos(deg * D)) / D,
+			                        1e-9);
+			ck_assert_double_eq_tol(j1.internal,
+			                        -atan(tan(deg * D) * cos(flex * D)) / D,
+			                        1e-9);
+			if (flex == 0)
+				ck_assert_double_eq_tol(j1.internal, -deg, 1e-9);
+		}
+	}
+	/* Left leg: positive is internal too, i.e. about -Y_f. */
+	hinge(&F, &Tb, fh, le, me, 0);
+	ck_assert_int_eq(bp_sta_mislocate(le, me, fh, 5, BP_LEFT), BP_OK);
+	{
+		double z[3], zf[3], xf[3];
+		bp_vec_sub(z, le, me);
+		bp_vec_normalize(z);
+		bp_mat_col(zf, F.R, 2);
+		bp_mat_col(xf, F.R, 0);
+		ck_assert_double_eq_tol(atan2(bp_vec_dot(z, xf), bp_vec_dot(z, zf)) / D,
+		                        -5, 1e-9);
+	}
+	/* Degenerate and NaN input. */
+	bp_vec_set(fh, 0, 0, 0);
+	bp_vec_set(le, 1, 0, 0);
+	bp_vec_set(me, -1, 0, 0);
+	ck_assert_int_eq(bp_sta_mislocate(le, me, fh, 5, BP_RIGHT), BP_EDEGEN);
+	le[0] = NAN;
+	ck_assert_int_eq(bp_sta_mislocate(le, me, fh, 5, BP_RIGHT), BP_EINVAL);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+	Suite *s = suite_create("sta");
+	TCase *tc = tcase_create("core");
+	tcase_add_test(tc, test_table2);
+	tcase_add_test(tc, test_table_bad);
+	tcase_add_test(tc, test_wave_exact);
+	tcase_add_test(tc, test_weights);
+	tcase_add_test(tc, test_hip);
+	tcase_add_test(tc, test_mislocate);
+	suite_add_tcase(s, tc);
+	return s;
+}
+
+int main(void)
+{
+	int nf;
+	SRunner *sr = srunner_create(suite());
+	srunner_run_all(sr, CK_NORMAL);
+	nf = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
