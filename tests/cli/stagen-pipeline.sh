@@ -15,6 +15,7 @@ for p in fblgen poseest gskin; do
 	[ -x "$BP_BIN/$p" ] || skip "$p not built yet"
 done
 TABLE=$BP_SRC/data/stagen-table2.tsv
+C12=ATH1,ATH2,ATH3,ATH4,LTH1,LTH2,LTH3,LTH4,PTH1,PTH2,PTH3,PTH4
 femstats() {
 	awk -F '\t' -v K="$4" -f "$BP_SRC/tests/cli/stagen-femstats.awk" "$3" "$1" "$2"
 }
@@ -52,7 +53,7 @@ unchanged_except static.tsv st.tsv '^$' || fail "static changed"; ok
 
 # Mislocation.
 stagen --static --mislocate 5 static.tsv > static-ml.tsv
-poseest --static static-ml.tsv move.tsv | gskin > est.tsv
+poseest --static static-ml.tsv --method svd --cluster "$C12" < move.tsv | gskin > est.tsv
 fblgen | gskin > nom.tsv
 # The exact expectation: the movement's own landmarks mislocated.
 stagen --static --mislocate 5 move.tsv | gskin > expect.tsv
@@ -74,7 +75,7 @@ assert_close "$fl" 0 0.5 "flexion almost unchanged"
 awk -v a="$ab" 'BEGIN { exit !(a > 3 && a < 6) }' || fail "abduction cross-talk at high flexion ($ab)"; ok
 assert_close "$abx" 0 1 "abduction cross-talk follows -asin(sin 5 sin flexion)"
 stagen --static --mislocate -5 static.tsv > static-mlm.tsv
-poseest --static static-mlm.tsv move.tsv | gskin > estm.tsv
+poseest --static static-mlm.tsv --method svd --cluster "$C12" < move.tsv | gskin > estm.tsv
 inm=$(paste <(col nom.tsv internal) <(col estm.tsv internal) | awk '{ s += $2 - $1; n++ } END { printf "%.4f", s / n }')
 echo "mislocate -5: internal error mean $inm deg" >&2
 assert_close "$inm" 4.5 0.6 "-5 deg: offset about +5 deg"
