@@ -1,0 +1,83 @@
+/*
+ * c3d.h - reading the 3D points of a C3D motion-capture file.
+ *
+ * C3D (c3d.org) is the binary format of every motion-capture vendor: a
+ * 512-byte header block, a parameter section of groups and parameters
+ * (POINT:LABELS, POINT:RATE, ...), then the data blocks, one record per
+ * frame holding X, Y, Z and a residual word per point followed by the
+ * analog samples of that frame.  This reader
+ *
+ *   - knows the three processor formats (Intel: little-endian IEEE, DEC:
+ *     little-endian integers and VAX F-floating reals, MIPS: big-endian
+ *     IEEE), integer storage (POINT:SCALE > 0, coordinates = int16 x
+ *     scale) and floating-point storage (POINT:SCALE < 0);
+ *   - takes labels from POINT:LABELS and its continuations LABELS2,
+ *     LABELS3, ... (files of more than 255 points), the rate from
+ *     POINT:RATE, the units from POINT:UNITS (converted to mm);
+ *   - takes the frame count from TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD
+ *     (the 32-bit convention for more than 65535 frames), else
+ *     POINT:LONG_FRAMES, else POINT:FRAMES (unsigned 16-bit), else the
+ *     header;
+ *   - gives invalid points (a negative residual word) as NaN and skips the
+ *     analog data;
+ *   - holds the parameter section and one frame record (memory is
+ *     constant in the number of frames: frames are read by seeking);
+ *   - checks every offset against the file: a malformed or truncated file
+ *     is an error naming the byte offset or the parameter.
+ */
+#ifndef BONEPOSE_C3D_H
+#define BONEPOSE_C3D_H
+
+#include <stddef.h>
+
+#define BP_C3D_INTEL 1
+#define BP_C3D_DEC 2
+#define BP_C3D_MIPS 3
+
+/* What the file says about its points. */
+struct bp_c3d_info {
+	int processor;            /* BP_C3D_INTEL, BP_C3D_DEC or BP_C3D_MIPS */
+	int is_float;             /* 1: floating-point storage */
+	double scale;             /* POINT:SCALE (or the header's) */
+	double rate;              /* frames per second */
+	char units[16];           /* POINT:UNITS as written ("mm" if absent) */
+	double unit_mm;           /* millimetres per file unit */
+	size_t npoints;           /* points per frame */
+	char **labels;            /* npoints labels, trailing blanks removed */
+	unsigned long first_frame;/* number of the first frame (from 1) */
+	unsigned long nframes;    /* frames in the file */
+	const char *frames_source;/* where nframes came from, for messages */
+	size_t analog_per_frame;  /* analog samples per 3D frame (skipped) */
+	long data_offset;         /* byte offset of the first frame record */
+	size_t frame_bytes;       /* bytes per frame record */
+};
+
+struct bp_c3d;
+
+/* Open path (a seekable file).  Returns BP_OK and *c; otherwise *c is
+ * NULL and msg (msgsize bytes) says what is wrong, naming the byte offset
+ * or the parameter. */
+int bp_c3d_open(struct bp_c3d **c, const char *path, char *msg,
+                size_t msgsize);
+void bp_c3d_close(struct bp_c3d *c);
+const struct bp_c3d_info *bp_c3d_info(const struct bp_c3d *c);
+
+/* Read frame k (from 0) into xyz (3 * npoints values, mm, file axes; NaN
+ * for an invalid point).  Returns BP_OK or an error with msg filled. */
+int bp_c3d_read_frame(struct bp_c3d *c, unsigned long k, double *xyz,
+                      char *msg, size_t msgsize);
+
+/* Parameter look-up (group and name case-insensitive).  Number of
+ * elements, or -1 if absent; the first element as a double in *v.  For
+ * character parameters, bp_c3d_param_string copies the first row (blank
+ * trimmed) into buf and returns its length, or -1. */
+long bp_c3d_param_number(const struct bp_c3d *c, const char *group,
+                         const char *name, double *v);
+long bp_c3d_param_string(const struct bp_c3d *c, const char *group,
+                         const char *name, char *buf, size_t bufsize);
+
+/* Decode a 4-byte VAX F-floating number as stored in a DEC C3D file
+ * (exactly; the reserved operand, sign with exponent 0, gives NaN). */
+double bp_c3d_dec_float(const unsigned char b[4]);
+
+#endif

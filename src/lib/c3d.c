@@ -1,0 +1,672 @@
+/*
+ * c3d.c - the C3D reader of c3d.h: header, parameter section, point data
+ * frame by frame.  Every byte read is bounds-checked against the buffer
+ * or the file size first; a problem is reported with the byte offset (from
+ * the start of the file) or the parameter it concerns.
+ */
+#include "bonepose/bonepose.h"
+#include "bonepose/c3d.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+
+#if FLT_MANT_DIG != 24 || FLT_MAX_EXP != 128
+#error "float must be IEEE 754 binary32"
+#endif
+
+#define BLOCK 512L
+#define MAX_PARAM_BLOCKS 255
+
+struct param {
+	char name[128];
+	int group;           /* group number (positive) */
+	int type;            /* -1 char, 1 byte, 2 int16, 4 float */
+	int ndim;
+	int dims[7];
+	size_t nelem;        /* product of the dimensions (1 for a scalar) */
+	size_t data;         /* offset of the data in the section buffer */
+};
+
+struct group {
+	char name[128];
+	int id;
+};
+
+struct bp_c3d {
+	FILE *f;
+	long long fsize;
+	unsigned char *ps;   /* the parameter section */
+	size_t pssize;
+	long psoff;          /* its byte offset in the file */
+	struct param *par;
+	size_t npar;
+	struct group *grp;
+	size_t ngrp;
+	unsigned char *rec;  /* one frame's point data */
+	struct bp_c3d_info info;
+};
+
+static void say(char *msg, size_t n, const char *fmt, ...) BP_PRINTF(3, 4);
+static void say(char *msg, size_t n, const char *fmt, ...)
+{
+	va_list ap;
+	if (!msg || !n)
+		return;
+	va_start(ap, fmt);
+	vsnprintf(msg, n, fmt, ap);
+	va_end(ap);
+}
+
+/* ---- numbers in the processor's formats ------------------------------ */
+
+static unsigned u16(int proc, const unsigned char *b)
+{
+	if (proc == BP_C3D_MIPS)
+		return ((unsigned)b[0] << 8) | b[1];
+	return ((unsigned)b[1] << 8) | b[0];
+}
+
+static int i16(int proc, const unsigned char *b)
+{
+	unsigned u = u16(proc, b);
+	return u >= 32768u ? (int)u - 65536 : (int)u;
+}
+
+double bp_c3d_dec_float(const unsigned char b[4])
+{
+	/* VAX F: word 0 = b0 | b1 << 8 holds sign, 8-bit exponent (bias 128)
+	 * and the top 7 fraction bits; word 1 the low 16 fraction bits.  The
+	 * value is 0.1fff... (binary) x 2^(exp - 128). */
+	uint32_t bits = ((uint32_t)b[1] << 24) | ((uint32_t)b[0] << 16) |
+	                ((uint32_t)b[3] << 8) | (uint32_t)b[2];
+	int e = (int)((bits >> 23) & 0xffu);
+	double m;
+	if (e == 0)
+		return (bits >> 31) ? NAN : 0.0;
+	m = ldexp((double)((bits & 0x7fffffu) | 0x800000u), e - 128 - 24);
+	return (bits >> 31) ? -m : m;
+}
+
+static double f32(int proc, const unsigned char *b)
+{
+	uint32_t bits;
+	float f;
+	if (proc == BP_C3D_DEC)
+		return bp_c3d_dec_float(b);
+	if (proc == BP_C3D_MIPS)
+		bits = ((uint32_t)b[0] << 24) | ((uint32_t)b[1] << 16) |
+		       ((uint32_t)b[2] << 8) | (uint32_t)b[3];
+	else
+		bits = ((uint32_t)b[3] << 24) | ((uint32_t)b[2] << 16) |
+		       ((uint32_t)b[1] << 8) | (uint32_t)b[0];
+	memcpy(&f, &bits, sizeof f);
+	return (double)f;
+}
+
+/* ---- file access ----------------------------------------------------- */
+
+static int read_at(struct bp_c3d *c, long long off, void *buf, size_t n,
+                   const char *what, char *msg, size_t msgsize)
+{
+	if (off < 0 || off + (long long)n > c->fsize) {
+		say(msg, msgsize,
+		    "byte offset %lld: %s needs %zu bytes but the file has "
+		    "only %lld (truncated or malformed file)",
+		    off, what, n, c->fsize);
+		return BP_ETRUNC;
+	}
+	if (fseeko(c->f, (off_t)off, SEEK_SET) != 0 ||
+	    fread(buf, 1, n, c->f) != n) {
+		say(msg, msgsize, "byte offset %lld: read error (%s)", off,
+		    ferror(c->f) ? strerror(errno) : "unexpected end of file");
+		return BP_EIO;
+	}
+	return BP_OK;
+}
+
+/* ---- the parameter section ------------------------------------------- */
+
+static int name_eq(const char *a, const char *b)
+{
+	for (; *a && *b; a++, b++)
+		if (toupper((unsigned char)*a) != toupper((unsigned char)*b))
+			return 0;
+	return *a == *b;
+}
+
+static const struct param *find_param(const struct bp_c3d *c,
+                                      const char *group, const char *name)
+{
+	size_t i, j;
+	for (i = 0; i < c->ngrp; i++) {
+		if (!name_eq(c->grp[i].name, group))
+			continue;
+		for (j = 0; j < c->npar; j++)
+			if (c->par[j].group == c->grp[i].id &&
+			    name_eq(c->par[j].name, name))
+				return &c->par[j];
+	}
+	return NULL;
+}
+
+static void copy_name(char *dst, const unsigned char *src, size_t n)
+{
+	size_t i;
+	for (i = 0; i < n; i++)
+		dst[i] = (src[i] >= 32 && src[i] < 127) ? (char)src[i] : '?';
+	dst[n] = '\0';
+}
+
+static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	size_t p = 4, cap = 0, gcap = 0;
+	const unsigned char *b = c->ps;
+	int proc = c->info.processor;
+	while (p + 2 <= c->pssize) {
+		int nlen = (signed char)b[p], id = (signed char)b[p + 1];
+		size_t alen = (size_t)(nlen < 0 ? -nlen : nlen), q;
+		int off;
+		long long at = c->psoff + (long long)p;
+		if (nlen == 0 || id == 0)
+			break;
+		if (p + 2 + alen + 2 > c->pssize) {
+			say(msg, msgsize, "byte offset %lld: parameter record runs "
+			    "past the end of the parameter section", at);
+			return BP_EPARSE;
+		}
+		q = p + 2 + alen;
+		off = i16(proc, b + q);
+		if (id < 0) {
+			if (c->ngrp == gcap) {
+				size_t nc = gcap ? 2 * gcap : 16;
+				struct group *g = realloc(c->grp, nc * sizeof *g);
+				if (!g)
+					goto nomem;
+				c->grp = g;
+				gcap = nc;
+			}
+			copy_name(c->grp[c->ngrp].name, b + p + 2, alen);
+			c->grp[c->ngrp].id = -id;
+			c->ngrp++;
+		} else {
+			struct param *pr;
+			size_t d, n = 1, k;
+			if (c->npar == cap) {
+				size_t nc = cap ? 2 * cap : 64;
+				struct param *np = realloc(c->par, nc * sizeof *np);
+				if (!np)
+					goto nomem;
+				c->par = np;
+				cap = nc;
+			}
+			pr = &c->par[c->npar];
+			copy_name(pr->name, b + p + 2, alen);
+			pr->group = id;
+			if (q + 4 > c->pssize) {
+				say(msg, msgsize, "byte offset %lld: parameter %s "
+				    "runs past the end of the parameter section",
+				    at, pr->name);
+				return BP_EPARSE;
+			}
+			pr->type = (signed char)b[q + 2];
+			pr->ndim = b[q + 3];
+			if (pr->type != -1 && pr->type != 1 && pr->type != 2 &&
+			    pr->type != 4) {
+				say(msg, msgsize, "byte offset %lld: parameter %s "
+				    "has unknown data type %d", at + 2 + (long long)alen + 2,
+				    pr->name, pr->type);
+				return BP_EPARSE;
+			}
+			if (pr->ndim > 7) {
+				say(msg, msgsize, "byte offset %lld: parameter %s "
+				    "has %d dimensions (at most 7)",
+				    at + 2 + (long long)alen + 3, pr->name, pr->ndim);
+				return BP_EPARSE;
+			}
+			if (q + 4 + (size_t)pr->ndim > c->pssize) {
+				say(msg, msgsize, "byte offset %lld: parameter %s: "
+				    "dimensions run past the end of the parameter "
+				    "section", at, pr->name);
+				return BP_EPARSE;
+			}
+			for (k = 0; k < (size_t)pr->ndim; k++) {
+				pr->dims[k] = b[q + 4 + k];
+				n *= (size_t)pr->dims[k];
+			}
+			pr->nelem = n;
+			pr->data = q + 4 + (size_t)pr->ndim;
+			d = n * (size_t)(pr->type < 0 ? 1 : pr->type);
+			if (d > c->pssize - pr->data) {
+				say(msg, msgsize, "byte offset %lld: data of "
+				    "parameter %s (%zu bytes) run past the end of the "
+				    "parameter section", c->psoff + (long long)pr->data,
+				    pr->name, d);
+				return BP_EPARSE;
+			}
+			c->npar++;
+		}
+		if (off == 0)
+			break;
+		if (off < 0) {
+			say(msg, msgsize, "byte offset %lld: negative offset %d to "
+			    "the next parameter record", c->psoff + (long long)q, off);
+			return BP_EPARSE;
+		}
+		p = q + (size_t)off;
+	}
+	return BP_OK;
+nomem:
+	say(msg, msgsize, "out of memory");
+	return BP_ENOMEM;
+}
+
+/* The element i of a numeric parameter as a double. */
+static double pnum(const struct bp_c3d *c, const struct param *p, size_t i)
+{
+	const unsigned char *d = c->ps + p->data;
+	switch (p->type) {
+	case 1:
+		return (double)d[i];
+	case 2:
+		return (double)i16(c->info.processor, d + 2 * i);
+	case 4:
+		return f32(c->info.processor, d + 4 * i);
+	default:
+		return NAN;
+	}
+}
+
+long bp_c3d_param_number(const struct bp_c3d *c, const char *group,
+                         const char *name, double *v)
+{
+	const struct param *p = find_param(c, group, name);
+	if (!p || p->type < 0)
+		return -1;
+	if (v)
+		*v = p->nelem ? pnum(c, p, 0) : NAN;
+	return (long)p->nelem;
+}
+
+/* Row r (of dims[0] characters) of a character parameter, trimmed. */
+static size_t prow(const struct bp_c3d *c, const struct param *p, size_t r,
+                   char *buf, size_t bufsize)
+{
+	size_t w = p->ndim ? (size_t)p->dims[0] : 1, n, i;
+	const unsigned char *s = c->ps + p->data + r * w;
+	n = w < bufsize - 1 ? w : bufsize - 1;
+	for (i = 0; i < n; i++)
+		buf[i] = (char)s[i];
+	while (n > 0 && (buf[n - 1] == ' ' || buf[n - 1] == '\0'))
+		n--;
+	buf[n] = '\0';
+	return strlen(buf);
+}
+
+long bp_c3d_param_string(const struct bp_c3d *c, const char *group,
+                         const char *name, char *buf, size_t bufsize)
+{
+	const struct param *p = find_param(c, group, name);
+	if (!p || p->type != -1 || !bufsize)
+		return -1;
+	if (p->nelem == 0) {
+		buf[0] = '\0';
+		return 0;
+	}
+	return (long)prow(c, p, 0, buf, bufsize);
+}
+
+/* ---- labels ---------------------------------------------------------- */
+
+static int add_labels(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	size_t np = c->info.npoints, got = 0, i, j;
+	int k;
+	c->info.labels = calloc(np ? np : 1, sizeof *c->info.labels);
+	if (!c->info.labels)
+		goto nomem;
+	for (k = 1; got < np && k < 1000; k++) {
+		char pname[16];
+		const struct param *p;
+		size_t rows, w;
+		if (k == 1)
+			strcpy(pname, "LABELS");
+		else
+			snprintf(pname, sizeof pname, "LABELS%d", k);
+		p = find_param(c, "POINT", pname);
+		if (!p)
+			break;
+		if (p->type != -1) {
+			say(msg, msgsize, "parameter POINT:%s is not of type "
+			    "character", pname);
+			return BP_EPARSE;
+		}
+		w = p->ndim ? (size_t)p->dims[0] : 1;
+		rows = w ? p->nelem / w : 0;
+		for (i = 0; i < rows && got < np; i++) {
+			char buf[256], *s;
+			prow(c, p, i, buf, sizeof buf);
+			for (s = buf; *s; s++)
+				if ((unsigned char)*s <= ' ' || *s == 127)
+					*s = '_';
+			if (!buf[0])
+				snprintf(buf, sizeof buf, "P%zu", got + 1);
+			c->info.labels[got] = malloc(strlen(buf) + 16);
+			if (!c->info.labels[got])
+				goto nomem;
+			strcpy(c->info.labels[got], buf);
+			got++;
+		}
+	}
+	for (; got < np; got++) {
+		c->info.labels[got] = malloc(24);
+		if (!c->info.labels[got])
+			goto nomem;
+		snprintf(c->info.labels[got], 24, "P%zu", got + 1);
+	}
+	/* Make the names unique: a repeated label gets "_2", "_3", ... */
+	for (i = 1; i < np; i++) {
+		int dup = 1;
+		for (j = 0; j < i; j++)
+			if (strcmp(c->info.labels[i], c->info.labels[j]) == 0)
+				dup++;
+		if (dup > 1) {
+			size_t l = strlen(c->info.labels[i]);
+			snprintf(c->info.labels[i] + l, 16, "_%d", dup);
+		}
+	}
+	return BP_OK;
+nomem:
+	say(msg, msgsize, "out of memory");
+	return BP_ENOMEM;
+}
+
+/* ---- open ------------------------------------------------------------ */
+
+static int units_mm(const char *u, double *mm)
+{
+	static const struct {
+		const char *name;
+		double mm;
+	} tab[] = {{"mm", 1}, {"millimeters", 1}, {"millimetres", 1},
+	           {"cm", 10}, {"m", 1000}, {"meters", 1000},
+	           {"metres", 1000}, {"in", 25.4}, {"inch", 25.4},
+	           {"inches", 25.4}, {"", 1}};
+	size_t i;
+	for (i = 0; i < sizeof tab / sizeof tab[0]; i++)
+		if (name_eq(u, tab[i].name)) {
+			*mm = tab[i].mm;
+			return 1;
+		}
+	return 0;
+}
+
+static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	unsigned char h[BLOCK], ph[4];
+	struct bp_c3d_info *in = &c->info;
+	int proc, st, nblocks;
+	long datablock;
+	double v, pf = -1;
+	long n;
+	const struct param *p;
+	long long need;
+
+	if ((st = read_at(c, 0, h, (size_t)BLOCK, "the header block", msg,
+	                  msgsize)) != BP_OK)
+		return st;
+	if (h[1] != 0x50) {
+		say(msg, msgsize, "byte offset 1: not a C3D file (key byte is "
+		    "0x%02x, expected 0x50)", h[1]);
+		return BP_EPARSE;
+	}
+	if (h[0] < 2) {
+		say(msg, msgsize, "byte offset 0: parameter section block %d "
+		    "is impossible (at least 2)", h[0]);
+		return BP_EPARSE;
+	}
+	c->psoff = (long)(h[0] - 1) * BLOCK;
+	if ((st = read_at(c, c->psoff, ph, 4, "the parameter section header",
+	                  msg, msgsize)) != BP_OK)
+		return st;
+	proc = (int)ph[3] - 83;
+	if (proc < BP_C3D_INTEL || proc > BP_C3D_MIPS) {
+		say(msg, msgsize, "byte offset %ld: processor type %d unknown "
+		    "(84 Intel, 85 DEC, 86 MIPS)", c->psoff + 3, ph[3]);
+		return BP_EPARSE;
+	}
+	in->processor = proc;
+	nblocks = ph[2];
+	if (nblocks < 1) {
+		say(msg, msgsize, "byte offset %ld: the parameter section has "
+		    "%d blocks", c->psoff + 2, nblocks);
+		return BP_EPARSE;
+	}
+	c->pssize = (size_t)nblocks * (size_t)BLOCK;
+	/* A section that claims more blocks than the file has is read as far
+	 * as the file goes; the records are bounds-checked anyway. */
+	if ((long long)c->psoff + (long long)c->pssize > c->fsize)
+		c->pssize = (size_t)(c->fsize - c->psoff);
+	c->ps = malloc(c->pssize);
+	if (!c->ps) {
+		say(msg, msgsize, "out of memory");
+		return BP_ENOMEM;
+	}
+	if ((st = read_at(c, c->psoff, c->ps, c->pssize, "the parameter section",
+	                  msg, msgsize)) != BP_OK)
+		return st;
+	if ((st = parse_params(c, msg, msgsize)) != BP_OK)
+		return st;
+
+	in->npoints = u16(proc, h + 2);
+	in->analog_per_frame = u16(proc, h + 4);
+	in->scale = f32(proc, h + 12);
+	if (bp_c3d_param_number(c, "POINT", "SCALE", &v) >= 1)
+		in->scale = v;
+	if (!isfinite(in->scale) || in->scale == 0) {
+		say(msg, msgsize, "POINT:SCALE (or the header's scale) is %g",
+		    in->scale);
+		return BP_EPARSE;
+	}
+	in->is_float = in->scale < 0;
+	in->rate = f32(proc, h + 20);
+	if (bp_c3d_param_number(c, "POINT", "RATE", &v) >= 1)
+		in->rate = v;
+	if (!isfinite(in->rate) || in->rate <= 0) {
+		say(msg, msgsize, "POINT:RATE (or the header's frame rate) is "
+		    "%g, not a positive rate", in->rate);
+		return BP_EPARSE;
+	}
+	strcpy(in->units, "mm");
+	if (bp_c3d_param_string(c, "POINT", "UNITS", in->units,
+	                        sizeof in->units) < 0)
+		strcpy(in->units, "mm");
+	if (!units_mm(in->units, &in->unit_mm)) {
+		char *s;
+		for (s = in->units; *s; s++)
+			if ((unsigned char)*s < 32 || (unsigned char)*s > 126)
+				*s = '?';
+		say(msg, msgsize, "POINT:UNITS '%s' is not a length unit this "
+		    "reader knows (mm, cm, m, in)", in->units);
+		return BP_EPARSE;
+	}
+
+	/* Frames. */
+	in->first_frame = u16(proc, h + 6);
+	{
+		unsigned last = u16(proc, h + 8);
+		in->nframes = last >= in->first_frame ?
+		              last - in->first_frame + 1 : 0;
+		in->frames_source = "the header";
+	}
+	p = find_param(c, "POINT", "FRAMES");
+	if (p && p->nelem >= 1 && p->type > 0) {
+		pf = p->type == 2 ? (double)u16(proc, c->ps + p->data) :
+		     pnum(c, p, 0);
+	}
+	if (pf >= 0 && pf < 65535) {
+		in->nframes = (unsigned long)pf;
+		in->frames_source = "POINT:FRAMES";
+	} else {
+		const struct param *s = find_param(c, "TRIAL", "ACTUAL_START_FIELD");
+		const struct param *e = find_param(c, "TRIAL", "ACTUAL_END_FIELD");
+		if (s && e && s->type == 2 && e->type == 2 && s->nelem >= 2 &&
+		    e->nelem >= 2) {
+			unsigned long a = u16(proc, c->ps + s->data) +
+			                  65536ul * u16(proc, c->ps + s->data + 2);
+			unsigned long z = u16(proc, c->ps + e->data) +
+			                  65536ul * u16(proc, c->ps + e->data + 2);
+			if (z < a) {
+				say(msg, msgsize, "TRIAL:ACTUAL_END_FIELD %lu is "
+				    "before TRIAL:ACTUAL_START_FIELD %lu", z, a);
+				return BP_EPARSE;
+			}
+			in->nframes = z - a + 1;
+			in->first_frame = a;
+			in->frames_source = "TRIAL:ACTUAL_START_FIELD/END_FIELD";
+		} else if ((n = bp_c3d_param_number(c, "POINT", "LONG_FRAMES",
+		                                    &v)) >= 1) {
+			if (!(v >= 0 && v < 4294967296.0)) {
+				say(msg, msgsize, "POINT:LONG_FRAMES is %g", v);
+				return BP_EPARSE;
+			}
+			in->nframes = (unsigned long)v;
+			in->frames_source = "POINT:LONG_FRAMES";
+		} else if (pf >= 0) {
+			in->nframes = (unsigned long)pf;
+			in->frames_source = "POINT:FRAMES";
+		}
+	}
+
+	datablock = (long)u16(proc, h + 16);
+	if (datablock == 0 &&
+	    bp_c3d_param_number(c, "POINT", "DATA_START", &v) >= 1)
+		datablock = (long)(v < 0 ? v + 65536 : v);
+	if (datablock < 2) {
+		say(msg, msgsize, "byte offset 16: data start block %ld is "
+		    "impossible", datablock);
+		return BP_EPARSE;
+	}
+	in->data_offset = (datablock - 1) * BLOCK;
+	{
+		size_t ws = in->is_float ? 4 : 2;
+		in->frame_bytes = (in->npoints * 4 + in->analog_per_frame) * ws;
+	}
+	need = (long long)in->data_offset +
+	       (long long)in->nframes * (long long)in->frame_bytes;
+	if (in->npoints > 0 && need > c->fsize) {
+		say(msg, msgsize, "byte offset %lld: truncated: %lu frames of %zu "
+		    "bytes from byte offset %ld (frame count from %s) need %lld "
+		    "bytes, the file has %lld", c->fsize, in->nframes,
+		    in->frame_bytes, in->data_offset, in->frames_source, need,
+		    c->fsize);
+		return BP_ETRUNC;
+	}
+	if ((st = add_labels(c, msg, msgsize)) != BP_OK)
+		return st;
+	c->rec = malloc(in->npoints * 4 * 4 + 1);
+	if (!c->rec) {
+		say(msg, msgsize, "out of memory");
+		return BP_ENOMEM;
+	}
+	return BP_OK;
+}
+
+int bp_c3d_open(struct bp_c3d **cp, const char *path, char *msg,
+                size_t msgsize)
+{
+	struct bp_c3d *c;
+	int st;
+	*cp = NULL;
+	c = calloc(1, sizeof *c);
+	if (!c) {
+		say(msg, msgsize, "out of memory");
+		return BP_ENOMEM;
+	}
+	c->f = fopen(path, "rb");
+	if (!c->f) {
+		say(msg, msgsize, "%s", strerror(errno));
+		free(c);
+		return BP_EIO;
+	}
+	if (fseeko(c->f, 0, SEEK_END) != 0 || (c->fsize = ftello(c->f)) < 0) {
+		say(msg, msgsize, "not a seekable file (%s)", strerror(errno));
+		bp_c3d_close(c);
+		return BP_EIO;
+	}
+	st = setup(c, msg, msgsize);
+	if (st != BP_OK) {
+		bp_c3d_close(c);
+		return st;
+	}
+	*cp = c;
+	return BP_OK;
+}
+
+void bp_c3d_close(struct bp_c3d *c)
+{
+	size_t i;
+	if (!c)
+		return;
+	if (c->f)
+		fclose(c->f);
+	if (c->info.labels)
+		for (i = 0; i < c->info.npoints; i++)
+			free(c->info.labels[i]);
+	free(c->info.labels);
+	free(c->ps);
+	free(c->par);
+	free(c->grp);
+	free(c->rec);
+	free(c);
+}
+
+const struct bp_c3d_info *bp_c3d_info(const struct bp_c3d *c)
+{
+	return &c->info;
+}
+
+int bp_c3d_read_frame(struct bp_c3d *c, unsigned long k, double *xyz,
+                      char *msg, size_t msgsize)
+{
+	const struct bp_c3d_info *in = &c->info;
+	size_t ws = in->is_float ? 4 : 2, n = in->npoints * 4 * ws, i, j;
+	long long off = (long long)in->data_offset +
+	                (long long)k * (long long)in->frame_bytes;
+	int st, proc = in->processor;
+	char what[64];
+	if (k >= in->nframes) {
+		say(msg, msgsize, "frame %lu: the file has %lu frames", k,
+		    in->nframes);
+		return BP_EINVAL;
+	}
+	if (n == 0)
+		return BP_OK;
+	snprintf(what, sizeof what, "frame %lu", k);
+	if ((st = read_at(c, off, c->rec, n, what, msg, msgsize)) != BP_OK)
+		return st;
+	for (i = 0; i < in->npoints; i++) {
+		const unsigned char *b = c->rec + i * 4 * ws;
+		double res, q[3];
+		if (in->is_float) {
+			for (j = 0; j < 3; j++)
+				q[j] = f32(proc, b + 4 * j) * in->unit_mm;
+			res = f32(proc, b + 12);
+		} else {
+			for (j = 0; j < 3; j++)
+				q[j] = (double)i16(proc, b + 2 * j) * in->scale *
+				       in->unit_mm;
+			res = (double)i16(proc, b + 6);
+		}
+		for (j = 0; j < 3; j++)
+			xyz[3 * i + j] = (res < 0 || !isfinite(q[j])) ? NAN : q[j];
+	}
+	return BP_OK;
+}
