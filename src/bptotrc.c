@@ -1,0 +1,279 @@
+/*
+ * bptotrc - a bonepose marker stream as a TRC file (the Motion Analysis
+ * layout that OpenSim reads).  See bptotrc(1).
+ */
+#include "bonepose/bonepose.h"
+#include "bonepose/axes.h"
+#include "bonepose/trc.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void usage(void)
+{
+	printf(
+"Usage: bptotrc [OPTION]... [FILE]\n"
+"Write the points of a bonepose marker stream (FILE or standard input) as a\n"
+"TRC file (OpenSim / Motion Analysis layout) on standard output.\n"
+"\n"
+"  -a, --axes=MAP        the TRC file's axes as in trctobp: the file axes\n"
+"                        that bonepose x, y, z come from (inverted here)\n"
+"                        [X,Y,Z]\n"
+"  -u, --units=U         units of the TRC file: mm, cm or m [mm]\n"
+"  -p, --points=LIST     write only these points (names or globs) [all]\n"
+"  -r, --rate=HZ         DataRate when the stream has no '# rate:' [from\n"
+"                        the time column]\n"
+"  -t, --trial=K         the table (from 0) of a multi-table stream [0]\n"
+"  -o, --output=FILE     write to FILE instead of standard output\n"
+"  -q, --quiet           no warnings on standard error\n"
+"  -h, --help            this help, then exit\n"
+"  -V, --version         version, then exit\n"
+"\n"
+"Frame# is frame + the stream's '# trc.first-frame:' (1 if absent).\n"
+"See bptotrc(1), bonepose(7).\n");
+	exit(BP_EXIT_OK);
+}
+
+struct cmdline {
+	struct bp_axes axes;
+	const char *units;
+	const char *points;
+	double rate;
+	long trial;
+	const char *output;
+	const char *input;
+};
+
+static void parse_args(struct cmdline *c, int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{"axes", required_argument, NULL, 'a'},
+		{"output", required_argument, NULL, 'o'},
+		{"points", required_argument, NULL, 'p'},
+		{"quiet", no_argument, NULL, 'q'},
+		{"rate", required_argument, NULL, 'r'},
+		{"trial", required_argument, NULL, 't'},
+		{"units", required_argument, NULL, 'u'},
+		{"help", no_argument, NULL, 'h'},
+		{"version", no_argument, NULL, 'V'},
+		{NULL, 0, NULL, 0}};
+	int ch, st;
+	memset(c, 0, sizeof *c);
+	bp_axes_identity(&c->axes);
+	c->units = "mm";
+	while ((ch = getopt_long(argc, argv, "a:o:p:qr:t:u:hV", longopts,
+	                         NULL)) != -1) {
+		switch (ch) {
+		case 'a':
+			st = bp_axes_parse(&c->axes, optarg);
+			if (st == BP_EINVAL)
+				bp_usage_error("--axes %s is a mirror image (its "
+				               "determinant is -1): change one sign",
+				               optarg);
+			if (st != BP_OK)
+				bp_usage_error("invalid --axes '%s' (three signed "
+				               "letters such as X,Z,-Y)", optarg);
+			break;
+		case 'h':
+			usage();
+			break;
+		case 'o':
+			c->output = optarg;
+			break;
+		case 'p':
+			c->points = optarg;
+			break;
+		case 'q':
+			bp_set_quiet(1);
+			break;
+		case 'r':
+			c->rate = bp_opt_double("--rate", optarg, 1e-6, 1e9);
+			break;
+		case 't':
+			c->trial = bp_opt_long("--trial", optarg, 0, 1000000000L);
+			break;
+		case 'u':
+			if (bp_trc_unit_mm(optarg) == 0)
+				bp_usage_error("invalid --units '%s' (mm, cm or m)",
+				               optarg);
+			c->units = optarg;
+			break;
+		case 'V':
+			bp_cli_version();
+			break;
+		default:
+			bp_usage_error("invalid option");
+		}
+	}
+	if (optind < argc)
+		c->input = argv[optind++];
+	if (optind < argc)
+		bp_usage_error("too many operands (one FILE at most)");
+}
+
+/* A metadata value as a number, or def. */
+static double meta_num(const struct bp_reader *r, const char *key, double def)
+{
+	const char *v = bp_meta_get(bp_reader_meta(r), key);
+	double x;
+	if (!v || bp_num_parse(v, strlen(v), &x) != BP_OK || !isfinite(x))
+		return def;
+	return x;
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	struct bp_reader *r;
+	struct bp_trc_header h;
+	struct bp_select sel = {0, NULL};
+	FILE *out;
+	char **pts;
+	size_t np, i, j;
+	long (*idx)[3], nrows = 0, first, tcol;
+	double t0 = NAN, t1 = NAN, *xyz;
+	int st;
+
+	bp_cli_init(argv[0]);
+	parse_args(&c, argc, argv);
+	if (c.points && bp_select_parse(&sel, c.points) != BP_OK)
+		bp_usage_error("invalid --points list '%s'", c.points);
+	r = bp_reader_open_or_die(c.input, BP_READ_REWINDABLE);
+	bp_reader_next_table_or_die(r);
+	while ((long)bp_reader_table_index(r) < c.trial) {
+		while (bp_reader_row_or_die(r))
+			;
+		st = bp_reader_next_table(r);
+		if (st == BP_EOF)
+			bp_fatal("%s: --trial %ld: the stream has %zu tables",
+			         bp_reader_name(r), c.trial,
+			         bp_reader_table_index(r) + 1);
+		if (st != BP_OK)
+			bp_reader_die(r);
+	}
+	bp_reader_expect_kind(r, "markers");
+	tcol = bp_reader_find(r, "time");
+
+	/* The points to write. */
+	{
+		char **all;
+		size_t na = bp_reader_points(r, &all);
+		pts = malloc((na + 1) * sizeof *pts);
+		if (!pts)
+			bp_fatal("out of memory");
+		for (i = np = 0; i < na; i++) {
+			if (!c.points || bp_select_match(&sel, all[i]))
+				pts[np++] = all[i];
+			else
+				free(all[i]);
+		}
+		free(all);
+		for (j = 0; j < sel.n; j++) {
+			if (strpbrk(sel.pat[j], "*?["))
+				continue;
+			for (i = 0; i < np; i++)
+				if (strcmp(pts[i], sel.pat[j]) == 0)
+					break;
+			if (i == np)
+				bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+				            "point '%s' (from --points) is not in "
+				            "the stream", sel.pat[j]);
+		}
+	}
+	idx = malloc((np + 1) * sizeof *idx);
+	xyz = malloc((3 * np + 1) * sizeof *xyz);
+	if (!idx || !xyz)
+		bp_fatal("out of memory");
+	for (i = 0; i < np; i++)
+		bp_reader_find_point(r, pts[i], idx[i]);
+
+	/* First pass: the number of rows and the first two times. */
+	while (bp_reader_row_or_die(r)) {
+		if (tcol >= 0 && nrows < 2) {
+			double tv = bp_reader_values(r)[tcol];
+			if (nrows == 0)
+				t0 = tv;
+			else
+				t1 = tv;
+		}
+		nrows++;
+	}
+
+	memset(&h, 0, sizeof h);
+	h.data_rate = c.rate > 0 ? c.rate : meta_num(r, "rate", NAN);
+	if (!(h.data_rate > 0) && t1 > t0)
+		h.data_rate = 1.0 / (t1 - t0);
+	if (!(h.data_rate > 0) || !isfinite(h.data_rate))
+		bp_fatal_at(bp_reader_name(r), 1, "no '# rate:' and no time "
+		            "step to take DataRate from: give --rate");
+	h.camera_rate = meta_num(r, "trc.camera-rate", h.data_rate);
+	h.orig_data_rate = meta_num(r, "trc.orig-data-rate", h.data_rate);
+	first = (long)meta_num(r, "trc.first-frame", 1);
+	h.orig_start = (long)meta_num(r, "trc.orig-data-start-frame",
+	                              (double)first);
+	h.nframes = nrows;
+	h.orig_nframes = (long)meta_num(r, "trc.orig-num-frames", (double)nrows);
+	snprintf(h.units, sizeof h.units, "%s", c.units);
+	h.unit_mm = bp_trc_unit_mm(c.units);
+	h.nmarkers = np;
+	h.names = pts;
+	{
+		const char *f = bp_meta_get(bp_reader_meta(r), "trc.file");
+		h.file = (char *)(f ? f : c.output ? c.output : "bonepose");
+	}
+
+	if (!c.output || strcmp(c.output, "-") == 0) {
+		out = stdout;
+	} else {
+		out = fopen(c.output, "w");
+		if (!out)
+			bp_fatal("%s: %s", c.output, strerror(errno));
+	}
+	bp_trc_write_header(out, &h);
+	if (bp_reader_rewind_table(r) != BP_OK)
+		bp_reader_die(r);
+	{
+		long k = 0, fcol = bp_reader_find(r, "frame");
+		while (bp_reader_row_or_die(r)) {
+			double *v = bp_reader_values(r);
+			long fr = fcol >= 0 && isfinite(v[fcol]) ?
+			          (long)v[fcol] : k;
+			for (i = 0; i < np; i++) {
+				double q[3];
+				for (j = 0; j < 3; j++)
+					q[j] = v[idx[i][j]];
+				bp_axes_from_bp(&c.axes, q, xyz + 3 * i);
+				for (j = 0; j < 3; j++)
+					if (xyz[3 * i + j] == 0)
+						xyz[3 * i + j] = 0.0;
+			}
+			bp_trc_write_row(out, &h, fr + first,
+			                 tcol >= 0 ? v[tcol] : (double)k / h.data_rate,
+			                 xyz);
+			k++;
+		}
+	}
+	if (fflush(out) != 0 || ferror(out) || (out != stdout && fclose(out)))
+		bp_fatal("write error: %s", strerror(errno));
+	if (out == stdout && fclose(stdout) != 0)
+		bp_fatal("write error: %s", strerror(errno));
+
+	st = bp_reader_next_table(r);
+	if (st == BP_OK && c.trial == 0 && !bp_quiet())
+		bp_warn_at(bp_reader_name(r), bp_reader_line(r),
+		           "the stream has more tables: only table 0 was written "
+		           "(choose another with --trial)");
+	else if (st != BP_OK && st != BP_EOF)
+		bp_reader_die(r);
+
+	bp_words_free(pts, np);
+	free(idx);
+	free(xyz);
+	bp_select_free(&sel);
+	bp_reader_close(r);
+	return BP_EXIT_OK;
+}

@@ -1,0 +1,492 @@
+/*
+ * trc.c - the TRC reader and writer of trc.h.  The reader holds one line
+ * (getline) and splits it in place; the writer prints numbers with
+ * bp_num_format(), so that a written file reads back to the same values.
+ */
+#include "bonepose/bonepose.h"
+#include "bonepose/trc.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct bp_trc_reader {
+	FILE *f;
+	int own;
+	char *line;
+	size_t cap;
+	long lineno;
+	char **fld;          /* fields of the line split last */
+	size_t nfld, fcap;
+	struct bp_trc_header h;
+};
+
+static void say(char *msg, size_t n, const char *fmt, ...) BP_PRINTF(3, 4);
+static void say(char *msg, size_t n, const char *fmt, ...)
+{
+	va_list ap;
+	if (!msg || !n)
+		return;
+	va_start(ap, fmt);
+	vsnprintf(msg, n, fmt, ap);
+	va_end(ap);
+}
+
+static int ieq(const char *a, const char *b)
+{
+	for (; *a && *b; a++, b++)
+		if (tolower((unsigned char)*a) != tolower((unsigned char)*b))
+			return 0;
+	return *a == *b;
+}
+
+double bp_trc_unit_mm(const char *u)
+{
+	if (ieq(u, "mm"))
+		return 1;
+	if (ieq(u, "cm"))
+		return 10;
+	if (ieq(u, "m"))
+		return 1000;
+	return 0;
+}
+
+/* Read the next line into t->line without its end of line; 0 at EOF. */
+static int next_line(struct bp_trc_reader *t, int *err)
+{
+	ssize_t n;
+	*err = 0;
+	errno = 0;
+	n = getline(&t->line, &t->cap, t->f);
+	if (n < 0) {
+		if (ferror(t->f))
+			*err = 1;
+		return 0;
+	}
+	t->lineno++;
+	if ((size_t)n != strlen(t->line)) {
+		*err = 2;        /* a NUL byte: not a text file */
+		return 0;
+	}
+	while (n > 0 && (t->line[n - 1] == '\n' || t->line[n - 1] == '\r'))
+		t->line[--n] = '\0';
+	return 1;
+}
+
+/* Split t->line at TABs (sep_ws: at runs of blanks and TABs, dropping
+ * empty fields). */
+static int split(struct bp_trc_reader *t, int sep_ws)
+{
+	char *s = t->line;
+	t->nfld = 0;
+	for (;;) {
+		char *e;
+		if (sep_ws) {
+			while (*s == ' ' || *s == '\t')
+				s++;
+			if (!*s)
+				break;
+		}
+		if (t->nfld == t->fcap) {
+			size_t nc = t->fcap ? 2 * t->fcap : 64;
+			char **nf = realloc(t->fld, nc * sizeof *nf);
+			if (!nf)
+				return BP_ENOMEM;
+			t->fld = nf;
+			t->fcap = nc;
+		}
+		t->fld[t->nfld++] = s;
+		e = sep_ws ? s + strcspn(s, " \t") : strchr(s, '\t');
+		if (!e || !*e) {
+			break;
+		}
+		*e = '\0';
+		s = e + 1;
+	}
+	return BP_OK;
+}
+
+static char *trim(char *s)
+{
+	size_t n;
+	while (*s == ' ')
+		s++;
+	n = strlen(s);
+	while (n > 0 && s[n - 1] == ' ')
+		s[--n] = '\0';
+	return s;
+}
+
+static char *dup_str(const char *s)
+{
+	size_t n = strlen(s) + 1;
+	char *d = malloc(n);
+	if (d)
+		memcpy(d, s, n);
+	return d;
+}
+
+static int get_line_or(struct bp_trc_reader *t, const char *what, char *msg,
+                       size_t msgsize)
+{
+	int err;
+	if (next_line(t, &err))
+		return BP_OK;
+	if (err == 2)
+		say(msg, msgsize, "%ld: NUL byte: not a text file", t->lineno);
+	else if (err)
+		say(msg, msgsize, "%ld: read error (%s)", t->lineno,
+		    strerror(errno));
+	else
+		say(msg, msgsize, "%ld: file ends before %s", t->lineno + 1,
+		    what);
+	return err ? BP_EIO : BP_ETRUNC;
+}
+
+static int parse_num(const char *s, double *v)
+{
+	return bp_num_parse(s, strlen(s), v);
+}
+
+static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
+{
+	struct bp_trc_header *h = &t->h;
+	char *keys[16];
+	size_t nkeys, i;
+	int st;
+	double rate = NAN, cam = NAN, orate = NAN, nf = NAN, nm = NAN,
+	       ostart = NAN, onf = NAN;
+	int have_units = 0;
+
+	if ((st = get_line_or(t, "the PathFileType line", msg, msgsize)))
+		return st;
+	if (strncmp(t->line, "PathFileType", 12) != 0) {
+		say(msg, msgsize, "1: not a TRC file (no 'PathFileType' line)");
+		return BP_EPARSE;
+	}
+	{
+		/* The file name follows "(X/Y/Z)" after a TAB or blanks. */
+		char *s = strstr(t->line, "(X/Y/Z)");
+		s = s ? s + 7 : t->line + strlen(t->line);
+		while (*s == ' ' || *s == '\t')
+			s++;
+		h->file = dup_str(s);
+	}
+	if (!h->file)
+		return BP_ENOMEM;
+
+	if ((st = get_line_or(t, "the header keys", msg, msgsize)))
+		return st;
+	if ((st = split(t, 1)))
+		return st;
+	nkeys = t->nfld < 16 ? t->nfld : 16;
+	{
+		/* Keep the keys: the next line reuses the buffer. */
+		static const size_t KLEN = 32;
+		char *kb = malloc(16 * KLEN);
+		if (!kb)
+			return BP_ENOMEM;
+		for (i = 0; i < nkeys; i++) {
+			keys[i] = kb + i * KLEN;
+			snprintf(keys[i], KLEN, "%s", t->fld[i]);
+		}
+		if ((st = get_line_or(t, "the header values", msg, msgsize))) {
+			free(kb);
+			return st;
+		}
+		if ((st = split(t, 1))) {
+			free(kb);
+			return st;
+		}
+		if (t->nfld != nkeys) {
+			say(msg, msgsize, "3: %zu header values for %zu keys on "
+			    "line 2", t->nfld, nkeys);
+			free(kb);
+			return BP_EPARSE;
+		}
+		for (i = 0; i < nkeys; i++) {
+			double v = NAN;
+			const char *val = t->fld[i];
+			if (ieq(keys[i], "Units")) {
+				snprintf(h->units, sizeof h->units, "%s", val);
+				have_units = 1;
+				continue;
+			}
+			if (parse_num(val, &v) != BP_OK || !isfinite(v)) {
+				say(msg, msgsize, "3: value '%.40s' of %s is not "
+				    "a number", val, keys[i]);
+				free(kb);
+				return BP_EPARSE;
+			}
+			if (ieq(keys[i], "DataRate"))
+				rate = v;
+			else if (ieq(keys[i], "CameraRate"))
+				cam = v;
+			else if (ieq(keys[i], "NumFrames"))
+				nf = v;
+			else if (ieq(keys[i], "NumMarkers"))
+				nm = v;
+			else if (ieq(keys[i], "OrigDataRate"))
+				orate = v;
+			else if (ieq(keys[i], "OrigDataStartFrame"))
+				ostart = v;
+			else if (ieq(keys[i], "OrigNumFrames"))
+				onf = v;
+		}
+		free(kb);
+	}
+	if (!(rate > 0)) {
+		say(msg, msgsize, "3: DataRate missing or not positive");
+		return BP_EPARSE;
+	}
+	if (!(nm >= 0 && nm <= 1e6 && nm == floor(nm))) {
+		say(msg, msgsize, "3: NumMarkers missing or not a count");
+		return BP_EPARSE;
+	}
+	if (!(nf >= 0 && nf < 1e12 && nf == floor(nf))) {
+		say(msg, msgsize, "3: NumFrames missing or not a count");
+		return BP_EPARSE;
+	}
+	if (!have_units) {
+		say(msg, msgsize, "3: Units missing");
+		return BP_EPARSE;
+	}
+	h->unit_mm = bp_trc_unit_mm(h->units);
+	if (h->unit_mm == 0) {
+		say(msg, msgsize, "3: Units '%s' unknown (mm, cm, m)", h->units);
+		return BP_EPARSE;
+	}
+	h->data_rate = rate;
+	h->camera_rate = cam > 0 ? cam : rate;
+	h->orig_data_rate = orate > 0 ? orate : rate;
+	h->nframes = (long)nf;
+	h->orig_start = ostart >= 0 && ostart < 1e12 ? (long)ostart : 1;
+	h->orig_nframes = onf >= 0 && onf < 1e12 ? (long)onf : h->nframes;
+
+	/* Line 4: Frame#, Time, then the names (each followed by two empty
+	 * fields). */
+	if ((st = get_line_or(t, "the marker names", msg, msgsize)))
+		return st;
+	if ((st = split(t, 0)))
+		return st;
+	if (t->nfld < 2 || !ieq(trim(t->fld[0]), "Frame#") ||
+	    !ieq(trim(t->fld[1]), "Time")) {
+		say(msg, msgsize, "4: expected 'Frame#<TAB>Time<TAB>names'");
+		return BP_EPARSE;
+	}
+	h->names = calloc((size_t)nm + 1, sizeof *h->names);
+	if (!h->names)
+		return BP_ENOMEM;
+	for (i = 2; i < t->nfld; i++) {
+		char *nmv = trim(t->fld[i]), *s;
+		size_t j;
+		if (!*nmv)
+			continue;
+		if (h->nmarkers == (size_t)nm) {
+			say(msg, msgsize, "4: more marker names than NumMarkers "
+			    "(%zu)", (size_t)nm);
+			return BP_EPARSE;
+		}
+		for (s = nmv; *s; s++)
+			if ((unsigned char)*s <= ' ' || *s == 127)
+				*s = '_';
+		for (j = 0; j < h->nmarkers; j++)
+			if (strcmp(h->names[j], nmv) == 0) {
+				say(msg, msgsize, "4: marker name '%s' repeated",
+				    nmv);
+				return BP_EPARSE;
+			}
+		h->names[h->nmarkers] = dup_str(nmv);
+		if (!h->names[h->nmarkers])
+			return BP_ENOMEM;
+		h->nmarkers++;
+	}
+	if (h->nmarkers != (size_t)nm) {
+		say(msg, msgsize, "4: %zu marker names but NumMarkers is %zu",
+		    h->nmarkers, (size_t)nm);
+		return BP_EPARSE;
+	}
+	/* Line 5: the X1 Y1 Z1 sub-headers. */
+	if ((st = get_line_or(t, "the X1 Y1 Z1 line", msg, msgsize)))
+		return st;
+	if ((st = split(t, 1)))
+		return st;
+	if (t->nfld != 3 * h->nmarkers ||
+	    (t->nfld && toupper((unsigned char)t->fld[0][0]) != 'X')) {
+		say(msg, msgsize, "5: expected %zu sub-headers X1 Y1 Z1 ..., "
+		    "found %zu fields", 3 * h->nmarkers, t->nfld);
+		return BP_EPARSE;
+	}
+	return BP_OK;
+}
+
+int bp_trc_open(struct bp_trc_reader **tp, const char *path, char *msg,
+                size_t msgsize)
+{
+	struct bp_trc_reader *t = calloc(1, sizeof *t);
+	int st;
+	*tp = NULL;
+	if (!t) {
+		say(msg, msgsize, "out of memory");
+		return BP_ENOMEM;
+	}
+	if (!path || strcmp(path, "-") == 0) {
+		t->f = stdin;
+	} else {
+		t->f = fopen(path, "r");
+		t->own = 1;
+		if (!t->f) {
+			say(msg, msgsize, "%s", strerror(errno));
+			free(t);
+			return BP_EIO;
+		}
+	}
+	st = read_header(t, msg, msgsize);
+	if (st == BP_ENOMEM)
+		say(msg, msgsize, "out of memory");
+	if (st != BP_OK) {
+		bp_trc_close(t);
+		return st;
+	}
+	*tp = t;
+	return BP_OK;
+}
+
+void bp_trc_close(struct bp_trc_reader *t)
+{
+	size_t i;
+	if (!t)
+		return;
+	if (t->own && t->f)
+		fclose(t->f);
+	if (t->h.names)
+		for (i = 0; i < t->h.nmarkers; i++)
+			free(t->h.names[i]);
+	free(t->h.names);
+	free(t->h.file);
+	free(t->line);
+	free(t->fld);
+	free(t);
+}
+
+const struct bp_trc_header *bp_trc_get_header(const struct bp_trc_reader *t)
+{
+	return &t->h;
+}
+
+long bp_trc_line(const struct bp_trc_reader *t)
+{
+	return t->lineno;
+}
+
+int bp_trc_read_row(struct bp_trc_reader *t, double *frame, double *time,
+                    double *xyz, char *msg, size_t msgsize)
+{
+	size_t n = 3 * t->h.nmarkers, i;
+	int err, st;
+	for (;;) {
+		if (!next_line(t, &err)) {
+			if (err == 2)
+				say(msg, msgsize, "%ld: NUL byte: not a text file",
+				    t->lineno);
+			else if (err)
+				say(msg, msgsize, "%ld: read error (%s)",
+				    t->lineno, strerror(errno));
+			return err ? BP_EIO : BP_EOF;
+		}
+		if (t->line[strspn(t->line, " \t")] != '\0')
+			break;   /* blank lines are skipped */
+	}
+	if ((st = split(t, 0)))
+		return st;
+	if (t->nfld < 2) {
+		say(msg, msgsize, "%ld: a data row needs Frame# and Time",
+		    t->lineno);
+		return BP_EPARSE;
+	}
+	for (i = 0; i < 2; i++) {
+		double v;
+		char *s = trim(t->fld[i]);
+		if (parse_num(s, &v) != BP_OK || !isfinite(v)) {
+			say(msg, msgsize, "%ld: %s '%.40s' is not a number",
+			    t->lineno, i ? "Time" : "Frame#", s);
+			return BP_EPARSE;
+		}
+		if (i)
+			*time = v;
+		else
+			*frame = v;
+	}
+	for (i = 0; i < n; i++) {
+		double v = NAN;
+		if (i + 2 < t->nfld) {
+			char *s = trim(t->fld[i + 2]);
+			if (parse_num(s, &v) != BP_OK || isinf(v)) {
+				say(msg, msgsize, "%ld: field %zu ('%.40s', %s of "
+				    "%s) is not a number", t->lineno, i + 3, s,
+				    i % 3 == 0 ? "X" : i % 3 == 1 ? "Y" : "Z",
+				    t->h.names[i / 3]);
+				return BP_EPARSE;
+			}
+		}
+		xyz[i] = v * t->h.unit_mm;
+	}
+	for (i = n + 2; i < t->nfld; i++)
+		if (*trim(t->fld[i])) {
+			say(msg, msgsize, "%ld: %zu fields, more than the %zu of "
+			    "%zu markers", t->lineno, t->nfld, n + 2,
+			    t->h.nmarkers);
+			return BP_EPARSE;
+		}
+	return BP_OK;
+}
+
+/* ---- writer ---------------------------------------------------------- */
+
+static void put_num(FILE *f, double v)
+{
+	char b[BP_NUM_BUFSIZE];
+	size_t n = bp_num_format(b, v);
+	fwrite(b, 1, n, f);
+}
+
+int bp_trc_write_header(FILE *f, const struct bp_trc_header *h)
+{
+	size_t i;
+	fprintf(f, "PathFileType\t4\t(X/Y/Z)\t%s\n", h->file ? h->file : "");
+	fputs("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\t"
+	      "OrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n", f);
+	put_num(f, h->data_rate);
+	fputc('\t', f);
+	put_num(f, h->camera_rate);
+	fprintf(f, "\t%ld\t%zu\t%s\t", h->nframes, h->nmarkers, h->units);
+	put_num(f, h->orig_data_rate);
+	fprintf(f, "\t%ld\t%ld\n", h->orig_start, h->orig_nframes);
+	fputs("Frame#\tTime", f);
+	for (i = 0; i < h->nmarkers; i++)
+		fprintf(f, "\t%s\t\t", h->names[i]);
+	fputs("\n\t", f);
+	for (i = 0; i < h->nmarkers; i++)
+		fprintf(f, "\tX%zu\tY%zu\tZ%zu", i + 1, i + 1, i + 1);
+	fputs("\n\n", f);
+	return ferror(f) ? BP_EIO : BP_OK;
+}
+
+int bp_trc_write_row(FILE *f, const struct bp_trc_header *h, long frame,
+                     double time, const double *xyz)
+{
+	size_t i;
+	fprintf(f, "%ld\t", frame);
+	put_num(f, time);
+	for (i = 0; i < 3 * h->nmarkers; i++) {
+		fputc('\t', f);
+		if (isfinite(xyz[i]))
+			put_num(f, xyz[i] / h->unit_mm);
+	}
+	fputc('\n', f);
+	return ferror(f) ? BP_EIO : BP_OK;
+}

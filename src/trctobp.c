@@ -1,0 +1,265 @@
+/*
+ * trctobp - the markers of a TRC file (Motion Analysis / OpenSim layout)
+ * as a bonepose marker stream (mm, bonepose axes).  See trctobp(1).
+ */
+#include "bonepose/bonepose.h"
+#include "bonepose/axes.h"
+#include "bonepose/trc.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void usage(void)
+{
+	printf(
+"Usage: trctobp [OPTION]... [FILE]\n"
+"Write the markers of the TRC file FILE (or standard input) as a bonepose\n"
+"marker stream (millimetres; empty fields as NaN).\n"
+"\n"
+"  -a, --axes=MAP        the file's axes that become bonepose x, y, z, for\n"
+"                        example X,Z,-Y for a Z-up laboratory [X,Y,Z]\n"
+"  -r, --rename=LIST     rename points: OLD=NEW,... (R_HJC=FH,R.Knee=LE)\n"
+"  -p, --points=LIST     write only these points (names or globs, after\n"
+"                        renaming) [all]\n"
+"  -l, --landmarks=LIST  declare these points anatomical landmarks\n"
+"                        ('# landmarks:' metadata) [none]\n"
+"  -o, --output=FILE     write to FILE instead of standard output\n"
+"  -q, --quiet           no warnings on standard error\n"
+"  -h, --help            this help, then exit\n"
+"  -V, --version         version, then exit\n"
+"\n"
+"Bonepose axes: X anterior, Y up, Z to the subject's right.\n"
+"See trctobp(1), bonepose(7).\n");
+	exit(BP_EXIT_OK);
+}
+
+struct cmdline {
+	struct bp_axes axes;
+	const char *axes_spec;
+	struct bp_rename ren;
+	const char *points;
+	const char *landmarks;
+	const char *output;
+	const char *input;
+};
+
+static void parse_args(struct cmdline *c, int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{"axes", required_argument, NULL, 'a'},
+		{"landmarks", required_argument, NULL, 'l'},
+		{"output", required_argument, NULL, 'o'},
+		{"points", required_argument, NULL, 'p'},
+		{"quiet", no_argument, NULL, 'q'},
+		{"rename", required_argument, NULL, 'r'},
+		{"help", no_argument, NULL, 'h'},
+		{"version", no_argument, NULL, 'V'},
+		{NULL, 0, NULL, 0}};
+	int ch, st;
+	memset(c, 0, sizeof *c);
+	bp_axes_identity(&c->axes);
+	c->axes_spec = "X,Y,Z";
+	while ((ch = getopt_long(argc, argv, "a:l:o:p:qr:hV", longopts,
+	                         NULL)) != -1) {
+		switch (ch) {
+		case 'a':
+			st = bp_axes_parse(&c->axes, optarg);
+			if (st == BP_EINVAL)
+				bp_usage_error("--axes %s is a mirror image (its "
+				               "determinant is -1): change one sign",
+				               optarg);
+			if (st != BP_OK)
+				bp_usage_error("invalid --axes '%s' (three signed "
+				               "letters such as X,Z,-Y)", optarg);
+			c->axes_spec = optarg;
+			break;
+		case 'h':
+			usage();
+			break;
+		case 'l':
+			c->landmarks = optarg;
+			break;
+		case 'o':
+			c->output = optarg;
+			break;
+		case 'p':
+			c->points = optarg;
+			break;
+		case 'q':
+			bp_set_quiet(1);
+			break;
+		case 'r':
+			bp_rename_free(&c->ren);
+			if (bp_rename_parse(&c->ren, optarg) != BP_OK)
+				bp_usage_error("invalid --rename '%s' (OLD=NEW,...)",
+				               optarg);
+			break;
+		case 'V':
+			bp_cli_version();
+			break;
+		default:
+			bp_usage_error("invalid option");
+		}
+	}
+	if (optind < argc)
+		c->input = argv[optind++];
+	if (optind < argc)
+		bp_usage_error("too many operands (one FILE)");
+}
+
+/* Check that every name of a list is among the names written. */
+static void check_names(const char *file, const char *opt, char **list,
+                        size_t n, const char *const *have, size_t nhave)
+{
+	size_t i, j;
+	for (j = 0; j < n; j++) {
+		if (strpbrk(list[j], "*?["))
+			continue;
+		for (i = 0; i < nhave; i++)
+			if (strcmp(list[j], have[i]) == 0)
+				break;
+		if (i == nhave)
+			bp_fatal("%s: point '%s' (from %s) is not among the "
+			         "points written", file, list[j], opt);
+	}
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	struct bp_trc_reader *t;
+	const struct bp_trc_header *h;
+	struct bp_writer *w;
+	struct bp_meta meta;
+	struct bp_select sel = {0, NULL};
+	char msg[512], *prov, **lm = NULL;
+	const char *fname;
+	const char **names, **pnames;
+	size_t *pick, npick = 0, i, j, nlm = 0;
+	double *xyz, frame, time;
+	long nrows = 0;
+	int st;
+
+	bp_cli_init(argv[0]);
+	parse_args(&c, argc, argv);
+	if (c.points && bp_select_parse(&sel, c.points) != BP_OK)
+		bp_usage_error("invalid --points list '%s'", c.points);
+	if (c.landmarks && (nlm = bp_list_split(c.landmarks, &lm)) == 0)
+		bp_usage_error("invalid --landmarks list '%s'", c.landmarks);
+	prov = bp_cli_provenance(argc, argv);
+	fname = c.input && strcmp(c.input, "-") ? c.input : "<stdin>";
+	st = bp_trc_open(&t, c.input, msg, sizeof msg);
+	if (st != BP_OK)
+		bp_fatal("%s:%s", fname, msg);
+	h = bp_trc_get_header(t);
+
+	pick = malloc((h->nmarkers + 1) * sizeof *pick);
+	pnames = calloc(h->nmarkers + 1, sizeof *pnames);
+	names = malloc((3 * h->nmarkers + 2) * sizeof *names);
+	xyz = malloc((3 * h->nmarkers + 1) * sizeof *xyz);
+	if (!pick || !names || !xyz || !pnames)
+		bp_fatal("out of memory");
+	for (j = 0; j < c.ren.n; j++) {
+		for (i = 0; i < h->nmarkers; i++)
+			if (strcmp(h->names[i], c.ren.from[j]) == 0)
+				break;
+		if (i == h->nmarkers)
+			bp_fatal("%s: point '%s' (from --rename) is not in the "
+			         "file", fname, c.ren.from[j]);
+	}
+	for (i = 0; i < h->nmarkers; i++) {
+		const char *nm = bp_rename_apply(&c.ren, h->names[i]);
+		if (!c.points || bp_select_match(&sel, nm)) {
+			for (j = 0; j < npick; j++)
+				if (strcmp(pnames[j], nm) == 0)
+					bp_fatal("%s: --rename gives two points the "
+					         "name '%s'", fname, nm);
+			pnames[npick] = nm;
+			pick[npick++] = i;
+		}
+	}
+	check_names(fname, "--points", sel.pat, sel.n, pnames, npick);
+	check_names(fname, "--landmarks", lm, nlm, pnames, npick);
+
+	names[0] = "frame";
+	names[1] = "time";
+	for (i = 0; i < npick; i++)
+		for (j = 0; j < 3; j++) {
+			size_t l = strlen(pnames[i]) + 3;
+			char *s = malloc(l);
+			if (!s)
+				bp_fatal("out of memory");
+			snprintf(s, l, "%s.%c", pnames[i], "xyz"[j]);
+			names[2 + 3 * i + j] = s;
+		}
+
+	/* The first row gives the file's first frame number (kept so that
+	 * bptotrc writes the same Frame# back). */
+	st = bp_trc_read_row(t, &frame, &time, xyz, msg, sizeof msg);
+	if (st != BP_OK && st != BP_EOF)
+		bp_fatal("%s:%s", fname, msg);
+
+	bp_meta_init(&meta);
+	bp_meta_add(&meta, "source", fname);
+	bp_meta_setf(&meta, "rate", "%.17g", h->data_rate);
+	if (c.landmarks) {
+		char *v = malloc(strlen(c.landmarks) + 1);
+		if (!v)
+			bp_fatal("out of memory");
+		for (i = 0; c.landmarks[i]; i++)
+			v[i] = c.landmarks[i] == ',' ? ' ' : c.landmarks[i];
+		v[i] = '\0';
+		bp_meta_add(&meta, "landmarks", v);
+		free(v);
+	}
+	bp_meta_add(&meta, "axes", c.axes_spec);
+	if (h->file[0])
+		bp_meta_add(&meta, "trc.file", h->file);
+	bp_meta_add(&meta, "trc.units", h->units);
+	bp_meta_setf(&meta, "trc.camera-rate", "%.17g", h->camera_rate);
+	bp_meta_setf(&meta, "trc.orig-data-rate", "%.17g", h->orig_data_rate);
+	bp_meta_setf(&meta, "trc.orig-data-start-frame", "%ld", h->orig_start);
+	bp_meta_setf(&meta, "trc.orig-num-frames", "%ld", h->orig_nframes);
+	if (st == BP_OK)
+		bp_meta_setf(&meta, "trc.first-frame", "%.17g", frame);
+	bp_meta_add(&meta, "provenance", prov);
+
+	w = bp_writer_open_or_die(c.output);
+	bp_writer_begin(w, "markers", &meta, 3 * npick + 2, names);
+	while (st == BP_OK) {
+		bp_writer_num(w, (double)nrows);
+		bp_writer_num(w, time);
+		for (i = 0; i < npick; i++) {
+			double out[3];
+			bp_axes_to_bp(&c.axes, xyz + 3 * pick[i], out);
+			for (j = 0; j < 3; j++)
+				bp_writer_num(w, out[j] == 0 ? 0.0 : out[j]);
+		}
+		bp_writer_endrow(w);
+		nrows++;
+		st = bp_trc_read_row(t, &frame, &time, xyz, msg, sizeof msg);
+		if (st != BP_OK && st != BP_EOF)
+			bp_fatal("%s:%s", fname, msg);
+	}
+	bp_writer_end(w);
+	if (nrows != h->nframes)
+		bp_warn_at(fname, bp_trc_line(t), "%ld data rows, but NumFrames "
+		           "says %ld", nrows, h->nframes);
+
+	for (i = 2; i < 3 * npick + 2; i++)
+		free((char *)names[i]);
+	free(names);
+	free(pnames);
+	free(pick);
+	free(xyz);
+	bp_meta_free(&meta);
+	bp_select_free(&sel);
+	bp_words_free(lm, nlm);
+	bp_rename_free(&c.ren);
+	bp_trc_close(t);
+	free(prov);
+	return bp_writer_close(w) == BP_OK ? BP_EXIT_OK : BP_EXIT_FAILURE;
+}
