@@ -1,0 +1,126 @@
+#!/bin/bash
+# TRC and MOT: a stream written as TRC and read back is the same stream (to
+# the printed precision), missing markers included; units and axes round
+# trip; a TRC file read then written gives the same numbers (the real trials
+# in ../shared/data/trc when present); bptomot writes OpenSim's storage
+# layout; bad input is located.
+. "$(dirname "$0")/lib.sh"
+
+# A stream of three points over 50 frames, with missing values.
+awk 'BEGIN { print "# bonepose markers 1"; print "# rate: 100"
+	print "frame\ttime\tA.x\tA.y\tA.z\tB.1.x\tB.1.y\tB.1.z\tC.x\tC.y\tC.z"
+	for (i = 0; i < 50; i++) {
+		a = (i == 7) ? "NaN\tNaN\tNaN" : sprintf("%.6f\t%.6f\t%.6f", 100 + i / 3, -i * 1.25, 1000 / (i + 1))
+		printf "%d\t%g\t%s\t%.9f\t%d\t-0.000000001\t%g\t%g\t%g\n", i, i / 100, a, i * 0.123456789, i, i, -i, 1e5 + i
+	}
+	print "# end 50" }' > in.tsv
+
+data() { grep -v '^#' "$1"; }
+
+bptotrc in.tsv > a.trc
+assert_eq "$(head -n 1 a.trc | cut -f 1-3)" "PathFileType	4	(X/Y/Z)" "PathFileType line"
+assert_eq "$(sed -n 2p a.trc)" "DataRate	CameraRate	NumFrames	NumMarkers	Units	OrigDataRate	OrigDataStartFrame	OrigNumFrames" "keys line"
+assert_eq "$(sed -n 3p a.trc)" "100	100	50	3	mm	100	1	50" "values line"
+assert_eq "$(sed -n 4p a.trc)" "Frame#	Time	A			B.1			C		" "names line"
+assert_eq "$(sed -n 5p a.trc)" "		X1	Y1	Z1	X2	Y2	Z2	X3	Y3	Z3" "X1 Y1 Z1 line"
+assert_eq "$(sed -n 7p a.trc | cut -f 1,2)" "1	0" "Frame# from 1"
+assert_eq "$(sed -n 14p a.trc | cut -f 3-5)" "		" "missing marker: empty fields"
+trctobp a.trc > b.tsv
+for c in A.x A.y A.z B.1.x B.1.y B.1.z C.x C.y C.z time; do
+	assert_eq "$(maxabsdiff in.tsv b.tsv $c)" 0 "stream -> TRC -> stream: $c"
+done
+assert_eq "$(col b.tsv frame | tail -n 1)" 49 "frames from 0"
+grep -q '^# rate: 100$' b.tsv || fail "rate"; ok
+# TRC -> stream -> TRC gives the same file.
+bptotrc b.tsv > c.trc
+cmp -s a.trc c.trc || fail "TRC -> stream -> TRC changed the file"; ok
+
+# Units: written in metres, read back in mm.
+bptotrc -u m in.tsv > m.trc
+assert_eq "$(sed -n 3p m.trc | cut -f 5)" m "units m"
+assert_eq "$(sed -n 7p m.trc | cut -f 3)" 0.1 "100 mm written as 0.1 m"
+trctobp m.trc > m.tsv
+assert_close "$(maxabsdiff in.tsv m.tsv A.x A.y A.z C.x C.y C.z)" 0 5e-7 "m round trip"
+
+# Axes: --axes X,Z,-Y on both sides round-trips; in the file Z = -y.
+bptotrc --axes X,Z,-Y in.tsv > ax.trc
+assert_eq "$(sed -n 8p ax.trc | cut -f 11)" "-1" "file Z = bonepose y"
+assert_eq "$(sed -n 8p ax.trc | cut -f 10)" "-100001" "file Y = -(bonepose z)"
+trctobp --axes X,Z,-Y ax.trc > ax.tsv
+assert_eq "$(maxabsdiff in.tsv ax.tsv A.x A.y A.z C.x C.y C.z)" 0 "axes round trip"
+
+# Selection, renaming, landmarks.
+trctobp -r A=FH -p 'FH,C' -l FH a.trc > s.tsv
+assert_eq "$(data s.tsv | head -n 1)" "frame	time	FH.x	FH.y	FH.z	C.x	C.y	C.z" "rename and select"
+grep -q '^# landmarks: FH$' s.tsv || fail "landmarks"; ok
+bptotrc -p C in.tsv | sed -n 3,4p > sel.txt
+assert_eq "$(head -n 1 sel.txt | cut -f 4)" 1 "one marker selected"
+
+# Input from standard input, CRLF line ends, padded header, blank line.
+sed 's/$/\r/' a.trc | sed '3s/\t/ \t\t /g' | trctobp > crlf.tsv
+assert_eq "$(maxabsdiff in.tsv crlf.tsv A.x C.z)" 0 "CRLF and padded header"
+
+# Bad input.
+head -n 3 a.trc > short.trc
+expect_err 1 "trctobp: short.trc:4: file ends before the marker names" trctobp short.trc
+sed '3s/\t3\t/\t4\t/' a.trc > nm.trc
+expect_err 1 "trctobp: nm.trc:4: 3 marker names but NumMarkers is 4" trctobp nm.trc
+sed '9s/\t[^\t]*/\tx1/3' a.trc > bad.trc
+expect_err 1 "trctobp: bad.trc:9: field 4 ('x1', Y of A) is not a number" trctobp bad.trc
+sed '3s/mm/furlong/' a.trc > u.trc
+expect_err 1 "trctobp: u.trc:3: Units 'furlong' unknown" trctobp u.trc
+printf 'hello\n' > no.trc
+expect_err 1 "trctobp: no.trc:1: not a TRC file" trctobp no.trc
+sed '$d' a.trc > cut.trc
+trctobp cut.trc > /dev/null 2> cut.err
+grep -q 'warning: 49 data rows, but NumFrames says 50' cut.err || fail "NumFrames warning"; ok
+printf '# bonepose kinematics 1\nframe\ttime\tflexion\n0\t0\t1\n# end 1\n' > kin.tsv
+expect_err 1 "bptotrc: kin.tsv:1: expected a 'markers' stream" bptotrc kin.tsv
+expect_err 2 "bptotrc: invalid --units 'ft'" bptotrc -u ft in.tsv
+expect_err 1 "bptotrc: write error" bptotrc -o /dev/full in.tsv
+# Multi-table streams: one table per TRC file, chosen with --trial.
+{ cat in.tsv; sed 's/^0\t0\t100/0\t0\t777/' in.tsv; } > two.tsv
+bptotrc -t 1 two.tsv > t1.trc
+assert_eq "$(sed -n 7p t1.trc | cut -f 3)" 777 "--trial 1"
+expect_err 1 "bptotrc: two.tsv: --trial 5: the stream has 2 tables" bptotrc -t 5 two.tsv
+
+# bptomot: OpenSim storage layout, translations in metres.
+awk 'BEGIN { print "# bonepose kinematics 1"
+	print "frame\ttime\tflexion\tabduction\tinternal\tanterior\tproximal\tmedial"
+	for (i = 0; i < 20; i++) printf "%d\t%g\t%g\t%g\t%g\t%g\t%g\t%g\n", i, i / 100, 60 * sin(i / 3), -2, i == 5 ? "NaN" : 3, 12.5, -400, 1
+	print "# end 20" }' | sed 's/\t3$/\t3/' > k.tsv
+bptomot --prefix knee_ -o k.mot k.tsv
+assert_eq "$(sed -n 1,6p k.mot | tr '\n' ' ')" "k.mot version=1 nRows=20 nColumns=7 inDegrees=yes endheader " "MOT header"
+assert_eq "$(sed -n 7p k.mot)" "time	knee_flexion	knee_abduction	knee_internal	knee_anterior	knee_proximal	knee_medial" "MOT columns"
+assert_eq "$(sed -n 8p k.mot)" "0	0	-2	3	0.0125	-0.4	0.001" "MOT first row (mm -> m)"
+assert_eq "$(awk 'NR > 7' k.mot | wc -l)" 20 "MOT rows"
+assert_eq "$(awk -F '\t' 'NR > 7 { if (NF != 7) bad++ } END { print bad + 0 }' k.mot)" 0 "MOT fields"
+# flexion column of the MOT is the stream's (to the printed precision).
+assert_eq "$(paste <(col k.tsv flexion) <(awk -F '\t' 'NR > 7 { print $2 }' k.mot) | awk '{ d = $1 - $2; if (d < 0) d = -d; if (d > m) m = d } END { print m + 0 }')" 0 "MOT values"
+assert_eq "$(bptomot --mm k.tsv | sed -n 8p | cut -f 5)" 12.5 "--mm"
+expect_err 1 "bptomot: in.tsv:1: expected a 'kinematics' stream" bptomot in.tsv
+
+# Real trials, when the shared data folder is present: read then written
+# gives the same numbers, and the right thigh cluster is there.
+D=$BP_SHARED/data/trc
+if [ -d "$D" ]; then
+	for f in rajagopal-static_walk_1.trc rajagopal-motion_capture_walk.trc; do
+		trctobp "$D/$f" > r.tsv
+		bptotrc r.tsv > r.trc
+		nm=$(sed -n 3p "$D/$f" | awk '{ print $4 }')
+		nf=$(sed -n 3p "$D/$f" | awk '{ print $3 }')
+		assert_eq "$(grep '^# end' r.tsv)" "# end $nf" "$f: frames"
+		assert_eq "$(grep -v '^#' r.tsv | head -n 1 | tr '\t' '\n' | grep -c '\.x$')" "$nm" "$f: markers"
+		for p in R.TH1 R.TH2 R.TH3 R.Knee R.Ankle; do
+			grep -v '^#' r.tsv | head -n 1 | grep -q "	$p\.x	" || fail "$f: $p"
+		done; ok
+		m=$(paste <(grep -v '^[[:space:]]*$' "$D/$f" | tail -n +6) <(grep -v '^[[:space:]]*$' r.trc | tail -n +6) |
+			awk -F '\t' -v n=$((2 + 3 * nm)) '{ for (i = 1; i <= n; i++) { a = $i; b = $(i + n)
+				if ((a ~ /^ *$/) != (b ~ /^ *$/)) { print "empty"; exit }
+				d = a - b; if (d < 0) d = -d; if (d > m) m = d } } END { print m + 0 }')
+		assert_eq "$m" 0 "$f: read then written, same numbers"
+	done
+else
+	echo "note: $D absent: real-trial round trips skipped"
+fi
+done_ok
