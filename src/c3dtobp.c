@@ -22,6 +22,8 @@ static void usage(void)
 "  -a, --axes=MAP        the file's axes that become bonepose x, y, z, for\n"
 "                        example X,Z,-Y for a Z-up laboratory [X,Y,Z]\n"
 "  -r, --rename=LIST     rename points: OLD=NEW,... (R_HJC=FH,R.Knee=LE)\n"
+"  -A, --alias=LIST      also write point OLD under the name NEW: OLD=NEW,...\n"
+"                        (R.Knee=LC: one marker as two landmarks)\n"
 "  -p, --points=LIST     write only these points (names or globs, after\n"
 "                        renaming) [all]\n"
 "  -l, --landmarks=LIST  declare these points anatomical landmarks\n"
@@ -40,6 +42,7 @@ struct cmdline {
 	struct bp_axes axes;
 	const char *axes_spec;
 	struct bp_rename ren;
+	struct bp_rename alias;
 	const char *points;
 	const char *landmarks;
 	const char *output;
@@ -49,6 +52,7 @@ struct cmdline {
 static void parse_args(struct cmdline *c, int argc, char **argv)
 {
 	static const struct option longopts[] = {
+		{"alias", required_argument, NULL, 'A'},
 		{"axes", required_argument, NULL, 'a'},
 		{"landmarks", required_argument, NULL, 'l'},
 		{"output", required_argument, NULL, 'o'},
@@ -62,9 +66,15 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	memset(c, 0, sizeof *c);
 	bp_axes_identity(&c->axes);
 	c->axes_spec = "X,Y,Z";
-	while ((ch = getopt_long(argc, argv, "a:l:o:p:qr:hV", longopts,
+	while ((ch = getopt_long(argc, argv, "A:a:l:o:p:qr:hV", longopts,
 	                         NULL)) != -1) {
 		switch (ch) {
+		case 'A':
+			bp_rename_free(&c->alias);
+			if (bp_rename_parse(&c->alias, optarg) != BP_OK)
+				bp_usage_error("invalid --alias '%s' (OLD=NEW,...)",
+				               optarg);
+			break;
 		case 'a':
 			st = bp_axes_parse(&c->axes, optarg);
 			if (st == BP_EINVAL)
@@ -117,6 +127,39 @@ static const char *proc_name(int p)
 	return p == BP_C3D_INTEL ? "intel" : p == BP_C3D_DEC ? "dec" : "mips";
 }
 
+/* Check that every name of a list is among the names written. */
+static void check_names(const char *file, const char *opt, char **list,
+                        size_t n, const char *const *have, size_t nhave)
+{
+	size_t i, j;
+	for (j = 0; j < n; j++) {
+		if (strpbrk(list[j], "*?["))
+			continue;
+		for (i = 0; i < nhave; i++)
+			if (strcmp(list[j], have[i]) == 0)
+				break;
+		if (i == nhave)
+			bp_fatal("%s: point '%s' (from %s) is not among the "
+			         "points written", file, list[j], opt);
+	}
+}
+
+/* Check that every OLD of a --rename or --alias list is in the file. */
+static void check_from(const char *file, const char *opt,
+                       const struct bp_rename *r, char *const *labels,
+                       size_t n)
+{
+	size_t i, j;
+	for (j = 0; j < r->n; j++) {
+		for (i = 0; i < n; i++)
+			if (strcmp(labels[i], r->from[j]) == 0)
+				break;
+		if (i == n)
+			bp_fatal("%s: point '%s' (from %s) is not in the file",
+			         file, r->from[j], opt);
+	}
+}
+
 int main(int argc, char **argv)
 {
 	struct cmdline c;
@@ -126,7 +169,7 @@ int main(int argc, char **argv)
 	struct bp_meta meta;
 	struct bp_select sel = {0, NULL};
 	char msg[512], *prov, **lm = NULL;
-	const char **names;
+	const char **names, **pnames;
 	size_t *pick, npick = 0, i, j, nlm = 0;
 	double *xyz;
 	unsigned long k;
@@ -144,65 +187,47 @@ int main(int argc, char **argv)
 		bp_fatal("%s: %s", c.input, msg);
 	in = bp_c3d_info(f);
 
-	pick = malloc((in->npoints + 1) * sizeof *pick);
-	names = malloc((3 * in->npoints + 2) * sizeof *names);
+	pick = malloc((in->npoints + c.alias.n + 1) * sizeof *pick);
+	pnames = calloc(in->npoints + c.alias.n + 1, sizeof *pnames);
+	names = malloc((3 * (in->npoints + c.alias.n) + 2) * sizeof *names);
 	xyz = malloc((3 * in->npoints + 1) * sizeof *xyz);
-	if (!pick || !names || !xyz)
+	if (!pick || !names || !xyz || !pnames)
 		bp_fatal("out of memory");
+	check_from(c.input, "--rename", &c.ren, in->labels, in->npoints);
+	check_from(c.input, "--alias", &c.alias, in->labels, in->npoints);
 	for (i = 0; i < in->npoints; i++) {
 		const char *nm = bp_rename_apply(&c.ren, in->labels[i]);
-		if (!c.points || bp_select_match(&sel, nm))
+		if (!c.points || bp_select_match(&sel, nm)) {
+			pnames[npick] = nm;
 			pick[npick++] = i;
-	}
-	for (j = 0; j < sel.n; j++) {
-		if (strpbrk(sel.pat[j], "*?["))
-			continue;
-		for (i = 0; i < npick; i++)
-			if (strcmp(sel.pat[j], bp_rename_apply(
-			           &c.ren, in->labels[pick[i]])) == 0)
-				break;
-		if (i == npick)
-			bp_fatal("%s: point '%s' (from --points) is not in the "
-			         "file", c.input, sel.pat[j]);
-	}
-	for (j = 0; j < c.ren.n; j++) {
-		for (i = 0; i < in->npoints; i++)
-			if (strcmp(in->labels[i], c.ren.from[j]) == 0)
-				break;
-		if (i == in->npoints)
-			bp_fatal("%s: point '%s' (from --rename) is not in the "
-			         "file", c.input, c.ren.from[j]);
-	}
-	for (j = 0; j < nlm; j++) {
-		for (i = 0; i < npick; i++)
-			if (strcmp(lm[j], bp_rename_apply(
-			           &c.ren, in->labels[pick[i]])) == 0)
-				break;
-		if (i == npick)
-			bp_fatal("%s: landmark '%s' (from --landmarks) is not "
-			         "among the points written", c.input, lm[j]);
-	}
-
-	{
-		char **cn = malloc((3 * npick + 2) * sizeof *cn);
-		if (!cn)
-			bp_fatal("out of memory");
-		cn[0] = "frame";
-		cn[1] = "time";
-		for (i = 0; i < npick; i++) {
-			const char *nm = bp_rename_apply(&c.ren, in->labels[pick[i]]);
-			for (j = 0; j < 3; j++) {
-				size_t l = strlen(nm) + 3;
-				cn[2 + 3 * i + j] = malloc(l);
-				if (!cn[2 + 3 * i + j])
-					bp_fatal("out of memory");
-				snprintf(cn[2 + 3 * i + j], l, "%s.%c", nm, "xyz"[j]);
-			}
 		}
-		for (i = 0; i < 3 * npick + 2; i++)
-			names[i] = cn[i];
-		free(cn);
 	}
+	for (j = 0; j < c.alias.n; j++)
+		for (i = 0; i < in->npoints; i++)
+			if (strcmp(in->labels[i], c.alias.from[j]) == 0) {
+				pnames[npick] = c.alias.to[j];
+				pick[npick++] = i;
+				break;
+			}
+	for (i = 0; i < npick; i++)
+		for (j = 0; j < i; j++)
+			if (strcmp(pnames[i], pnames[j]) == 0)
+				bp_fatal("%s: two points would be named '%s' (see "
+				         "--rename, --alias)", c.input, pnames[i]);
+	check_names(c.input, "--points", sel.pat, sel.n, pnames, npick);
+	check_names(c.input, "--landmarks", lm, nlm, pnames, npick);
+
+	names[0] = "frame";
+	names[1] = "time";
+	for (i = 0; i < npick; i++)
+		for (j = 0; j < 3; j++) {
+			size_t l = strlen(pnames[i]) + 3;
+			char *s = malloc(l);
+			if (!s)
+				bp_fatal("out of memory");
+			snprintf(s, l, "%s.%c", pnames[i], "xyz"[j]);
+			names[2 + 3 * i + j] = s;
+		}
 
 	bp_meta_init(&meta);
 	bp_meta_add(&meta, "source", c.input);
@@ -248,12 +273,14 @@ int main(int argc, char **argv)
 	for (i = 2; i < 3 * npick + 2; i++)
 		free((char *)names[i]);
 	free(names);
+	free(pnames);
 	free(pick);
 	free(xyz);
 	bp_meta_free(&meta);
 	bp_select_free(&sel);
 	bp_words_free(lm, nlm);
 	bp_rename_free(&c.ren);
+	bp_rename_free(&c.alias);
 	bp_c3d_close(f);
 	free(prov);
 	return bp_writer_close(w) == BP_OK ? BP_EXIT_OK : BP_EXIT_FAILURE;

@@ -22,6 +22,8 @@ static void usage(void)
 "  -a, --axes=MAP        the file's axes that become bonepose x, y, z, for\n"
 "                        example X,Z,-Y for a Z-up laboratory [X,Y,Z]\n"
 "  -r, --rename=LIST     rename points: OLD=NEW,... (R_HJC=FH,R.Knee=LE)\n"
+"  -A, --alias=LIST      also write point OLD under the name NEW: OLD=NEW,...\n"
+"                        (R.Knee=LC: one marker as two landmarks)\n"
 "  -p, --points=LIST     write only these points (names or globs, after\n"
 "                        renaming) [all]\n"
 "  -l, --landmarks=LIST  declare these points anatomical landmarks\n"
@@ -40,6 +42,7 @@ struct cmdline {
 	struct bp_axes axes;
 	const char *axes_spec;
 	struct bp_rename ren;
+	struct bp_rename alias;
 	const char *points;
 	const char *landmarks;
 	const char *output;
@@ -49,6 +52,7 @@ struct cmdline {
 static void parse_args(struct cmdline *c, int argc, char **argv)
 {
 	static const struct option longopts[] = {
+		{"alias", required_argument, NULL, 'A'},
 		{"axes", required_argument, NULL, 'a'},
 		{"landmarks", required_argument, NULL, 'l'},
 		{"output", required_argument, NULL, 'o'},
@@ -62,9 +66,15 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	memset(c, 0, sizeof *c);
 	bp_axes_identity(&c->axes);
 	c->axes_spec = "X,Y,Z";
-	while ((ch = getopt_long(argc, argv, "a:l:o:p:qr:hV", longopts,
+	while ((ch = getopt_long(argc, argv, "A:a:l:o:p:qr:hV", longopts,
 	                         NULL)) != -1) {
 		switch (ch) {
+		case 'A':
+			bp_rename_free(&c->alias);
+			if (bp_rename_parse(&c->alias, optarg) != BP_OK)
+				bp_usage_error("invalid --alias '%s' (OLD=NEW,...)",
+				               optarg);
+			break;
 		case 'a':
 			st = bp_axes_parse(&c->axes, optarg);
 			if (st == BP_EINVAL)
@@ -127,6 +137,22 @@ static void check_names(const char *file, const char *opt, char **list,
 	}
 }
 
+/* Check that every OLD of a --rename or --alias list is in the file. */
+static void check_from(const char *file, const char *opt,
+                       const struct bp_rename *r, char *const *labels,
+                       size_t n)
+{
+	size_t i, j;
+	for (j = 0; j < r->n; j++) {
+		for (i = 0; i < n; i++)
+			if (strcmp(labels[i], r->from[j]) == 0)
+				break;
+		if (i == n)
+			bp_fatal("%s: point '%s' (from %s) is not in the file",
+			         file, r->from[j], opt);
+	}
+}
+
 int main(int argc, char **argv)
 {
 	struct cmdline c;
@@ -156,31 +182,33 @@ int main(int argc, char **argv)
 		bp_fatal("%s:%s", fname, msg);
 	h = bp_trc_get_header(t);
 
-	pick = malloc((h->nmarkers + 1) * sizeof *pick);
-	pnames = calloc(h->nmarkers + 1, sizeof *pnames);
-	names = malloc((3 * h->nmarkers + 2) * sizeof *names);
+	pick = malloc((h->nmarkers + c.alias.n + 1) * sizeof *pick);
+	pnames = calloc(h->nmarkers + c.alias.n + 1, sizeof *pnames);
+	names = malloc((3 * (h->nmarkers + c.alias.n) + 2) * sizeof *names);
 	xyz = malloc((3 * h->nmarkers + 1) * sizeof *xyz);
 	if (!pick || !names || !xyz || !pnames)
 		bp_fatal("out of memory");
-	for (j = 0; j < c.ren.n; j++) {
-		for (i = 0; i < h->nmarkers; i++)
-			if (strcmp(h->names[i], c.ren.from[j]) == 0)
-				break;
-		if (i == h->nmarkers)
-			bp_fatal("%s: point '%s' (from --rename) is not in the "
-			         "file", fname, c.ren.from[j]);
-	}
+	check_from(fname, "--rename", &c.ren, h->names, h->nmarkers);
+	check_from(fname, "--alias", &c.alias, h->names, h->nmarkers);
 	for (i = 0; i < h->nmarkers; i++) {
 		const char *nm = bp_rename_apply(&c.ren, h->names[i]);
 		if (!c.points || bp_select_match(&sel, nm)) {
-			for (j = 0; j < npick; j++)
-				if (strcmp(pnames[j], nm) == 0)
-					bp_fatal("%s: --rename gives two points the "
-					         "name '%s'", fname, nm);
 			pnames[npick] = nm;
 			pick[npick++] = i;
 		}
 	}
+	for (j = 0; j < c.alias.n; j++)
+		for (i = 0; i < h->nmarkers; i++)
+			if (strcmp(h->names[i], c.alias.from[j]) == 0) {
+				pnames[npick] = c.alias.to[j];
+				pick[npick++] = i;
+				break;
+			}
+	for (i = 0; i < npick; i++)
+		for (j = 0; j < i; j++)
+			if (strcmp(pnames[i], pnames[j]) == 0)
+				bp_fatal("%s: two points would be named '%s' (see "
+				         "--rename, --alias)", fname, pnames[i]);
 	check_names(fname, "--points", sel.pat, sel.n, pnames, npick);
 	check_names(fname, "--landmarks", lm, nlm, pnames, npick);
 
@@ -259,6 +287,7 @@ int main(int argc, char **argv)
 	bp_select_free(&sel);
 	bp_words_free(lm, nlm);
 	bp_rename_free(&c.ren);
+	bp_rename_free(&c.alias);
 	bp_trc_close(t);
 	free(prov);
 	return bp_writer_close(w) == BP_OK ? BP_EXIT_OK : BP_EXIT_FAILURE;

@@ -53,6 +53,11 @@ assert_eq "$(maxabsdiff in.tsv ax.tsv A.x A.y A.z C.x C.y C.z)" 0 "axes round tr
 trctobp -r A=FH -p 'FH,C' -l FH a.trc > s.tsv
 assert_eq "$(data s.tsv | head -n 1)" "frame	time	FH.x	FH.y	FH.z	C.x	C.y	C.z" "rename and select"
 grep -q '^# landmarks: FH$' s.tsv || fail "landmarks"; ok
+trctobp -A A=LC a.trc > al.tsv
+assert_eq "$(maxabsdiff al.tsv in.tsv A.x)" 0 "alias keeps the original"
+paste <(col al.tsv LC.z) <(col in.tsv A.z) | awk '$1 != $2 { exit 1 }' || fail "alias LC = A"; ok
+expect_err 1 "trctobp: a.trc: two points would be named 'C'" trctobp -A A=C a.trc
+expect_err 1 "trctobp: a.trc: point 'Q' (from --alias) is not in the file" trctobp -A Q=R a.trc
 bptotrc -p C in.tsv | sed -n 3,4p > sel.txt
 assert_eq "$(head -n 1 sel.txt | cut -f 4)" 1 "one marker selected"
 
