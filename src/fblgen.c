@@ -1,0 +1,477 @@
+/*
+ * fblgen - the paper's ground truth: a four-bar linkage knee driven by the
+ * knee flexion of a gait cycle, with rigid thigh and shank carrying skin
+ * markers and anatomical landmarks, moving in the laboratory as in
+ * walking.  Writes a marker stream.  See fblgen(1).
+ */
+#include "bonepose/bonepose.h"
+#include "bonepose/fbl.h"
+#include "bonepose/pattern.h"
+#include "bonepose/subject.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define RAD (3.14159265358979323846 / 180.0)
+
+static void usage(void)
+{
+	printf(
+"Usage: fblgen [OPTION]...\n"
+"Write the marker stream of a four-bar linkage knee model (Gill & O'Connor\n"
+"1996; Cereatti et al. 2006) driven by a gait cycle.\n"
+"\n"
+"  -r, --rate=HZ           sampling rate [100]\n"
+"  -c, --cycles=N          number of gait cycles (may be fractional) [1]\n"
+"  -d, --duration=S        duration of one gait cycle [1.1]\n"
+"      --subject=FILE      subject file [data/subject-male-1.8m.tsv]\n"
+"      --pattern=FILE      gait pattern, columns cycle, knee, hip\n"
+"                          [data/gait-normative.tsv]\n"
+"      --params=FILE       linkage parameters (a one-row 'fblparams' table)\n"
+"      --l-acl=MM          ACL length [29.9]\n"
+"      --l-pcl=MM          PCL length [32.2]\n"
+"      --d-femur=MM        femoral attachment distance [12.7]\n"
+"      --d-tibia=MM        tibial attachment distance [30.5]\n"
+"      --alpha0=DEG        linkage plane about the femoral long axis [10]\n"
+"      --theta0=DEG        tibia about its long axis [15]\n"
+"  -s, --static            one frame: upright posture, knee at 0 flexion\n"
+"                          (the calibration frame)\n"
+"      --no-progression    the hip centre stays in place\n"
+"      --no-hip            the thigh stays upright (no hip flexion)\n"
+"      --speed=MM/S        walking speed [1300]\n"
+"      --hip-height=MM     height of the hip centre above the floor [950]\n"
+"      --pelvic-tilt=DEG   pelvic anterior tilt: the thigh's angle to the\n"
+"                          vertical is hip flexion minus this [10]\n"
+"      --attachments       also write the linkage attachment points\n"
+"                          ACLF PCLF ACLT PCLT (as landmarks)\n"
+"  -o, --output=FILE       write to FILE instead of standard output\n"
+"  -q, --quiet             no warnings on standard error\n"
+"  -h, --help              this help, then exit\n"
+"  -V, --version           version, then exit\n"
+"\n"
+"Options given after --params override it.  See fblgen(1), gskin(1).\n");
+	exit(BP_EXIT_OK);
+}
+
+struct cmdline {
+	double rate, cycles, duration, speed, hip_height, tilt;
+	const char *subject, *pattern, *output;
+	struct bp_fbl_params par;
+	int stat, progression, hip, attachments;
+};
+
+/* A shipped data file: $BONEPOSE_DATADIR, the installed data, the source
+ * tree's data. */
+static char *datafile(const char *name)
+{
+	const char *dirs[3];
+	size_t i;
+	dirs[0] = getenv("BONEPOSE_DATADIR");
+	dirs[1] = BP_DATADIR;
+	dirs[2] = BP_SRCDATADIR;
+	for (i = 0; i < 3; i++) {
+		char *p;
+		if (!dirs[i] || !*dirs[i])
+			continue;
+		p = malloc(strlen(dirs[i]) + strlen(name) + 2);
+		if (!p)
+			bp_fatal("out of memory");
+		sprintf(p, "%s/%s", dirs[i], name);
+		if (access(p, R_OK) == 0)
+			return p;
+		free(p);
+	}
+	bp_fatal("cannot find the data file '%s' (set BONEPOSE_DATADIR)", name);
+}
+
+/* Read a one-row 'fblparams' table into p. */
+static void read_params(struct bp_fbl_params *p, const char *path)
+{
+	struct bp_reader *r = bp_reader_open_or_die(path, 0);
+	size_t i, nc;
+	double *v;
+	bp_reader_next_table_or_die(r);
+	bp_reader_expect_kind(r, "fblparams");
+	nc = bp_reader_ncols(r);
+	if (!bp_reader_row_or_die(r))
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+		            "no row of parameters");
+	v = bp_reader_values(r);
+	for (i = 0; i < nc; i++) {
+		const char *name = bp_reader_colname(r, i);
+		if (!isfinite(v[i]))
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+			            "parameter '%s' is missing", name);
+		if (bp_fbl_params_set(p, name, v[i]) != BP_OK)
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r) - 1,
+			            "unknown parameter '%s' (L_ACL, L_PCL, "
+			            "D_femur, D_tibia, alpha0, theta0)", name);
+	}
+	if (bp_reader_row_or_die(r))
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+		            "more than one row of parameters");
+	bp_reader_close(r);
+}
+
+static void parse_args(struct cmdline *c, int argc, char **argv)
+{
+	enum { O_SUBJECT = 256, O_PATTERN, O_PARAMS, O_LACL, O_LPCL, O_DFEM,
+	       O_DTIB, O_ALPHA, O_THETA, O_NOPROG, O_NOHIP, O_SPEED, O_HIPH,
+	       O_TILT, O_ATT };
+	static const struct option longopts[] = {
+		{"rate", required_argument, NULL, 'r'},
+		{"cycles", required_argument, NULL, 'c'},
+		{"duration", required_argument, NULL, 'd'},
+		{"subject", required_argument, NULL, O_SUBJECT},
+		{"pattern", required_argument, NULL, O_PATTERN},
+		{"params", required_argument, NULL, O_PARAMS},
+		{"l-acl", required_argument, NULL, O_LACL},
+		{"l-pcl", required_argument, NULL, O_LPCL},
+		{"d-femur", required_argument, NULL, O_DFEM},
+		{"d-tibia", required_argument, NULL, O_DTIB},
+		{"alpha0", required_argument, NULL, O_ALPHA},
+		{"theta0", required_argument, NULL, O_THETA},
+		{"static", no_argument, NULL, 's'},
+		{"no-progression", no_argument, NULL, O_NOPROG},
+		{"no-hip", no_argument, NULL, O_NOHIP},
+		{"speed", required_argument, NULL, O_SPEED},
+		{"hip-height", required_argument, NULL, O_HIPH},
+		{"pelvic-tilt", required_argument, NULL, O_TILT},
+		{"attachments", no_argument, NULL, O_ATT},
+		{"output", required_argument, NULL, 'o'},
+		{"quiet", no_argument, NULL, 'q'},
+		{"help", no_argument, NULL, 'h'},
+		{"version", no_argument, NULL, 'V'},
+		{NULL, 0, NULL, 0}};
+	int ch;
+	char msg[256];
+	c->rate = 100;
+	c->cycles = 1;
+	c->duration = 1.1;
+	c->speed = 1300;
+	c->hip_height = 950;
+	c->tilt = 10;
+	c->subject = c->pattern = c->output = NULL;
+	bp_fbl_params_default(&c->par);
+	c->stat = 0;
+	c->progression = c->hip = 1;
+	c->attachments = 0;
+	while ((ch = getopt_long(argc, argv, "r:c:d:so:qhV", longopts, NULL)) !=
+	       -1) {
+		switch (ch) {
+		case 'r':
+			c->rate = bp_opt_double("--rate", optarg, 1e-3, 1e6);
+			break;
+		case 'c':
+			c->cycles = bp_opt_double("--cycles", optarg, 1e-6, 1e5);
+			break;
+		case 'd':
+			c->duration = bp_opt_double("--duration", optarg, 1e-3,
+			                            1e4);
+			break;
+		case O_SUBJECT:
+			c->subject = optarg;
+			break;
+		case O_PATTERN:
+			c->pattern = optarg;
+			break;
+		case O_PARAMS:
+			read_params(&c->par, optarg);
+			break;
+		case O_LACL:
+			c->par.l_acl = bp_opt_double("--l-acl", optarg, 1e-3, 1e4);
+			break;
+		case O_LPCL:
+			c->par.l_pcl = bp_opt_double("--l-pcl", optarg, 1e-3, 1e4);
+			break;
+		case O_DFEM:
+			c->par.d_femur = bp_opt_double("--d-femur", optarg, 1e-3,
+			                               1e4);
+			break;
+		case O_DTIB:
+			c->par.d_tibia = bp_opt_double("--d-tibia", optarg, 1e-3,
+			                               1e4);
+			break;
+		case O_ALPHA:
+			c->par.alpha0 = bp_opt_double("--alpha0", optarg, -89.999,
+			                              89.999);
+			break;
+		case O_THETA:
+			c->par.theta0 = bp_opt_double("--theta0", optarg, -89.999,
+			                              89.999);
+			break;
+		case 's':
+			c->stat = 1;
+			break;
+		case O_NOPROG:
+			c->progression = 0;
+			break;
+		case O_NOHIP:
+			c->hip = 0;
+			break;
+		case O_SPEED:
+			c->speed = bp_opt_double("--speed", optarg, -1e5, 1e5);
+			break;
+		case O_HIPH:
+			c->hip_height = bp_opt_double("--hip-height", optarg, -1e5,
+			                              1e5);
+			break;
+		case O_TILT:
+			c->tilt = bp_opt_double("--pelvic-tilt", optarg, -90, 90);
+			break;
+		case O_ATT:
+			c->attachments = 1;
+			break;
+		case 'o':
+			c->output = optarg;
+			break;
+		case 'q':
+			bp_set_quiet(1);
+			break;
+		case 'h':
+			usage();
+			break;
+		case 'V':
+			bp_cli_version();
+			break;
+		default:
+			bp_usage_error("invalid option");
+		}
+	}
+	if (optind < argc)
+		bp_usage_error("unexpected operand '%s'", argv[optind]);
+	if (bp_fbl_params_check(&c->par, msg, sizeof msg) != BP_OK)
+		bp_usage_error("%s", msg);
+}
+
+/* A growing space-separated list. */
+struct words {
+	char *s;
+	size_t len, cap;
+};
+
+static void words_add(struct words *w, const char *word)
+{
+	size_t n = strlen(word);
+	if (w->len + n + 2 > w->cap) {
+		w->cap = 2 * (w->len + n + 2);
+		w->s = realloc(w->s, w->cap);
+		if (!w->s)
+			bp_fatal("out of memory");
+	}
+	if (w->len)
+		w->s[w->len++] = ' ';
+	memcpy(w->s + w->len, word, n + 1);
+	w->len += n;
+}
+
+/* Joint angles of the frame at time t: knee flexion and the thigh's angle
+ * to the vertical (deg). */
+static void angles(const struct cmdline *c, const struct bp_pattern *pat,
+                   int has_hip, double t, double *knee, double *thigh)
+{
+	double phase = t / c->duration;
+	if (c->stat) {
+		*knee = 0;
+		*thigh = 0;
+		return;
+	}
+	*knee = bp_pattern_eval(pat, 0, phase);
+	*thigh = (c->hip && has_hip) ? bp_pattern_eval(pat, 1, phase) - c->tilt
+	                             : 0;
+}
+
+int main(int argc, char **argv)
+{
+	static const char *const pcols[2] = {"knee", "hip"};
+	struct cmdline c;
+	struct bp_subject subj;
+	struct bp_pattern *pat = NULL;
+	struct bp_fbl fbl;
+	struct bp_writer *w;
+	struct bp_meta meta;
+	struct words lm = {NULL, 0, 0}, segf = {NULL, 0, 0},
+	             segt = {NULL, 0, 0};
+	const struct bp_subject_point *fh;
+	char msg[512], *subject_path, *pattern_path = NULL, *prov;
+	char **names;
+	size_t *idx, np = 0, i, ncols;
+	long nframes, k;
+	int present[2] = {0, 0};
+	double af[3], pf[3], at[3], pt[3];
+
+	bp_cli_init(argv[0]);
+	parse_args(&c, argc, argv);
+	prov = bp_cli_provenance(argc, argv);
+
+	subject_path = c.subject ? strdup(c.subject)
+	                         : datafile("subject-male-1.8m.tsv");
+	if (!subject_path)
+		bp_fatal("out of memory");
+	if (bp_subject_read(&subj, subject_path, msg, sizeof msg) != BP_OK)
+		bp_fatal("%s", msg);
+	if (!c.stat) {
+		pattern_path = c.pattern ? strdup(c.pattern)
+		                         : datafile("gait-normative.tsv");
+		if (!pattern_path)
+			bp_fatal("out of memory");
+		if (bp_pattern_read(&pat, pattern_path, pcols, 2, present, msg,
+		                    sizeof msg) != BP_OK)
+			bp_fatal("%s", msg);
+		if (!present[0])
+			bp_fatal("%s: required column 'knee' missing",
+			         pattern_path);
+		if (c.hip && !present[1])
+			bp_warn("%s: no 'hip' column: the thigh stays upright",
+			        pattern_path);
+	}
+	if (bp_fbl_init(&fbl, &c.par, bp_subject_find(&subj, "ACLF")->p,
+	                bp_subject_find(&subj, "PCLF")->p,
+	                bp_subject_find(&subj, "ACLT")->p,
+	                bp_subject_find(&subj, "PCLT")->p, msg,
+	                sizeof msg) != BP_OK)
+		bp_fatal("%s: %s", subject_path, msg);
+	bp_fbl_attachments(&fbl, af, pf, at, pt);
+	fh = bp_subject_find(&subj, "FH");
+
+	nframes = c.stat ? 1 : (long)floor(c.cycles * c.duration * c.rate + 0.5);
+	if (nframes < 1)
+		bp_usage_error("--cycles, --duration and --rate give no frame");
+	if (nframes > 100000000L)
+		bp_usage_error("more than 10^8 frames");
+
+	/* The linkage must close at every frame: check before writing. */
+	for (k = 0; k < nframes; k++) {
+		struct bp_pose T;
+		double knee, thigh, t = (double)k / c.rate;
+		angles(&c, pat, present[1], t, &knee, &thigh);
+		if (bp_fbl_solve(&fbl, knee, &T) != BP_OK)
+			bp_fatal("frame %ld (t = %g s): the four-bar linkage does "
+			         "not close at a flexion of %g deg (L_ACL %g, "
+			         "L_PCL %g, D_femur %g, D_tibia %g mm)", k, t, knee,
+			         c.par.l_acl, c.par.l_pcl, c.par.d_femur,
+			         c.par.d_tibia);
+	}
+	bp_fbl_reset(&fbl);
+
+	/* Points: the subject's order; the attachments only if asked. */
+	names = malloc((subj.n + 2) * 3 * sizeof *names);
+	idx = malloc(subj.n * sizeof *idx);
+	if (!names || !idx)
+		bp_fatal("out of memory");
+	for (i = 0; i < subj.n; i++) {
+		const struct bp_subject_point *q = &subj.pt[i];
+		if (q->role == BP_ROLE_FBL && !c.attachments)
+			continue;
+		idx[np++] = i;
+		if (q->role != BP_ROLE_MARKER)
+			words_add(&lm, q->name);
+		words_add(q->segment == BP_SEG_FEMUR ? &segf : &segt, q->name);
+	}
+	ncols = 2 + 3 * np;
+	names[0] = strdup("frame");
+	names[1] = strdup("time");
+	for (i = 0; i < np; i++) {
+		const char *nm = subj.pt[idx[i]].name;
+		size_t j;
+		for (j = 0; j < 3; j++) {
+			names[2 + 3 * i + j] = malloc(strlen(nm) + 3);
+			if (!names[2 + 3 * i + j])
+				bp_fatal("out of memory");
+			sprintf(names[2 + 3 * i + j], "%s.%c", nm, "xyz"[j]);
+		}
+	}
+
+	bp_meta_init(&meta);
+	bp_meta_add(&meta, "title", "four-bar linkage knee model driven by a "
+	                            "gait cycle (fblgen)");
+	bp_meta_add(&meta, "lab", "X anterior, Y up, Z right; mm");
+	bp_meta_add(&meta, "side", "right");
+	bp_meta_add(&meta, "subject", subject_path);
+	if (pattern_path)
+		bp_meta_add(&meta, "pattern", pattern_path);
+	bp_meta_add(&meta, "landmarks", lm.s);
+	bp_meta_add(&meta, "segment.femur", segf.s ? segf.s : "");
+	bp_meta_add(&meta, "segment.tibia", segt.s ? segt.s : "");
+	for (i = 0; i < subj.meta.n; i++)
+		if (strncmp(subj.meta.lines[i], "# cluster.", 10) == 0)
+			bp_meta_add_line(&meta, subj.meta.lines[i]);
+	if (c.attachments)
+		bp_meta_add(&meta, "ligaments", "ACL ACLF ACLT, PCL PCLF PCLT");
+	bp_meta_setf(&meta, "rate", "%.17g", c.rate);
+	if (c.stat) {
+		bp_meta_add(&meta, "static", "upright posture, knee flexion 0");
+	} else {
+		bp_meta_setf(&meta, "cycle-duration", "%.17g", c.duration);
+		bp_meta_setf(&meta, "cycles", "%.17g", c.cycles);
+		bp_meta_add(&meta, "cycle-phase0", "0");
+	}
+	bp_meta_setf(&meta, "fbl", "L_ACL %.17g, L_PCL %.17g, D_femur %.17g, "
+	             "D_tibia %.17g, alpha0 %.17g, theta0 %.17g", c.par.l_acl,
+	             c.par.l_pcl, c.par.d_femur, c.par.d_tibia, c.par.alpha0,
+	             c.par.theta0);
+	bp_meta_setf(&meta, "thigh", "%s, %s",
+	             c.stat || !c.hip ? "upright" : "hip flexion pattern",
+	             c.stat || !c.progression ? "no progression"
+	                                      : "forward progression");
+	if (!c.stat && c.progression)
+		bp_meta_setf(&meta, "speed", "%.17g", c.speed);
+	bp_meta_add(&meta, "provenance", prov);
+
+	w = bp_writer_open_or_die(c.output);
+	bp_writer_begin(w, "markers", &meta, ncols, (const char *const *)names);
+	for (k = 0; k < nframes; k++) {
+		struct bp_pose F, T, FT;
+		double knee, thigh, t = (double)k / c.rate, hipc[3], r[3];
+		angles(&c, pat, present[1], t, &knee, &thigh);
+		bp_fbl_solve(&fbl, knee, &T);
+		/* Femur: turned by the thigh angle about the lab Z, the femoral
+		 * head at the hip centre. */
+		bp_mat_rot_z(F.R, thigh * RAD);
+		F.R[2] = F.R[5] = F.R[6] = F.R[7] = 0;
+		F.R[8] = 1;
+		bp_vec_set(hipc, (!c.stat && c.progression) ? c.speed * t : 0,
+		           c.hip_height, 0);
+		bp_mat_vec(r, F.R, fh->p);
+		bp_vec_sub(F.o, hipc, r);
+		bp_pose_compose(&FT, &F, &T);
+		bp_writer_num(w, (double)k);
+		bp_writer_num(w, t);
+		for (i = 0; i < np; i++) {
+			const struct bp_subject_point *q = &subj.pt[idx[i]];
+			const double *p = q->p;
+			double out[3];
+			if (q->role == BP_ROLE_FBL)
+				p = strcmp(q->name, "ACLF") == 0   ? af
+				    : strcmp(q->name, "PCLF") == 0 ? pf
+				    : strcmp(q->name, "ACLT") == 0 ? at
+				                                   : pt;
+			bp_pose_apply(out, q->segment == BP_SEG_FEMUR ? &F : &FT,
+			              p);
+			bp_writer_num(w, out[0]);
+			bp_writer_num(w, out[1]);
+			bp_writer_num(w, out[2]);
+		}
+		bp_writer_endrow(w);
+	}
+	bp_writer_end(w);
+
+	for (i = 0; i < ncols; i++)
+		free(names[i]);
+	free(names);
+	free(idx);
+	free(lm.s);
+	free(segf.s);
+	free(segt.s);
+	bp_meta_free(&meta);
+	bp_pattern_free(pat);
+	bp_subject_free(&subj);
+	free(subject_path);
+	free(pattern_path);
+	free(prov);
+	return bp_writer_close(w) == BP_OK ? BP_EXIT_OK : BP_EXIT_FAILURE;
+}
