@@ -269,6 +269,13 @@ static void words_add(struct words *w, const char *word)
 	w->len += n;
 }
 
+/* A number as the stream writes it (shortest fixed-point form). */
+static const char *num(char buf[BP_NUM_BUFSIZE], double v)
+{
+	bp_num_format_z(buf, v);
+	return buf;
+}
+
 /* Joint angles of the frame at time t: knee flexion and the thigh's angle
  * to the vertical (deg). */
 static void angles(const struct cmdline *c, const struct bp_pattern *pat,
@@ -297,7 +304,7 @@ int main(int argc, char **argv)
 	struct words lm = {NULL, 0, 0}, segf = {NULL, 0, 0},
 	             segt = {NULL, 0, 0};
 	const struct bp_subject_point *fh;
-	char msg[512], *subject_path, *pattern_path = NULL, *prov;
+	char msg[512], b[6][BP_NUM_BUFSIZE], *subject_path, *pattern_path = NULL, *prov;
 	char **names;
 	size_t *idx, np = 0, i, ncols;
 	long nframes, k;
@@ -402,24 +409,25 @@ int main(int argc, char **argv)
 			bp_meta_add_line(&meta, subj.meta.lines[i]);
 	if (c.attachments)
 		bp_meta_add(&meta, "ligaments", "ACL ACLF ACLT, PCL PCLF PCLT");
-	bp_meta_setf(&meta, "rate", "%.17g", c.rate);
+	bp_meta_add(&meta, "rate", num(b[0], c.rate));
 	if (c.stat) {
 		bp_meta_add(&meta, "static", "upright posture, knee flexion 0");
 	} else {
-		bp_meta_setf(&meta, "cycle-duration", "%.17g", c.duration);
-		bp_meta_setf(&meta, "cycles", "%.17g", c.cycles);
+		bp_meta_add(&meta, "cycle-duration", num(b[0], c.duration));
+		bp_meta_add(&meta, "cycles", num(b[0], c.cycles));
 		bp_meta_add(&meta, "cycle-phase0", "0");
 	}
-	bp_meta_setf(&meta, "fbl", "L_ACL %.17g, L_PCL %.17g, D_femur %.17g, "
-	             "D_tibia %.17g, alpha0 %.17g, theta0 %.17g", c.par.l_acl,
-	             c.par.l_pcl, c.par.d_femur, c.par.d_tibia, c.par.alpha0,
-	             c.par.theta0);
+	bp_meta_setf(&meta, "fbl", "L_ACL %s, L_PCL %s, D_femur %s, D_tibia %s, "
+	             "alpha0 %s, theta0 %s", num(b[0], c.par.l_acl),
+	             num(b[1], c.par.l_pcl), num(b[2], c.par.d_femur),
+	             num(b[3], c.par.d_tibia), num(b[4], c.par.alpha0),
+	             num(b[5], c.par.theta0));
 	bp_meta_setf(&meta, "thigh", "%s, %s",
 	             c.stat || !c.hip ? "upright" : "hip flexion pattern",
 	             c.stat || !c.progression ? "no progression"
 	                                      : "forward progression");
 	if (!c.stat && c.progression)
-		bp_meta_setf(&meta, "speed", "%.17g", c.speed);
+		bp_meta_add(&meta, "speed", num(b[0], c.speed));
 	bp_meta_add(&meta, "provenance", prov);
 
 	w = bp_writer_open_or_die(c.output);

@@ -58,7 +58,8 @@ struct bp_reader {
 };
 
 static const char *const known_kinds[] = {"markers", "kinematics", "pose",
-                                          "stats", NULL};
+                                          "stats", "subject", "pattern",
+                                          "fblparams", NULL};
 
 static int rerr(struct bp_reader *r, int status, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -344,7 +345,8 @@ static int parse_magic(struct bp_reader *r, const char *s, size_t n)
 	if (!known_kinds[i])
 		return rerr(r, BP_EPARSE,
 		            "unknown stream kind '%s' (known: markers, "
-		            "kinematics, pose, stats)", kind);
+		            "kinematics, pose, stats, subject, pattern, "
+		            "fblparams)", kind);
 	if (version != BP_STREAM_VERSION)
 		return rerr(r, BP_EPARSE,
 		            "unsupported version %lu of the '%s' stream (this "

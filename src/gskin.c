@@ -1,0 +1,337 @@
+/*
+ * gskin - knee kinematics from landmark trajectories: femoral and tibial
+ * anatomical frames from the landmarks of a marker stream, then the joint
+ * coordinate system of Grood & Suntay (1983).  See gskin(1).
+ */
+#include "bonepose/bonepose.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Located warnings per table before they are only counted. */
+#define MAX_WARN 10
+
+static void usage(void)
+{
+	printf(
+"Usage: gskin [OPTION]... [FILE]\n"
+"Knee kinematics (Grood & Suntay 1983) from the femoral and tibial landmarks\n"
+"of a bonepose marker stream.  Reads FILE (or standard input) and writes a\n"
+"kinematics stream: flexion abduction internal (deg), anterior proximal\n"
+"medial (mm).\n"
+"\n"
+"  -f, --femur=FH,LE,ME     names of the femoral head centre and the lateral\n"
+"                           and medial epicondyles [FH,LE,ME]\n"
+"  -t, --tibia=MC,LC,MM,LM  names of the medial and lateral tibial condyles\n"
+"                           and malleoli [MC,LC,MM,LM]\n"
+"  -s, --side=SIDE          right or left [the stream's '# side:', or right]\n"
+"  -p, --pose=FILE          also write the anatomical frames as a pose stream\n"
+"  -o, --output=FILE        write to FILE instead of standard output\n"
+"  -q, --quiet              no warnings on standard error\n"
+"  -h, --help               this help, then exit\n"
+"  -V, --version            version, then exit\n"
+"\n"
+"A frame with a missing landmark, or where the floating axis is undefined,\n"
+"gives NaN and a warning.  See gskin(1), bonepose(7).\n");
+	exit(BP_EXIT_OK);
+}
+
+struct cmdline {
+	char **femur, **tibia;
+	size_t nfemur, ntibia;
+	int side;            /* 0: from the stream */
+	const char *pose, *output, *input;
+};
+
+static void parse_args(struct cmdline *c, int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{"femur", required_argument, NULL, 'f'},
+		{"tibia", required_argument, NULL, 't'},
+		{"side", required_argument, NULL, 's'},
+		{"pose", required_argument, NULL, 'p'},
+		{"output", required_argument, NULL, 'o'},
+		{"quiet", no_argument, NULL, 'q'},
+		{"help", no_argument, NULL, 'h'},
+		{"version", no_argument, NULL, 'V'},
+		{NULL, 0, NULL, 0}};
+	const char *femur = "FH,LE,ME", *tibia = "MC,LC,MM,LM";
+	int ch;
+	c->side = 0;
+	c->pose = c->output = c->input = NULL;
+	while ((ch = getopt_long(argc, argv, "f:t:s:p:o:qhV", longopts,
+	                         NULL)) != -1) {
+		switch (ch) {
+		case 'f':
+			femur = optarg;
+			break;
+		case 't':
+			tibia = optarg;
+			break;
+		case 's':
+			if (strcmp(optarg, "right") == 0)
+				c->side = BP_RIGHT;
+			else if (strcmp(optarg, "left") == 0)
+				c->side = BP_LEFT;
+			else
+				bp_usage_error("--side must be 'right' or 'left', "
+				               "not '%s'", optarg);
+			break;
+		case 'p':
+			c->pose = optarg;
+			break;
+		case 'o':
+			c->output = optarg;
+			break;
+		case 'q':
+			bp_set_quiet(1);
+			break;
+		case 'h':
+			usage();
+			break;
+		case 'V':
+			bp_cli_version();
+			break;
+		default:
+			bp_usage_error("invalid option");
+		}
+	}
+	if (optind < argc)
+		c->input = argv[optind++];
+	if (optind < argc)
+		bp_usage_error("too many operands (one FILE at most)");
+	c->nfemur = bp_list_split(femur, &c->femur);
+	if (c->nfemur != 3)
+		bp_usage_error("--femur needs three names (FH,LE,ME), got '%s'",
+		               femur);
+	c->ntibia = bp_list_split(tibia, &c->tibia);
+	if (c->ntibia != 4)
+		bp_usage_error("--tibia needs four names (MC,LC,MM,LM), got '%s'",
+		               tibia);
+	if (c->pose && c->output && strcmp(c->pose, c->output) == 0)
+		bp_usage_error("--pose and --output name the same file");
+}
+
+/* The side of the current table: the option, else '# side:', else right. */
+static int table_side(const struct cmdline *c, const struct bp_reader *r)
+{
+	const char *s = bp_meta_get(bp_reader_meta(r), "side");
+	if (c->side)
+		return c->side;
+	if (!s || strcmp(s, "right") == 0)
+		return BP_RIGHT;
+	if (strcmp(s, "left") == 0)
+		return BP_LEFT;
+	bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+	            "'# side:' must be 'right' or 'left', not '%s' (or give "
+	            "--side)", s);
+}
+
+static const char *const kin_names[] = {"frame", "time", "flexion",
+                                        "abduction", "internal", "anterior",
+                                        "proximal", "medial"};
+
+static char **pose_names(void)
+{
+	static const char *const seg[2] = {"femur", "tibia"};
+	static const char *const comp[12] = {"ox", "oy", "oz", "r11", "r12",
+	                                     "r13", "r21", "r22", "r23", "r31",
+	                                     "r32", "r33"};
+	char **n = malloc(26 * sizeof *n);
+	int s, k;
+	if (!n)
+		bp_fatal("out of memory");
+	n[0] = strdup("frame");
+	n[1] = strdup("time");
+	for (s = 0; s < 2; s++)
+		for (k = 0; k < 12; k++) {
+			n[2 + 12 * s + k] = malloc(16);
+			if (!n[2 + 12 * s + k])
+				bp_fatal("out of memory");
+			sprintf(n[2 + 12 * s + k], "%s.%s", seg[s], comp[k]);
+		}
+	return n;
+}
+
+static void write_pose(struct bp_writer *w, const struct bp_pose *P)
+{
+	int i;
+	for (i = 0; i < 3; i++)
+		bp_writer_num(w, P->o[i]);
+	for (i = 0; i < 9; i++)
+		bp_writer_num(w, P->R[i]);
+}
+
+static void table(const struct cmdline *c, struct bp_reader *r,
+                  struct bp_writer *w, struct bp_writer *pw,
+                  char *const *pnames, const char *prov)
+{
+	struct bp_meta meta;
+	long idx[7][3];
+	const char *nm[7];
+	size_t fcol, tcol, i;
+	unsigned long nwarn = 0;
+	int side = table_side(c, r), j;
+	char jcs[512];
+
+	bp_reader_expect_kind(r, "markers");
+	fcol = bp_reader_require(r, "frame");
+	tcol = bp_reader_require(r, "time");
+	for (i = 0; i < 3; i++)
+		nm[i] = c->femur[i];
+	for (i = 0; i < 4; i++)
+		nm[3 + i] = c->tibia[i];
+	for (i = 0; i < 7; i++)
+		if (bp_reader_find_point(r, nm[i], idx[i]) != BP_OK)
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+			            "landmark '%s' (%s.x, %s.y, %s.z) is not in the "
+			            "stream%s", nm[i], nm[i], nm[i], nm[i],
+			            "; map the names with --femur or --tibia");
+
+	bp_meta_init(&meta);
+	bp_meta_copy(&meta, bp_reader_meta(r));
+	bp_meta_set(&meta, "side", side == BP_LEFT ? "left" : "right");
+	snprintf(jcs, sizeof jcs, "Grood & Suntay 1983; femur %s %s %s, tibia "
+	         "%s %s %s %s", nm[0], nm[1], nm[2], nm[3], nm[4], nm[5],
+	         nm[6]);
+	bp_meta_set(&meta, "jcs", jcs);
+	bp_meta_set(&meta, "units", "flexion abduction internal: deg; "
+	                            "anterior proximal medial: mm");
+	bp_meta_add(&meta, "provenance", prov);
+	bp_writer_begin(w, "kinematics", &meta, 8, kin_names);
+	if (pw) {
+		bp_meta_set(&meta, "segments", "femur tibia");
+		bp_writer_begin(pw, "pose", &meta, 26,
+		                (const char *const *)pnames);
+	}
+	while (bp_reader_row_or_die(r)) {
+		const double *v = bp_reader_values(r);
+		double p[7][3];
+		struct bp_pose F, T;
+		struct bp_jcs k;
+		const char *why = NULL;
+		int st = BP_OK;
+		for (i = 0; i < 7; i++) {
+			for (j = 0; j < 3; j++)
+				p[i][j] = v[idx[i][j]];
+			if (!why && !bp_vec_isfinite(p[i])) {
+				why = nm[i];
+				st = BP_EINVAL;
+			}
+		}
+		if (st == BP_OK) {
+			st = bp_femur_frame(&F, p[0], p[1], p[2], side);
+			if (st != BP_OK)
+				why = "femur";
+		} else {
+			bp_pose_set_nan(&F);
+		}
+		if (st == BP_OK) {
+			st = bp_tibia_frame(&T, p[3], p[4], p[5], p[6], side);
+			if (st != BP_OK)
+				why = "tibia";
+		} else {
+			bp_pose_set_nan(&T);
+		}
+		if (st == BP_OK) {
+			st = bp_grood_suntay(&k, &F, &T, side);
+			if (st != BP_OK)
+				why = "jcs";
+		} else {
+			bp_grood_suntay(&k, &F, &T, side);
+		}
+		if (st != BP_OK) {
+			if (nwarn++ < MAX_WARN) {
+				char fr[BP_NUM_BUFSIZE];
+				bp_num_format_z(fr, v[fcol]);
+				if (strcmp(why, "femur") == 0 ||
+				    strcmp(why, "tibia") == 0)
+					bp_warn_at(bp_reader_name(r),
+					           bp_reader_line(r),
+					           "frame %s: the %s landmarks are "
+					           "collinear or coincide: NaN", fr,
+					           why);
+				else if (strcmp(why, "jcs") == 0)
+					bp_warn_at(bp_reader_name(r),
+					           bp_reader_line(r),
+					           "frame %s: the floating axis is "
+					           "undefined (femoral medio-lateral "
+					           "and tibial long axes parallel): "
+					           "NaN", fr);
+				else
+					bp_warn_at(bp_reader_name(r),
+					           bp_reader_line(r),
+					           "frame %s: landmark %s missing: NaN",
+					           fr, why);
+			}
+		}
+		bp_writer_num(w, v[fcol]);
+		bp_writer_num(w, v[tcol]);
+		bp_writer_num(w, k.flexion);
+		bp_writer_num(w, k.abduction);
+		bp_writer_num(w, k.internal);
+		bp_writer_num(w, k.anterior);
+		bp_writer_num(w, k.proximal);
+		bp_writer_num(w, k.medial);
+		bp_writer_endrow(w);
+		if (pw) {
+			bp_writer_num(pw, v[fcol]);
+			bp_writer_num(pw, v[tcol]);
+			write_pose(pw, &F);
+			write_pose(pw, &T);
+			bp_writer_endrow(pw);
+		}
+	}
+	if (nwarn > MAX_WARN)
+		bp_warn_at(bp_reader_name(r), bp_reader_line(r),
+		           "%lu frames without kinematics in this table (%d "
+		           "shown)", nwarn, MAX_WARN);
+	bp_writer_end(w);
+	if (pw)
+		bp_writer_end(pw);
+	bp_meta_free(&meta);
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	struct bp_reader *r;
+	struct bp_writer *w, *pw = NULL;
+	char *prov, **pnames = NULL;
+	int st, i;
+
+	bp_cli_init(argv[0]);
+	parse_args(&c, argc, argv);
+	prov = bp_cli_provenance(argc, argv);
+	r = bp_reader_open_or_die(c.input, 0);
+	w = bp_writer_open_or_die(c.output);
+	if (c.pose) {
+		pw = bp_writer_open_or_die(c.pose);
+		pnames = pose_names();
+	}
+	bp_reader_next_table_or_die(r);
+	do {
+		table(&c, r, w, pw, pnames, prov);
+		st = bp_reader_next_table(r);
+	} while (st == BP_OK);
+	if (st != BP_EOF)
+		bp_reader_die(r);
+	bp_reader_close(r);
+	if (pnames) {
+		for (i = 0; i < 26; i++)
+			free(pnames[i]);
+		free(pnames);
+	}
+	st = BP_EXIT_OK;
+	if (pw && bp_writer_close(pw) != BP_OK)
+		st = BP_EXIT_FAILURE;
+	if (bp_writer_close(w) != BP_OK)
+		st = BP_EXIT_FAILURE;
+	bp_words_free(c.femur, c.nfemur);
+	bp_words_free(c.tibia, c.ntibia);
+	free(prov);
+	return st;
+}
