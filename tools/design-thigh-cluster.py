@@ -1,3 +1,19 @@
+#!/usr/bin/env python3
+# design-thigh-cluster.py - how the twelve thigh markers of
+# data/subject-male-1.8m.tsv were placed (run it to reproduce them).
+#
+# Three columns of four markers (ATH anterolateral, LTH lateral, PTH
+# posterolateral, numbered proximal to distal) around a thigh axis 10 mm
+# anterior and 20 mm lateral of the femur's mechanical axis, rows centred
+# 225 mm above the epicondyles, tapering by 10 % per 100 mm.  Three scale
+# factors (row spacing H, anterior-posterior half-distance A, lateral depth
+# D) are solved by fixed-point iteration so that the inertia tensor of the
+# cluster with unit masses, I = sum(|r|^2 E - r r^T) about the centroid, has
+# the eigenvalues of the paper's reference configuration (50190, 81340,
+# 113790 mm^2): for a scatter S = sum r r^T the inertia eigenvalues are
+# tr(S) - s_i, so each eigenvalue fixes one spread.  Coordinates are then
+# rounded to 0.1 mm.  Prints the eigenvalues, their errors (%) and the
+# markers (femur anatomical frame, mm).
 import math
 def eig3(S):
     # symmetric 3x3 eigenvalues (Cardano)

@@ -1,0 +1,45 @@
+#!/bin/bash
+# The EXAMPLES of fblgen(1) and gskin(1), run as written in the pages (each
+# command is checked to be in its page), with their outputs checked.
+. "$(dirname "$0")/lib.sh"
+
+# in_page PAGE CMD: CMD is one of the page's example lines.
+in_page() {
+	sed -n '/^\.Sh EXAMPLES/,/^\.Sh /p' "$BP_SRC/man/man1/$1.1" | sed -n 's/^\.Dl //p' |
+		sed 's/\\e/\\/g' | grep -qxF -- "$2" || fail "'$2' is not an example of $1(1)"
+	ok
+}
+run() {
+	in_page "$1" "$2"
+	bash -c "$2" || fail "example of $1(1) failed: $2"
+	ok
+}
+
+run fblgen 'fblgen | gskin > nominal.tsv'
+assert_eq "$(col nominal.tsv flexion | wc -l)" 110 "nominal frames"
+run fblgen 'fblgen --static > static.tsv'
+assert_eq "$(col static.tsv frame)" 0 "static"
+if command -v addnoise >/dev/null; then
+	run fblgen 'fblgen --cycles 3 --rate 200 | addnoise --seed 1 > noisy.tsv'
+	assert_eq "$(col noisy.tsv frame | wc -l)" 660 "noisy frames"
+fi
+run fblgen 'fblgen --alpha0 0 --theta0 0 --attachments > plane.tsv'
+grep -q '^# landmarks: .*ACLF' plane.tsv || fail "attachments"; ok
+run fblgen 'fblgen --no-hip --no-progression > knee-only.tsv'
+assert_eq "$(col knee-only.tsv FH.x | sort -u)" 0 "thigh fixed"
+
+run gskin 'fblgen | gskin > nominal.tsv'
+out=$(fblgen --static | gskin)
+in_page gskin 'fblgen --static | gskin'
+assert_close "$(printf '%s\n' "$out" | col - internal)" 15 1e-9 "upright internal = theta0"
+fblgen > nominal-markers.tsv
+run gskin "sed 's/FH\\./HJC./g' nominal-markers.tsv | gskin --femur HJC,LE,ME --pose frames.tsv > kin.tsv"
+assert_eq "$(maxabsdiff nominal.tsv kin.tsv flexion abduction internal anterior proximal medial)" 0 "renamed FH"
+assert_eq "$(col frames.tsv femur.r33 | wc -l)" 110 "pose frames"
+if command -v gnuplot >/dev/null; then
+	mkdir -p tools && cp "$BP_SRC/tools/plot-nominal" tools/
+	in_page gskin 'tools/plot-nominal doc'
+	tools/plot-nominal --bindir "$BP_BIN" doc 2>/dev/null || fail "plot-nominal"; ok
+	[ -s doc/nominal-kinematics.png ] && [ -s doc/nominal-kinematics.svg ] || fail "figure files"; ok
+fi
+done_ok
