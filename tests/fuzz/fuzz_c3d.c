@@ -1,0 +1,74 @@
+/*
+ * fuzz_c3d.c - libFuzzer harness for the C3D reader: the input is a whole
+ * C3D file (written to a memfd and opened by its /proc/self/fd path, as a
+ * real file is); the header, the parameter look-ups and every frame are
+ * read.  A failure must come with a message; every value read must be
+ * finite or NaN (never Inf).  Any crash, leak, hang or UB report is a bug.
+ * Seeds (tests/fuzz/corpus/c3d/) were written by write_c3d() of
+ * tests/unit/check_c3d.c: the three processor formats, integer and float.
+ */
+#define _GNU_SOURCE
+#include "bonepose/bonepose.h"
+#include "bonepose/c3d.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+static int memfd = -1;
+static char path[64];
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+	struct bp_c3d *c;
+	const struct bp_c3d_info *in;
+	char msg[512], buf[64];
+	double v, *xyz;
+	unsigned long k, nf;
+	size_t i;
+	if (memfd < 0) {
+		memfd = memfd_create("fuzz_c3d", 0);
+		if (memfd < 0)
+			abort();
+		snprintf(path, sizeof path, "/proc/self/fd/%d", memfd);
+	}
+	if (ftruncate(memfd, 0) != 0 || pwrite(memfd, data, size, 0) !=
+	    (ssize_t)size)
+		abort();
+	msg[0] = '\0';
+	if (bp_c3d_open(&c, path, msg, sizeof msg) != BP_OK) {
+		if (c != NULL || !msg[0])
+			abort();
+		return 0;
+	}
+	in = bp_c3d_info(c);
+	for (i = 0; i < in->npoints; i++)
+		if (in->labels[i] == NULL)
+			abort();
+	(void)bp_c3d_param_number(c, "POINT", "RATE", &v);
+	(void)bp_c3d_param_string(c, "POINT", "UNITS", buf, sizeof buf);
+	(void)bp_c3d_param_string(c, "point", "labels", buf, 1);
+	xyz = malloc((3 * in->npoints + 1) * sizeof *xyz);
+	if (xyz == NULL)
+		abort();
+	/* Every frame (a file may claim millions: stop after 100000). */
+	nf = in->nframes < 100000 ? in->nframes : 100000;
+	for (k = 0; k < nf; k++) {
+		msg[0] = '\0';
+		if (bp_c3d_read_frame(c, k, xyz, msg, sizeof msg) != BP_OK) {
+			if (!msg[0])
+				abort();
+			break;
+		}
+		for (i = 0; i < 3 * in->npoints; i++)
+			if (isinf(xyz[i]))
+				abort();
+	}
+	free(xyz);
+	bp_c3d_close(c);
+	return 0;
+}

@@ -1,0 +1,79 @@
+/*
+ * fuzz_trc.c - libFuzzer harness for the TRC reader: the input is a whole
+ * TRC file (a memfd opened by its /proc/self/fd path); the header and every
+ * row are read, and the writer re-emits them.  A failure must come with a
+ * message; no value read may be Inf.  Seeds (tests/fuzz/corpus/trc/) were
+ * written by bptotrc from tools/synth-markers.
+ */
+#define _GNU_SOURCE
+#include "bonepose/bonepose.h"
+#include "bonepose/trc.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+static int memfd = -1;
+static char path[64];
+static FILE *devnull;
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+	struct bp_trc_reader *t;
+	const struct bp_trc_header *h;
+	char msg[512];
+	double frame, time, *xyz;
+	size_t i;
+	int st;
+	if (memfd < 0) {
+		memfd = memfd_create("fuzz_trc", 0);
+		devnull = fopen("/dev/null", "w");
+		if (memfd < 0 || devnull == NULL)
+			abort();
+		snprintf(path, sizeof path, "/proc/self/fd/%d", memfd);
+	}
+	if (ftruncate(memfd, 0) != 0 || pwrite(memfd, data, size, 0) !=
+	    (ssize_t)size)
+		abort();
+	msg[0] = '\0';
+	if (bp_trc_open(&t, path, msg, sizeof msg) != BP_OK) {
+		if (t != NULL || !msg[0])
+			abort();
+		return 0;
+	}
+	h = bp_trc_get_header(t);
+	for (i = 0; i < h->nmarkers; i++)
+		if (h->names[i] == NULL)
+			abort();
+	xyz = malloc((3 * h->nmarkers + 1) * sizeof *xyz);
+	if (xyz == NULL)
+		abort();
+	if (h->unit_mm > 0)
+		(void)bp_trc_write_header(devnull, h);
+	for (;;) {
+		msg[0] = '\0';
+		st = bp_trc_read_row(t, &frame, &time, xyz, msg, sizeof msg);
+		if (st == BP_EOF)
+			break;
+		if (st != BP_OK) {
+			if (!msg[0])
+				abort();
+			break;
+		}
+		if (isinf(frame) || isinf(time))
+			abort();
+		for (i = 0; i < 3 * h->nmarkers; i++)
+			if (isinf(xyz[i]))
+				abort();
+		if (h->unit_mm > 0 && isfinite(frame) && fabs(frame) < 1e15)
+			(void)bp_trc_write_row(devnull, h, (long)frame, time, xyz);
+	}
+	(void)bp_trc_line(t);
+	free(xyz);
+	bp_trc_close(t);
+	return 0;
+}
