@@ -5,6 +5,7 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/axes.h"
 #include "bonepose/trc.h"
+#include "bonepose/import.h"
 
 #include <getopt.h>
 #include <math.h>
@@ -38,191 +39,31 @@ static void usage(void)
 	exit(BP_EXIT_OK);
 }
 
-struct cmdline {
-	struct bp_axes axes;
-	const char *axes_spec;
-	struct bp_rename ren;
-	struct bp_rename alias;
-	const char *points;
-	const char *landmarks;
-	const char *output;
-	const char *input;
-};
-
-static void parse_args(struct cmdline *c, int argc, char **argv)
-{
-	static const struct option longopts[] = {
-		{"alias", required_argument, NULL, 'A'},
-		{"axes", required_argument, NULL, 'a'},
-		{"landmarks", required_argument, NULL, 'l'},
-		{"output", required_argument, NULL, 'o'},
-		{"points", required_argument, NULL, 'p'},
-		{"quiet", no_argument, NULL, 'q'},
-		{"rename", required_argument, NULL, 'r'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
-		{NULL, 0, NULL, 0}};
-	int ch, st;
-	memset(c, 0, sizeof *c);
-	bp_axes_identity(&c->axes);
-	c->axes_spec = "X,Y,Z";
-	while ((ch = getopt_long(argc, argv, "A:a:l:o:p:qr:hV", longopts,
-	                         NULL)) != -1) {
-		switch (ch) {
-		case 'A':
-			bp_rename_free(&c->alias);
-			if (bp_rename_parse(&c->alias, optarg) != BP_OK)
-				bp_usage_error("invalid --alias '%s' (OLD=NEW,...)",
-				               optarg);
-			break;
-		case 'a':
-			st = bp_axes_parse(&c->axes, optarg);
-			if (st == BP_EINVAL)
-				bp_usage_error("--axes %s is a mirror image (its "
-				               "determinant is -1): change one sign",
-				               optarg);
-			if (st != BP_OK)
-				bp_usage_error("invalid --axes '%s' (three signed "
-				               "letters such as X,Z,-Y)", optarg);
-			c->axes_spec = optarg;
-			break;
-		case 'h':
-			usage();
-			break;
-		case 'l':
-			c->landmarks = optarg;
-			break;
-		case 'o':
-			c->output = optarg;
-			break;
-		case 'p':
-			c->points = optarg;
-			break;
-		case 'q':
-			bp_set_quiet(1);
-			break;
-		case 'r':
-			bp_rename_free(&c->ren);
-			if (bp_rename_parse(&c->ren, optarg) != BP_OK)
-				bp_usage_error("invalid --rename '%s' (OLD=NEW,...)",
-				               optarg);
-			break;
-		case 'V':
-			bp_cli_version();
-			break;
-		default:
-			bp_usage_error("invalid option");
-		}
-	}
-	if (optind < argc)
-		c->input = argv[optind++];
-	if (optind < argc)
-		bp_usage_error("too many operands (one FILE)");
-}
-
-/* Check that every name of a list is among the names written. */
-static void check_names(const char *file, const char *opt, char **list,
-                        size_t n, const char *const *have, size_t nhave)
-{
-	size_t i, j;
-	for (j = 0; j < n; j++) {
-		if (strpbrk(list[j], "*?["))
-			continue;
-		for (i = 0; i < nhave; i++)
-			if (strcmp(list[j], have[i]) == 0)
-				break;
-		if (i == nhave)
-			bp_fatal("%s: point '%s' (from %s) is not among the "
-			         "points written", file, list[j], opt);
-	}
-}
-
-/* Check that every OLD of a --rename or --alias list is in the file. */
-static void check_from(const char *file, const char *opt,
-                       const struct bp_rename *r, char *const *labels,
-                       size_t n)
-{
-	size_t i, j;
-	for (j = 0; j < r->n; j++) {
-		for (i = 0; i < n; i++)
-			if (strcmp(labels[i], r->from[j]) == 0)
-				break;
-		if (i == n)
-			bp_fatal("%s: point '%s' (from %s) is not in the file",
-			         file, r->from[j], opt);
-	}
-}
-
 int main(int argc, char **argv)
 {
-	struct cmdline c;
+	struct bp_import c;
 	struct bp_trc_reader *t;
 	const struct bp_trc_header *h;
 	struct bp_writer *w;
 	struct bp_meta meta;
-	struct bp_select sel = {0, NULL};
-	char msg[512], *prov, **lm = NULL;
+	char msg[512], *prov;
 	const char *fname;
-	const char **names, **pnames;
-	size_t *pick, npick = 0, i, j, nlm = 0;
 	double *xyz, frame, time;
 	long nrows = 0;
 	int st;
 
 	bp_cli_init(argv[0]);
-	parse_args(&c, argc, argv);
-	if (c.points && bp_select_parse(&sel, c.points) != BP_OK)
-		bp_usage_error("invalid --points list '%s'", c.points);
-	if (c.landmarks && (nlm = bp_list_split(c.landmarks, &lm)) == 0)
-		bp_usage_error("invalid --landmarks list '%s'", c.landmarks);
+	bp_import_args(&c, argc, argv, usage, 0, "TRC");
 	prov = bp_cli_provenance(argc, argv);
 	fname = c.input && strcmp(c.input, "-") ? c.input : "<stdin>";
 	st = bp_trc_open(&t, c.input, msg, sizeof msg);
 	if (st != BP_OK)
 		bp_fatal("%s:%s", fname, msg);
 	h = bp_trc_get_header(t);
-
-	pick = malloc((h->nmarkers + c.alias.n + 1) * sizeof *pick);
-	pnames = calloc(h->nmarkers + c.alias.n + 1, sizeof *pnames);
-	names = malloc((3 * (h->nmarkers + c.alias.n) + 2) * sizeof *names);
+	bp_import_select(&c, fname, h->names, h->nmarkers);
 	xyz = malloc((3 * h->nmarkers + 1) * sizeof *xyz);
-	if (!pick || !names || !xyz || !pnames)
+	if (!xyz)
 		bp_fatal("out of memory");
-	check_from(fname, "--rename", &c.ren, h->names, h->nmarkers);
-	check_from(fname, "--alias", &c.alias, h->names, h->nmarkers);
-	for (i = 0; i < h->nmarkers; i++) {
-		const char *nm = bp_rename_apply(&c.ren, h->names[i]);
-		if (!c.points || bp_select_match(&sel, nm)) {
-			pnames[npick] = nm;
-			pick[npick++] = i;
-		}
-	}
-	for (j = 0; j < c.alias.n; j++)
-		for (i = 0; i < h->nmarkers; i++)
-			if (strcmp(h->names[i], c.alias.from[j]) == 0) {
-				pnames[npick] = c.alias.to[j];
-				pick[npick++] = i;
-				break;
-			}
-	for (i = 0; i < npick; i++)
-		for (j = 0; j < i; j++)
-			if (strcmp(pnames[i], pnames[j]) == 0)
-				bp_fatal("%s: two points would be named '%s' (see "
-				         "--rename, --alias)", fname, pnames[i]);
-	check_names(fname, "--points", sel.pat, sel.n, pnames, npick);
-	check_names(fname, "--landmarks", lm, nlm, pnames, npick);
-
-	names[0] = "frame";
-	names[1] = "time";
-	for (i = 0; i < npick; i++)
-		for (j = 0; j < 3; j++) {
-			size_t l = strlen(pnames[i]) + 3;
-			char *s = malloc(l);
-			if (!s)
-				bp_fatal("out of memory");
-			snprintf(s, l, "%s.%c", pnames[i], "xyz"[j]);
-			names[2 + 3 * i + j] = s;
-		}
 
 	/* The first row gives the file's first frame number (kept so that
 	 * bptotrc writes the same Frame# back). */
@@ -231,19 +72,7 @@ int main(int argc, char **argv)
 		bp_fatal("%s:%s", fname, msg);
 
 	bp_meta_init(&meta);
-	bp_meta_add(&meta, "source", fname);
-	bp_meta_setf(&meta, "rate", "%.17g", h->data_rate);
-	if (c.landmarks) {
-		char *v = malloc(strlen(c.landmarks) + 1);
-		if (!v)
-			bp_fatal("out of memory");
-		for (i = 0; c.landmarks[i]; i++)
-			v[i] = c.landmarks[i] == ',' ? ' ' : c.landmarks[i];
-		v[i] = '\0';
-		bp_meta_add(&meta, "landmarks", v);
-		free(v);
-	}
-	bp_meta_add(&meta, "axes", c.axes_spec);
+	bp_import_meta(&c, &meta, fname, h->data_rate);
 	if (h->file[0])
 		bp_meta_add(&meta, "trc.file", h->file);
 	bp_meta_add(&meta, "trc.units", h->units);
@@ -256,17 +85,9 @@ int main(int argc, char **argv)
 	bp_meta_add(&meta, "provenance", prov);
 
 	w = bp_writer_open_or_die(c.output);
-	bp_writer_begin(w, "markers", &meta, 3 * npick + 2, names);
+	bp_writer_begin(w, "markers", &meta, c.ncols, c.cols);
 	while (st == BP_OK) {
-		bp_writer_num(w, (double)nrows);
-		bp_writer_num(w, time);
-		for (i = 0; i < npick; i++) {
-			double out[3];
-			bp_axes_to_bp(&c.axes, xyz + 3 * pick[i], out);
-			for (j = 0; j < 3; j++)
-				bp_writer_num(w, out[j] == 0 ? 0.0 : out[j]);
-		}
-		bp_writer_endrow(w);
+		bp_import_row(&c, w, (double)nrows, time, xyz);
 		nrows++;
 		st = bp_trc_read_row(t, &frame, &time, xyz, msg, sizeof msg);
 		if (st != BP_OK && st != BP_EOF)
@@ -277,17 +98,9 @@ int main(int argc, char **argv)
 		bp_warn_at(fname, bp_trc_line(t), "%ld data rows, but NumFrames "
 		           "says %ld", nrows, h->nframes);
 
-	for (i = 2; i < 3 * npick + 2; i++)
-		free((char *)names[i]);
-	free(names);
-	free(pnames);
-	free(pick);
 	free(xyz);
 	bp_meta_free(&meta);
-	bp_select_free(&sel);
-	bp_words_free(lm, nlm);
-	bp_rename_free(&c.ren);
-	bp_rename_free(&c.alias);
+	bp_import_free(&c);
 	bp_trc_close(t);
 	free(prov);
 	return bp_writer_close(w) == BP_OK ? BP_EXIT_OK : BP_EXIT_FAILURE;
