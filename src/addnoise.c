@@ -240,16 +240,8 @@ int main(int argc, char **argv)
 				            cols, ncorr);
 			}
 		} else {
-			const char *t = bp_meta_get(bp_reader_meta(r), "trial");
-			long trial = c.first_trial + (long)bp_reader_table_index(r);
-			if (t) {
-				char *end;
-				trial = strtol(t, &end, 10);
-				if (*end || trial < 0)
-					bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
-					            "malformed '# trial:' value '%s'", t);
-			}
-			noisy_table(&c, r, w, rng, prov, trial, cols, ncorr);
+			noisy_table(&c, r, w, rng, prov,
+			            bp_reader_trial(r, c.first_trial), cols, ncorr);
 		}
 		free(cols);
 		st = bp_reader_next_table(r);

@@ -435,21 +435,13 @@ static void compare(struct state *s)
 		double *sabs = calloc(s->ncomp, sizeof *sabs);
 		double *v = malloc(NSTAT * s->ncomp * sizeof *v);
 		const char *label = c->label;
-		const char *ts = bp_meta_get(bp_reader_meta(est), "trial");
-		double trial = (double)bp_reader_table_index(est);
+		double trial = (double)bp_reader_trial(est, 0);
 		unsigned long skipped = 0;
 		size_t fe, fn;
 		int have_n = 0, more_n = 1;
 		double last_e = -INFINITY, last_n = -INFINITY;
 		if (!acc || !v || !sabs)
 			bp_fatal("out of memory");
-		if (ts) {
-			double t;
-			if (bp_num_parse(ts, strlen(ts), &t) != BP_OK || isnan(t))
-				bp_fatal_at(bp_reader_name(est), bp_reader_line(est),
-				            "malformed '# trial:' value '%s'", ts);
-			trial = t;
-		}
 		if (!label)
 			label = bp_meta_get(bp_reader_meta(est), "label");
 		if (!label)

@@ -532,20 +532,6 @@ static void artifact_table(const struct cmdline *c, struct bp_reader *r,
 	free(wave);
 }
 
-static long table_trial(const struct cmdline *c, struct bp_reader *r)
-{
-	const char *t = bp_meta_get(bp_reader_meta(r), "trial");
-	long trial = c->first_trial + (long)bp_reader_table_index(r);
-	if (t) {
-		char *end;
-		trial = strtol(t, &end, 10);
-		if (*end || end == t || trial < 0)
-			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
-			            "malformed '# trial:' value '%s'", t);
-	}
-	return trial;
-}
-
 int main(int argc, char **argv)
 {
 	struct cmdline c;
@@ -593,7 +579,8 @@ int main(int argc, char **argv)
 		bp_reader_expect_kind(r, "markers");
 		layout_make(&L, &c, r, &tab);
 		for (k = 0; k < ntab; k++) {
-			long trial = c.trials ? c.first_trial + k : table_trial(&c, r);
+			long trial = c.trials ? c.first_trial + k
+			                      : bp_reader_trial(r, c.first_trial);
 			if (k && bp_reader_rewind_table(r) != BP_OK)
 				bp_reader_die(r);
 			if (c.is_static)

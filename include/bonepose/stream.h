@@ -83,6 +83,11 @@ size_t bp_reader_points(const struct bp_reader *r, char ***names);
 /* Check that the table is of the given kind: a located fatal error if not. */
 void bp_reader_expect_kind(const struct bp_reader *r, const char *kind);
 
+/* The trial number of the current table: its '# trial:' metadata (a
+ * non-negative integer; anything else is a located fatal error), or else
+ * first + its ordinal in the stream. */
+long bp_reader_trial(const struct bp_reader *r, long first);
+
 /* Declare that column col holds text (it is not parsed as a number). */
 void bp_reader_set_text(struct bp_reader *r, size_t col);
 
