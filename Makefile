@@ -6,7 +6,10 @@
 #   make paper        the paper's study, end to end (see README.md)
 #   make install PREFIX=/usr/local DESTDIR=...
 #   make bench        benchmarks (not part of check)
+#   make check-valgrind   the end-to-end tests under valgrind memcheck
 #   make fuzz FUZZ_SECONDS=600   libFuzzer harnesses under ASan + UBSan
+#                         (FUZZ=c3d: one harness; see doc/fuzzing.md)
+#   make fuzz-smoke       every harness briefly on its corpus (CI)
 #   make clean
 
 PREFIX ?= /usr/local
@@ -23,8 +26,10 @@ CMAKE_FLAGS = -DCMAKE_INSTALL_PREFIX=$(PREFIX) \
 	-DBONEPOSE_WERROR=$(if $(filter 1,$(WERROR)),ON,OFF)
 
 FUZZ_SECONDS ?= 60
+FUZZ_SMOKE_SECONDS ?= 20
+FUZZ ?=
 
-.PHONY: all deps configure build check check-valgrind test paper install bench fuzz clean distclean
+.PHONY: all deps configure build check check-valgrind test paper install bench fuzz fuzz-smoke clean distclean
 
 all: build
 
@@ -59,7 +64,10 @@ bench: build
 	tools/bench --bindir $(BUILD)
 
 fuzz: deps
-	tools/fuzz --seconds $(FUZZ_SECONDS)
+	tools/fuzz --seconds $(FUZZ_SECONDS) $(FUZZ)
+
+fuzz-smoke: deps
+	tools/fuzz --seconds $(FUZZ_SMOKE_SECONDS) $(FUZZ)
 
 clean:
 	rm -rf build build-sanitize build-fuzz

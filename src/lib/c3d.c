@@ -323,12 +323,65 @@ long bp_c3d_param_string(const struct bp_c3d *c, const char *group,
 	return (long)prow(c, p, 0, buf, bufsize);
 }
 
+/* A label and its index, sorted by (label, index). */
+struct label_ix {
+	const char *s;
+	size_t i;
+};
+
+static int cmp_label_ix(const void *a, const void *b)
+{
+	const struct label_ix *x = a, *y = b;
+	int r = strcmp(x->s, y->s);
+	return r ? r : (x->i > y->i) - (x->i < y->i);
+}
+
+/* Make labels[0..n) unique, in O(n log n) (a file may hold 65535 points):
+ * the k-th repeat of a label, in file order, gets "_k" appended; a suffixed
+ * name that collides again gets another suffix, on a later pass. */
+static int unique_labels(char **labels, size_t n)
+{
+	struct label_ix *ix;
+	size_t i, j, k;
+	int pass, changed = 1;
+	if (n < 2)
+		return BP_OK;
+	ix = malloc(n * sizeof *ix);
+	if (!ix)
+		return BP_ENOMEM;
+	for (pass = 0; changed && pass < 8; pass++) {
+		changed = 0;
+		for (i = 0; i < n; i++) {
+			ix[i].s = labels[i];
+			ix[i].i = i;
+		}
+		qsort(ix, n, sizeof *ix, cmp_label_ix);
+		for (i = 0; i < n; i = j) {
+			for (j = i + 1; j < n && !strcmp(ix[i].s, ix[j].s); j++)
+				;
+			for (k = i + 1; k < j; k++) {
+				size_t l = strlen(ix[k].s);
+				char *t = realloc(labels[ix[k].i], l + 24);
+				if (!t) {
+					free(ix);
+					return BP_ENOMEM;
+				}
+				snprintf(t + l, 24, "_%zu", k - i + 1);
+				labels[ix[k].i] = t;
+				changed = 1;
+			}
+		}
+	}
+	free(ix);
+	return BP_OK;
+}
+
 /* ---- labels ---------------------------------------------------------- */
 
 static int add_labels(struct bp_c3d *c, char *msg, size_t msgsize)
 {
-	size_t np = c->info.npoints, got = 0, i, j;
-	int k;
+	size_t np = c->info.npoints, got = 0, i;
+	int k, st;
 	c->info.labels = calloc(np ? np : 1, sizeof *c->info.labels);
 	if (!c->info.labels)
 		goto nomem;
@@ -372,16 +425,9 @@ static int add_labels(struct bp_c3d *c, char *msg, size_t msgsize)
 		snprintf(c->info.labels[got], 24, "P%zu", got + 1);
 	}
 	/* Make the names unique: a repeated label gets "_2", "_3", ... */
-	for (i = 1; i < np; i++) {
-		int dup = 1;
-		for (j = 0; j < i; j++)
-			if (strcmp(c->info.labels[i], c->info.labels[j]) == 0)
-				dup++;
-		if (dup > 1) {
-			size_t l = strlen(c->info.labels[i]);
-			snprintf(c->info.labels[i] + l, 16, "_%d", dup);
-		}
-	}
+	st = unique_labels(c->info.labels, np);
+	if (st != BP_OK)
+		goto nomem;
 	return BP_OK;
 nomem:
 	say(msg, msgsize, "out of memory");

@@ -13,6 +13,13 @@ export LC_ALL=C
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 cd "$T"
+NCHECK=0
+
+fail() { printf 'FAIL: %s\n' "$*" >&2; exit 1; }
+ok() { NCHECK=$((NCHECK + 1)); }
+skip() { printf 'SKIP: %s\n' "$*" >&2; exit 77; }
+done_ok() { printf '%s: %d checks passed\n' "$(basename "$0")" "$NCHECK"; exit 0; }
+
 # BP_VALGRIND=1: every program runs under valgrind memcheck; a memory error
 # or a definite leak makes it exit 99, which fails the test.
 if [ "${BP_VALGRIND:-0}" = 1 ]; then
@@ -25,12 +32,6 @@ if [ "${BP_VALGRIND:-0}" = 1 ]; then
 	done
 	PATH=$T/.vg:$PATH
 fi
-NCHECK=0
-
-fail() { printf 'FAIL: %s\n' "$*" >&2; exit 1; }
-ok() { NCHECK=$((NCHECK + 1)); }
-skip() { printf 'SKIP: %s\n' "$*" >&2; exit 77; }
-done_ok() { printf '%s: %d checks passed\n' "$(basename "$0")" "$NCHECK"; exit 0; }
 
 # expect_err STATUS PREFIX CMD...: CMD must exit with STATUS and the first
 # line of its standard error must start with PREFIX.

@@ -312,6 +312,29 @@ START_TEST(test_labels2)
 }
 END_TEST
 
+/* Repeated labels get "_2", "_3", ... in file order, for 25000 points
+ * (all names repeated 25 times).  The search for repeats was quadratic:
+ * fuzz_c3d found a 1.5 KB file claiming 65488 points that took more than
+ * 15 s to open (tests/fuzz/corpus/c3d/bug-labels-quadratic.c3d). */
+START_TEST(test_labels_unique)
+{
+	const char *path = write_c3d(BP_C3D_INTEL, 0, 25000, 1, 0, "mm", 1);
+	struct bp_c3d *c;
+	char msg[300];
+	const struct bp_c3d_info *in;
+	ck_assert_msg(bp_c3d_open(&c, path, msg, sizeof msg) == BP_OK, "%s", msg);
+	in = bp_c3d_info(c);
+	ck_assert_uint_eq(in->npoints, 25000);
+	ck_assert_str_eq(in->labels[0], "M000");
+	ck_assert_str_eq(in->labels[999], "M999");
+	ck_assert_str_eq(in->labels[1000], "M000_2");
+	ck_assert_str_eq(in->labels[2001], "M001_3");
+	ck_assert_str_eq(in->labels[24999], "M999_25");
+	bp_c3d_close(c);
+	unlink(path);
+}
+END_TEST
+
 START_TEST(test_long_frames)
 {
 	const char *path = write_c3d(BP_C3D_MIPS, 0, 1, 70000, 0, "mm", 1);
@@ -362,6 +385,7 @@ int main(void)
 	tcase_add_test(tc, test_variants);
 	tcase_add_test(tc, test_dec_float);
 	tcase_add_test(tc, test_labels2);
+	tcase_add_test(tc, test_labels_unique);
 	tcase_add_test(tc, test_long_frames);
 	tcase_add_test(tc, test_truncated);
 	suite_add_tcase(s, tc);
