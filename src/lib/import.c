@@ -101,6 +101,31 @@ static void check_names(const char *file, const char *opt, char **list,
 	}
 }
 
+static int cmp_str(const void *a, const void *b)
+{
+	return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* Check that no two points written have the same name, in O(n log n) (a
+ * C3D file may hold 65535 points). */
+static void check_unique(const char *file, const char *const *names, size_t n)
+{
+	const char **s;
+	size_t i;
+	if (n < 2)
+		return;
+	s = malloc(n * sizeof *s);
+	if (!s)
+		bp_fatal("out of memory");
+	memcpy(s, names, n * sizeof *s);
+	qsort(s, n, sizeof *s, cmp_str);
+	for (i = 1; i < n; i++)
+		if (strcmp(s[i - 1], s[i]) == 0)
+			bp_fatal("%s: two points would be named '%s' (see "
+			         "--rename, --alias)", file, s[i]);
+	free(s);
+}
+
 /* Check that every OLD of a --rename or --alias list is in the file. */
 static void check_from(const char *file, const char *opt,
                        const struct bp_rename *r, char *const *labels,
@@ -149,11 +174,11 @@ void bp_import_select(struct bp_import *c, const char *fname,
 				c->pick[c->npick++] = i;
 				break;
 			}
-	for (i = 0; i < c->npick; i++)
-		for (j = 0; j < i; j++)
-			if (strcmp(c->pnames[i], c->pnames[j]) == 0)
-				bp_fatal("%s: two points would be named '%s' (see "
-				         "--rename, --alias)", fname, c->pnames[i]);
+	if (3 * c->npick + 2 > BP_STREAM_MAX_COLS)
+		bp_fatal("%s: %zu points would make %zu columns, more than a "
+		         "stream may have (%d): choose some with --points", fname,
+		         c->npick, 3 * c->npick + 2, BP_STREAM_MAX_COLS);
+	check_unique(fname, c->pnames, c->npick);
 	check_names(fname, "--points", sel.pat, sel.n, c->pnames, c->npick);
 	check_names(fname, "--landmarks", lm, nlm, c->pnames, c->npick);
 	c->cols[0] = "frame";

@@ -1,0 +1,21 @@
+#!/bin/bash
+# Inputs found by the fuzz harnesses (tests/fuzz/, doc/fuzzing.md) that
+# once hung or misbehaved, run through the programs: each must end with the
+# documented result.  (The harnesses rerun the whole corpus themselves.)
+. "$(dirname "$0")/lib.sh"
+C=$BP_SRC/tests/fuzz/corpus
+
+# A 1.5 KB C3D file claiming 65488 points and no frames: opening it was
+# quadratic in the points (tens of seconds), and c3dtobp then wrote a
+# stream of 196466 columns that no program reads back.
+cp "$C/c3d/bug-labels-quadratic.c3d" q.c3d
+expect_err 1 "c3dtobp: q.c3d: 65488 points would make 196466 columns, more than a stream may have (65536)" \
+	c3dtobp q.c3d
+c3dtobp -p 'P6548*' q.c3d > q.tsv
+assert_eq "$(grep -v '^#' q.tsv | head -n 1 | tr '\t' '\n' | wc -l)" 32 "columns of 10 points"
+assert_eq "$(grep -c '^# c3d.points: 65488$' q.tsv)" 1 "points of the file"
+assert_eq "$(grep -v '^#' q.tsv | head -n 1 | cut -f 3,30)" "$(printf 'P6548.x\tP65488.x')" "names"
+# And the result is a stream the other programs read.
+addnoise -q -S 1 q.tsv > n.tsv
+assert_eq "$(tail -n 1 n.tsv)" "# end 0" "an empty table read back"
+done_ok
