@@ -152,6 +152,35 @@ static int parse_num(const char *s, double *v)
 	return bp_num_parse(s, strlen(s), v);
 }
 
+static int cmp_name(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* A repeated marker name is an error; found by sorting (a file may have
+ * up to a million markers). */
+static int check_repeats(const struct bp_trc_header *h, char *msg,
+                         size_t msgsize)
+{
+	char **s;
+	size_t i;
+	if (h->nmarkers < 2)
+		return BP_OK;
+	s = malloc(h->nmarkers * sizeof *s);
+	if (!s)
+		return BP_ENOMEM;
+	memcpy(s, h->names, h->nmarkers * sizeof *s);
+	qsort(s, h->nmarkers, sizeof *s, cmp_name);
+	for (i = 1; i < h->nmarkers; i++)
+		if (strcmp(s[i - 1], s[i]) == 0) {
+			say(msg, msgsize, "4: marker name '%s' repeated", s[i]);
+			free(s);
+			return BP_EPARSE;
+		}
+	free(s);
+	return BP_OK;
+}
+
 static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 {
 	struct bp_trc_header *h = &t->h;
@@ -283,7 +312,6 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 		return BP_ENOMEM;
 	for (i = 2; i < t->nfld; i++) {
 		char *nmv = trim(t->fld[i]), *s;
-		size_t j;
 		if (!*nmv)
 			continue;
 		if (h->nmarkers == (size_t)nm) {
@@ -294,12 +322,6 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 		for (s = nmv; *s; s++)
 			if ((unsigned char)*s <= ' ' || *s == 127)
 				*s = '_';
-		for (j = 0; j < h->nmarkers; j++)
-			if (strcmp(h->names[j], nmv) == 0) {
-				say(msg, msgsize, "4: marker name '%s' repeated",
-				    nmv);
-				return BP_EPARSE;
-			}
 		h->names[h->nmarkers] = dup_str(nmv);
 		if (!h->names[h->nmarkers])
 			return BP_ENOMEM;
@@ -310,6 +332,8 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 		    h->nmarkers, (size_t)nm);
 		return BP_EPARSE;
 	}
+	if ((st = check_repeats(h, msg, msgsize)))
+		return st;
 	/* Line 5: the X1 Y1 Z1 sub-headers. */
 	if ((st = get_line_or(t, "the X1 Y1 Z1 line", msg, msgsize)))
 		return st;

@@ -18,4 +18,24 @@ assert_eq "$(grep -v '^#' q.tsv | head -n 1 | cut -f 3,30)" "$(printf 'P6548.x\t
 # And the result is a stream the other programs read.
 addnoise -q -S 1 q.tsv > n.tsv
 assert_eq "$(tail -n 1 n.tsv)" "# end 0" "an empty table read back"
+
+# The same search in the TRC reader (up to a million markers): 100000
+# markers, the last repeating the first, no frames.
+trc() { # N-MARKERS LAST-NAME
+	awk -v n="$1" -v last="$2" 'BEGIN { OFS = "\t"
+		print "PathFileType", 4, "(X/Y/Z)", "big.trc"
+		print "DataRate", "CameraRate", "NumFrames", "NumMarkers", "Units", "OrigDataRate", "OrigDataStartFrame", "OrigNumFrames"
+		print 100, 100, 0, n, "mm", 100, 1, 0
+		printf "Frame#\tTime"
+		for (i = 1; i <= n; i++) printf "\t%s\t\t", (i == n ? last : "m" i)
+		printf "\n\t"
+		for (i = 1; i <= n; i++) printf "\tX%d\tY%d\tZ%d", i, i, i
+		printf "\n\n" }'
+}
+trc 100000 m1 > rep.trc
+expect_err 1 "trctobp: rep.trc:4: marker name 'm1' repeated" trctobp rep.trc
+trc 100000 last > big.trc
+expect_err 1 "trctobp: big.trc: 100000 points would make 300002 columns" trctobp big.trc
+trctobp -p 'm9999?,last' big.trc > big.tsv
+assert_eq "$(grep -v '^#' big.tsv | head -n 1 | tr '\t' '\n' | wc -l)" 35 "columns of 11 points"
 done_ok
