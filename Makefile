@@ -28,6 +28,7 @@ CMAKE_FLAGS = -DCMAKE_INSTALL_PREFIX=$(PREFIX) \
 FUZZ_SECONDS ?= 60
 FUZZ_SMOKE_SECONDS ?= 20
 FUZZ ?=
+FUZZ_JOBS ?= 1
 
 .PHONY: all deps configure build check check-valgrind test paper install bench fuzz fuzz-smoke clean distclean
 
@@ -64,7 +65,7 @@ bench: build
 	tools/bench --bindir $(BUILD)
 
 fuzz: deps
-	tools/fuzz --seconds $(FUZZ_SECONDS) $(FUZZ)
+	tools/fuzz --seconds $(FUZZ_SECONDS) --jobs $(FUZZ_JOBS) $(FUZZ)
 
 fuzz-smoke: deps
 	tools/fuzz --seconds $(FUZZ_SMOKE_SECONDS) $(FUZZ)

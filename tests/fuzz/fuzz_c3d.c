@@ -55,11 +55,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	xyz = malloc((3 * in->npoints + 1) * sizeof *xyz);
 	if (xyz == NULL)
 		abort();
-	/* Every frame (a file may claim millions: stop after 100000). */
-	nf = in->nframes < 100000 ? in->nframes : 100000;
-	for (k = 0; k < nf; k++) {
+	/* The first frames, then the last (a file may claim millions, and
+	 * reading 65535 empty frames made most inputs slow), then one past
+	 * the end, which must fail with a message. */
+	nf = in->nframes < 1000 ? in->nframes : 1000;
+	for (k = 0; k <= nf; k++) {
+		unsigned long f = k < nf ? k : in->nframes - 1;
+		if (k == nf && in->nframes == 0)
+			break;
 		msg[0] = '\0';
-		if (bp_c3d_read_frame(c, k, xyz, msg, sizeof msg) != BP_OK) {
+		if (bp_c3d_read_frame(c, f, xyz, msg, sizeof msg) != BP_OK) {
 			if (!msg[0])
 				abort();
 			break;
@@ -68,6 +73,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			if (isinf(xyz[i]))
 				abort();
 	}
+	msg[0] = '\0';
+	if (bp_c3d_read_frame(c, in->nframes, xyz, msg, sizeof msg) == BP_OK ||
+	    !msg[0])
+		abort();
 	free(xyz);
 	bp_c3d_close(c);
 	return 0;

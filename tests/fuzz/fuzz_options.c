@@ -203,6 +203,17 @@ static void load_fixtures(void)
 	restore_fixtures(1);
 }
 
+/* Remove the fixtures' directory when the fuzzer ends (not in a child). */
+static void remove_dir(void)
+{
+	char cmd[128];
+	if (in_child || !dir[0])
+		return;
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+	if (system(cmd) != 0)
+		fprintf(stderr, "fuzz_options: cannot remove %s\n", dir);
+}
+
 static void setup(void)
 {
 	char cmd[256];
@@ -214,6 +225,7 @@ static void setup(void)
 	snprintf(dir, sizeof dir, "/tmp/bp-fuzz-options.XXXXXX");
 	if (shared == MAP_FAILED || errfd < 0 || mkdtemp(dir) == NULL)
 		abort();
+	atexit(remove_dir);
 	snprintf(cmd, sizeof cmd, "cp tests/fuzz/corpus/c3d/intel-int.c3d %s/a.c3d", dir);
 	if (system(cmd) != 0)
 		abort();
