@@ -149,9 +149,11 @@ int main(int argc, char **argv)
 			;
 		st = bp_reader_next_table(r);
 		if (st == BP_EOF)
-			bp_fatal("%s: --trial %ld: the stream has %zu tables",
-			         bp_reader_name(r), c.trial,
-			         bp_reader_table_index(r) + 1);
+			bp_fatal("%s: --trial %ld: the stream has only %zu "
+			         "table%s (0 to %zu)", bp_reader_name(r), c.trial,
+			         bp_reader_table_index(r) + 1,
+			         bp_reader_table_index(r) ? "s" : "",
+			         bp_reader_table_index(r));
 		if (st != BP_OK)
 			bp_reader_die(r);
 	}

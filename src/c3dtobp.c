@@ -17,8 +17,9 @@ static void usage(void)
 {
 	printf(
 "Usage: c3dtobp [OPTION]... FILE\n"
-"Write the 3D points of the C3D file FILE as a bonepose marker stream\n"
-"(millimetres; invalid points as NaN; analog data are skipped).\n"
+"Write the 3D points of the C3D file FILE (- for standard input) as a\n"
+"bonepose marker stream (millimetres; invalid points as NaN; analog data\n"
+"are skipped).\n"
 "\n"
 "  -a, --axes=MAP        the file's axes that become bonepose x, y, z, for\n"
 "                        example X,Z,-Y for a Z-up laboratory [X,Y,Z]\n"
@@ -52,6 +53,7 @@ int main(int argc, char **argv)
 	struct bp_writer *w;
 	struct bp_meta meta;
 	char msg[512], *prov;
+	const char *fname;
 	double *xyz;
 	unsigned long k;
 	int st;
@@ -59,17 +61,18 @@ int main(int argc, char **argv)
 	bp_cli_init(argv[0]);
 	bp_import_args(&c, argc, argv, usage, 1, "C3D");
 	prov = bp_cli_provenance(argc, argv);
+	fname = strcmp(c.input, "-") ? c.input : "<stdin>";
 	st = bp_c3d_open(&f, c.input, msg, sizeof msg);
 	if (st != BP_OK)
-		bp_fatal("%s: %s", c.input, msg);
+		bp_fatal("%s: %s", fname, msg);
 	in = bp_c3d_info(f);
-	bp_import_select(&c, c.input, in->labels, in->npoints);
+	bp_import_select(&c, fname, in->labels, in->npoints);
 	xyz = malloc((3 * in->npoints + 1) * sizeof *xyz);
 	if (!xyz)
 		bp_fatal("out of memory");
 
 	bp_meta_init(&meta);
-	bp_import_meta(&c, &meta, c.input, in->rate);
+	bp_import_meta(&c, &meta, fname, in->rate);
 	bp_meta_add(&meta, "c3d.processor", proc_name(in->processor));
 	bp_meta_add(&meta, "c3d.storage", in->is_float ? "float" : "integer");
 	bp_meta_setf(&meta, "c3d.scale", "%.9g", in->scale);
@@ -84,7 +87,7 @@ int main(int argc, char **argv)
 	bp_writer_begin(w, "markers", &meta, c.ncols, c.cols);
 	for (k = 0; k < in->nframes; k++) {
 		if (bp_c3d_read_frame(f, k, xyz, msg, sizeof msg) != BP_OK)
-			bp_fatal("%s: %s", c.input, msg);
+			bp_fatal("%s: %s", fname, msg);
 		bp_import_row(&c, w, (double)k, (double)k / in->rate, xyz);
 	}
 	bp_writer_end(w);

@@ -80,6 +80,10 @@ struct state {
 	struct pool *pools;
 	size_t npools;
 	char *prov;
+	/* The estimated stream failed after complete trials: they are
+	 * written, then its error is reported (exit 1). */
+	struct bp_reader *failed;
+	unsigned long ncomplete;
 };
 
 static void parse_args(struct cmdline *c, int argc, char **argv)
@@ -394,6 +398,18 @@ static void choose_components(struct state *s, struct bp_reader *est,
 	}
 }
 
+/* The next row of the estimated stream: 1 for a row, 0 at the end of the
+ * table or on an error, which is kept in *err (BP_OK if none). */
+static int est_row(struct bp_reader *est, int *err)
+{
+	int st = bp_reader_row(est);
+	if (st == BP_OK)
+		return 1;
+	if (st != BP_EOF)
+		*err = st;
+	return 0;
+}
+
 static void compare(struct state *s)
 {
 	const struct cmdline *c = s->c;
@@ -459,7 +475,8 @@ static void compare(struct state *s)
 			bp_acc_init(&acc[k]);
 		}
 		/* Merge join on frame: both tables ascend. */
-		while (bp_reader_row_or_die(est)) {
+		st = BP_OK;
+		while (est_row(est, &st)) {
 			const double *ve = bp_reader_values(est);
 			double f = ve[fe];
 			int ok = 1;
@@ -502,6 +519,14 @@ static void compare(struct state *s)
 				sabs[k] += fabs(d);
 			}
 		}
+		if (st != BP_OK) {
+			/* This trial is lost; the complete ones before it are
+			 * not (bonepose(7), FAULTS). */
+			free(acc);
+			free(sabs);
+			free(v);
+			break;
+		}
 		while (more_n)
 			more_n = bp_reader_row_or_die(nom);
 		if (acc[0].n == 0 && s->ncomp)
@@ -517,6 +542,7 @@ static void compare(struct state *s)
 			                                : NAN);
 		}
 		trial_row(s, label, trial, s->ncomp ? acc[0].n : 0, skipped, v);
+		s->ncomplete++;
 		free(acc);
 		free(sabs);
 		free(v);
@@ -543,9 +569,13 @@ static void compare(struct state *s)
 				bp_reader_die(nom);
 		}
 	} while (st == BP_OK);
-	if (st != BP_EOF)
-		bp_reader_die(est);
-	if (single_nominal != 1) {
+	if (st != BP_EOF) {
+		if (!s->ncomplete)
+			bp_reader_die(est);
+		s->failed = est;
+		est = NULL;
+	}
+	if (single_nominal != 1 && !s->failed) {
 		st = bp_reader_next_table(nom);
 		if (st == BP_OK && single_nominal == 0)
 			bp_fatal_at(bp_reader_name(nom), bp_reader_line(nom),
@@ -665,6 +695,13 @@ int main(int argc, char **argv)
 		if (bp_writer_close(s.w) != BP_OK)
 			rc = BP_EXIT_FAILURE;
 	}
+	if (s.failed)
+		bp_fatal_at(bp_reader_name(s.failed),
+		            bp_reader_error_line(s.failed),
+		            "%s; the %lu complete trial%s before it %s written",
+		            bp_reader_error(s.failed), s.ncomplete,
+		            s.ncomplete == 1 ? "" : "s",
+		            s.ncomplete == 1 ? "is" : "are");
 	for (i = 0; i < s.npools; i++) {
 		free(s.pools[i].label);
 		free(s.pools[i].means);

@@ -167,6 +167,10 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 
 /* ---- the static (reference) configuration ---------------------------- */
 
+/* A point of the static that moves more than this (mm RMS about its mean
+ * position) is warned about: the static is not a standing trial. */
+#define STATIC_MAX_RMS 5.0
+
 struct staticref {
 	const char *path;
 	size_t n;
@@ -180,6 +184,7 @@ static void static_read(struct staticref *s, const char *path)
 	struct bp_reader *r = bp_reader_open_or_die(path, 0);
 	long (*idx)[3];
 	unsigned long *cnt;
+	double *ss;
 	size_t i, k;
 	s->path = path;
 	bp_reader_next_table_or_die(r);
@@ -190,7 +195,8 @@ static void static_read(struct staticref *s, const char *path)
 	s->xyz = calloc(3 * s->n + 1, sizeof *s->xyz);
 	idx = malloc((s->n + 1) * sizeof *idx);
 	cnt = calloc(3 * s->n + 1, sizeof *cnt);
-	if (!s->xyz || !idx || !cnt)
+	ss = calloc(3 * s->n + 1, sizeof *ss);
+	if (!s->xyz || !idx || !cnt || !ss)
 		bp_fatal("out of memory");
 	for (i = 0; i < s->n; i++)
 		bp_reader_find_point(r, s->names[i], idx[i]);
@@ -201,12 +207,40 @@ static void static_read(struct staticref *s, const char *path)
 				double x = v[idx[i][k]];
 				if (isfinite(x)) {
 					s->xyz[3 * i + k] += x;
+					ss[3 * i + k] += x * x;
 					cnt[3 * i + k]++;
 				}
 			}
 	}
-	for (i = 0; i < 3 * s->n; i++)
-		s->xyz[i] = cnt[i] ? s->xyz[i] / (double)cnt[i] : NAN;
+	for (i = 0; i < 3 * s->n; i++) {
+		double m = cnt[i] ? s->xyz[i] / (double)cnt[i] : NAN;
+		/* sum (x - m)^2 = sum x^2 - n m^2, kept >= 0 */
+		ss[i] = cnt[i] > 1 ? ss[i] - (double)cnt[i] * m * m : 0;
+		s->xyz[i] = m;
+	}
+	/* A dynamic trial given as the static is averaged into a posture no
+	 * one stood in: say so, naming the point that moves most. */
+	{
+		double worst = 0;
+		size_t wi = 0;
+		for (i = 0; i < s->n; i++) {
+			double v = 0;
+			for (k = 0; k < 3; k++)
+				if (cnt[3 * i + k] > 1 && ss[3 * i + k] > 0)
+					v += ss[3 * i + k] / (double)cnt[3 * i + k];
+			if (v > worst) {
+				worst = v;
+				wi = i;
+			}
+		}
+		if (sqrt(worst) > STATIC_MAX_RMS)
+			bp_warn_at(path, 0, "point '%s' moves by %.1f mm RMS over "
+			           "the %lu rows of the static: not a static "
+			           "trial? (its mean posture is used)",
+			           s->names[wi], sqrt(worst),
+			           bp_reader_nrows(r));
+	}
+	free(ss);
 	free(cnt);
 	free(idx);
 	bp_reader_close(r);

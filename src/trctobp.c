@@ -39,6 +39,15 @@ static void usage(void)
 	exit(BP_EXIT_OK);
 }
 
+/* The reader's messages are "LINE: what" for the file's content and a bare
+ * reason (strerror) when the file cannot be opened at all. */
+BP_NORETURN static void trc_die(const char *fname, const char *msg)
+{
+	if (msg[0] >= '0' && msg[0] <= '9')
+		bp_fatal("%s:%s", fname, msg);
+	bp_fatal("%s: %s", fname, msg);
+}
+
 int main(int argc, char **argv)
 {
 	struct bp_import c;
@@ -58,7 +67,7 @@ int main(int argc, char **argv)
 	fname = c.input && strcmp(c.input, "-") ? c.input : "<stdin>";
 	st = bp_trc_open(&t, c.input, msg, sizeof msg);
 	if (st != BP_OK)
-		bp_fatal("%s:%s", fname, msg);
+		trc_die(fname, msg);
 	h = bp_trc_get_header(t);
 	bp_import_select(&c, fname, h->names, h->nmarkers);
 	xyz = malloc((3 * h->nmarkers + 1) * sizeof *xyz);
@@ -69,7 +78,7 @@ int main(int argc, char **argv)
 	 * bptotrc writes the same Frame# back). */
 	st = bp_trc_read_row(t, &frame, &time, xyz, msg, sizeof msg);
 	if (st != BP_OK && st != BP_EOF)
-		bp_fatal("%s:%s", fname, msg);
+		trc_die(fname, msg);
 
 	bp_meta_init(&meta);
 	bp_import_meta(&c, &meta, fname, h->data_rate);
@@ -91,7 +100,7 @@ int main(int argc, char **argv)
 		nrows++;
 		st = bp_trc_read_row(t, &frame, &time, xyz, msg, sizeof msg);
 		if (st != BP_OK && st != BP_EOF)
-			bp_fatal("%s:%s", fname, msg);
+			trc_die(fname, msg);
 	}
 	bp_writer_end(w);
 	if (nrows != h->nframes)

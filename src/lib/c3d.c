@@ -16,7 +16,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #if FLT_MANT_DIG != 24 || FLT_MAX_EXP != 128
 #error "float must be IEEE 754 binary32"
@@ -590,11 +592,50 @@ int bp_c3d_open(struct bp_c3d **cp, const char *path, char *msg,
 		say(msg, msgsize, "out of memory");
 		return BP_ENOMEM;
 	}
-	c->f = fopen(path, "rb");
+	if (!path || strcmp(path, "-") == 0) {
+		/* Standard input: read in place when it is a file, else copied
+		 * to a temporary file (the reader seeks). */
+		int fd = dup(STDIN_FILENO);
+		c->f = fd >= 0 ? fdopen(fd, "rb") : NULL;
+		if (c->f && fseeko(c->f, 0, SEEK_END) != 0) {
+			char buf[65536];
+			size_t n;
+			FILE *t = tmpfile();
+			if (!t) {
+				say(msg, msgsize, "cannot create a temporary "
+				    "file: %s", strerror(errno));
+				bp_c3d_close(c);
+				return BP_EIO;
+			}
+			clearerr(c->f);
+			while ((n = fread(buf, 1, sizeof buf, c->f)) > 0)
+				if (fwrite(buf, 1, n, t) != n)
+					break;
+			if (ferror(c->f) || ferror(t)) {
+				say(msg, msgsize, "cannot copy standard input: "
+				    "%s", strerror(errno));
+				fclose(t);
+				bp_c3d_close(c);
+				return BP_EIO;
+			}
+			fclose(c->f);
+			c->f = t;
+		}
+	} else {
+		c->f = fopen(path, "rb");
+	}
 	if (!c->f) {
 		say(msg, msgsize, "%s", strerror(errno));
 		free(c);
 		return BP_EIO;
+	}
+	{
+		struct stat sb;
+		if (fstat(fileno(c->f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+			say(msg, msgsize, "%s", strerror(EISDIR));
+			bp_c3d_close(c);
+			return BP_EIO;
+		}
 	}
 	if (fseeko(c->f, 0, SEEK_END) != 0 || (c->fsize = ftello(c->f)) < 0) {
 		say(msg, msgsize, "not a seekable file (%s)", strerror(errno));

@@ -7,6 +7,7 @@
 #include <fnmatch.h>
 #include <gsl/gsl_errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,12 @@
 void bp_cli_init(const char *argv0)
 {
 	bp_set_progname(argv0);
+	/* A reader that closes the pipe (prog | head) ends the program
+	 * silently through SIGPIPE, whatever disposition was inherited: a
+	 * parent that ignores SIGPIPE (systemd services, some job runners)
+	 * would otherwise turn every early close into a "write error: Broken
+	 * pipe" (bonepose(7), EXIT STATUS). */
+	signal(SIGPIPE, SIG_DFL);
 	/* GSL's default handler aborts: report through return codes. */
 	gsl_set_error_handler_off();
 	/* The locale is never set from the environment: the C library stays

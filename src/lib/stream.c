@@ -723,9 +723,69 @@ struct bp_writer {
 	int err;                 /* errno of the first error */
 	char *buf;
 	size_t len;
+	size_t line_end;         /* buf[0, line_end) holds whole lines */
+	unsigned long long sent; /* bytes written out so far */
 	size_t ncols, nfields;
 	unsigned long nrows;
+	struct bp_writer *next;  /* the list of open writers */
 };
+
+/*
+ * A program that exits (bp_fatal) with a writer still open failed part way
+ * through its output.  At exit, the whole lines it has formatted are
+ * written, then an unterminated line: every bonepose reader reports that
+ * as a stream cut short, even when the failure fell between two tables,
+ * so a partial output is never taken for a complete one, and what was
+ * computed before the failure (complete tables, complete rows) is kept.
+ */
+static struct bp_writer *open_writers;
+
+#define FAILED_LINE "# bonepose: the program writing this stream failed; " \
+	"the stream is incomplete"
+
+static void writers_at_exit(void)
+{
+	struct bp_writer *w;
+	for (w = open_writers; w; w = w->next) {
+		size_t off = 0;
+		if (w->status != BP_OK)
+			continue;
+		w->len = w->line_end;
+		if (w->sent + w->len == 0)
+			continue;
+		memcpy(w->buf + w->len, FAILED_LINE, sizeof FAILED_LINE - 1);
+		w->len += sizeof FAILED_LINE - 1;
+		while (off < w->len) {
+			ssize_t k = write(w->fd, w->buf + off, w->len - off);
+			if (k < 0 && errno == EINTR)
+				continue;
+			if (k <= 0)
+				break;
+			off += (size_t)k;
+		}
+	}
+}
+
+static void writer_link(struct bp_writer *w)
+{
+	static int registered;
+	if (!registered) {
+		registered = 1;
+		atexit(writers_at_exit);
+	}
+	w->next = open_writers;
+	open_writers = w;
+}
+
+static void writer_unlink(struct bp_writer *w)
+{
+	struct bp_writer **p;
+	for (p = &open_writers; *p; p = &(*p)->next)
+		if (*p == w) {
+			*p = w->next;
+			return;
+		}
+}
 
 int bp_writer_open(struct bp_writer **wp, const char *path, unsigned flags)
 {
@@ -733,7 +793,7 @@ int bp_writer_open(struct bp_writer **wp, const char *path, unsigned flags)
 	*wp = NULL;
 	if (!w)
 		return BP_ENOMEM;
-	w->buf = malloc(WBUF);
+	w->buf = malloc(WBUF + sizeof FAILED_LINE);
 	if (!w->buf) {
 		free(w);
 		return BP_ENOMEM;
@@ -753,6 +813,7 @@ int bp_writer_open(struct bp_writer **wp, const char *path, unsigned flags)
 		}
 		w->fd = fileno(w->f);
 	}
+	writer_link(w);
 	*wp = w;
 	return BP_OK;
 }
@@ -785,7 +846,9 @@ static void wflush(struct bp_writer *w)
 		}
 		off += (size_t)k;
 	}
+	w->sent += off;
 	w->len = 0;
+	w->line_end = 0;
 }
 
 static void wput(struct bp_writer *w, const char *s, size_t n)
@@ -807,6 +870,7 @@ int bp_writer_close(struct bp_writer *w)
 	int st;
 	if (!w)
 		return BP_OK;
+	writer_unlink(w);
 	wflush(w);
 	if (w->f) {
 		if (fclose(w->f) != 0 && w->status == BP_OK) {
@@ -846,6 +910,7 @@ int bp_writer_begin(struct bp_writer *w, const char *kind,
 		wput(w, names[i], strlen(names[i]));
 	}
 	wput(w, "\n", 1);
+	w->line_end = w->len;
 	w->ncols = ncols;
 	w->nfields = 0;
 	w->nrows = 0;
@@ -878,6 +943,7 @@ int bp_writer_endrow(struct bp_writer *w)
 		bp_fatal("internal error: a row of %zu fields for %zu columns",
 		         w->nfields, w->ncols);
 	wput(w, "\n", 1);
+	w->line_end = w->len;
 	w->nfields = 0;
 	w->nrows++;
 	return w->status;
@@ -896,5 +962,6 @@ int bp_writer_end(struct bp_writer *w)
 	char line[64];
 	int k = snprintf(line, sizeof line, "# end %lu\n", w->nrows);
 	wput(w, line, (size_t)k);
+	w->line_end = w->len;
 	return w->status;
 }

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 struct bp_trc_reader {
 	FILE *f;
@@ -328,6 +329,7 @@ int bp_trc_open(struct bp_trc_reader **tp, const char *path, char *msg,
                 size_t msgsize)
 {
 	struct bp_trc_reader *t = calloc(1, sizeof *t);
+	struct stat sb;
 	int st;
 	*tp = NULL;
 	if (!t) {
@@ -342,6 +344,11 @@ int bp_trc_open(struct bp_trc_reader **tp, const char *path, char *msg,
 		if (!t->f) {
 			say(msg, msgsize, "%s", strerror(errno));
 			free(t);
+			return BP_EIO;
+		}
+		if (fstat(fileno(t->f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+			say(msg, msgsize, "%s", strerror(EISDIR));
+			bp_trc_close(t);
 			return BP_EIO;
 		}
 	}

@@ -87,7 +87,7 @@ expect_err 1 "bptotrc: write error" bptotrc -o /dev/full in.tsv
 { cat in.tsv; sed 's/^0\t0\t100/0\t0\t777/' in.tsv; } > two.tsv
 bptotrc -t 1 two.tsv > t1.trc
 assert_eq "$(sed -n 7p t1.trc | cut -f 3)" 777 "--trial 1"
-expect_err 1 "bptotrc: two.tsv: --trial 5: the stream has 2 tables" bptotrc -t 5 two.tsv
+expect_err 1 "bptotrc: two.tsv: --trial 5: the stream has only 2 tables (0 to 1)" bptotrc -t 5 two.tsv
 
 # bptomot: OpenSim storage layout, translations in metres.
 awk 'BEGIN { print "# bonepose kinematics 1"
