@@ -379,6 +379,13 @@ static void choose_components(struct state *s, struct bp_reader *est,
 		s->ncomp = bp_list_split(s->c->columns, &s->comp);
 		if (!s->ncomp)
 			bp_usage_error("invalid --columns list '%s'", s->c->columns);
+		for (i = 0; i < s->ncomp; i++) {
+			size_t j;
+			for (j = 0; j < i; j++)
+				if (strcmp(s->comp[i], s->comp[j]) == 0)
+					bp_usage_error("--columns names '%s' twice",
+					               s->comp[i]);
+		}
 	} else if (kin) {
 		s->comp = malloc(6 * sizeof *s->comp);
 		for (i = 0; i < 6; i++)

@@ -46,6 +46,16 @@ struct cmdline {
 	const char *pose, *output, *input;
 };
 
+/* The landmarks of one segment are distinct points. */
+static void distinct(const char *opt, char **w, size_t n)
+{
+	size_t i, j;
+	for (i = 0; i < n; i++)
+		for (j = 0; j < i; j++)
+			if (strcmp(w[i], w[j]) == 0)
+				bp_usage_error("%s names '%s' twice", opt, w[i]);
+}
+
 static void parse_args(struct cmdline *c, int argc, char **argv)
 {
 	static const struct option longopts[] = {
@@ -111,6 +121,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	if (c->ntibia != 4)
 		bp_usage_error("--tibia needs four names (MC,LC,MM,LM), got '%s'",
 		               tibia);
+	distinct("--femur", c->femur, c->nfemur);
+	distinct("--tibia", c->tibia, c->ntibia);
 	if (c->pose && c->output && strcmp(c->pose, c->output) == 0)
 		bp_usage_error("--pose and --output name the same file");
 }

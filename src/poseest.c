@@ -618,6 +618,15 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 
 	memset(&t, 0, sizeof t);
 	bp_reader_expect_kind(r, "markers");
+	{
+		/* A static of the other leg calibrates nothing of this one. */
+		const char *sd = bp_meta_get(bp_reader_meta(r), "side");
+		const char *ss = bp_meta_get(&s->meta, "side");
+		if (sd && ss && strcmp(sd, ss) != 0)
+			bp_fatal_at(file, bp_reader_line(r), "the stream is of "
+			            "the %s side, the static %s of the %s side",
+			            sd, s->path, ss);
+	}
 	resolve_cluster(c, r, s, &t);
 	resolve_landmarks(c, r, s, &t);
 	calibrate(c, s, &t);

@@ -43,6 +43,8 @@ static void usage(void)
  * reason (strerror) when the file cannot be opened at all. */
 BP_NORETURN static void trc_die(const char *fname, const char *msg)
 {
+	if (strncmp(msg, "0: ", 3) == 0)   /* before the first line */
+		bp_fatal("%s: %s", fname, msg + 3);
 	if (msg[0] >= '0' && msg[0] <= '9')
 		bp_fatal("%s:%s", fname, msg);
 	bp_fatal("%s: %s", fname, msg);

@@ -68,6 +68,16 @@ void bp_import_args(struct bp_import *c, int argc, char **argv,
 			if (bp_rename_parse(&c->ren, optarg) != BP_OK)
 				bp_usage_error("invalid --rename '%s' (OLD=NEW,...)",
 				               optarg);
+			{
+				size_t i, j;
+				for (i = 0; i < c->ren.n; i++)
+					for (j = 0; j < i; j++)
+						if (!strcmp(c->ren.from[i],
+						            c->ren.from[j]))
+							bp_usage_error(
+							    "--rename renames '%s' "
+							    "twice", c->ren.from[i]);
+			}
 			break;
 		case 'V':
 			bp_cli_version();

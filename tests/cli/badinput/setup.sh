@@ -33,3 +33,30 @@ awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF;
 awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
 	{ for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\.[xz]$/) $i = 0; print }' s.tsv > s-line.tsv
 mkdir unreadable.dir
+# --- every program, faults and inconsistent trials (issue 8) ---
+# a kinematics stream with NaN everywhere, a stats stream, a pose stream
+printf '# bonepose kinematics 1\nframe\ttime\tflexion\tabduction\tinternal\tanterior\tproximal\tmedial\n0\t0\tNaN\tNaN\tNaN\tNaN\tNaN\tNaN\n1\t0.01\tnan\t\tNaN\tNaN\tNaN\tNaN\n# end 2\n' > k-nan.tsv
+printf '# bonepose stats 1\nlabel\ttrials\tframes\tflexion.mean\n# end 0\n' > st.tsv
+printf '# bonepose pose 1\nframe\ttime\tfemur.ox\n0\t0\t1\n# end 1\n' > p.tsv
+# a two-table (two-trial) stream, and the same cut inside its second table
+{ cat m.tsv; sed 's/^# bonepose markers 1$/# bonepose markers 1\n# trial: 1/' m.tsv; } > m2.tsv
+head -n 150 m2.tsv > m2-cut.tsv
+# cut exactly after the first table's header row: metadata, no rows
+awk '{ print } /^frame/ { exit }' m.tsv > hdronly.tsv
+# a static that is a moving trial, a static of the other side
+cp m.tsv s-moving.tsv
+sed 's/^# bonepose markers 1$/# bonepose markers 1\n# side: left/' s.tsv > s-left.tsv
+# a static whose ATH1 is missing in every row
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
+	{ for (i = 1; i <= NF; i++) if (n[i] ~ /^ATH1\./) $i = "NaN"; print }' s.tsv > s-nanath1.tsv
+# TRC files: good, cut in the header, a repeated marker name, text data
+printf 'PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t2\t2\tmm\t100\t1\t2\nFrame#\tTime\tFH\t\t\tLE\nX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\t4\t5\t6\n' > t.trc
+head -n 2 t.trc > t-cut.trc
+sed 's/^Frame#\tTime\tFH\t\t\tLE$/Frame#\tTime\tFH\t\t\tFH/' t.trc > t-dup.trc
+sed 's/^2\t0.01\t1\t2/2\t0.01\tone\t2/' t.trc > t-text.trc
+sed 's/^100\t100\t2\t2\tmm/100\t100\t2\t2\tfurlongs/' t.trc > t-units.trc
+# C3D files: good (3 points, 3 frames), fewer data bytes than frames
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ok.c3d FH,LE,ME 3
+head -c 1100 ok.c3d > c3d-cut.c3d
+head -c 300 ok.c3d > c3d-short.c3d
+printf 'P\120' > c3d-tiny.c3d
