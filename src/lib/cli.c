@@ -11,10 +11,27 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+
+/* At exit: whatever went through stdio to standard output (--help, --version,
+ * text tables) must have been written; a full disk is an error, never a
+ * silent success. */
+static void check_stdout(void)
+{
+	int e;
+	errno = 0;
+	if (fflush(stdout) == 0 && !ferror(stdout))
+		return;
+	e = errno;
+	fprintf(stderr, "%s: write error%s%s\n", bp_progname(), e ? ": " : "",
+	        e ? strerror(e) : "");
+	_exit(BP_EXIT_FAILURE);
+}
 
 void bp_cli_init(const char *argv0)
 {
 	bp_set_progname(argv0);
+	atexit(check_stdout);
 	/* A reader that closes the pipe (prog | head) ends the program
 	 * silently through SIGPIPE, whatever disposition was inherited: a
 	 * parent that ignores SIGPIPE (systemd services, some job runners)

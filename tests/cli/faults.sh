@@ -1,0 +1,177 @@
+#!/bin/bash
+# Faults (bonepose(7), FAULTS; issue 8):
+#  - a producer that dies mid-stream (its output cut by head -c, or the
+#    process killed): every consumer reports a stream cut short and exits
+#    1, and a pipeline under set -o pipefail fails;
+#  - a program that fails part way (bad input after good tables) keeps the
+#    whole lines it computed and ends its output with an unterminated line,
+#    so that the next program sees a stream cut short even when the failure
+#    fell between two tables;
+#  - 'prog | head -1' ends the upstream program silently, killed by SIGPIPE
+#    (status 141), also when SIGPIPE was ignored by the parent;
+#  - a full disk (/dev/full, standard output or -o) is an error for every
+#    program;
+#  - an interrupted Monte Carlo run: errstats writes the complete trials of
+#    a broken stream and exits 1; resuming with --first-trial and merging
+#    gives the same bytes as the uninterrupted run.
+. "$(dirname "$0")/lib.sh"
+for p in fblgen addnoise stagen poseest gskin errstats bptotrc bptomot trctobp c3dtobp; do
+	[ -x "$BP_BIN/$p" ] || skip "$p not built yet"
+done
+
+fblgen > m.tsv
+fblgen --static > s.tsv
+gskin m.tsv > k.tsv
+n=$(wc -c < m.tsv)
+
+# status_of CMD...: run CMD (a pipeline string) under pipefail; prints the
+# status, stderr in err.txt.
+status_of() {
+	set +e
+	bash -c "set -o pipefail; $1" > out.txt 2> err.txt < /dev/null
+	echo $?
+	set -e
+}
+# cut_short STATUS PROG CMD: CMD exits STATUS and the first line of its
+# stderr is PROG's 'stream cut short' report.
+cut_short() {
+	got=$(status_of "$3")
+	[ "$got" = "$1" ] || fail "'$3' exited $got, expected $1: $(head -c 300 err.txt)"
+	grep -q "^$2: <stdin>:[0-9]*: stream cut short" err.txt ||
+		fail "'$3': no '$2: <stdin>:LINE: stream cut short' in: $(head -c 300 err.txt)"
+	ok
+}
+
+# --- a producer dies mid-stream -------------------------------------------
+for cut in 100 $((n / 3)) $((n - 3)); do
+	cut_short 1 addnoise "head -c $cut m.tsv | addnoise -S 1"
+	cut_short 1 stagen "head -c $cut m.tsv | stagen -S 1"
+	cut_short 1 poseest "head -c $cut m.tsv | poseest --static s.tsv"
+	cut_short 1 gskin "head -c $cut m.tsv | gskin"
+	cut_short 1 bptotrc "head -c $cut m.tsv | bptotrc"
+	cut_short 1 errstats "head -c $cut m.tsv | errstats -r m.tsv -c FH.x"
+done
+kn=$(wc -c < k.tsv)
+cut_short 1 bptomot "head -c $((kn / 2)) k.tsv | bptomot"
+cut_short 1 errstats "head -c $((kn / 2)) k.tsv | errstats -r k.tsv"
+# the end line lost, or one row lost
+cut_short 1 gskin "grep -v '^# end' m.tsv | gskin"
+got=$(status_of "sed 50d m.tsv | gskin")
+assert_eq "$got" 1 "one row lost"
+grep -q '^gskin: <stdin>:[0-9]*: the end line says 110 rows, but the table has 109 (rows lost?)' err.txt || fail "row lost: $(cat err.txt)"; ok
+# a killed producer: the pipeline fails with the producer's signal even
+# though the consumer (which fails too) is last
+got=$(status_of "sh -c 'head -c $((n / 2)) m.tsv; kill -9 \$\$' | gskin")
+assert_eq "$got" 1 "killed producer: the consumer's status under pipefail"
+grep -q '^gskin: <stdin>:[0-9]*: stream cut short' err.txt || fail "killed producer: $(cat err.txt)"; ok
+got=$(status_of "sh -c 'head -c $((n / 2)) m.tsv; kill -9 \$\$' | gskin | cat > /dev/null")
+assert_eq "$got" 1 "pipefail pipeline with a killed producer fails"
+got=$(status_of "fblgen | addnoise -S 1 --trials 3 | poseest --static s.tsv | gskin | errstats -r k.tsv > /dev/null")
+assert_eq "$got" 0 "the same pipeline, unbroken, succeeds"
+
+# --- a program that fails part way keeps its whole lines, marks the end ---
+# Two good tables, then a bad one: the failure falls between tables.
+{ cat m.tsv; cat m.tsv; printf '# bonepose images 1\nframe\n# end 0\n'; } > bad3.tsv
+got=$(status_of "addnoise -S 1 bad3.tsv > a.tsv")
+assert_eq "$got" 1 "addnoise on a bad third table"
+grep -q "^addnoise: bad3.tsv:$((2 * $(wc -l < m.tsv) + 1)): unknown stream kind 'images'" err.txt || fail "addnoise: $(cat err.txt)"; ok
+assert_eq "$(grep -c '^# end 110$' a.tsv)" 2 "the two complete tables are kept"
+assert_eq "$(tail -c 1 a.tsv | od -An -c | tr -d ' ')" "e" "the output ends without a newline"
+assert_eq "$(tail -n 1 a.tsv)" "# bonepose: the program writing this stream failed; the stream is incomplete" "the failure line"
+cut_short 1 gskin "gskin < a.tsv"
+# ... and down a pipeline, the consumers keep the complete trials too
+got=$(status_of "addnoise -S 1 bad3.tsv | poseest --static s.tsv | gskin | errstats -r k.tsv > st.tsv")
+assert_eq "$got" 1 "a pipeline over a failing stage fails"
+assert_eq "$(grep -c '^estimate	1	110	' st.tsv)" 2 "errstats wrote the two complete trials"
+# a failure inside a table's rows: the rows before it are kept, no partial row
+head -c $((n / 2)) m.tsv > half.tsv
+got=$(status_of "gskin half.tsv > g.tsv")
+assert_eq "$got" 1 "gskin on half a stream"
+tail -n 1 g.tsv | grep -q '^# bonepose: the program writing this stream failed' || fail "gskin: no failure line"; ok
+awk -F '\t' '/^[0-9]/ && NF != 8 { exit 1 }' g.tsv || fail "gskin: a partial row was written"; ok
+# a program that fails before writing anything writes nothing
+got=$(status_of "gskin k.tsv > none.tsv")
+assert_eq "$got" 1 "gskin on a kinematics stream"
+assert_eq "$(wc -c < none.tsv)" 0 "no output before the failure, none after"
+
+# --- | head ends upstream programs silently -------------------------------
+fblgen --cycles 40 > big.tsv
+gskin big.tsv > bigk.tsv
+bptotrc big.tsv > big.trc
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" big.c3d \
+	"$(seq -f 'M%03g' -s , 1 40 | sed 's/,$//')" 3000
+errstats -r k.tsv <(addnoise -S 1 --trials 2000 -s 0 m.tsv | gskin) > bigst.tsv
+for cmd in "fblgen --cycles 40" "addnoise -S 1 --trials 20 m.tsv" \
+	"stagen -S 1 --trials 20 m.tsv" "poseest --static s.tsv big.tsv" \
+	"gskin big.tsv" "errstats -r k.tsv <(addnoise -S 1 --trials 2000 -s 0 m.tsv | gskin)" \
+	"errstats --merge bigst.tsv" "bptotrc big.tsv" "bptomot bigk.tsv" \
+	"trctobp big.trc" "c3dtobp big.c3d"; do
+	for ign in "" "trap '' PIPE; "; do
+		set +e
+		bash -c "$ign$cmd 2> err.txt | head -n 1 > /dev/null; exit \${PIPESTATUS[0]}"
+		got=$?
+		set -e
+		case $got in
+		141|0) ;;
+		*) fail "'$ign$cmd | head -1' exited $got: $(head -c 300 err.txt)" ;;
+		esac
+		[ ! -s err.txt ] || fail "'$ign$cmd | head -1' said: $(head -c 300 err.txt)"
+		ok
+	done
+done
+# a big output is ended by the signal, not by finishing
+set +e
+bash -c "trap '' PIPE; fblgen --cycles 40 | head -n 1 > /dev/null; exit \${PIPESTATUS[0]}"
+got=$?
+set -e
+assert_eq "$got" 141 "fblgen | head: killed by SIGPIPE although the parent ignored it"
+
+# --- a full disk is an error for every program ----------------------------
+printf 'PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t1\t1\tmm\t100\t1\t1\nFrame#\tTime\tFH\nX1\tY1\tZ1\n\n1\t0\t1\t2\t3\n' > t.trc
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ok.c3d FH,LE,ME 3
+errstats -r k.tsv k.tsv > st1.tsv
+for cmd in "fblgen" "fblgen --static" "addnoise -S 1 m.tsv" "stagen -S 1 m.tsv" \
+	"poseest --static s.tsv m.tsv" "gskin m.tsv" "errstats -r k.tsv k.tsv" \
+	"errstats -r k.tsv -t k.tsv" "errstats --merge st1.tsv" "bptotrc m.tsv" \
+	"bptomot k.tsv" "trctobp t.trc" "c3dtobp ok.c3d"; do
+	prog=${cmd%% *}
+	for out in "> /dev/full" "-o /dev/full"; do
+		got=$(status_of "$cmd $out")
+		assert_eq "$got" 1 "'$cmd $out' exit status"
+		grep -q "^$prog: .*No space left on device" err.txt || fail "'$cmd $out': $(cat err.txt)"
+		ok
+	done
+done
+got=$(status_of "gskin -p /dev/full m.tsv > /dev/null")
+assert_eq "$got" 1 "gskin --pose /dev/full"
+got=$(status_of "poseest --static s.tsv -p /dev/full m.tsv > /dev/null")
+assert_eq "$got" 1 "poseest --pose /dev/full"
+for p in fblgen addnoise stagen poseest gskin errstats bptotrc bptomot trctobp c3dtobp; do
+	got=$(status_of "$p --version > /dev/full")
+	assert_eq "$got" 1 "$p --version > /dev/full"
+	got=$(status_of "$p --help > /dev/full")
+	assert_eq "$got" 1 "$p --help > /dev/full"
+done
+
+# --- an interrupted Monte Carlo run loses no complete trial ---------------
+addnoise -S 7 --trials 6 m.tsv > n6.tsv
+poseest --static s.tsv n6.tsv | gskin | errstats -r k.tsv > full.tsv
+c6=$(wc -c < n6.tsv)
+# cut inside trial 3 (of 0-5): trials 0, 1 and 2 are complete
+got=$(status_of "head -c $((c6 * 7 / 12)) n6.tsv | poseest --static s.tsv | gskin | errstats -r k.tsv > part.tsv")
+assert_eq "$got" 1 "the interrupted run fails"
+grep -q '^errstats: <stdin>:[0-9]*: stream cut short.*; the 3 complete trials before it are written$' err.txt ||
+	fail "errstats on the interrupted run: $(grep errstats err.txt)"; ok
+assert_eq "$(awk -F '\t' '$1 == "estimate" && $2 == 1' part.tsv | wc -l)" 3 "three trial rows"
+# the complete trials are exactly those of the full run
+assert_eq "$(awk -F '\t' '$1 == "estimate" && $2 == 1' part.tsv)" \
+	"$(awk -F '\t' '$1 == "estimate" && $2 == 1' full.tsv | head -n 3)" "complete trials unchanged"
+# resume from trial 3 and merge: the pooled rows are those of the full run
+addnoise -S 7 --first-trial 3 --trials 3 m.tsv | poseest --static s.tsv | gskin |
+	errstats -r k.tsv > rest.tsv
+errstats --merge part.tsv rest.tsv > merged.tsv
+assert_eq "$(grep -v '^#' merged.tsv)" "$(grep -v '^#' full.tsv)" "resumed and merged = uninterrupted"
+# the broken output of errstats itself is still a complete stats stream
+assert_eq "$(tail -n 1 part.tsv)" "# end 4" "part.tsv is a complete table"
+
+done_ok
