@@ -805,8 +805,9 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 			                  isfinite(prev.R[0]) ? &prev : NULL, &pi);
 			if (st != BP_OK) {
 				bp_warn_at(file, line, "frame %ld: the markers "
-				           "define no principal axes (coincident "
-				           "or collinear)", frame);
+				           "define no principal axes (coincident, "
+				           "collinear, or two equal principal "
+				           "moments)", frame);
 				break;
 			}
 			if (!isfinite(prev.R[0]))

@@ -35,6 +35,10 @@
 /* Two inertia eigenvalues whose ratio is below this are flagged as too
  * close to define their axes reliably. */
 #define BP_PCT_CLOSE 1.01
+/* Two inertia eigenvalues closer than this fraction of the largest are
+ * taken as equal (to rounding): their axes are undetermined and PCT gives
+ * no frame (BP_EDEGEN). */
+#define BP_PCT_REPEATED 1e-9
 
 /* ---- geometric ------------------------------------------------------- */
 
@@ -44,7 +48,10 @@
  * n = unit((c - b) x (d - b)); Y = unit of (a - O) projected on the plane
  * of b, c, d; Z = +-unit(n x Y) with Z . (c - b) > 0; X = Y x Z.
  * BP_EINVAL: a NaN marker; BP_EDEGEN: b, c, d collinear, or a - O normal to
- * their plane.  The pose is NaN unless BP_OK.
+ * their plane, or c - b along Y (so that the sign rule decides nothing),
+ * to within BP_POSE_COLLINEAR (the sine of the angle between c - b and
+ * d - b, or between a - O and the normal; the cosine between c - b and Z).
+ * The pose is NaN unless BP_OK.
  */
 int bp_pose_geometric(struct bp_pose *P, const double a[3], const double b[3],
                       const double c[3], const double d[3]);
@@ -101,7 +108,9 @@ struct bp_pct_info {
  * and the frame kept right-handed by flipping the least certain axis.
  * BP_EINVAL for NaN input; BP_EDEGEN when the tensor has a zero or
  * repeated-to-roundoff eigenvalue pattern that defines no frame (all
- * points coincident or collinear).  The pose is NaN unless BP_OK.
+ * points coincident or collinear, or two principal moments equal within
+ * BP_PCT_REPEATED: info->lambda then holds them, in increasing order, and
+ * info->close is 1).  The pose is NaN unless BP_OK.
  */
 int bp_pct_frame(struct bp_pose *P, const double *p, const double *m,
                  size_t n, const struct bp_pose *prev,

@@ -76,20 +76,28 @@ int bp_pose_geometric(struct bp_pose *P, const double a[3], const double b[3],
 	bp_vec_cross(nrm, bc, bd);
 	ln = bp_vec_normalize(nrm);
 	sc = bp_vec_norm(bc) * bp_vec_norm(bd);
-	if (!(ln > 1e-9 * sc)) {
+	/* As for the SVD (BP_POSE_COLLINEAR): b, c and d within 1e-4 rad of
+	 * one line leave the plane's normal to the noise. */
+	if (!(ln > BP_POSE_COLLINEAR * sc)) {
 		bp_pose_set_nan(P);
 		return BP_EDEGEN;
 	}
 	bp_vec_sub(ya, a, o);
 	bp_vec_axpy(y, ya, -bp_vec_dot(ya, nrm), nrm);
 	ly = bp_vec_normalize(y);
-	if (!(ly > 1e-9 * bp_vec_norm(ya))) {
+	if (!(ly > BP_POSE_COLLINEAR * bp_vec_norm(ya))) {
 		bp_pose_set_nan(P);
 		return BP_EDEGEN;
 	}
 	bp_vec_cross(z, nrm, y);
 	lz = bp_vec_normalize(z);
 	if (!(lz > 0.5)) { /* n and y are orthonormal: |n x y| = 1 */
+		bp_pose_set_nan(P);
+		return BP_EDEGEN;
+	}
+	/* The sign rule needs c - b off the Y axis: along it, Z's direction
+	 * (and X's) would be the rounding's choice. */
+	if (!(fabs(bp_vec_dot(z, bc)) > BP_POSE_COLLINEAR * bp_vec_norm(bc))) {
 		bp_pose_set_nan(P);
 		return BP_EDEGEN;
 	}
@@ -289,6 +297,16 @@ int bp_pct_frame(struct bp_pose *P, const double *p, const double *m,
 		return BP_EDEGEN;
 	if (sym3_eig(I, lam, V) != BP_OK)
 		return BP_ENOCONV;
+	/* Two equal principal moments (a symmetric cluster): the axes in
+	 * their plane are any pair, chosen by rounding, not by the data. */
+	if (!(lam[1] - lam[0] > BP_PCT_REPEATED * lam[2]) ||
+	    !(lam[2] - lam[1] > BP_PCT_REPEATED * lam[2])) {
+		info->lambda[0] = lam[0];
+		info->lambda[1] = lam[1];
+		info->lambda[2] = lam[2];
+		info->close = 1;
+		return BP_EDEGEN;
+	}
 	for (j = 0; j < 3; j++)
 		bp_mat_col(ax[j], V, j);
 	if (!prev || !isfinite(prev->R[0])) {
