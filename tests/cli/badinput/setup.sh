@@ -60,3 +60,9 @@ perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ok.c3d FH,LE,ME 3
 head -c 1100 ok.c3d > c3d-cut.c3d
 head -c 300 ok.c3d > c3d-short.c3d
 printf 'P\120' > c3d-tiny.c3d
+# a dynamic trial whose thigh markers are collinear in frame 3 only, and a
+# static ten times the size of the cluster (PCTa cannot match its moments)
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
+	$1 == 3 { for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\.[xz]$/) $i = 0 } { print }' m.tsv > m-line.tsv
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
+	{ for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\./ || n[i] ~ /^(FH|LE|ME)\./) $i = $i * 10 } { print }' s.tsv > s-big.tsv
