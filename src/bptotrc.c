@@ -125,6 +125,21 @@ static double meta_num(const struct bp_reader *r, const char *key, double def)
 	return x;
 }
 
+/* A whole-number metadata value (a frame number or count), def when
+ * absent; anything else is an error, not a conversion out of range. */
+static long meta_int(const struct bp_reader *r, const char *key, long def)
+{
+	const char *v = bp_meta_get(bp_reader_meta(r), key);
+	double x;
+	if (!v)
+		return def;
+	if (bp_num_parse(v, strlen(v), &x) != BP_OK || !(fabs(x) <= 1e15) ||
+	    x != floor(x))
+		bp_fatal_at(bp_reader_name(r), 0, "'# %s: %s' is not a whole "
+		            "number", key, v);
+	return (long)x;
+}
+
 int main(int argc, char **argv)
 {
 	struct cmdline c;
@@ -214,11 +229,10 @@ int main(int argc, char **argv)
 		            "step to take DataRate from: give --rate");
 	h.camera_rate = meta_num(r, "trc.camera-rate", h.data_rate);
 	h.orig_data_rate = meta_num(r, "trc.orig-data-rate", h.data_rate);
-	first = (long)meta_num(r, "trc.first-frame", 1);
-	h.orig_start = (long)meta_num(r, "trc.orig-data-start-frame",
-	                              (double)first);
+	first = meta_int(r, "trc.first-frame", 1);
+	h.orig_start = meta_int(r, "trc.orig-data-start-frame", first);
 	h.nframes = nrows;
-	h.orig_nframes = (long)meta_num(r, "trc.orig-num-frames", (double)nrows);
+	h.orig_nframes = meta_int(r, "trc.orig-num-frames", (long)nrows);
 	snprintf(h.units, sizeof h.units, "%s", c.units);
 	h.unit_mm = bp_trc_unit_mm(c.units);
 	h.nmarkers = np;
@@ -242,8 +256,16 @@ int main(int argc, char **argv)
 		long k = 0, fcol = bp_reader_find(r, "frame");
 		while (bp_reader_row_or_die(r)) {
 			double *v = bp_reader_values(r);
-			long fr = fcol >= 0 && isfinite(v[fcol]) ?
-			          (long)v[fcol] : k;
+			long fr = k;
+			if (fcol >= 0 && !isnan(v[fcol])) {
+				if (!(fabs(v[fcol]) <= 1e15) ||
+				    v[fcol] != floor(v[fcol]))
+					bp_fatal_at(bp_reader_name(r),
+					            bp_reader_line(r), "column "
+					            "'frame': %g is not a frame "
+					            "number", v[fcol]);
+				fr = (long)v[fcol];
+			}
 			for (i = 0; i < np; i++) {
 				double q[3];
 				for (j = 0; j < 3; j++)

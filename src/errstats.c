@@ -599,6 +599,14 @@ static void compare(struct state *s)
 	bp_reader_close(nom);
 }
 
+/* A count of a stats row read back: a whole number from 0 to 2^53. */
+static void check_count(const struct bp_reader *r, const char *col, double v)
+{
+	if (!(v >= 0 && v <= 9007199254740992.0 && v == floor(v)))
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+		            "column '%s': %g is not a count", col, v);
+}
+
 /* Read the per-trial rows of stats streams and pool them again. */
 static void merge(struct state *s)
 {
@@ -619,7 +627,6 @@ static void merge(struct state *s)
 			ifr = bp_reader_require(r, "frames");
 			itr = bp_reader_require(r, "trial");
 			isk = bp_reader_require(r, "skipped");
-			(void)it;
 			if (!s->comp) {
 				/* Components: every C with C.mean in the header. */
 				size_t n = 0;
@@ -654,6 +661,15 @@ static void merge(struct state *s)
 				char *label;
 				if (isnan(x[itr]))
 					continue;   /* a pooled row: recomputed */
+				check_count(r, "trial", x[itr]);
+				check_count(r, "frames", x[ifr]);
+				check_count(r, "skipped", x[isk]);
+				if (x[it] != 1)
+					bp_fatal_at(bp_reader_name(r),
+					            bp_reader_line(r),
+					            "a trial row (trial %g) must "
+					            "count 1 trial, not %g", x[itr],
+					            x[it]);
 				label = strndup(lt, ll);
 				for (k = 0; k < NSTAT * s->ncomp; k++)
 					v[k] = x[cols[k]];

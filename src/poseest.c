@@ -721,7 +721,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 		const double *v = bp_reader_values(r);
 		struct bp_pose P;
 		long line = bp_reader_line(r);
-		long frame = t.framecol >= 0 && isfinite(v[t.framecol])
+		long frame = t.framecol >= 0 && fabs(v[t.framecol]) <= 1e15
 		                     ? (long)v[t.framecol]
 		                     : (long)bp_reader_nrows(r) - 1;
 		size_t nfin = 0;

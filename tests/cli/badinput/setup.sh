@@ -66,3 +66,11 @@ awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF;
 	$1 == 3 { for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\.[xz]$/) $i = 0 } { print }' m.tsv > m-line.tsv
 awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
 	{ for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\./ || n[i] ~ /^(FH|LE|ME)\./) $i = $i * 10 } { print }' s.tsv > s-big.tsv
+# stats streams whose trial rows are edited into nonsense counts
+errstats -r k.tsv k.tsv > st1.tsv
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { h = 1; print; next } !d { $3 = -5; d = 1 } { print }' st1.tsv > st-neg.tsv
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { h = 1; print; next } !d { $2 = 3; d = 1 } { print }' st1.tsv > st-three.tsv
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { h = 1; for (i = 1; i <= NF; i++) if ($i == "trial") c = i; print; next } !d { $c = 0.5; d = 1 } { print }' st1.tsv > st-half.tsv
+# absurd frame numbers and TRC metadata for bptotrc
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ || /^frame/ { print; next } { $1 = $1 == 2 ? 1e300 : $1; print }' m.tsv > m-bigframe.tsv
+sed 's/^# landmarks:/# trc.first-frame: one\n# landmarks:/' m.tsv > m-badfirst.tsv
