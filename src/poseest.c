@@ -248,6 +248,7 @@ struct table {
 	long (*lmout)[3];     /* their output columns */
 	double *lmloc;        /* in the static technical frame, nlm x 3 */
 	struct bp_pose T0;    /* the static technical frame */
+	int gside;            /* geometric: the sign of Z fixed at calibration */
 	double lambda0;       /* PCTa: sum of squared static eigenvalues */
 	size_t nin, nout;     /* input and output columns */
 	long rescol;          /* first diagnostic column, or -1 */
@@ -442,8 +443,9 @@ static void calibrate(const struct cmdline *c, const struct staticref *s,
 	int st = BP_OK;
 	switch (c->method) {
 	case M_GEOMETRIC:
+		t->gside = 0;
 		st = bp_pose_geometric(&t->T0, t->x, t->x + 3, t->x + 6,
-		                       t->x + 9);
+		                       t->x + 9, &t->gside);
 		break;
 	case M_SVD:
 		/* The reference is the technical frame: identity. */
@@ -705,7 +707,8 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 				st = -1;
 				break;
 			}
-			st = bp_pose_geometric(&P, y, y + 3, y + 6, y + 9);
+			st = bp_pose_geometric(&P, y, y + 3, y + 6, y + 9,
+			                       &t.gside);
 			if (st != BP_OK)
 				bp_warn_at(file, line, "frame %ld: the markers "
 				           "define no geometric frame (collinear)",

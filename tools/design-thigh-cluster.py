@@ -38,6 +38,14 @@ def inertia(P):
     return eig3(I)
 target=[50190,81340,113790]
 x0,z0,yc=10.0,20.0,225.0
+# The lateral column sits LOFF mm distal of the other two.  With the three
+# columns level (LOFF = 0) the paper's four-marker subset ATH1 ATH2 LTH3
+# PTH1 spreads about as much vertically as antero-posteriorly, its two
+# smaller inertia eigenvalues differ by 5 % (16900, 17800 mm^2) and the
+# PCT axes about the flexion axis are undefined (1 mm of noise gives
+# flexion errors of tens of degrees).  LOFF = -80 keeps the twelve-marker
+# eigenvalues and separates the four-marker ones (16800, 31400, 48000).
+LOFF=-80.0
 def make(A,D,H):
     # A: AP half-distance, D: lateral depth (B - s), H: vertical scale
     P={}
@@ -46,11 +54,11 @@ def make(A,D,H):
         y=yc+H*h*100
         t=1+0.10*h   # taper: wider proximally
         P['ATH%d'%(k+1)]=(x0+A*t, y+4*(k%2), z0+22*t)
-        P['LTH%d'%(k+1)]=(x0-4*t, y-8, z0+(22+D)*t)
+        P['LTH%d'%(k+1)]=(x0-4*t, y-8+LOFF, z0+(22+D)*t)
         P['PTH%d'%(k+1)]=(x0-A*t, y-4*(k%2)+6, z0+22*t-3)
     return P
 A,D,H=72,58,1.0
-for it in range(50):
+for it in range(200):
     P=make(A,D,H); ev=inertia(list(P.values()))
     trS=sum(ev)/2; s=[trS-e for e in ev]  # s sorted descending: long, ap, ml
     ts=[sum(target)/2-t for t in target]
@@ -59,5 +67,6 @@ P=make(A,D,H)
 P={k:tuple(round(v,1) for v in p) for k,p in P.items()}
 ev=inertia(list(P.values()))
 print(A,D,H, ev, [100*(e-t)/t for e,t in zip(ev,target)])
+print('four-marker cluster ATH1 ATH2 LTH3 PTH1:', inertia([P[n] for n in ('ATH1','ATH2','LTH3','PTH1')]))
 for k in sorted(P, key=lambda n:(n[0],n)):
     print(k, *P[k])

@@ -42,12 +42,20 @@
  * The paper's four-marker technical frame, with marker roles a, b, c, d
  * (ATH1, ATH2, LTH3, PTH1 in the paper): origin O = (b + c) / 2;
  * n = unit((c - b) x (d - b)); Y = unit of (a - O) projected on the plane
- * of b, c, d; Z = +-unit(n x Y) with Z . (c - b) > 0; X = Y x Z.
+ * of b, c, d; Z = s unit(n x Y), s = +-1; X = Y x Z.
+ *
+ * The sign s: with SIDE NULL or *SIDE == 0, the convention's rule,
+ * Z . (c - b) > 0, and *SIDE (if given) receives the s chosen.  With *SIDE
+ * = +1 or -1, s = *SIDE whatever the test says.  Calibrate once with
+ * *SIDE = 0 on the static cluster and pass the same SIDE for every frame:
+ * the frame is then body-fixed (n and Y are), whereas the per-frame test
+ * flips Z and X whenever c - b turns across the plane normal to Z, which
+ * skin artifacts do when c - b is nearly parallel to Y.
  * BP_EINVAL: a NaN marker; BP_EDEGEN: b, c, d collinear, or a - O normal to
  * their plane.  The pose is NaN unless BP_OK.
  */
 int bp_pose_geometric(struct bp_pose *P, const double a[3], const double b[3],
-                      const double c[3], const double d[3]);
+                      const double c[3], const double d[3], int *side);
 
 /* ---- SVD ------------------------------------------------------------- */
 

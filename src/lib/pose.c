@@ -61,10 +61,11 @@ static int scatter_degenerate(const double S[9])
 /* ---- geometric ------------------------------------------------------- */
 
 int bp_pose_geometric(struct bp_pose *P, const double a[3], const double b[3],
-                      const double c[3], const double d[3])
+                      const double c[3], const double d[3], int *side)
 {
 	double o[3], bc[3], bd[3], nrm[3], ya[3], y[3], z[3], x[3];
 	double ln, ly, lz, sc;
+	int s;
 	if (!finite3(a) || !finite3(b) || !finite3(c) || !finite3(d)) {
 		bp_pose_set_nan(P);
 		return BP_EINVAL;
@@ -93,8 +94,15 @@ int bp_pose_geometric(struct bp_pose *P, const double a[3], const double b[3],
 		bp_pose_set_nan(P);
 		return BP_EDEGEN;
 	}
-	if (bp_vec_dot(z, bc) < 0)
-		bp_vec_scale(z, z, -1);
+	/* The sign of Z: the convention's test, unless the caller fixed it
+	 * (at calibration) relative to the orientation of b, c, d. */
+	if (side && *side)
+		s = *side > 0 ? 1 : -1;
+	else
+		s = bp_vec_dot(z, bc) < 0 ? -1 : 1;
+	if (side && !*side)
+		*side = s;
+	bp_vec_scale(z, z, s);
 	bp_vec_cross(x, y, z);
 	bp_mat_set_cols(P->R, x, y, z);
 	bp_vec_copy(P->o, o);

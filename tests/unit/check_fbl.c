@@ -269,22 +269,19 @@ START_TEST(test_no_closure)
 }
 END_TEST
 
-/* The twelve-marker cluster: inertia eigenvalues within 3 % of the
- * paper's reference configuration (50190, 81340, 113790 mm^2). */
-START_TEST(test_cluster_inertia)
+/* Inertia eigenvalues (unit masses, about the centroid, ascending) of the
+ * shipped subject's markers NM[0..N-1], by GSL (independent of the
+ * library's LAPACK path). */
+static void cluster_eigenvalues(const char *const *nm, int n, double e[3])
 {
-	static const double paper[3] = {50190, 81340, 113790};
-	static const char *const nm[12] = {"ATH1", "ATH2", "ATH3", "ATH4",
-	                                   "LTH1", "LTH2", "LTH3", "LTH4",
-	                                   "PTH1", "PTH2", "PTH3", "PTH4"};
 	gsl_matrix *I = gsl_matrix_calloc(3, 3);
 	gsl_vector *ev = gsl_vector_alloc(3);
 	gsl_eigen_symm_workspace *ws = gsl_eigen_symm_alloc(3);
-	double c[3] = {0, 0, 0}, e[3];
+	double c[3] = {0, 0, 0};
 	int i, a, b;
-	for (i = 0; i < 12; i++)
-		bp_vec_axpy(c, c, 1.0 / 12, pt(nm[i]));
-	for (i = 0; i < 12; i++) {
+	for (i = 0; i < n; i++)
+		bp_vec_axpy(c, c, 1.0 / n, pt(nm[i]));
+	for (i = 0; i < n; i++) {
 		double r[3];
 		bp_vec_sub(r, pt(nm[i]), c);
 		for (a = 0; a < 3; a++)
@@ -295,7 +292,6 @@ START_TEST(test_cluster_inertia)
 	gsl_eigen_symm(I, ev, ws);
 	for (a = 0; a < 3; a++)
 		e[a] = gsl_vector_get(ev, a);
-	/* sort ascending */
 	for (a = 0; a < 3; a++)
 		for (b = a + 1; b < 3; b++)
 			if (e[b] < e[a]) {
@@ -303,14 +299,45 @@ START_TEST(test_cluster_inertia)
 				e[a] = e[b];
 				e[b] = t;
 			}
+	gsl_eigen_symm_free(ws);
+	gsl_vector_free(ev);
+	gsl_matrix_free(I);
+}
+
+/* The twelve-marker cluster: inertia eigenvalues within 3 % of the
+ * paper's reference configuration (50190, 81340, 113790 mm^2). */
+START_TEST(test_cluster_inertia)
+{
+	static const double paper[3] = {50190, 81340, 113790};
+	static const char *const nm[12] = {"ATH1", "ATH2", "ATH3", "ATH4",
+	                                   "LTH1", "LTH2", "LTH3", "LTH4",
+	                                   "PTH1", "PTH2", "PTH3", "PTH4"};
+	double e[3];
+	int a;
+	cluster_eigenvalues(nm, 12, e);
 	for (a = 0; a < 3; a++) {
 		printf("cluster eigenvalue %d: %.1f mm^2 (paper %.0f, %+.3f %%)\n",
 		       a + 1, e[a], paper[a], 100 * (e[a] - paper[a]) / paper[a]);
 		ck_assert_double_le(fabs(e[a] - paper[a]), 0.03 * paper[a]);
 	}
-	gsl_eigen_symm_free(ws);
-	gsl_vector_free(ev);
-	gsl_matrix_free(I);
+}
+END_TEST
+
+/* The four-marker cluster ATH1 ATH2 LTH3 PTH1 must define principal
+ * axes: consecutive eigenvalues at least 10000 mm^2 (and 25 %) apart, so
+ * that 1 mm of noise moves the PCT axes by about a degree, not by tens
+ * (a level layout of the three columns gave 16900 and 17800 mm^2). */
+START_TEST(test_cluster4_inertia)
+{
+	static const char *const nm[4] = {"ATH1", "ATH2", "LTH3", "PTH1"};
+	double e[3];
+	int a;
+	cluster_eigenvalues(nm, 4, e);
+	for (a = 0; a < 2; a++) {
+		printf("four-marker eigenvalues %.1f, %.1f mm^2\n", e[a], e[a + 1]);
+		ck_assert_double_ge(e[a + 1] - e[a], 10000);
+		ck_assert_double_ge(e[a + 1], 1.25 * e[a]);
+	}
 }
 END_TEST
 
@@ -397,6 +424,7 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_gait);
 	tcase_add_test(tc, test_no_closure);
 	tcase_add_test(tc, test_cluster_inertia);
+	tcase_add_test(tc, test_cluster4_inertia);
 	tcase_add_test(tc, test_subject);
 	tcase_add_test(tc, test_bad_files);
 	tcase_set_timeout(tc, 60);

@@ -163,7 +163,7 @@ START_TEST(test_geometric_definition)
 	       d[3] = {0, 20, -30};
 	struct bp_pose P;
 	double n[3], bc[3], bd[3], y[3], z[3], x[3], ya[3];
-	ck_assert_int_eq(bp_pose_geometric(&P, a, b, c, d), BP_OK);
+	ck_assert_int_eq(bp_pose_geometric(&P, a, b, c, d, NULL), BP_OK);
 	/* Independent recomputation of the definition. */
 	bp_vec_sub(bc, c, b);
 	bp_vec_sub(bd, d, b);
@@ -190,15 +190,61 @@ START_TEST(test_geometric_definition)
 	{
 		double d2[3] = {10, 0, 0}, a2[3] = {0, 0, 50};
 		double bd2[3] = {0, 0, 30};
-		ck_assert_int_eq(bp_pose_geometric(&P, a, b, c, d2), BP_EDEGEN);
+		ck_assert_int_eq(bp_pose_geometric(&P, a, b, c, d2, NULL), BP_EDEGEN);
 		ck_assert(isnan(P.o[0]));
-		ck_assert_int_eq(bp_pose_geometric(&P, a2, b, c, bd2), BP_OK);
+		ck_assert_int_eq(bp_pose_geometric(&P, a2, b, c, bd2, NULL), BP_OK);
 		d2[1] = 30;
 		d2[0] = 0;
 		d2[2] = 0; /* plane z = 0; a2 normal to it */
-		ck_assert_int_eq(bp_pose_geometric(&P, a2, b, c, d2), BP_EDEGEN);
+		ck_assert_int_eq(bp_pose_geometric(&P, a2, b, c, d2, NULL), BP_EDEGEN);
 		a2[0] = NAN;
-		ck_assert_int_eq(bp_pose_geometric(&P, a2, b, c, d), BP_EINVAL);
+		ck_assert_int_eq(bp_pose_geometric(&P, a2, b, c, d, NULL), BP_EINVAL);
+	}
+}
+END_TEST
+
+/* The sign of Z fixed at calibration: where c - b is nearly parallel to
+ * Y, a 2 mm shift of c along Z turns the convention's per-frame test over and Z
+ * and X flip; with the calibrated side the frame moves by a fraction of a
+ * degree.  Away from that case both rules agree. */
+START_TEST(test_geometric_side)
+{
+	double a[3] = {1, 100, 0}, b[3] = {0, 0, 0}, c1[3] = {4, -100, -1},
+	       c2[3] = {4, -100, 1}, d[3] = {0, 0, 50};
+	struct bp_pose P0, P1, Pf;
+	int side = 0, side2, k, flip = 0;
+	double dz;
+	/* c - b has a component of about +-1 mm along Z: per-frame test
+	 * chooses opposite signs for c1 and c2. */
+	ck_assert_int_eq(bp_pose_geometric(&P0, a, b, c1, d, &side), BP_OK);
+	ck_assert(side == 1 || side == -1);
+	ck_assert_int_eq(bp_pose_geometric(&Pf, a, b, c2, d, NULL), BP_OK);
+	ck_assert_int_eq(bp_pose_geometric(&P1, a, b, c2, d, &side), BP_OK);
+	/* Z is the third column: R[2], R[5], R[8]. */
+	dz = P0.R[2] * Pf.R[2] + P0.R[5] * Pf.R[5] + P0.R[8] * Pf.R[8];
+	ck_assert_msg(dz < -0.99, "per-frame rule: Z should flip (%g)", dz);
+	dz = P0.R[2] * P1.R[2] + P0.R[5] * P1.R[5] + P0.R[8] * P1.R[8];
+	ck_assert_msg(dz > 0.999, "calibrated side: Z should stay (%g)", dz);
+	ck_assert(fabs(bp_mat_det(P1.R) - 1) < 1e-12);
+	/* Generic clusters under random rigid motions: the calibrated side
+	 * gives exactly the per-frame frame. */
+	{
+		double x[3 * NM], y[3 * NM];
+		struct bp_pose T0, Ta, Tb, M;
+		make_cluster(x, NM);
+		side2 = 0;
+		ck_assert_int_eq(bp_pose_geometric(&T0, x, x + 3, x + 6, x + 9,
+		                                   &side2), BP_OK);
+		for (k = 0; k < 200; k++) {
+			int j;
+			random_pose(&M, PI);
+			move(y, &M, x, NM, 0);
+			bp_pose_geometric(&Ta, y, y + 3, y + 6, y + 9, NULL);
+			bp_pose_geometric(&Tb, y, y + 3, y + 6, y + 9, &side2);
+			for (j = 0; j < 9; j++)
+				flip |= fabs(Ta.R[j] - Tb.R[j]) > 1e-12;
+		}
+		ck_assert_int_eq(flip, 0);
 	}
 }
 END_TEST
@@ -212,12 +258,12 @@ START_TEST(test_geometric_landmarks_exact)
 	int k;
 	double err = 0;
 	make_cluster(x, NM);
-	ck_assert_int_eq(bp_pose_geometric(&T0, x, x + 3, x + 6, x + 9), BP_OK);
+	ck_assert_int_eq(bp_pose_geometric(&T0, x, x + 3, x + 6, x + 9, NULL), BP_OK);
 	bp_pose_apply_inv(l, &T0, L0);
 	for (k = 0; k < 1000; k++) {
 		random_pose(&M, PI);
 		move(y, &M, x, NM, 0);
-		ck_assert_int_eq(bp_pose_geometric(&Tk, y, y + 3, y + 6, y + 9),
+		ck_assert_int_eq(bp_pose_geometric(&Tk, y, y + 3, y + 6, y + 9, NULL),
 		                 BP_OK);
 		bp_pose_apply(L, &Tk, l);
 		bp_pose_apply(Lt, &M, L0);
@@ -679,6 +725,7 @@ static Suite *pose_suite(void)
 	tcase_set_timeout(tc, 60);
 	tcase_add_test(tc, test_geometric_definition);
 	tcase_add_test(tc, test_geometric_landmarks_exact);
+	tcase_add_test(tc, test_geometric_side);
 	tcase_add_test(tc, test_svd_exact);
 	tcase_add_test(tc, test_svd_vs_horn_noise);
 	tcase_add_test(tc, test_svd_reflection);
