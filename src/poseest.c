@@ -45,9 +45,9 @@ static void usage(void)
 "                        LTH3, PTH1 [ATH1,ATH2,LTH3,PTH1]\n"
 "  -M, --pcta-min=N      pcta: the fewest cluster markers accepted [5]\n"
 "  -p, --pose=FILE       also write the technical frame's pose stream\n"
-"  -R, --residual        add diagnostic columns: poseest.rms, poseest.nused;\n"
-"                        PCT: poseest.eig1-3, poseest.close; PCTa:\n"
-"                        poseest.pcta_resid, poseest.pcta_evals\n"
+"  -R, --residual        add diagnostic columns poseest.SEG.NAME, NAME: rms,\n"
+"                        nused; PCT: eig1-3, close; PCTa: pcta_resid,\n"
+"                        pcta_evals\n"
 "  -o, --output=FILE     write to FILE instead of standard output\n"
 "  -q, --quiet           no warnings on standard error\n"
 "  -h, --help            this help, then exit\n"
@@ -578,11 +578,11 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	struct bp_pose prev;
 	unsigned long nfail = 0, nclose = 0, nnoconv = 0, nframes = 0;
 	const char *file = bp_reader_name(r);
-	static const char *const res_svd[] = {"poseest.rms", "poseest.nused"};
-	static const char *const res_pct[] = {
-		"poseest.rms",  "poseest.nused", "poseest.eig1",
-		"poseest.eig2", "poseest.eig3",  "poseest.close",
-		"poseest.pcta_resid", "poseest.pcta_evals"};
+	/* Diagnostics are named poseest.SEG.NAME, so that one stream can
+	 * carry those of the femur and the tibia. */
+	static const char *const res_names[] = {
+		".rms",  ".nused", ".eig1",       ".eig2",
+		".eig3", ".close", ".pcta_resid", ".pcta_evals"};
 
 	memset(&t, 0, sizeof t);
 	bp_reader_expect_kind(r, "markers");
@@ -597,7 +597,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	t.nin = bp_reader_ncols(r);
 	t.lmout = malloc((t.nlm + 1) * sizeof *t.lmout);
 	names = malloc((t.nin + 3 * t.nlm + 8) * sizeof *names);
-	owned = malloc((3 * t.nlm + 1) * sizeof *owned);
+	owned = malloc((3 * t.nlm + 9) * sizeof *owned);
 	if (!t.lmout || !names || !owned)
 		bp_fatal("out of memory");
 	for (i = 0; i < t.nin; i++)
@@ -619,16 +619,20 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	}
 	t.rescol = -1;
 	if (c->residual) {
-		const char *const *rn = c->method == M_SVD ||
-		                                c->method == M_GEOMETRIC
-		                                ? res_svd
-		                                : res_pct;
 		nres = c->method == M_SVD || c->method == M_GEOMETRIC ? 2
 		       : c->method == M_PCTU                          ? 6
 		                                                      : 8;
 		t.rescol = (long)t.nout;
-		for (i = 0; i < nres; i++)
-			names[t.nout++] = rn[i];
+		for (i = 0; i < nres; i++) {
+			owned[nowned] = xstrcat3("poseest.", c->segment,
+			                         res_names[i]);
+			if (bp_reader_find(r, owned[nowned]) >= 0)
+				bp_fatal_at(file, bp_reader_line(r),
+				            "the input has a column '%s' already "
+				            "(poseest run twice on one segment?)",
+				            owned[nowned]);
+			names[t.nout++] = owned[nowned++];
+		}
 	}
 
 	clj = join_words(t.cl, t.ncl);
@@ -843,7 +847,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	if (nclose)
 		bp_warn_at(file, bp_reader_line(r), "%lu of %lu frames have two "
 		           "inertia eigenvalues within a ratio of %g: their axes "
-		           "are poorly defined (see poseest.close with "
+		           "are poorly defined (see poseest.SEG.close with "
 		           "--residual)", nclose, nframes, BP_PCT_CLOSE);
 	for (i = 0; i < nowned; i++)
 		free(owned[i]);

@@ -35,4 +35,13 @@ fblgen | addnoise -q -S 3 | poseest -m geometric -s static.tsv | gskin > noisyg.
 eg=$(paste <(col kin0.tsv flexion) <(col noisyg.tsv flexion) | awk '{ d = $2 - $1; s += d * d; n++ } END { print sqrt(s / n) }')
 es=$(paste <(col kin0.tsv flexion) <(col noisy.tsv flexion) | awk '{ d = $2 - $1; s += d * d; n++ } END { print sqrt(s / n) }')
 awk -v a=$es -v b=$eg 'BEGIN { exit !(a < b) }' || fail "svd12 flexion RMS $es not below geometric $eg"; ok
+# Both segments estimated, with diagnostics: the columns are named per
+# segment, gskin reads the result, and running one segment twice is an error.
+fblgen | addnoise -q -S 3 | poseest -R -s static.tsv \
+	| poseest -R -g tibia -c ASH1,LSH1,LSH2,PSH1 -l MC,LC,MM,LM -s static.tsv > two.tsv
+assert_eq "$(col two.tsv poseest.femur.nused | sort -u)" 12 "femur markers used"
+assert_eq "$(col two.tsv poseest.tibia.nused | sort -u)" 4 "tibia markers used"
+gskin two.tsv > kin2.tsv
+assert_eq "$(col kin2.tsv flexion | grep -c NaN || true)" 0 "gskin on both segments' estimates"
+expect_err 1 "poseest: two.tsv:" poseest -R -s static.tsv two.tsv
 done_ok

@@ -56,18 +56,18 @@ assert_close "$(col pose.tsv femur.oz | head -n 1)" "$(awk -v b=$b 'BEGIN { prin
 # PCTu's eigenvalue diagnostics of the noise-free run are constant.
 addnoise -q -S 11 -s 1 -p 'ATH*,LTH*,PTH*' move.tsv > noisy.tsv
 poseest -R -s static.tsv noisy.tsv > o.tsv
-ms=$(col o.tsv poseest.rms | awk '{ s += $1 * $1; n++ } END { printf "%.6f", s / n }')
+ms=$(col o.tsv poseest.femur.rms | awk '{ s += $1 * $1; n++ } END { printf "%.6f", s / n }')
 assert_close "$ms" 2.5 0.15 "svd mean squared residual (12 markers, 1 mm)"
-assert_eq "$(col o.tsv poseest.nused | sort -u)" 12 "markers used"
+assert_eq "$(col o.tsv poseest.femur.nused | sort -u)" 12 "markers used"
 e12=$(maxabsdiff move.tsv o.tsv $LM)
 poseest -c thigh4 -s static.tsv noisy.tsv > o4.tsv
 e4=$(maxabsdiff move.tsv o4.tsv $LM)
 awk -v a=$e12 -v b=$e4 'BEGIN { exit !(a < b) }' || fail "12 markers ($e12) not better than 4 ($e4)"; ok
 poseest -m pctu -R -s static.tsv move.tsv > o.tsv
 for e in eig1 eig2 eig3; do
-	assert_close "$(col o.tsv poseest.$e | sort -g | awk 'NR == 1 { a = $1 } { b = $1 } END { printf "%.12g", b - a }')" 0 1e-8 "constant $e, rigid cluster"
+	assert_close "$(col o.tsv poseest.femur.$e | sort -g | awk 'NR == 1 { a = $1 } { b = $1 } END { printf "%.12g", b - a }')" 0 1e-8 "constant $e, rigid cluster"
 done
-assert_close "$(col o.tsv poseest.rms | sort -g | tail -n 1)" 0 1e-8 "pctu rms, rigid cluster"
+assert_close "$(col o.tsv poseest.femur.rms | sort -g | tail -n 1)" 0 1e-8 "pctu rms, rigid cluster"
 # Weight 0 is the same as a missing marker.
 poseest -w ATH1=0,PTH2=2.5 -s static.tsv noisy.tsv > w.tsv
 awk -F '\t' -v OFS='\t' '/^#/ { print; next } !h { h = 1; print; next } { $3 = "NaN"; print }' noisy.tsv > nan1.tsv

@@ -29,9 +29,10 @@ bptomot --prefix knee_ -o kin.mot kin.tsv
 nf=$(grep -c -v '^#' walk.tsv); nf=$((nf - 1))
 assert_eq "$nf" 238 "walking frames"
 # SVD residuals: within a few millimetres, no frame fails.
-for f in thigh.tsv shankres.tsv; do
-	assert_eq "$(col $f poseest.rms | grep -c -i nan || true)" 0 "$f: no failed frame"
-	m=$(col $f poseest.rms | sort -g | tail -n 1)
+for fs in thigh.tsv:femur shankres.tsv:tibia; do
+	f=${fs%:*} seg=${fs#*:}
+	assert_eq "$(col $f poseest.$seg.rms | grep -c -i nan || true)" 0 "$f: no failed frame"
+	m=$(col $f poseest.$seg.rms | sort -g | tail -n 1)
 	assert_close "$m" 0 4 "$f: largest SVD residual (mm)"
 	printf '%s: largest SVD rms residual %s mm\n' "$f" "$m"
 done
