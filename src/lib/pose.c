@@ -61,10 +61,11 @@ static int scatter_degenerate(const double S[9])
 /* ---- geometric ------------------------------------------------------- */
 
 int bp_pose_geometric(struct bp_pose *P, const double a[3], const double b[3],
-                      const double c[3], const double d[3])
+                      const double c[3], const double d[3], int *side)
 {
 	double o[3], bc[3], bd[3], nrm[3], ya[3], y[3], z[3], x[3];
 	double ln, ly, lz, sc;
+	int s;
 	if (!finite3(a) || !finite3(b) || !finite3(c) || !finite3(d)) {
 		bp_pose_set_nan(P);
 		return BP_EINVAL;
@@ -95,14 +96,23 @@ int bp_pose_geometric(struct bp_pose *P, const double a[3], const double b[3],
 		bp_pose_set_nan(P);
 		return BP_EDEGEN;
 	}
-	/* The sign rule needs c - b off the Y axis: along it, Z's direction
-	 * (and X's) would be the rounding's choice. */
-	if (!(fabs(bp_vec_dot(z, bc)) > BP_POSE_COLLINEAR * bp_vec_norm(bc))) {
-		bp_pose_set_nan(P);
-		return BP_EDEGEN;
+	/* The sign of Z: the convention's test, unless the caller fixed it
+	 * (at calibration) relative to the orientation of b, c, d.  The test
+	 * needs c - b off the Y axis: along it, Z's direction (and X's) would
+	 * be the rounding's choice. */
+	if (side && *side) {
+		s = *side > 0 ? 1 : -1;
+	} else {
+		if (!(fabs(bp_vec_dot(z, bc)) >
+		      BP_POSE_COLLINEAR * bp_vec_norm(bc))) {
+			bp_pose_set_nan(P);
+			return BP_EDEGEN;
+		}
+		s = bp_vec_dot(z, bc) < 0 ? -1 : 1;
 	}
-	if (bp_vec_dot(z, bc) < 0)
-		bp_vec_scale(z, z, -1);
+	if (side && !*side)
+		*side = s;
+	bp_vec_scale(z, z, s);
 	bp_vec_cross(x, y, z);
 	bp_mat_set_cols(P->R, x, y, z);
 	bp_vec_copy(P->o, o);

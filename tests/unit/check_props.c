@@ -201,14 +201,9 @@ static double min_skew(const struct bp_pose *P, const double *p, size_t n)
 
 /* How well four markers define the geometric frame: the least of the sine
  * at b between c - b and d - b, the sine between a - O and the plane's
- * normal, the shortest of c - b, d - b and a - O against the widest span
- * of the cluster, and the cosine between c - b and Z, whose sign picks
- * Z's direction.  With noise sd, that cosine must also stand 10 times
- * above what the noise turns Y by in the plane (about sd over the
- * projected a - O, plus the normal's tilt, sd over the shorter side times
- * the sine, seen through the projection), or a noisy frame may take the
- * other sign: a frame near its discontinuity is not held to the bound. */
-static double geom_yerr;
+ * normal, and the shortest of c - b, d - b and a - O against the widest
+ * span of the cluster.  (Z's sign is calibrated on the reference, as
+ * poseest does, so it cannot flip with the noise.) */
 static double geom_condition(const double *x)
 {
 	double bc[3], bd[3], o[3], ya[3], nrm[3], span = 0, s1, s2, l;
@@ -226,18 +221,6 @@ static double geom_condition(const double *x)
 	bp_vec_normalize(nrm);
 	s2 = sqrt(fmax(0, 1 - pow(bp_vec_dot(ya, nrm) / bp_vec_norm(ya), 2)));
 	l = fmin(fmin(bp_vec_norm(bc), bp_vec_norm(bd)), bp_vec_norm(ya)) / span;
-	{
-		/* the sign rule Z . (c - b) > 0: c - b not along Y */
-		double yv[3], z[3], s3;
-		bp_vec_axpy(yv, ya, -bp_vec_dot(ya, nrm), nrm);
-		bp_vec_normalize(yv);
-		bp_vec_cross(z, nrm, yv);
-		s3 = fabs(bp_vec_dot(z, bc)) / bp_vec_norm(bc);
-		l = fmin(l, s3);
-		geom_yerr = s3 / (1 / (s2 * bp_vec_norm(ya)) +
-		                  1 / (s1 * fmin(bp_vec_norm(bc),
-		                                 bp_vec_norm(bd))) / s2);
-	}
 	return fmin(fmin(s1, s2), l);
 }
 
@@ -267,7 +250,7 @@ static double spread(const double *p, size_t n)
  * the noisy markers alone (geometric, PCT) adds the frame's own error,
  * which grows as the frame's definition weakens: divided by the geometric
  * condition (0.3 to 1) or by the relative gap of the principal moments
- * (0.1 to 1).  Measured maxima over the cases (printed): about 2.6, 4.9
+ * (0.1 to 1).  Measured maxima over the cases (printed): about 2.6, 6.4
  * and 2.5. */
 #define SVD_BOUND (2 * 1.7320508075688772)
 #define GEOM_BOUND 8.0
@@ -325,22 +308,23 @@ START_TEST(test_geometric_properties)
 	for (k = 0; k < NCASE; k++) {
 		double sd = noise_level(), r, cond;
 		struct bp_pose T, G, Q, P, PG, GP;
-		int st;
+		int st, side;
 		random_cluster(x, 4);
 		random_pose(&T);
 		move(y, &T, x, 4, sd);
-		st = bp_pose_geometric(&Q, x, x + 3, x + 6, x + 9);
+		side = 0;   /* calibrated on the reference, as poseest does */
+		st = bp_pose_geometric(&Q, x, x + 3, x + 6, x + 9, &side);
 		if (st != BP_OK) {   /* a random cluster may be degenerate */
 			ck_assert_int_eq(st, BP_EDEGEN);
 			ck_assert(pose_all_nan(&Q));
 			nd++;
 			continue;
 		}
-		st = bp_pose_geometric(&P, y, y + 3, y + 6, y + 9);
+		st = bp_pose_geometric(&P, y, y + 3, y + 6, y + 9, &side);
 		if (st != BP_OK) {   /* noise took it over the edge */
 			ck_assert_int_eq(st, BP_EDEGEN);
 			ck_assert(pose_all_nan(&P));
-			ck_assert(geom_condition(x) < 0.3 || geom_yerr < 10 * sd);
+			ck_assert(geom_condition(x) < 0.3);
 			nd++;
 			continue;
 		}
@@ -350,7 +334,7 @@ START_TEST(test_geometric_properties)
 		ck_assert(bp_mat_det(P.R) > 0);
 		r = carried_rms(&P, &Q, x, y, 4);
 		cond = geom_condition(x);
-		if (cond >= 0.3 && geom_yerr >= 10 * sd) {
+		if (cond >= 0.3) {
 			struct bp_pose TQ;
 			checked++;
 			if (sd > 0)
@@ -363,8 +347,8 @@ START_TEST(test_geometric_properties)
 		}
 		random_pose(&G);
 		lab_change(yg, &G, y, 4);
-		ck_assert_int_eq(bp_pose_geometric(&PG, yg, yg + 3, yg + 6, yg + 9),
-		                 BP_OK);
+		ck_assert_int_eq(bp_pose_geometric(&PG, yg, yg + 3, yg + 6, yg + 9,
+		                                   &side), BP_OK);
 		bp_pose_compose(&GP, &G, &P);
 		ck_assert_msg(pose_diff(&PG, &GP) < 1e-9,
 		              "case %d: geometric not equivariant (%g)", k,
@@ -516,7 +500,7 @@ START_TEST(test_collinear)
 		st = bp_pct_frame(&P, y, NULL, n, NULL, &pi);
 		ck_assert_msg(st == BP_EDEGEN, "case %d: pct on a line: %d", k, st);
 		ck_assert(pose_all_nan(&P));
-		st = bp_pose_geometric(&P, y, y + 3, y + 6, y + 9);
+		st = bp_pose_geometric(&P, y, y + 3, y + 6, y + 9, NULL);
 		ck_assert_int_eq(st, BP_EDEGEN);
 		ck_assert(pose_all_nan(&P));
 	}
@@ -630,8 +614,8 @@ START_TEST(test_coincident_and_normal)
 		ck_assert_int_eq(bp_pct_frame(&P, x, NULL, 4, NULL, NULL),
 		                 BP_EDEGEN);
 		ck_assert(pose_all_nan(&P));
-		ck_assert_int_eq(bp_pose_geometric(&P, x, x + 3, x + 6, x + 9),
-		                 BP_EDEGEN);
+		ck_assert_int_eq(bp_pose_geometric(&P, x, x + 3, x + 6, x + 9,
+		                                   NULL), BP_EDEGEN);
 		ck_assert(pose_all_nan(&P));
 		/* a on the normal, through the midpoint O of b and c, of the
 		 * plane y = 0 of b, c and d */
@@ -639,8 +623,8 @@ START_TEST(test_coincident_and_normal)
 		bp_vec_set(y + 6, 50, 0, 0);
 		bp_vec_set(y + 9, unif(-50, 50), 0, unif(30, 80));
 		bp_vec_set(y, 0, unif(50, 200), 0);
-		ck_assert_int_eq(bp_pose_geometric(&P, y, y + 3, y + 6, y + 9),
-		                 BP_EDEGEN);
+		ck_assert_int_eq(bp_pose_geometric(&P, y, y + 3, y + 6, y + 9,
+		                                   NULL), BP_EDEGEN);
 		ck_assert(pose_all_nan(&P));
 	}
 }
