@@ -42,6 +42,11 @@ int bp_select_parse(struct bp_select *s, const char *list);
 int bp_select_match(const struct bp_select *s, const char *name);
 void bp_select_free(struct bp_select *s);
 
+/* A name that appears twice among w[0], ..., w[n - 1] (the smallest such,
+ * in strcmp order), or NULL: sorting, so that a file of a million names is
+ * checked in n log n, not n^2. */
+const char *bp_names_dup(const char *const *w, size_t n);
+
 /* Split a comma-separated list into its items (empty items are refused:
  * returns 0 words and sets *words to NULL).  Free with bp_words_free(). */
 size_t bp_list_split(const char *list, char ***words);

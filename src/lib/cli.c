@@ -112,6 +112,30 @@ uint64_t bp_opt_seed(const char *opt, const char *arg)
 	return (uint64_t)v;
 }
 
+static int cmp_str(const void *a, const void *b)
+{
+	return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+const char *bp_names_dup(const char *const *w, size_t n)
+{
+	const char **s;
+	const char *d = NULL;
+	size_t i;
+	if (n < 2)
+		return NULL;
+	s = malloc(n * sizeof *s);
+	if (!s)
+		bp_fatal("out of memory");
+	memcpy(s, w, n * sizeof *s);
+	qsort(s, n, sizeof *s, cmp_str);
+	for (i = 1; i < n && !d; i++)
+		if (strcmp(s[i - 1], s[i]) == 0)
+			d = s[i];
+	free(s);
+	return d;
+}
+
 size_t bp_list_split(const char *list, char ***words)
 {
 	size_t n = 0, cap = 0;

@@ -159,11 +159,16 @@ void bp_import_select(struct bp_import *c, const char *fname,
 				c->pick[c->npick++] = i;
 				break;
 			}
-	for (i = 0; i < c->npick; i++)
-		for (j = 0; j < i; j++)
-			if (strcmp(c->pnames[i], c->pnames[j]) == 0)
-				bp_fatal("%s: two points would be named '%s' (see "
-				         "--rename, --alias)", fname, c->pnames[i]);
+	{
+		const char *d = bp_names_dup(c->pnames, c->npick);
+		if (d)
+			bp_fatal("%s: two points would be named '%s' (see "
+			         "--rename, --alias)", fname, d);
+	}
+	if (3 * c->npick + 2 > BP_STREAM_MAX_COLS)
+		bp_fatal("%s: %zu points make %zu columns, more than a stream "
+		         "holds (%d): choose some with --points", fname,
+		         c->npick, 3 * c->npick + 2, BP_STREAM_MAX_COLS);
 	check_names(fname, "--points", sel.pat, sel.n, c->pnames, c->npick);
 	check_names(fname, "--landmarks", lm, nlm, c->pnames, c->npick);
 	c->cols[0] = "frame";

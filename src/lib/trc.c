@@ -284,7 +284,6 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 		return BP_ENOMEM;
 	for (i = 2; i < t->nfld; i++) {
 		char *nmv = trim(t->fld[i]), *s;
-		size_t j;
 		if (!*nmv)
 			continue;
 		if (h->nmarkers == (size_t)nm) {
@@ -295,12 +294,6 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 		for (s = nmv; *s; s++)
 			if ((unsigned char)*s <= ' ' || *s == 127)
 				*s = '_';
-		for (j = 0; j < h->nmarkers; j++)
-			if (strcmp(h->names[j], nmv) == 0) {
-				say(msg, msgsize, "4: marker name '%s' repeated",
-				    nmv);
-				return BP_EPARSE;
-			}
 		h->names[h->nmarkers] = dup_str(nmv);
 		if (!h->names[h->nmarkers])
 			return BP_ENOMEM;
@@ -310,6 +303,14 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 		say(msg, msgsize, "4: %zu marker names but NumMarkers is %zu",
 		    h->nmarkers, (size_t)nm);
 		return BP_EPARSE;
+	}
+	{
+		const char *d = bp_names_dup((const char *const *)h->names,
+		                             h->nmarkers);
+		if (d) {
+			say(msg, msgsize, "4: marker name '%s' repeated", d);
+			return BP_EPARSE;
+		}
 	}
 	/* Line 5: the X1 Y1 Z1 sub-headers. */
 	if ((st = get_line_or(t, "the X1 Y1 Z1 line", msg, msgsize)))

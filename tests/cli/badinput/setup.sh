@@ -74,3 +74,10 @@ awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { h = 1; for (i = 1; i
 # absurd frame numbers and TRC metadata for bptotrc
 awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ || /^frame/ { print; next } { $1 = $1 == 2 ? 1e300 : $1; print }' m.tsv > m-bigframe.tsv
 sed 's/^# landmarks:/# trc.first-frame: one\n# landmarks:/' m.tsv > m-badfirst.tsv
+# a TRC file of 333334 markers (a million columns), one frame
+awk -v n=333334 'BEGIN { printf "PathFileType\t4\t(X/Y/Z)\tw.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t1\t%d\tmm\t100\t1\t1\nFrame#\tTime", n
+	for (i = 0; i < n; i++) printf "\tM%d\t\t", i; printf "\n"
+	for (i = 0; i < n; i++) printf "\tX%d\tY%d\tZ%d", i + 1, i + 1, i + 1; printf "\n\n1\t0"
+	for (i = 0; i < 3 * n; i++) printf "\t%d", i % 1000; printf "\n" }' > wide.trc
+# a C3D file whose two points share a label
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" dup.c3d FH,FH 2
