@@ -327,9 +327,73 @@ long bp_c3d_param_string(const struct bp_c3d *c, const char *group,
 
 /* ---- labels ---------------------------------------------------------- */
 
+/* Sorting helpers of unique_labels(). */
+static char *const *sort_labels;
+static int cmp_label_idx(const void *a, const void *b)
+{
+	size_t i = *(const size_t *)a, j = *(const size_t *)b;
+	int c = strcmp(sort_labels[i], sort_labels[j]);
+	return c ? c : (i < j ? -1 : i > j);
+}
+static int cmp_label(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/*
+ * Make the names unique: the second, third ... point of a repeated label
+ * gets "_2", "_3", ... in file order, skipping any suffixed name that is
+ * itself a label of the file (A, A, A_2 gives A, A_3, A_2).  Sorting keeps
+ * this n log n for the 65535 points a file may have.  Each label has room
+ * for 16 more bytes.
+ */
+static int unique_labels(char **lab, size_t n)
+{
+	size_t *idx = malloc((n + 1) * sizeof *idx), i, g;
+	char **sorted = malloc((n + 1) * sizeof *sorted);
+	int *suf = calloc(n + 1, sizeof *suf);
+	if (!idx || !sorted || !suf) {
+		free(idx);
+		free(sorted);
+		free(suf);
+		return BP_ENOMEM;
+	}
+	for (i = 0; i < n; i++) {
+		idx[i] = i;
+		sorted[i] = lab[i];
+	}
+	sort_labels = lab;
+	qsort(idx, n, sizeof *idx, cmp_label_idx);
+	qsort(sorted, n, sizeof *sorted, cmp_label);
+	for (g = 0; g < n;) {
+		size_t e = g + 1;
+		int k = 2;
+		while (e < n && strcmp(lab[idx[e]], lab[idx[g]]) == 0)
+			e++;
+		for (i = g + 1; i < e; i++) {
+			char cand[300], *cp = cand;
+			for (;; k++) {
+				snprintf(cand, sizeof cand, "%s_%d", lab[idx[i]], k);
+				if (!bsearch(&cp, sorted, n, sizeof *sorted,
+				             cmp_label))
+					break;
+			}
+			suf[idx[i]] = k++;
+		}
+		g = e;
+	}
+	for (i = 0; i < n; i++)
+		if (suf[i])
+			snprintf(lab[i] + strlen(lab[i]), 16, "_%d", suf[i]);
+	free(idx);
+	free(sorted);
+	free(suf);
+	return BP_OK;
+}
+
 static int add_labels(struct bp_c3d *c, char *msg, size_t msgsize)
 {
-	size_t np = c->info.npoints, got = 0, i, j;
+	size_t np = c->info.npoints, got = 0, i;
 	int k;
 	c->info.labels = calloc(np ? np : 1, sizeof *c->info.labels);
 	if (!c->info.labels)
@@ -373,17 +437,8 @@ static int add_labels(struct bp_c3d *c, char *msg, size_t msgsize)
 			goto nomem;
 		snprintf(c->info.labels[got], 24, "P%zu", got + 1);
 	}
-	/* Make the names unique: a repeated label gets "_2", "_3", ... */
-	for (i = 1; i < np; i++) {
-		int dup = 1;
-		for (j = 0; j < i; j++)
-			if (strcmp(c->info.labels[i], c->info.labels[j]) == 0)
-				dup++;
-		if (dup > 1) {
-			size_t l = strlen(c->info.labels[i]);
-			snprintf(c->info.labels[i] + l, 16, "_%d", dup);
-		}
-	}
+	if (unique_labels(c->info.labels, np) != BP_OK)
+		goto nomem;
 	return BP_OK;
 nomem:
 	say(msg, msgsize, "out of memory");

@@ -81,3 +81,4 @@ awk -v n=333334 'BEGIN { printf "PathFileType\t4\t(X/Y/Z)\tw.trc\nDataRate\tCame
 	for (i = 0; i < 3 * n; i++) printf "\t%d", i % 1000; printf "\n" }' > wide.trc
 # a C3D file whose two points share a label
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" dup.c3d FH,FH 2
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" dup3.c3d FH,FH,FH_2,FH 2
