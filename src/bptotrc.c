@@ -149,7 +149,7 @@ int main(int argc, char **argv)
 	FILE *out;
 	char **pts;
 	size_t np, i, j;
-	long (*idx)[3], nrows = 0, first, tcol;
+	long (*idx)[3], nrows = 0, first, tcol, fcol;
 	double t0 = NAN, t1 = NAN, *xyz;
 	int st;
 
@@ -208,8 +208,17 @@ int main(int argc, char **argv)
 	for (i = 0; i < np; i++)
 		bp_reader_find_point(r, pts[i], idx[i]);
 
-	/* First pass: the number of rows and the first two times. */
+	/* First pass: the number of rows and the first two times, and every
+	 * check of the data, so that nothing is written before it fails. */
+	fcol = bp_reader_find(r, "frame");
 	while (bp_reader_row_or_die(r)) {
+		if (fcol >= 0) {
+			double f = bp_reader_values(r)[fcol];
+			if (!isnan(f) && (!(fabs(f) <= 1e15) || f != floor(f)))
+				bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+				            "column 'frame': %g is not a frame "
+				            "number", f);
+		}
 		if (tcol >= 0 && nrows < 2) {
 			double tv = bp_reader_values(r)[tcol];
 			if (nrows == 0)
@@ -253,19 +262,10 @@ int main(int argc, char **argv)
 	if (bp_reader_rewind_table(r) != BP_OK)
 		bp_reader_die(r);
 	{
-		long k = 0, fcol = bp_reader_find(r, "frame");
+		long k = 0;
 		while (bp_reader_row_or_die(r)) {
 			double *v = bp_reader_values(r);
-			long fr = k;
-			if (fcol >= 0 && !isnan(v[fcol])) {
-				if (!(fabs(v[fcol]) <= 1e15) ||
-				    v[fcol] != floor(v[fcol]))
-					bp_fatal_at(bp_reader_name(r),
-					            bp_reader_line(r), "column "
-					            "'frame': %g is not a frame "
-					            "number", v[fcol]);
-				fr = (long)v[fcol];
-			}
+			long fr = fcol >= 0 && !isnan(v[fcol]) ? (long)v[fcol] : k;
 			for (i = 0; i < np; i++) {
 				double q[3];
 				for (j = 0; j < 3; j++)
