@@ -115,13 +115,16 @@ for cmd in "fblgen --cycles 40" "addnoise -S 1 --trials 20 m.tsv" \
 		141|0) ;;
 		*) fail "'$ign$cmd | head -1' exited $got: $(head -c 300 err.txt)" ;;
 		esac
-		[ ! -s err.txt ] || fail "'$ign$cmd | head -1' said: $(head -c 300 err.txt)"
+		# (under BP_VALGRIND, memcheck's own report of a process killed
+		# mid-run, the memory it still held, is not the program's)
+		grep -v '^==[0-9]*==' err.txt > err2.txt || true
+		[ ! -s err2.txt ] || fail "'$ign$cmd | head -1' said: $(head -c 300 err2.txt)"
 		ok
 	done
 done
 # a big output is ended by the signal, not by finishing
 set +e
-bash -c "trap '' PIPE; fblgen --cycles 40 | head -n 1 > /dev/null; exit \${PIPESTATUS[0]}"
+bash -c "trap '' PIPE; fblgen --cycles 40 2> err.txt | head -n 1 > /dev/null; exit \${PIPESTATUS[0]}"
 got=$?
 set -e
 assert_eq "$got" 141 "fblgen | head: killed by SIGPIPE although the parent ignored it"
