@@ -82,3 +82,5 @@ awk -v n=333334 'BEGIN { printf "PathFileType\t4\t(X/Y/Z)\tw.trc\nDataRate\tCame
 # a C3D file whose two points share a label
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" dup.c3d FH,FH 2
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" dup3.c3d FH,FH,FH_2,FH 2
+# two kinematics tables, the second losing a row
+{ cat k.tsv; sed 's/^# end 1$/# end 2/' k.tsv; } > k2bad.tsv
