@@ -1,0 +1,252 @@
+#!/bin/bash
+# tools/sweep: a small grid run through GNU parallel gives, configuration by
+# configuration, the same data rows as one serial run over all the trials;
+# the tidy table and the figure; a run killed midway resumes without
+# recomputing what was done; the same tasks over (simulated) ssh logins;
+# bad grid specs are located errors.
+. "$(dirname "$0")/lib.sh"
+command -v parallel >/dev/null || skip "GNU parallel is not installed (tools/install-deps)"
+SW="$BP_SRC/tools/sweep"
+sw() { c=$1; shift; "$SW" "$c" --bindir "$BP_BIN" -q --no-bar "$@"; }
+
+# data FILE: the rows of a stream without its metadata (provenance and the
+# block's addnoise options differ between a task and the serial run).
+data() { grep -v '^#' "$1"; }
+
+# The grid: 2 estimators x 2 artifact scales, 6 trials in blocks of 2 (12
+# tasks); the block of 4 trials, 6 = 4 + 2, also checks a short last block.
+cat > small.grid <<'EOF'
+# a small sweep (tests/cli/sweep.sh)
+axis method svd pctu
+axis scale 1 2
+trials 6
+block 4
+seed 7
+prepare fblgen --static > static.tsv
+prepare fblgen > markers.tsv && gskin < markers.tsv > nominal.tsv
+prepare stagen --seed {seed} --drivers marker --scale {scale} < markers.tsv > sta-{scale}.tsv
+pipeline addnoise --seed {seed} --trials {trials} --first-trial {first} \
+  --points 'ATH*,LTH*,PTH*' sta-{scale}.tsv \
+  | poseest -q --static static.tsv --method {method} --cluster thigh12 \
+  | gskin | errstats -q -r nominal.tsv -l {config}
+EOF
+configs="method=svd,scale=1 method=svd,scale=2 method=pctu,scale=1 method=pctu,scale=2"
+
+# ---- the task list: configurations x blocks, seeds and first trials ----
+sw tasks small.grid --dir par
+[ "$(grep -vc '^#' par/tasks.tsv)" = 9 ] || fail "8 tasks and a header expected"; ok
+assert_eq "$(sed -n 2p par/tasks.tsv)" "$(printf 'task\tconfig\tmethod\tscale\tseed\tfirst\ttrials\tstats')" "tasks.tsv header"
+assert_eq "$(awk -F '\t' '$1 ~ /^[0-9]/ { printf "%s:%s:%s ", $2, $6, $7 }' par/tasks.tsv)" \
+	"method=svd,scale=1:0:4 method=svd,scale=1:4:2 method=svd,scale=2:0:4 method=svd,scale=2:4:2 method=pctu,scale=1:0:4 method=pctu,scale=1:4:2 method=pctu,scale=2:0:4 method=pctu,scale=2:4:2 " \
+	"tasks: every configuration, blocks of 4 and 2 from trials 0 and 4"
+assert_eq "$(awk -F '\t' '$1 ~ /^[0-9]/ { print $5 }' par/tasks.tsv | sort -u)" 7 "common seed recorded"
+[ "$(wc -l < par/tasks.sh)" = 8 ] || fail "tasks.sh: one command per task"; ok
+grep -q -- "--first-trial 4 " par/tasks.sh || fail "tasks.sh: the second block starts at trial 4"; ok
+
+# ---- GNU parallel (2 jobs) against the serial reference ----
+sw run-local small.grid --dir par -j 2
+[ "$(grep -c . par/joblog)" = 9 ] || fail "joblog: 8 tasks"; ok
+awk -F '\t' 'NR > 1 && $7 != 0 { exit 1 }' par/joblog || fail "a task failed"; ok
+sw merge small.grid --dir par
+sw serial small.grid --dir par
+for c in $configs; do
+	[ -s "par/results/$c.tsv" ] || fail "no merged results for $c"; ok
+	cmp -s <(data "par/results/$c.tsv") <(data "par/serial/$c.tsv") \
+		|| fail "$c: the merged tasks differ from the serial run"; ok
+	# 6 trial rows and one pooled row with trials = 6.
+	assert_eq "$(data "par/results/$c.tsv" | awk -F '\t' 'NR > 1 { n++ } END { print n }')" 7 "$c: rows"
+done
+# The same configuration run by hand in one pipeline, outside the sweep.
+(cd par && addnoise --seed 7 --trials 6 --points 'ATH*,LTH*,PTH*' sta-2.tsv \
+	| poseest -q --static static.tsv --method pctu --cluster thigh12 | gskin \
+	| errstats -q -r nominal.tsv -l method=pctu,scale=2) > byhand.tsv
+cmp -s <(data byhand.tsv) <(data "par/results/method=pctu,scale=2.tsv") || fail "sweep vs the pipeline by hand"; ok
+
+# ---- the tidy table: one row per configuration, axes then statistics ----
+t=par/results.tsv
+head=$(grep -v '^#' $t | head -n 1)
+case $head in "config	method	scale	label	trials	frames	flexion.mean	"*) ok ;; *) fail "results.tsv header: $head" ;; esac
+for col in internal.rms internal.rms.lo internal.rms.hi anterior.mae internal.mean.lo; do
+	printf '%s\n' "$head" | tr '\t' '\n' | grep -qxF $col || fail "results.tsv: no column $col"; ok
+done
+[ "$(grep -vc '^#' $t)" = 5 ] || fail "results.tsv: 4 configurations"; ok
+row() { awk -F '\t' -v c="$1" -v col="$2" '/^#/ { next } !h { h = 1; for (j = 1; j <= NF; j++) k[$j] = j; next }
+	$1 == c { print $k[col] }' $t; }
+for c in $configs; do
+	assert_eq "$(row "$c" trials)" 6 "$c: pooled trials"
+	# The table holds the pooled row of the merged stream, value for value.
+	pooled=$(data "par/results/$c.tsv" | awk -F '\t' 'NR == 1 { for (j = 1; j <= NF; j++) k[$j] = j; next }
+		$k["trial"] == "NaN" { print $k["internal.rms"] }')
+	assert_eq "$(row "$c" internal.rms)" "$pooled" "$c: internal.rms from the merged stream"
+	awk -v lo="$(row "$c" internal.rms.lo)" -v r="$pooled" -v hi="$(row "$c" internal.rms.hi)" \
+		'BEGIN { exit !(lo > 0 && lo < r && r < hi) }' || fail "$c: interval $(row "$c" internal.rms.lo) $pooled $(row "$c" internal.rms.hi)"; ok
+done
+assert_eq "$(row method=pctu,scale=2 method):$(row method=pctu,scale=2 scale)" pctu:2 "axis columns"
+# Twice the artifact, a larger internal rotation error, for both estimators.
+for m in svd pctu; do
+	awk -v a="$(row method=$m,scale=1 internal.rms)" -v b="$(row method=$m,scale=2 internal.rms)" \
+		'BEGIN { exit !(b > 1.3 * a) }' || fail "$m: internal.rms does not grow with the scale"; ok
+done
+
+# ---- the response curve ----
+if command -v gnuplot >/dev/null; then
+	sw plot small.grid --dir par --x scale --by method --y internal
+	for e in png svg dat; do
+		[ -s "par/fig/internal-rms-vs-scale.$e" ] || fail "plot: no .$e"; ok
+	done
+	# Two blocks (svd, pctu) of two points each: x, y, lo, hi.
+	assert_eq "$(grep -c '^[0-9]' par/fig/internal-rms-vs-scale.dat)" 4 "plot data points"
+	assert_eq "$(awk '/^[0-9]/ && NF == 4 { n++ } END { print n }' par/fig/internal-rms-vs-scale.dat)" 4 "plot data columns"
+	expect_err 2 "sweep: --x: no axis" "$SW" plot small.grid --dir par --x nothere
+	expect_err 2 "sweep: --y: no column" "$SW" plot small.grid --dir par --y elbow
+fi
+
+# ---- the same tasks over ssh logins (a stand-in ssh that runs them here,
+# under sh: the task commands must not depend on the login shell) ----
+cat > fakessh <<EOF
+#!/bin/sh
+while [ \$# -gt 0 ]; do case \$1 in -*) shift ;; *) break ;; esac; done
+echo "\$1" >> "$T/hosts.log"
+shift; [ "\$1" = -- ] && shift
+exec sh -c "\$*"
+EOF
+chmod +x fakessh
+printf '1/labA\n1/labB\n' > hosts
+sw run-local small.grid --dir ssh --slf hosts -- --ssh "$T/fakessh"
+[ "$(sort -u hosts.log | tr '\n' ' ')" = "labA labB " ] || fail "ssh: both hosts used: $(sort hosts.log | uniq -c)"; ok
+[ "$(wc -l < hosts.log)" = 8 ] || fail "ssh: 8 tasks over the logins"; ok
+sw merge small.grid --dir ssh
+for c in $configs; do
+	cmp -s <(data "ssh/results/$c.tsv") <(data "par/serial/$c.tsv") || fail "ssh: $c differs from serial"; ok
+done
+cmp -s <(grep -v '^#' ssh/results.tsv) <(grep -v '^#' par/results.tsv) || fail "ssh: results.tsv differs"; ok
+
+# ---- resume after a killed run ----
+# The same grid, but each task logs that it ran and takes 0.3 s more, so
+# that the run can be killed midway.  Blocks of 2: 12 tasks.
+sed -e 's/^block 4/block 2/' -e 's/^pipeline /pipeline echo {config} {first} >> runs.log; sleep 0.3; /' small.grid > slow.grid
+setsid "$SW" run-local slow.grid --dir slow --bindir "$BP_BIN" -q --no-bar -j 2 &
+pid=$!
+n=0
+while [ "$(ls slow/stats/*/*.tsv 2>/dev/null | wc -l)" -lt 3 ]; do
+	sleep 0.05; n=$((n + 1)); [ $n -lt 600 ] || fail "resume: the run did not start"
+done
+kill -TERM -- -$pid
+wait $pid && fail "the killed run exited 0"
+sleep 0.5
+ndone=$(ls slow/stats/*/*.tsv | wc -l)
+[ "$ndone" -ge 3 ] && [ "$ndone" -lt 12 ] || fail "resume: $ndone tasks done at the kill, expected some"; ok
+ls slow/stats/*/*.tsv | sort > done-before
+for f in $(cat done-before); do md5sum "$f"; done > sums-before
+cp slow/joblog joblog-before
+cp slow/runs.log runs-before
+"$SW" status slow.grid --dir slow --bindir "$BP_BIN" | grep -q "^$ndone of 12 tasks done" || fail "status after the kill"; ok
+# Without --resume the earlier run is not silently overwritten.
+expect_err 1 "sweep: $T/slow/joblog exists" "$SW" run-local slow.grid --dir slow --bindir "$BP_BIN" -q --no-bar
+expect_err 1 "sweep: " "$SW" merge slow.grid --dir slow --bindir "$BP_BIN" -q
+sw run-local slow.grid --dir slow -j 2 --resume
+"$SW" status slow.grid --dir slow --bindir "$BP_BIN" | grep -q "^12 of 12 tasks done" || fail "status after the resume"; ok
+# Nothing done before the kill ran again: every task that had its stats
+# file logged one run, its file is unchanged, the joblog kept its lines
+# and got one line for each task it did not have.
+for f in $(cat done-before); do
+	k=${f#slow/stats/}; c=${k%%/*}; first=$((10#$(basename "$f" .tsv | tr -d t)))
+	assert_eq "$(grep -cxF "$c $first" slow/runs.log)" 1 "resume: $c trial $first ran once"
+done
+for f in $(cat done-before); do md5sum "$f"; done | cmp -s - sums-before || fail "resume: a finished task's stats changed"; ok
+head -n "$(wc -l < joblog-before)" slow/joblog | cmp -s - joblog-before || fail "resume: the joblog was rewritten"; ok
+assert_eq "$(awk -F '\t' 'NR > 1 && $7 == 0 { print $1 }' slow/joblog | sort -n | uniq -d)" "" "resume: no task succeeded twice in the joblog"
+assert_eq "$(awk -F '\t' 'NR > 1 && $7 == 0' slow/joblog | wc -l)" 12 "resume: 12 tasks succeeded"
+[ -z "$(find slow -name '*.part')" ] || fail "resume: partial files left"; ok
+# A second --resume has nothing to do.
+cp slow/runs.log runs-after
+sw run-local slow.grid --dir slow -j 2 --resume
+cmp -s slow/runs.log runs-after || fail "a finished sweep resumed ran tasks again"; ok
+sw merge slow.grid --dir slow
+for c in $configs; do
+	cmp -s <(data "slow/results/$c.tsv") <(data "par/serial/$c.tsv") || fail "resume: $c differs from serial"; ok
+done
+# --fresh starts over.
+sw run-local slow.grid --dir slow -j 2 --fresh
+[ "$(grep -c . slow/joblog)" = 13 ] || fail "--fresh: a new joblog"; ok
+
+# ---- seeds per configuration ----
+sed 's/^seed 7/seed 7\nseeds config/' small.grid > own.grid
+sw tasks own.grid --dir own
+assert_eq "$(awk -F '\t' '$1 ~ /^[0-9]/ { print $2, $5 }' own/tasks.tsv | sort -u | awk '{ print $2 }' | sort -u | wc -l)" 4 "seeds config: 4 seeds"
+assert_eq "$(awk -F '\t' '$1 ~ /^[0-9]/ { print $2, $5 }' own/tasks.tsv | sort -u | wc -l)" 4 "seeds config: one seed per configuration"
+sw tasks own.grid --dir own2
+cmp -s own/tasks.tsv own2/tasks.tsv || fail "seeds config: not reproducible"; ok
+
+# ---- a grid changed under an existing sweep directory is refused ----
+sed 's/^trials 6/trials 8/' small.grid > small8.grid
+expect_err 1 "sweep: $T/par holds the tasks of another grid" "$SW" tasks small8.grid --dir par --bindir "$BP_BIN" -q
+
+# ---- bad grid specs: located errors, exit 1 ----
+bad() { # bad LINE PREFIX-OF-MESSAGE GRID-TEXT
+	printf '%s\n' "$3" > bad.grid
+	expect_err 1 "sweep: bad.grid:$1: $2" "$SW" tasks bad.grid --dir badd --bindir "$BP_BIN" -q
+	rm -rf badd
+}
+P='pipeline echo {m}'
+bad 1 "unknown keyword 'axes'" "axes m a b"
+bad 2 "axis 'm' has no values" "trials 1
+axis m
+$P"
+bad 2 "axis 'm' given twice" "axis m a
+axis m b
+trials 1
+$P"
+bad 1 "axis 'm': value 'a' twice" "axis m a b a"
+bad 1 "axis: bad name '1x'" "axis 1x a"
+bad 1 "axis: 'seed' is a built-in placeholder" "axis seed 1 2"
+bad 2 "trials: want a positive integer" "axis m a
+trials 0
+$P"
+bad 2 "block: want a positive integer" "axis m a
+block x
+trials 2
+$P"
+bad 2 "seeds: 'common' or 'config'" "axis m a
+seeds each"
+bad 3 "pipeline given twice" "axis m a
+$P
+$P"
+bad 3 "no pipeline" "axis m a
+trials 1
+"
+bad 2 "no 'trials N'" "axis m a
+$P"
+bad 2 "no axis" "trials 1
+$P"
+bad 3 "unknown placeholder {n}" "axis m a
+trials 1
+pipeline echo {m} {n}"
+bad 4 "value: no axis 'k'" "axis m a
+trials 1
+$P
+value k a text"
+bad 4 "value: axis 'm' has no value 'b'" "axis m a
+trials 1
+$P
+value m b text"
+bad 2 "value: want 'value AXIS WORD TEXT'" "axis m a
+value m a"
+# A continued line is reported at its first line.
+bad 3 "unknown placeholder {zz}" "axis m a
+trials 1
+pipeline echo {m} \\
+  {zz}"
+expect_err 1 "sweep: cannot read grid 'nothere.grid'" "$SW" tasks nothere.grid
+expect_err 2 "sweep: unknown command 'go'" "$SW" go small.grid
+expect_err 2 "sweep: unknown option '--nope'" "$SW" tasks small.grid --nope
+expect_err 2 "sweep: --jobs must be a positive integer" "$SW" run-local small.grid -j 0
+expect_err 2 "sweep: no GRID given" "$SW" tasks
+# Values that collide once made file names.
+printf 'axis m a/b a_b\ntrials 1\npipeline echo {m}\n' > coll.grid
+expect_err 1 "sweep: coll.grid: configurations 'm=a_b' collide" "$SW" tasks coll.grid --dir coll
+# A failing task: the run says so, exit 1, and merge refuses.
+printf 'axis m a b\ntrials 1\npipeline [ {m} = a ] && echo x\n' > fails.grid
+expect_err 1 "sweep: 1 task(s) failed" "$SW" run-local fails.grid --dir fails --bindir "$BP_BIN" -q --no-bar
+"$SW" --help | grep -q 'run-local GRID' || fail "--help"; ok
+done_ok
