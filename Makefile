@@ -3,6 +3,7 @@
 #   make              build everything (installs missing Debian packages)
 #   make check        build and run every test through ctest
 #   make check SANITIZE=1   the same under AddressSanitizer and UBSan
+#   make check-slurm  tools/sweep on a real single-node Slurm (root; ~20 s)
 #   make paper        the paper's study, end to end (see README.md)
 #   make install PREFIX=/usr/local DESTDIR=...
 #   make bench        benchmarks (not part of check)
@@ -24,7 +25,7 @@ CMAKE_FLAGS = -DCMAKE_INSTALL_PREFIX=$(PREFIX) \
 
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build check check-valgrind test paper install bench fuzz clean distclean
+.PHONY: all deps configure build check check-slurm check-valgrind test paper install bench fuzz clean distclean
 
 all: build
 
@@ -44,6 +45,12 @@ check: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test: check
+
+# tools/sweep's Slurm job array on a single-node Slurm that the test starts
+# and stops itself (tests/slurm/slurm.sh; root, Debian's slurm-wlm).
+check-slurm: build
+	@tools/install-deps --check --slurm >/dev/null 2>&1 || tools/install-deps --slurm
+	BP_BIN=$(CURDIR)/$(BUILD) BP_SRC=$(CURDIR) bash tests/slurm/slurm.sh
 
 # The end-to-end tests with every program under valgrind memcheck.
 check-valgrind: build
