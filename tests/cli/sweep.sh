@@ -178,6 +178,25 @@ assert_eq "$(awk -F '\t' '$1 ~ /^[0-9]/ { print $2, $5 }' own/tasks.tsv | sort -
 sw tasks own.grid --dir own2
 cmp -s own/tasks.tsv own2/tasks.tsv || fail "seeds config: not reproducible"; ok
 
+# ---- named values and excluded combinations ----
+cat > ex.grid <<'EOF'
+axis method svd pcta
+axis cluster c4 c12
+value cluster c4 ATH1,ATH2,LTH3,PTH1
+value cluster c12 ATH*,LTH*,PTH*
+exclude method=pcta,cluster=c4
+trials 3
+block 2
+pipeline echo {method} '{cluster}' {cluster.name}-{first}-{trials}
+EOF
+sw tasks ex.grid --dir ex
+assert_eq "$(awk -F '\t' '$1 ~ /^[0-9]/ { printf "%s ", $2 }' ex/tasks.tsv)" \
+	"method=svd,cluster=c4 method=svd,cluster=c4 method=svd,cluster=c12 method=svd,cluster=c12 method=pcta,cluster=c12 method=pcta,cluster=c12 " \
+	"exclude: pcta with c4 left out"
+grep -qF "{ echo pcta 'ATH*,LTH*,PTH*' c12-2-1 ; }" ex/tasks.sh || fail "named value, .name, first and trials substituted"; ok
+sw run-local ex.grid --dir ex
+assert_eq "$(cat "ex/stats/method=svd,cluster=c4/t000000002.tsv")" "svd ATH1,ATH2,LTH3,PTH1 c4-2-1" "a named value's task output"
+
 # ---- a grid changed under an existing sweep directory is refused ----
 sed 's/^trials 6/trials 8/' small.grid > small8.grid
 expect_err 1 "sweep: $T/par holds the tasks of another grid" "$SW" tasks small8.grid --dir par --bindir "$BP_BIN" -q
@@ -222,10 +241,10 @@ $P"
 bad 3 "unknown placeholder {n}" "axis m a
 trials 1
 pipeline echo {m} {n}"
-bad 4 "value: no axis 'k'" "axis m a
+bad 3 "value: no axis 'k'" "axis m a
 trials 1
-$P
-value k a text"
+value k a text
+$P"
 bad 4 "value: axis 'm' has no value 'b'" "axis m a
 trials 1
 $P
@@ -237,6 +256,18 @@ bad 3 "unknown placeholder {zz}" "axis m a
 trials 1
 pipeline echo {m} \\
   {zz}"
+bad 2 "exclude: want 'exclude AXIS=VALUE" "axis m a b
+exclude m"
+bad 2 "exclude: no axis 'k'" "axis m a b
+exclude m=a,k=b
+trials 1
+$P"
+bad 2 "exclude: axis 'm' has no value 'c'" "axis m a b
+exclude m=c
+trials 1
+$P"
+printf 'axis m a\nexclude m=a\ntrials 1\npipeline echo {m}\n' > none.grid
+expect_err 1 "sweep: none.grid: every configuration is excluded" "$SW" tasks none.grid --dir none
 expect_err 1 "sweep: cannot read grid 'nothere.grid'" "$SW" tasks nothere.grid
 expect_err 2 "sweep: unknown command 'go'" "$SW" go small.grid
 expect_err 2 "sweep: unknown option '--nope'" "$SW" tasks small.grid --nope
