@@ -99,6 +99,11 @@ if command -v gnuplot >/dev/null; then
 	assert_eq "$(awk '/^[0-9]/ && NF == 4 { n++ } END { print n }' par/fig/internal-rms-vs-scale.dat)" 4 "plot data columns"
 	expect_err 2 "sweep: --x: no axis" "$SW" plot small.grid --dir par --x nothere
 	expect_err 2 "sweep: --y: no column" "$SW" plot small.grid --dir par --y elbow
+	expect_err 2 "sweep: --x: axis method has a value that is not a number" "$SW" plot small.grid --dir par --x method --by scale
+	expect_err 2 "sweep: several configurations at" "$SW" plot small.grid --dir par --x scale --by none
+	# --where fixes an axis: one line, pctu's two points.
+	sw plot small.grid --dir par --x scale --by none --where method=pctu --name pctu
+	assert_eq "$(grep -c '^[0-9]' par/fig/pctu.dat)" 2 "plot --where"
 fi
 
 # ---- the same tasks over ssh logins (a stand-in ssh that runs them here,
