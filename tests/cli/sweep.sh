@@ -13,23 +13,10 @@ sw() { c=$1; shift; "$SW" "$c" --bindir "$BP_BIN" -q --no-bar "$@"; }
 # block's addnoise options differ between a task and the serial run).
 data() { grep -v '^#' "$1"; }
 
-# The grid: 2 estimators x 2 artifact scales, 6 trials in blocks of 2 (12
-# tasks); the block of 4 trials, 6 = 4 + 2, also checks a short last block.
-cat > small.grid <<'EOF'
-# a small sweep (tests/cli/sweep.sh)
-axis method svd pctu
-axis scale 1 2
-trials 6
-block 4
-seed 7
-prepare fblgen --static > static.tsv
-prepare fblgen > markers.tsv && gskin < markers.tsv > nominal.tsv
-prepare stagen --seed {seed} --drivers marker --scale {scale} < markers.tsv > sta-{scale}.tsv
-pipeline addnoise --seed {seed} --trials {trials} --first-trial {first} \
-  --points 'ATH*,LTH*,PTH*' sta-{scale}.tsv \
-  | poseest -q --static static.tsv --method {method} --cluster thigh12 \
-  | gskin | errstats -q -r nominal.tsv -l {config}
-EOF
+# The grid (tests/cli/data/sweep-small.grid): 2 estimators x 2 artifact
+# scales, 6 trials in blocks of 4: 8 tasks, the last block of each
+# configuration short (6 = 4 + 2).
+cp "$BP_SRC/tests/cli/data/sweep-small.grid" small.grid
 configs="method=svd,scale=1 method=svd,scale=2 method=pctu,scale=1 method=pctu,scale=2"
 
 # ---- the task list: configurations x blocks, seeds and first trials ----

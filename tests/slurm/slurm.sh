@@ -80,22 +80,10 @@ done
 ok
 up=$(date +%s)
 
-# The grid of tests/cli/sweep.sh: 2 estimators x 2 scales, 6 trials in
-# blocks of 2: 12 tasks, 3 per array element with --array-max 4.
-cat > small.grid <<'EOF'
-axis method svd pctu
-axis scale 1 2
-trials 6
-block 2
-seed 7
-prepare fblgen --static > static.tsv
-prepare fblgen > markers.tsv && gskin < markers.tsv > nominal.tsv
-prepare stagen --seed {seed} --drivers marker --scale {scale} < markers.tsv > sta-{scale}.tsv
-pipeline addnoise --seed {seed} --trials {trials} --first-trial {first} \
-  --points 'ATH*,LTH*,PTH*' sta-{scale}.tsv \
-  | poseest -q --static static.tsv --method {method} --cluster thigh12 \
-  | gskin | errstats -q -r nominal.tsv -l {config}
-EOF
+# The grid of tests/cli/sweep.sh in blocks of 2: 12 tasks, 3 per array
+# element with --array-max 4.
+sed 's/^block 4$/block 2/' "$BP_SRC/tests/cli/data/sweep-small.grid" > small.grid
+grep -q '^block 2$' small.grid || fail "the grid has no 'block 4' line"; ok
 configs="method=svd,scale=1 method=svd,scale=2 method=pctu,scale=1 method=pctu,scale=2"
 
 "$SW" slurm small.grid --dir sw --bindir "$BP_BIN" -q --no-submit --array-max 4
