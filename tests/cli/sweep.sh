@@ -265,6 +265,8 @@ expect_err 2 "sweep: unknown command 'go'" "$SW" go small.grid
 expect_err 2 "sweep: unknown option '--nope'" "$SW" tasks small.grid --nope
 expect_err 2 "sweep: --jobs must be a positive integer" "$SW" run-local small.grid -j 0
 expect_err 2 "sweep: no GRID given" "$SW" tasks
+expect_err 2 "sweep: option '--trials' is not one of 'merge'" "$SW" merge small.grid --trials 5
+expect_err 2 "sweep: option '--wait' is not one of 'run-local'" "$SW" run-local small.grid --wait
 # Values that collide once made file names.
 printf 'axis m a/b a_b\ntrials 1\npipeline echo {m}\n' > coll.grid
 expect_err 1 "sweep: coll.grid: configurations 'm=a_b' collide" "$SW" tasks coll.grid --dir coll
