@@ -189,6 +189,14 @@ grep -qF "{ echo pcta 'ATH*,LTH*,PTH*' c12-2-1 ; }" ex/tasks.sh || fail "named v
 sw run-local ex.grid --dir ex
 assert_eq "$(cat "ex/stats/method=svd,cluster=c4/t000000002.tsv")" "svd ATH1,ATH2,LTH3,PTH1 c4-2-1" "a named value's task output"
 
+# ---- the ready grids of tools/grids expand as their comments say ----
+sw tasks "$BP_SRC/tools/grids/artifact-scale.grid" --dir g1
+assert_eq "$(wc -l < g1/tasks.sh)" 120 "artifact-scale.grid: 30 configurations x 4 blocks"
+sw tasks "$BP_SRC/tools/grids/surface.grid" --dir g2
+assert_eq "$(wc -l < g2/tasks.sh)" 540 "surface.grid: 270 configurations x 2 blocks"
+grep -qF -- "--sd 0.5 " g2/tasks.sh && grep -qF "static-10.tsv --method pcta --cluster thigh12" g2/tasks.sh \
+	|| fail "surface.grid: noise and mislocation substituted"; ok
+
 # ---- a grid changed under an existing sweep directory is refused ----
 sed 's/^trials 6/trials 8/' small.grid > small8.grid
 expect_err 1 "sweep: $T/par holds the tasks of another grid" "$SW" tasks small8.grid --dir par --bindir "$BP_BIN" -q
