@@ -189,6 +189,15 @@ grep -qF "{ echo pcta 'ATH*,LTH*,PTH*' c12-2-1 ; }" ex/tasks.sh || fail "named v
 sw run-local ex.grid --dir ex
 assert_eq "$(cat "ex/stats/method=svd,cluster=c4/t000000002.tsv")" "svd ATH1,ATH2,LTH3,PTH1 c4-2-1" "a named value's task output"
 
+# The shell's ${NAME} is left alone, a value's text may hold placeholders,
+# and glob characters in values are not expanded by the driver.
+touch ATHx
+printf '%s\n' 'axis p ATH* LTH*' 'axis m a' 'value m a m{trials}' 'trials 2' \
+	"pipeline x={p.name}; echo \${x} '{p}' {m}" > shell.grid
+sw run-local shell.grid --dir shell
+assert_eq "$(cat shell/stats/*/*.tsv | tr '\n' ' ')" "ATH* ATH* m2 LTH* LTH* m2 " "\${x}, a placeholder in a value, globs"
+rm ATHx
+
 # ---- the ready grids of tools/grids expand as their comments say ----
 sw tasks "$BP_SRC/tools/grids/artifact-scale.grid" --dir g1
 assert_eq "$(wc -l < g1/tasks.sh)" 120 "artifact-scale.grid: 30 configurations x 4 blocks"
