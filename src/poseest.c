@@ -497,8 +497,12 @@ static void calibrate(const struct cmdline *c, const struct staticref *s,
 	}
 	if (st != BP_OK)
 		bp_fatal_at(s->path, 0, "the static cluster defines no %s frame "
-		            "(%s: coincident, collinear or too few markers)",
-		            method_names[c->method], bp_strstatus(st));
+		            "(%s: coincident, collinear or too few markers%s)",
+		            method_names[c->method], bp_strstatus(st),
+		            c->method == M_PCTU || c->method == M_PCTA ?
+		            ", or two equal principal moments" :
+		            c->method == M_GEOMETRIC ?
+		            ", or a sign rule that decides nothing" : "");
 	t->lmloc = malloc(3 * t->nlm * sizeof *t->lmloc + 1);
 	if (!t->lmloc)
 		bp_fatal("out of memory");

@@ -84,3 +84,8 @@ perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" dup.c3d FH,FH 2
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" dup3.c3d FH,FH,FH_2,FH 2
 # two kinematics tables, the second losing a row
 { cat k.tsv; sed 's/^# end 1$/# end 2/' k.tsv; } > k2bad.tsv
+# four markers on a square (two equal principal moments): a static that is
+# one, a static that is not, and a trial whose frame 0 is one
+printf '# bonepose markers 1\n# landmarks: FH\nframe\ttime\tA.x\tA.y\tA.z\tB.x\tB.y\tB.z\tC.x\tC.y\tC.z\tD.x\tD.y\tD.z\tFH.x\tFH.y\tFH.z\n0\t0\t50\t0\t0\t0\t50\t0\t-50\t0\t0\t0\t-50\t0\t0\t400\t0\n# end 1\n' > sq-s.tsv
+printf '# bonepose markers 1\n# landmarks: FH\nframe\ttime\tA.x\tA.y\tA.z\tB.x\tB.y\tB.z\tC.x\tC.y\tC.z\tD.x\tD.y\tD.z\tFH.x\tFH.y\tFH.z\n0\t0\t60\t0\t0\t0\t50\t0\t-50\t0\t0\t0\t-40\t0\t0\t400\t0\n# end 1\n' > sq-s2.tsv
+printf '# bonepose markers 1\n# landmarks: FH\nframe\ttime\tA.x\tA.y\tA.z\tB.x\tB.y\tB.z\tC.x\tC.y\tC.z\tD.x\tD.y\tD.z\n0\t0\t50\t0\t0\t0\t50\t0\t-50\t0\t0\t0\t-50\t0\n1\t0.01\t60\t0\t0\t0\t50\t0\t-50\t0\t0\t0\t-40\t0\n# end 2\n' > sq.tsv
