@@ -49,6 +49,9 @@ long bp_reader_line(const struct bp_reader *r);
 /* The message and line of the last error. */
 const char *bp_reader_error(const struct bp_reader *r);
 long bp_reader_error_line(const struct bp_reader *r);
+/* "FILE:LINE: message" of the last error into buf (n bytes), or
+ * "FILE: message" for an error before the first line. */
+void bp_reader_format_error(const struct bp_reader *r, char *buf, size_t n);
 /* Print "PROG: FILE:LINE: message" for the last error and exit(1). */
 void bp_reader_die(const struct bp_reader *r)
 #if defined(__GNUC__)

@@ -225,6 +225,14 @@ long bp_reader_line(const struct bp_reader *r) { return r->line; }
 const char *bp_reader_error(const struct bp_reader *r) { return r->errmsg; }
 long bp_reader_error_line(const struct bp_reader *r) { return r->errline; }
 
+void bp_reader_format_error(const struct bp_reader *r, char *buf, size_t n)
+{
+	if (r->errline > 0)
+		snprintf(buf, n, "%s:%ld: %s", r->name, r->errline, r->errmsg);
+	else
+		snprintf(buf, n, "%s: %s", r->name, r->errmsg);
+}
+
 void bp_reader_die(const struct bp_reader *r)
 {
 	bp_fatal_at(r->name, r->errline, "%s", r->errmsg);

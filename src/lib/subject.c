@@ -94,12 +94,7 @@ int bp_subject_read(struct bp_subject *s, const char *path, char *msg,
 	}
 	st = bp_reader_next_table(r);
 	if (st != BP_OK) {
-		if (bp_reader_error_line(r) > 0)
-			snprintf(msg, msglen, "%s:%ld: %s", bp_reader_name(r),
-			         bp_reader_error_line(r), bp_reader_error(r));
-		else
-			snprintf(msg, msglen, "%s: %s", bp_reader_name(r),
-			         bp_reader_error(r));
+		bp_reader_format_error(r, msg, msglen);
 		bp_reader_close(r);
 		return st == BP_EOF ? BP_EPARSE : st;
 	}
