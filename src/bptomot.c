@@ -183,7 +183,7 @@ int main(int argc, char **argv)
 	}
 	if (fflush(out) != 0 || ferror(out) || (out != stdout && fclose(out)))
 		bp_fatal("write error: %s", strerror(errno));
-	if (out == stdout && fclose(stdout) != 0)
+	if (out == stdout && bp_cli_close_stdout() != BP_OK)
 		bp_fatal("write error: %s", strerror(errno));
 
 	st = bp_reader_next_table(r);

@@ -711,7 +711,8 @@ int main(int argc, char **argv)
 		if (!out)
 			bp_fatal("%s: %s", c.output, strerror(errno));
 		finish_table(&s, out);
-		if (fflush(out) || ferror(out) || fclose(out))
+		if (out == stdout ? bp_cli_close_stdout() != BP_OK
+		                  : fflush(out) || ferror(out) || fclose(out))
 			bp_fatal("write error: %s", strerror(errno));
 	} else {
 		finish_stream(&s);

@@ -12,6 +12,12 @@
  * and keep numbers in the C locale (programs never adopt the user's). */
 void bp_cli_init(const char *argv0);
 
+/* Flush and close standard output once (stdio's buffer and the descriptor:
+ * a full disk shows here); BP_OK or BP_EIO with errno set.  Programs call
+ * it instead of fclose(stdout); at exit it runs by itself, and a failure
+ * then is reported ("PROG: write error: ...") with exit status 1. */
+int bp_cli_close_stdout(void);
+
 /* "PROG (bonepose) VERSION" and the licence line on stdout, then exit 0. */
 void bp_cli_version(void)
 #if defined(__GNUC__)

@@ -13,14 +13,30 @@
 #include <string.h>
 #include <unistd.h>
 
+static int stdout_closed;
+
+int bp_cli_close_stdout(void)
+{
+	int bad;
+	if (stdout_closed)
+		return BP_OK;
+	stdout_closed = 1;
+	errno = 0;
+	bad = fflush(stdout) != 0 || ferror(stdout);
+	if (fclose(stdout) != 0)
+		bad = 1;
+	return bad ? BP_EIO : BP_OK;
+}
+
 /* At exit: whatever went through stdio to standard output (--help, --version,
  * text tables) must have been written; a full disk is an error, never a
  * silent success. */
 static void check_stdout(void)
 {
 	int e;
-	errno = 0;
-	if (fflush(stdout) == 0 && !ferror(stdout))
+	if (stdout_closed)
+		return;
+	if (bp_cli_close_stdout() == BP_OK)
 		return;
 	e = errno;
 	fprintf(stderr, "%s: write error%s%s\n", bp_progname(), e ? ": " : "",
@@ -48,8 +64,8 @@ void bp_cli_version(void)
 {
 	printf("%s (bonepose) %s\n", bp_progname(), BP_VERSION);
 	printf("Licence: MIT.  There is NO WARRANTY, to the extent permitted by law.\n");
-	if (fflush(stdout) || ferror(stdout))
-		bp_fatal("write error");
+	if (bp_cli_close_stdout() != BP_OK)
+		bp_fatal("write error: %s", strerror(errno));
 	exit(BP_EXIT_OK);
 }
 
