@@ -4,11 +4,19 @@
 # message prefix; none crashes (a signal) or is silent.
 . "$(dirname "$0")/lib.sh"
 . "$BP_SRC/tests/cli/badinput/setup.sh"
-n=0
-while IFS=$'\t' read -r status prefix cmd; do
-	case $status in '#'*|'') continue ;; esac
+n=0 want=0
+# (Fields split by hand: with IFS=TAB, read would merge the two TABs around
+# an empty PREFIX, and such cases ran as nothing.)
+while IFS= read -r line; do
+	case $line in '#'*|'') continue ;; esac
+	status=${line%%$'\t'*}
+	rest=${line#*$'\t'}
+	prefix=${rest%%$'\t'*}
+	cmd=${rest#*$'\t'}
+	want=$((want + 1))
 	prog=${cmd%% *}
-	command -v "$prog" >/dev/null || continue
+	[ -n "$cmd" ] && [ "$cmd" != "$rest" ] || fail "malformed case: $line"
+	command -v "$prog" >/dev/null || fail "'$cmd': no program '$prog'"
 	set +e
 	bash -c "$cmd" > out.txt 2> err.txt < /dev/null
 	got=$?
@@ -19,5 +27,5 @@ while IFS=$'\t' read -r status prefix cmd; do
 	case $first in "$prefix"*) ;; *) fail "'$cmd': stderr '$first' does not start with '$prefix'" ;; esac
 	ok; n=$((n + 1))
 done < "$BP_SRC/tests/cli/badinput/cases.tsv"
-[ $n -ge 40 ] || fail "only $n cases ran"
+[ $n -eq $want ] && [ $n -ge 40 ] || fail "only $n of $want cases ran"
 done_ok
