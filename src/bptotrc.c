@@ -125,6 +125,21 @@ static double meta_num(const struct bp_reader *r, const char *key, double def)
 	return x;
 }
 
+/* A whole-number metadata value (a frame number or count), def when
+ * absent; anything else is an error, not a conversion out of range. */
+static long meta_int(const struct bp_reader *r, const char *key, long def)
+{
+	const char *v = bp_meta_get(bp_reader_meta(r), key);
+	double x;
+	if (!v)
+		return def;
+	if (bp_num_parse(v, strlen(v), &x) != BP_OK || !(fabs(x) <= 1e15) ||
+	    x != floor(x))
+		bp_fatal_at(bp_reader_name(r), 0, "'# %s: %s' is not a whole "
+		            "number", key, v);
+	return (long)x;
+}
+
 int main(int argc, char **argv)
 {
 	struct cmdline c;
@@ -134,7 +149,7 @@ int main(int argc, char **argv)
 	FILE *out;
 	char **pts;
 	size_t np, i, j;
-	long (*idx)[3], nrows = 0, first, tcol;
+	long (*idx)[3], nrows = 0, first, tcol, fcol;
 	double t0 = NAN, t1 = NAN, *xyz;
 	int st;
 
@@ -149,9 +164,11 @@ int main(int argc, char **argv)
 			;
 		st = bp_reader_next_table(r);
 		if (st == BP_EOF)
-			bp_fatal("%s: --trial %ld: the stream has %zu tables",
-			         bp_reader_name(r), c.trial,
-			         bp_reader_table_index(r) + 1);
+			bp_fatal("%s: --trial %ld: the stream has only %zu "
+			         "table%s (0 to %zu)", bp_reader_name(r), c.trial,
+			         bp_reader_table_index(r) + 1,
+			         bp_reader_table_index(r) ? "s" : "",
+			         bp_reader_table_index(r));
 		if (st != BP_OK)
 			bp_reader_die(r);
 	}
@@ -191,8 +208,17 @@ int main(int argc, char **argv)
 	for (i = 0; i < np; i++)
 		bp_reader_find_point(r, pts[i], idx[i]);
 
-	/* First pass: the number of rows and the first two times. */
+	/* First pass: the number of rows and the first two times, and every
+	 * check of the data, so that nothing is written before it fails. */
+	fcol = bp_reader_find(r, "frame");
 	while (bp_reader_row_or_die(r)) {
+		if (fcol >= 0) {
+			double f = bp_reader_values(r)[fcol];
+			if (!isnan(f) && (!(fabs(f) <= 1e15) || f != floor(f)))
+				bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+				            "column 'frame': %g is not a frame "
+				            "number", f);
+		}
 		if (tcol >= 0 && nrows < 2) {
 			double tv = bp_reader_values(r)[tcol];
 			if (nrows == 0)
@@ -212,11 +238,10 @@ int main(int argc, char **argv)
 		            "step to take DataRate from: give --rate");
 	h.camera_rate = meta_num(r, "trc.camera-rate", h.data_rate);
 	h.orig_data_rate = meta_num(r, "trc.orig-data-rate", h.data_rate);
-	first = (long)meta_num(r, "trc.first-frame", 1);
-	h.orig_start = (long)meta_num(r, "trc.orig-data-start-frame",
-	                              (double)first);
+	first = meta_int(r, "trc.first-frame", 1);
+	h.orig_start = meta_int(r, "trc.orig-data-start-frame", first);
 	h.nframes = nrows;
-	h.orig_nframes = (long)meta_num(r, "trc.orig-num-frames", (double)nrows);
+	h.orig_nframes = meta_int(r, "trc.orig-num-frames", (long)nrows);
 	snprintf(h.units, sizeof h.units, "%s", c.units);
 	h.unit_mm = bp_trc_unit_mm(c.units);
 	h.nmarkers = np;
@@ -237,11 +262,10 @@ int main(int argc, char **argv)
 	if (bp_reader_rewind_table(r) != BP_OK)
 		bp_reader_die(r);
 	{
-		long k = 0, fcol = bp_reader_find(r, "frame");
+		long k = 0;
 		while (bp_reader_row_or_die(r)) {
 			double *v = bp_reader_values(r);
-			long fr = fcol >= 0 && isfinite(v[fcol]) ?
-			          (long)v[fcol] : k;
+			long fr = fcol >= 0 && !isnan(v[fcol]) ? (long)v[fcol] : k;
 			for (i = 0; i < np; i++) {
 				double q[3];
 				for (j = 0; j < 3; j++)
@@ -259,7 +283,7 @@ int main(int argc, char **argv)
 	}
 	if (fflush(out) != 0 || ferror(out) || (out != stdout && fclose(out)))
 		bp_fatal("write error: %s", strerror(errno));
-	if (out == stdout && fclose(stdout) != 0)
+	if (out == stdout && bp_cli_close_stdout() != BP_OK)
 		bp_fatal("write error: %s", strerror(errno));
 
 	st = bp_reader_next_table(r);

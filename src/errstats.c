@@ -80,6 +80,10 @@ struct state {
 	struct pool *pools;
 	size_t npools;
 	char *prov;
+	/* The estimated stream failed after complete trials: they are
+	 * written, then its error is reported (exit 1). */
+	struct bp_reader *failed;
+	unsigned long ncomplete;
 };
 
 static void parse_args(struct cmdline *c, int argc, char **argv)
@@ -375,6 +379,13 @@ static void choose_components(struct state *s, struct bp_reader *est,
 		s->ncomp = bp_list_split(s->c->columns, &s->comp);
 		if (!s->ncomp)
 			bp_usage_error("invalid --columns list '%s'", s->c->columns);
+		for (i = 0; i < s->ncomp; i++) {
+			size_t j;
+			for (j = 0; j < i; j++)
+				if (strcmp(s->comp[i], s->comp[j]) == 0)
+					bp_usage_error("--columns names '%s' twice",
+					               s->comp[i]);
+		}
 	} else if (kin) {
 		s->comp = malloc(6 * sizeof *s->comp);
 		for (i = 0; i < 6; i++)
@@ -392,6 +403,18 @@ static void choose_components(struct state *s, struct bp_reader *est,
 			bp_fatal_at(bp_reader_name(est), bp_reader_line(est),
 			            "no column to compare with the nominal stream");
 	}
+}
+
+/* The next row of the estimated stream: 1 for a row, 0 at the end of the
+ * table or on an error, which is kept in *err (BP_OK if none). */
+static int est_row(struct bp_reader *est, int *err)
+{
+	int st = bp_reader_row(est);
+	if (st == BP_OK)
+		return 1;
+	if (st != BP_EOF)
+		*err = st;
+	return 0;
 }
 
 static void compare(struct state *s)
@@ -459,7 +482,8 @@ static void compare(struct state *s)
 			bp_acc_init(&acc[k]);
 		}
 		/* Merge join on frame: both tables ascend. */
-		while (bp_reader_row_or_die(est)) {
+		st = BP_OK;
+		while (est_row(est, &st)) {
 			const double *ve = bp_reader_values(est);
 			double f = ve[fe];
 			int ok = 1;
@@ -502,6 +526,14 @@ static void compare(struct state *s)
 				sabs[k] += fabs(d);
 			}
 		}
+		if (st != BP_OK) {
+			/* This trial is lost; the complete ones before it are
+			 * not (bonepose(7), FAULTS). */
+			free(acc);
+			free(sabs);
+			free(v);
+			break;
+		}
 		while (more_n)
 			more_n = bp_reader_row_or_die(nom);
 		if (acc[0].n == 0 && s->ncomp)
@@ -517,6 +549,7 @@ static void compare(struct state *s)
 			                                : NAN);
 		}
 		trial_row(s, label, trial, s->ncomp ? acc[0].n : 0, skipped, v);
+		s->ncomplete++;
 		free(acc);
 		free(sabs);
 		free(v);
@@ -543,9 +576,13 @@ static void compare(struct state *s)
 				bp_reader_die(nom);
 		}
 	} while (st == BP_OK);
-	if (st != BP_EOF)
-		bp_reader_die(est);
-	if (single_nominal != 1) {
+	if (st != BP_EOF) {
+		if (!s->ncomplete)
+			bp_reader_die(est);
+		s->failed = est;
+		est = NULL;
+	}
+	if (single_nominal != 1 && !s->failed) {
 		st = bp_reader_next_table(nom);
 		if (st == BP_OK && single_nominal == 0)
 			bp_fatal_at(bp_reader_name(nom), bp_reader_line(nom),
@@ -560,6 +597,14 @@ static void compare(struct state *s)
 	free(isang);
 	bp_reader_close(est);
 	bp_reader_close(nom);
+}
+
+/* A count of a stats row read back: a whole number from 0 to 2^53. */
+static void check_count(const struct bp_reader *r, const char *col, double v)
+{
+	if (!(v >= 0 && v <= 9007199254740992.0 && v == floor(v)))
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+		            "column '%s': %g is not a count", col, v);
 }
 
 /* Read the per-trial rows of stats streams and pool them again. */
@@ -582,7 +627,6 @@ static void merge(struct state *s)
 			ifr = bp_reader_require(r, "frames");
 			itr = bp_reader_require(r, "trial");
 			isk = bp_reader_require(r, "skipped");
-			(void)it;
 			if (!s->comp) {
 				/* Components: every C with C.mean in the header. */
 				size_t n = 0;
@@ -617,6 +661,15 @@ static void merge(struct state *s)
 				char *label;
 				if (isnan(x[itr]))
 					continue;   /* a pooled row: recomputed */
+				check_count(r, "trial", x[itr]);
+				check_count(r, "frames", x[ifr]);
+				check_count(r, "skipped", x[isk]);
+				if (x[it] != 1)
+					bp_fatal_at(bp_reader_name(r),
+					            bp_reader_line(r),
+					            "a trial row (trial %g) must "
+					            "count 1 trial, not %g", x[itr],
+					            x[it]);
 				label = strndup(lt, ll);
 				for (k = 0; k < NSTAT * s->ncomp; k++)
 					v[k] = x[cols[k]];
@@ -658,13 +711,21 @@ int main(int argc, char **argv)
 		if (!out)
 			bp_fatal("%s: %s", c.output, strerror(errno));
 		finish_table(&s, out);
-		if (fflush(out) || ferror(out) || fclose(out))
+		if (out == stdout ? bp_cli_close_stdout() != BP_OK
+		                  : fflush(out) || ferror(out) || fclose(out))
 			bp_fatal("write error: %s", strerror(errno));
 	} else {
 		finish_stream(&s);
 		if (bp_writer_close(s.w) != BP_OK)
 			rc = BP_EXIT_FAILURE;
 	}
+	if (s.failed)
+		bp_fatal_at(bp_reader_name(s.failed),
+		            bp_reader_error_line(s.failed),
+		            "%s; the %lu complete trial%s before it %s written",
+		            bp_reader_error(s.failed), s.ncomplete,
+		            s.ncomplete == 1 ? "" : "s",
+		            s.ncomplete == 1 ? "is" : "are");
 	for (i = 0; i < s.npools; i++) {
 		free(s.pools[i].label);
 		free(s.pools[i].means);

@@ -45,9 +45,9 @@ static void usage(void)
 "                        LTH3, PTH1 [ATH1,ATH2,LTH3,PTH1]\n"
 "  -M, --pcta-min=N      pcta: the fewest cluster markers accepted [5]\n"
 "  -p, --pose=FILE       also write the technical frame's pose stream\n"
-"  -R, --residual        add diagnostic columns: poseest.rms, poseest.nused;\n"
-"                        PCT: poseest.eig1-3, poseest.close; PCTa:\n"
-"                        poseest.pcta_resid, poseest.pcta_evals\n"
+"  -R, --residual        add diagnostic columns poseest.SEG.NAME, NAME: rms,\n"
+"                        nused; PCT: eig1-3, close; PCTa: pcta_resid,\n"
+"                        pcta_evals\n"
 "  -o, --output=FILE     write to FILE instead of standard output\n"
 "  -q, --quiet           no warnings on standard error\n"
 "  -h, --help            this help, then exit\n"
@@ -167,6 +167,10 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 
 /* ---- the static (reference) configuration ---------------------------- */
 
+/* A point of the static that moves more than this (mm RMS about its mean
+ * position) is warned about: the static is not a standing trial. */
+#define STATIC_MAX_RMS 5.0
+
 struct staticref {
 	const char *path;
 	size_t n;
@@ -180,6 +184,7 @@ static void static_read(struct staticref *s, const char *path)
 	struct bp_reader *r = bp_reader_open_or_die(path, 0);
 	long (*idx)[3];
 	unsigned long *cnt;
+	double *ss;
 	size_t i, k;
 	s->path = path;
 	bp_reader_next_table_or_die(r);
@@ -190,7 +195,8 @@ static void static_read(struct staticref *s, const char *path)
 	s->xyz = calloc(3 * s->n + 1, sizeof *s->xyz);
 	idx = malloc((s->n + 1) * sizeof *idx);
 	cnt = calloc(3 * s->n + 1, sizeof *cnt);
-	if (!s->xyz || !idx || !cnt)
+	ss = calloc(3 * s->n + 1, sizeof *ss);
+	if (!s->xyz || !idx || !cnt || !ss)
 		bp_fatal("out of memory");
 	for (i = 0; i < s->n; i++)
 		bp_reader_find_point(r, s->names[i], idx[i]);
@@ -201,12 +207,40 @@ static void static_read(struct staticref *s, const char *path)
 				double x = v[idx[i][k]];
 				if (isfinite(x)) {
 					s->xyz[3 * i + k] += x;
+					ss[3 * i + k] += x * x;
 					cnt[3 * i + k]++;
 				}
 			}
 	}
-	for (i = 0; i < 3 * s->n; i++)
-		s->xyz[i] = cnt[i] ? s->xyz[i] / (double)cnt[i] : NAN;
+	for (i = 0; i < 3 * s->n; i++) {
+		double m = cnt[i] ? s->xyz[i] / (double)cnt[i] : NAN;
+		/* sum (x - m)^2 = sum x^2 - n m^2, kept >= 0 */
+		ss[i] = cnt[i] > 1 ? ss[i] - (double)cnt[i] * m * m : 0;
+		s->xyz[i] = m;
+	}
+	/* A dynamic trial given as the static is averaged into a posture no
+	 * one stood in: say so, naming the point that moves most. */
+	{
+		double worst = 0;
+		size_t wi = 0;
+		for (i = 0; i < s->n; i++) {
+			double v = 0;
+			for (k = 0; k < 3; k++)
+				if (cnt[3 * i + k] > 1 && ss[3 * i + k] > 0)
+					v += ss[3 * i + k] / (double)cnt[3 * i + k];
+			if (v > worst) {
+				worst = v;
+				wi = i;
+			}
+		}
+		if (sqrt(worst) > STATIC_MAX_RMS)
+			bp_warn_at(path, 0, "point '%s' moves by %.1f mm RMS over "
+			           "the %lu rows of the static: not a static "
+			           "trial? (its mean posture is used)",
+			           s->names[wi], sqrt(worst),
+			           bp_reader_nrows(r));
+	}
+	free(ss);
 	free(cnt);
 	free(idx);
 	bp_reader_close(r);
@@ -248,6 +282,7 @@ struct table {
 	long (*lmout)[3];     /* their output columns */
 	double *lmloc;        /* in the static technical frame, nlm x 3 */
 	struct bp_pose T0;    /* the static technical frame */
+	int gside;            /* geometric: the sign of Z fixed at calibration */
 	double lambda0;       /* PCTa: sum of squared static eigenvalues */
 	size_t nin, nout;     /* input and output columns */
 	long rescol;          /* first diagnostic column, or -1 */
@@ -442,8 +477,9 @@ static void calibrate(const struct cmdline *c, const struct staticref *s,
 	int st = BP_OK;
 	switch (c->method) {
 	case M_GEOMETRIC:
+		t->gside = 0;
 		st = bp_pose_geometric(&t->T0, t->x, t->x + 3, t->x + 6,
-		                       t->x + 9);
+		                       t->x + 9, &t->gside);
 		break;
 	case M_SVD:
 		/* The reference is the technical frame: identity. */
@@ -461,8 +497,12 @@ static void calibrate(const struct cmdline *c, const struct staticref *s,
 	}
 	if (st != BP_OK)
 		bp_fatal_at(s->path, 0, "the static cluster defines no %s frame "
-		            "(%s: coincident, collinear or too few markers)",
-		            method_names[c->method], bp_strstatus(st));
+		            "(%s: coincident, collinear or too few markers%s)",
+		            method_names[c->method], bp_strstatus(st),
+		            c->method == M_PCTU || c->method == M_PCTA ?
+		            ", or two equal principal moments" :
+		            c->method == M_GEOMETRIC ?
+		            ", or a sign rule that decides nothing" : "");
 	t->lmloc = malloc(3 * t->nlm * sizeof *t->lmloc + 1);
 	if (!t->lmloc)
 		bp_fatal("out of memory");
@@ -576,14 +616,23 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	struct bp_pose prev;
 	unsigned long nfail = 0, nclose = 0, nnoconv = 0, nframes = 0;
 	const char *file = bp_reader_name(r);
-	static const char *const res_svd[] = {"poseest.rms", "poseest.nused"};
-	static const char *const res_pct[] = {
-		"poseest.rms",  "poseest.nused", "poseest.eig1",
-		"poseest.eig2", "poseest.eig3",  "poseest.close",
-		"poseest.pcta_resid", "poseest.pcta_evals"};
+	/* Diagnostics are named poseest.SEG.NAME, so that one stream can
+	 * carry those of the femur and the tibia. */
+	static const char *const res_names[] = {
+		".rms",  ".nused", ".eig1",       ".eig2",
+		".eig3", ".close", ".pcta_resid", ".pcta_evals"};
 
 	memset(&t, 0, sizeof t);
 	bp_reader_expect_kind(r, "markers");
+	{
+		/* A static of the other leg calibrates nothing of this one. */
+		const char *sd = bp_meta_get(bp_reader_meta(r), "side");
+		const char *ss = bp_meta_get(&s->meta, "side");
+		if (sd && ss && strcmp(sd, ss) != 0)
+			bp_fatal_at(file, bp_reader_line(r), "the stream is of "
+			            "the %s side, the static %s of the %s side",
+			            sd, s->path, ss);
+	}
 	resolve_cluster(c, r, s, &t);
 	resolve_landmarks(c, r, s, &t);
 	calibrate(c, s, &t);
@@ -595,7 +644,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	t.nin = bp_reader_ncols(r);
 	t.lmout = malloc((t.nlm + 1) * sizeof *t.lmout);
 	names = malloc((t.nin + 3 * t.nlm + 8) * sizeof *names);
-	owned = malloc((3 * t.nlm + 1) * sizeof *owned);
+	owned = malloc((3 * t.nlm + 9) * sizeof *owned);
 	if (!t.lmout || !names || !owned)
 		bp_fatal("out of memory");
 	for (i = 0; i < t.nin; i++)
@@ -617,16 +666,20 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	}
 	t.rescol = -1;
 	if (c->residual) {
-		const char *const *rn = c->method == M_SVD ||
-		                                c->method == M_GEOMETRIC
-		                                ? res_svd
-		                                : res_pct;
 		nres = c->method == M_SVD || c->method == M_GEOMETRIC ? 2
 		       : c->method == M_PCTU                          ? 6
 		                                                      : 8;
 		t.rescol = (long)t.nout;
-		for (i = 0; i < nres; i++)
-			names[t.nout++] = rn[i];
+		for (i = 0; i < nres; i++) {
+			owned[nowned] = xstrcat3("poseest.", c->segment,
+			                         res_names[i]);
+			if (bp_reader_find(r, owned[nowned]) >= 0)
+				bp_fatal_at(file, bp_reader_line(r),
+				            "the input has a column '%s' already "
+				            "(poseest run twice on one segment?)",
+				            owned[nowned]);
+			names[t.nout++] = owned[nowned++];
+		}
 	}
 
 	clj = join_words(t.cl, t.ncl);
@@ -678,7 +731,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 		const double *v = bp_reader_values(r);
 		struct bp_pose P;
 		long line = bp_reader_line(r);
-		long frame = t.framecol >= 0 && isfinite(v[t.framecol])
+		long frame = t.framecol >= 0 && fabs(v[t.framecol]) <= 1e15
 		                     ? (long)v[t.framecol]
 		                     : (long)bp_reader_nrows(r) - 1;
 		size_t nfin = 0;
@@ -705,7 +758,8 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 				st = -1;
 				break;
 			}
-			st = bp_pose_geometric(&P, y, y + 3, y + 6, y + 9);
+			st = bp_pose_geometric(&P, y, y + 3, y + 6, y + 9,
+			                       &t.gside);
 			if (st != BP_OK)
 				bp_warn_at(file, line, "frame %ld: the markers "
 				           "define no geometric frame (collinear)",
@@ -762,8 +816,9 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 			                  isfinite(prev.R[0]) ? &prev : NULL, &pi);
 			if (st != BP_OK) {
 				bp_warn_at(file, line, "frame %ld: the markers "
-				           "define no principal axes (coincident "
-				           "or collinear)", frame);
+				           "define no principal axes (coincident, "
+				           "collinear, or two equal principal "
+				           "moments)", frame);
 				break;
 			}
 			if (!isfinite(prev.R[0]))
@@ -840,7 +895,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	if (nclose)
 		bp_warn_at(file, bp_reader_line(r), "%lu of %lu frames have two "
 		           "inertia eigenvalues within a ratio of %g: their axes "
-		           "are poorly defined (see poseest.close with "
+		           "are poorly defined (see poseest.SEG.close with "
 		           "--residual)", nclose, nframes, BP_PCT_CLOSE);
 	for (i = 0; i < nowned; i++)
 		free(owned[i]);

@@ -12,6 +12,12 @@
  * and keep numbers in the C locale (programs never adopt the user's). */
 void bp_cli_init(const char *argv0);
 
+/* Flush and close standard output once (stdio's buffer and the descriptor:
+ * a full disk shows here); BP_OK or BP_EIO with errno set.  Programs call
+ * it instead of fclose(stdout); at exit it runs by itself, and a failure
+ * then is reported ("PROG: write error: ...") with exit status 1. */
+int bp_cli_close_stdout(void);
+
 /* "PROG (bonepose) VERSION" and the licence line on stdout, then exit 0. */
 void bp_cli_version(void)
 #if defined(__GNUC__)
@@ -41,6 +47,11 @@ struct bp_select {
 int bp_select_parse(struct bp_select *s, const char *list);
 int bp_select_match(const struct bp_select *s, const char *name);
 void bp_select_free(struct bp_select *s);
+
+/* A name that appears twice among w[0], ..., w[n - 1] (the smallest such,
+ * in strcmp order), or NULL: sorting, so that a file of a million names is
+ * checked in n log n, not n^2. */
+const char *bp_names_dup(const char *const *w, size_t n);
 
 /* Split a comma-separated list into its items (empty items are refused:
  * returns 0 words and sets *words to NULL).  Free with bp_words_free(). */

@@ -16,7 +16,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #if FLT_MANT_DIG != 24 || FLT_MAX_EXP != 128
 #error "float must be IEEE 754 binary32"
@@ -323,65 +325,76 @@ long bp_c3d_param_string(const struct bp_c3d *c, const char *group,
 	return (long)prow(c, p, 0, buf, bufsize);
 }
 
-/* A label and its index, sorted by (label, index). */
-struct label_ix {
-	const char *s;
-	size_t i;
-};
+/* ---- labels ---------------------------------------------------------- */
 
-static int cmp_label_ix(const void *a, const void *b)
+/* Sorting helpers of unique_labels(). */
+static char *const *sort_labels;
+static int cmp_label_idx(const void *a, const void *b)
 {
-	const struct label_ix *x = a, *y = b;
-	int r = strcmp(x->s, y->s);
-	return r ? r : (x->i > y->i) - (x->i < y->i);
+	size_t i = *(const size_t *)a, j = *(const size_t *)b;
+	int c = strcmp(sort_labels[i], sort_labels[j]);
+	return c ? c : (i < j ? -1 : i > j);
+}
+static int cmp_label(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-/* Make labels[0..n) unique, in O(n log n) (a file may hold 65535 points):
- * the k-th repeat of a label, in file order, gets "_k" appended; a suffixed
- * name that collides again gets another suffix, on a later pass. */
-static int unique_labels(char **labels, size_t n)
+/*
+ * Make the names unique: the second, third ... point of a repeated label
+ * gets "_2", "_3", ... in file order, skipping any suffixed name that is
+ * itself a label of the file (A, A, A_2 gives A, A_3, A_2).  Sorting keeps
+ * this n log n for the 65535 points a file may have.  Each label has room
+ * for 16 more bytes.
+ */
+static int unique_labels(char **lab, size_t n)
 {
-	struct label_ix *ix;
-	size_t i, j, k;
-	int pass, changed = 1;
-	if (n < 2)
-		return BP_OK;
-	ix = malloc(n * sizeof *ix);
-	if (!ix)
+	size_t *idx = malloc((n + 1) * sizeof *idx), i, g;
+	char **sorted = malloc((n + 1) * sizeof *sorted);
+	int *suf = calloc(n + 1, sizeof *suf);
+	if (!idx || !sorted || !suf) {
+		free(idx);
+		free(sorted);
+		free(suf);
 		return BP_ENOMEM;
-	for (pass = 0; changed && pass < 8; pass++) {
-		changed = 0;
-		for (i = 0; i < n; i++) {
-			ix[i].s = labels[i];
-			ix[i].i = i;
-		}
-		qsort(ix, n, sizeof *ix, cmp_label_ix);
-		for (i = 0; i < n; i = j) {
-			for (j = i + 1; j < n && !strcmp(ix[i].s, ix[j].s); j++)
-				;
-			for (k = i + 1; k < j; k++) {
-				size_t l = strlen(ix[k].s);
-				char *t = realloc(labels[ix[k].i], l + 24);
-				if (!t) {
-					free(ix);
-					return BP_ENOMEM;
-				}
-				snprintf(t + l, 24, "_%zu", k - i + 1);
-				labels[ix[k].i] = t;
-				changed = 1;
-			}
-		}
 	}
-	free(ix);
+	for (i = 0; i < n; i++) {
+		idx[i] = i;
+		sorted[i] = lab[i];
+	}
+	sort_labels = lab;
+	qsort(idx, n, sizeof *idx, cmp_label_idx);
+	qsort(sorted, n, sizeof *sorted, cmp_label);
+	for (g = 0; g < n;) {
+		size_t e = g + 1;
+		int k = 2;
+		while (e < n && strcmp(lab[idx[e]], lab[idx[g]]) == 0)
+			e++;
+		for (i = g + 1; i < e; i++) {
+			char cand[300], *cp = cand;
+			for (;; k++) {
+				snprintf(cand, sizeof cand, "%s_%d", lab[idx[i]], k);
+				if (!bsearch(&cp, sorted, n, sizeof *sorted,
+				             cmp_label))
+					break;
+			}
+			suf[idx[i]] = k++;
+		}
+		g = e;
+	}
+	for (i = 0; i < n; i++)
+		if (suf[i])
+			snprintf(lab[i] + strlen(lab[i]), 16, "_%d", suf[i]);
+	free(idx);
+	free(sorted);
+	free(suf);
 	return BP_OK;
 }
-
-/* ---- labels ---------------------------------------------------------- */
 
 static int add_labels(struct bp_c3d *c, char *msg, size_t msgsize)
 {
 	size_t np = c->info.npoints, got = 0, i;
-	int k, st;
+	int k;
 	c->info.labels = calloc(np ? np : 1, sizeof *c->info.labels);
 	if (!c->info.labels)
 		goto nomem;
@@ -424,9 +437,7 @@ static int add_labels(struct bp_c3d *c, char *msg, size_t msgsize)
 			goto nomem;
 		snprintf(c->info.labels[got], 24, "P%zu", got + 1);
 	}
-	/* Make the names unique: a repeated label gets "_2", "_3", ... */
-	st = unique_labels(c->info.labels, np);
-	if (st != BP_OK)
+	if (unique_labels(c->info.labels, np) != BP_OK)
 		goto nomem;
 	return BP_OK;
 nomem:
@@ -636,11 +647,50 @@ int bp_c3d_open(struct bp_c3d **cp, const char *path, char *msg,
 		say(msg, msgsize, "out of memory");
 		return BP_ENOMEM;
 	}
-	c->f = fopen(path, "rb");
+	if (!path || strcmp(path, "-") == 0) {
+		/* Standard input: read in place when it is a file, else copied
+		 * to a temporary file (the reader seeks). */
+		int fd = dup(STDIN_FILENO);
+		c->f = fd >= 0 ? fdopen(fd, "rb") : NULL;
+		if (c->f && fseeko(c->f, 0, SEEK_END) != 0) {
+			char buf[65536];
+			size_t n;
+			FILE *t = tmpfile();
+			if (!t) {
+				say(msg, msgsize, "cannot create a temporary "
+				    "file: %s", strerror(errno));
+				bp_c3d_close(c);
+				return BP_EIO;
+			}
+			clearerr(c->f);
+			while ((n = fread(buf, 1, sizeof buf, c->f)) > 0)
+				if (fwrite(buf, 1, n, t) != n)
+					break;
+			if (ferror(c->f) || ferror(t)) {
+				say(msg, msgsize, "cannot copy standard input: "
+				    "%s", strerror(errno));
+				fclose(t);
+				bp_c3d_close(c);
+				return BP_EIO;
+			}
+			fclose(c->f);
+			c->f = t;
+		}
+	} else {
+		c->f = fopen(path, "rb");
+	}
 	if (!c->f) {
 		say(msg, msgsize, "%s", strerror(errno));
 		free(c);
 		return BP_EIO;
+	}
+	{
+		struct stat sb;
+		if (fstat(fileno(c->f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+			say(msg, msgsize, "%s", strerror(EISDIR));
+			bp_c3d_close(c);
+			return BP_EIO;
+		}
 	}
 	if (fseeko(c->f, 0, SEEK_END) != 0 || (c->fsize = ftello(c->f)) < 0) {
 		say(msg, msgsize, "not a seekable file (%s)", strerror(errno));

@@ -7,13 +7,53 @@
 #include <fnmatch.h>
 #include <gsl/gsl_errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+
+static int stdout_closed;
+
+int bp_cli_close_stdout(void)
+{
+	int bad;
+	if (stdout_closed)
+		return BP_OK;
+	stdout_closed = 1;
+	errno = 0;
+	bad = fflush(stdout) != 0 || ferror(stdout);
+	if (fclose(stdout) != 0)
+		bad = 1;
+	return bad ? BP_EIO : BP_OK;
+}
+
+/* At exit: whatever went through stdio to standard output (--help, --version,
+ * text tables) must have been written; a full disk is an error, never a
+ * silent success. */
+static void check_stdout(void)
+{
+	int e;
+	if (stdout_closed)
+		return;
+	if (bp_cli_close_stdout() == BP_OK)
+		return;
+	e = errno;
+	fprintf(stderr, "%s: write error%s%s\n", bp_progname(), e ? ": " : "",
+	        e ? strerror(e) : "");
+	_exit(BP_EXIT_FAILURE);
+}
 
 void bp_cli_init(const char *argv0)
 {
 	bp_set_progname(argv0);
+	atexit(check_stdout);
+	/* A reader that closes the pipe (prog | head) ends the program
+	 * silently through SIGPIPE, whatever disposition was inherited: a
+	 * parent that ignores SIGPIPE (systemd services, some job runners)
+	 * would otherwise turn every early close into a "write error: Broken
+	 * pipe" (bonepose(7), EXIT STATUS). */
+	signal(SIGPIPE, SIG_DFL);
 	/* GSL's default handler aborts: report through return codes. */
 	gsl_set_error_handler_off();
 	/* The locale is never set from the environment: the C library stays
@@ -24,8 +64,8 @@ void bp_cli_version(void)
 {
 	printf("%s (bonepose) %s\n", bp_progname(), BP_VERSION);
 	printf("Licence: MIT.  There is NO WARRANTY, to the extent permitted by law.\n");
-	if (fflush(stdout) || ferror(stdout))
-		bp_fatal("write error");
+	if (bp_cli_close_stdout() != BP_OK)
+		bp_fatal("write error: %s", strerror(errno));
 	exit(BP_EXIT_OK);
 }
 
@@ -86,6 +126,30 @@ uint64_t bp_opt_seed(const char *opt, const char *arg)
 		bp_usage_error("invalid seed '%s' for %s (a decimal integer "
 		               "from 0 to 18446744073709551615)", arg, opt);
 	return (uint64_t)v;
+}
+
+static int cmp_str(const void *a, const void *b)
+{
+	return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+const char *bp_names_dup(const char *const *w, size_t n)
+{
+	const char **s;
+	const char *d = NULL;
+	size_t i;
+	if (n < 2)
+		return NULL;
+	s = malloc(n * sizeof *s);
+	if (!s)
+		bp_fatal("out of memory");
+	memcpy(s, w, n * sizeof *s);
+	qsort(s, n, sizeof *s, cmp_str);
+	for (i = 1; i < n && !d; i++)
+		if (strcmp(s[i - 1], s[i]) == 0)
+			d = s[i];
+	free(s);
+	return d;
 }
 
 size_t bp_list_split(const char *list, char ***words)

@@ -68,6 +68,16 @@ void bp_import_args(struct bp_import *c, int argc, char **argv,
 			if (bp_rename_parse(&c->ren, optarg) != BP_OK)
 				bp_usage_error("invalid --rename '%s' (OLD=NEW,...)",
 				               optarg);
+			{
+				size_t i, j;
+				for (i = 0; i < c->ren.n; i++)
+					for (j = 0; j < i; j++)
+						if (!strcmp(c->ren.from[i],
+						            c->ren.from[j]))
+							bp_usage_error(
+							    "--rename renames '%s' "
+							    "twice", c->ren.from[i]);
+			}
 			break;
 		case 'V':
 			bp_cli_version();
@@ -99,31 +109,6 @@ static void check_names(const char *file, const char *opt, char **list,
 			bp_fatal("%s: point '%s' (from %s) is not among the "
 			         "points written", file, list[j], opt);
 	}
-}
-
-static int cmp_str(const void *a, const void *b)
-{
-	return strcmp(*(const char *const *)a, *(const char *const *)b);
-}
-
-/* Check that no two points written have the same name, in O(n log n) (a
- * C3D file may hold 65535 points). */
-static void check_unique(const char *file, const char *const *names, size_t n)
-{
-	const char **s;
-	size_t i;
-	if (n < 2)
-		return;
-	s = malloc(n * sizeof *s);
-	if (!s)
-		bp_fatal("out of memory");
-	memcpy(s, names, n * sizeof *s);
-	qsort(s, n, sizeof *s, cmp_str);
-	for (i = 1; i < n; i++)
-		if (strcmp(s[i - 1], s[i]) == 0)
-			bp_fatal("%s: two points would be named '%s' (see "
-			         "--rename, --alias)", file, s[i]);
-	free(s);
 }
 
 /* Check that every OLD of a --rename or --alias list is in the file. */
@@ -174,11 +159,16 @@ void bp_import_select(struct bp_import *c, const char *fname,
 				c->pick[c->npick++] = i;
 				break;
 			}
+	{
+		const char *d = bp_names_dup(c->pnames, c->npick);
+		if (d)
+			bp_fatal("%s: two points would be named '%s' (see "
+			         "--rename, --alias)", fname, d);
+	}
 	if (3 * c->npick + 2 > BP_STREAM_MAX_COLS)
-		bp_fatal("%s: %zu points would make %zu columns, more than a "
-		         "stream may have (%d): choose some with --points", fname,
+		bp_fatal("%s: %zu points make %zu columns, more than a stream "
+		         "holds (%d): choose some with --points", fname,
 		         c->npick, 3 * c->npick + 2, BP_STREAM_MAX_COLS);
-	check_unique(fname, c->pnames, c->npick);
 	check_names(fname, "--points", sel.pat, sel.n, c->pnames, c->npick);
 	check_names(fname, "--landmarks", lm, nlm, c->pnames, c->npick);
 	c->cols[0] = "frame";

@@ -65,9 +65,7 @@ int bp_pattern_read(struct bp_pattern **out, const char *path,
 	}
 	st = bp_reader_next_table(r);
 	if (st != BP_OK) {
-		snprintf(msg, msglen, "%s:%ld: %s", bp_reader_name(r),
-		         bp_reader_error_line(r),
-		         st == BP_EOF ? "empty stream" : bp_reader_error(r));
+		bp_reader_format_error(r, msg, msglen);
 		bp_reader_close(r);
 		return st == BP_EOF ? BP_EPARSE : st;
 	}

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 struct bp_trc_reader {
 	FILE *f;
@@ -150,35 +151,6 @@ static int get_line_or(struct bp_trc_reader *t, const char *what, char *msg,
 static int parse_num(const char *s, double *v)
 {
 	return bp_num_parse(s, strlen(s), v);
-}
-
-static int cmp_name(const void *a, const void *b)
-{
-	return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
-/* A repeated marker name is an error; found by sorting (a file may have
- * up to a million markers). */
-static int check_repeats(const struct bp_trc_header *h, char *msg,
-                         size_t msgsize)
-{
-	char **s;
-	size_t i;
-	if (h->nmarkers < 2)
-		return BP_OK;
-	s = malloc(h->nmarkers * sizeof *s);
-	if (!s)
-		return BP_ENOMEM;
-	memcpy(s, h->names, h->nmarkers * sizeof *s);
-	qsort(s, h->nmarkers, sizeof *s, cmp_name);
-	for (i = 1; i < h->nmarkers; i++)
-		if (strcmp(s[i - 1], s[i]) == 0) {
-			say(msg, msgsize, "4: marker name '%s' repeated", s[i]);
-			free(s);
-			return BP_EPARSE;
-		}
-	free(s);
-	return BP_OK;
 }
 
 static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
@@ -332,8 +304,14 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 		    h->nmarkers, (size_t)nm);
 		return BP_EPARSE;
 	}
-	if ((st = check_repeats(h, msg, msgsize)))
-		return st;
+	{
+		const char *d = bp_names_dup((const char *const *)h->names,
+		                             h->nmarkers);
+		if (d) {
+			say(msg, msgsize, "4: marker name '%s' repeated", d);
+			return BP_EPARSE;
+		}
+	}
 	/* Line 5: the X1 Y1 Z1 sub-headers. */
 	if ((st = get_line_or(t, "the X1 Y1 Z1 line", msg, msgsize)))
 		return st;
@@ -352,6 +330,7 @@ int bp_trc_open(struct bp_trc_reader **tp, const char *path, char *msg,
                 size_t msgsize)
 {
 	struct bp_trc_reader *t = calloc(1, sizeof *t);
+	struct stat sb;
 	int st;
 	*tp = NULL;
 	if (!t) {
@@ -366,6 +345,11 @@ int bp_trc_open(struct bp_trc_reader **tp, const char *path, char *msg,
 		if (!t->f) {
 			say(msg, msgsize, "%s", strerror(errno));
 			free(t);
+			return BP_EIO;
+		}
+		if (fstat(fileno(t->f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+			say(msg, msgsize, "%s", strerror(EISDIR));
+			bp_trc_close(t);
 			return BP_EIO;
 		}
 	}

@@ -33,3 +33,59 @@ awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF;
 awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
 	{ for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\.[xz]$/) $i = 0; print }' s.tsv > s-line.tsv
 mkdir unreadable.dir
+# --- every program, faults and inconsistent trials (issue 8) ---
+# a kinematics stream with NaN everywhere, a stats stream, a pose stream
+printf '# bonepose kinematics 1\nframe\ttime\tflexion\tabduction\tinternal\tanterior\tproximal\tmedial\n0\t0\tNaN\tNaN\tNaN\tNaN\tNaN\tNaN\n1\t0.01\tnan\t\tNaN\tNaN\tNaN\tNaN\n# end 2\n' > k-nan.tsv
+printf '# bonepose stats 1\nlabel\ttrials\tframes\tflexion.mean\n# end 0\n' > st.tsv
+printf '# bonepose pose 1\nframe\ttime\tfemur.ox\n0\t0\t1\n# end 1\n' > p.tsv
+# a two-table (two-trial) stream, and the same cut inside its second table
+{ cat m.tsv; sed 's/^# bonepose markers 1$/# bonepose markers 1\n# trial: 1/' m.tsv; } > m2.tsv
+head -n 150 m2.tsv > m2-cut.tsv
+# cut exactly after the first table's header row: metadata, no rows
+awk '{ print } /^frame/ { exit }' m.tsv > hdronly.tsv
+# a static that is a moving trial, a static of the other side
+cp m.tsv s-moving.tsv
+sed 's/^# bonepose markers 1$/# bonepose markers 1\n# side: left/' s.tsv > s-left.tsv
+# a static whose ATH1 is missing in every row
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
+	{ for (i = 1; i <= NF; i++) if (n[i] ~ /^ATH1\./) $i = "NaN"; print }' s.tsv > s-nanath1.tsv
+# TRC files: good, cut in the header, a repeated marker name, text data
+printf 'PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t2\t2\tmm\t100\t1\t2\nFrame#\tTime\tFH\t\t\tLE\nX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\t4\t5\t6\n' > t.trc
+head -n 2 t.trc > t-cut.trc
+sed 's/^Frame#\tTime\tFH\t\t\tLE$/Frame#\tTime\tFH\t\t\tFH/' t.trc > t-dup.trc
+sed 's/^2\t0.01\t1\t2/2\t0.01\tone\t2/' t.trc > t-text.trc
+sed 's/^100\t100\t2\t2\tmm/100\t100\t2\t2\tfurlongs/' t.trc > t-units.trc
+# C3D files: good (3 points, 3 frames), fewer data bytes than frames
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ok.c3d FH,LE,ME 3
+head -c 1100 ok.c3d > c3d-cut.c3d
+head -c 300 ok.c3d > c3d-short.c3d
+printf 'P\120' > c3d-tiny.c3d
+# a dynamic trial whose thigh markers are collinear in frame 3 only, and a
+# static ten times the size of the cluster (PCTa cannot match its moments)
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
+	$1 == 3 { for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\.[xz]$/) $i = 0 } { print }' m.tsv > m-line.tsv
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
+	{ for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\./ || n[i] ~ /^(FH|LE|ME)\./) $i = $i * 10 } { print }' s.tsv > s-big.tsv
+# stats streams whose trial rows are edited into nonsense counts
+errstats -r k.tsv k.tsv > st1.tsv
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { h = 1; print; next } !d { $3 = -5; d = 1 } { print }' st1.tsv > st-neg.tsv
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { h = 1; print; next } !d { $2 = 3; d = 1 } { print }' st1.tsv > st-three.tsv
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { h = 1; for (i = 1; i <= NF; i++) if ($i == "trial") c = i; print; next } !d { $c = 0.5; d = 1 } { print }' st1.tsv > st-half.tsv
+# absurd frame numbers and TRC metadata for bptotrc
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ || /^frame/ { print; next } { $1 = $1 == 2 ? 1e300 : $1; print }' m.tsv > m-bigframe.tsv
+sed 's/^# landmarks:/# trc.first-frame: one\n# landmarks:/' m.tsv > m-badfirst.tsv
+# a TRC file of 333334 markers (a million columns), one frame
+awk -v n=333334 'BEGIN { printf "PathFileType\t4\t(X/Y/Z)\tw.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t1\t%d\tmm\t100\t1\t1\nFrame#\tTime", n
+	for (i = 0; i < n; i++) printf "\tM%d\t\t", i; printf "\n"
+	for (i = 0; i < n; i++) printf "\tX%d\tY%d\tZ%d", i + 1, i + 1, i + 1; printf "\n\n1\t0"
+	for (i = 0; i < 3 * n; i++) printf "\t%d", i % 1000; printf "\n" }' > wide.trc
+# a C3D file whose two points share a label
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" dup.c3d FH,FH 2
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" dup3.c3d FH,FH,FH_2,FH 2
+# two kinematics tables, the second losing a row
+{ cat k.tsv; sed 's/^# end 1$/# end 2/' k.tsv; } > k2bad.tsv
+# four markers on a square (two equal principal moments): a static that is
+# one, a static that is not, and a trial whose frame 0 is one
+printf '# bonepose markers 1\n# landmarks: FH\nframe\ttime\tA.x\tA.y\tA.z\tB.x\tB.y\tB.z\tC.x\tC.y\tC.z\tD.x\tD.y\tD.z\tFH.x\tFH.y\tFH.z\n0\t0\t50\t0\t0\t0\t50\t0\t-50\t0\t0\t0\t-50\t0\t0\t400\t0\n# end 1\n' > sq-s.tsv
+printf '# bonepose markers 1\n# landmarks: FH\nframe\ttime\tA.x\tA.y\tA.z\tB.x\tB.y\tB.z\tC.x\tC.y\tC.z\tD.x\tD.y\tD.z\tFH.x\tFH.y\tFH.z\n0\t0\t60\t0\t0\t0\t50\t0\t-50\t0\t0\t0\t-40\t0\t0\t400\t0\n# end 1\n' > sq-s2.tsv
+printf '# bonepose markers 1\n# landmarks: FH\nframe\ttime\tA.x\tA.y\tA.z\tB.x\tB.y\tB.z\tC.x\tC.y\tC.z\tD.x\tD.y\tD.z\n0\t0\t50\t0\t0\t0\t50\t0\t-50\t0\t0\t0\t-50\t0\n1\t0.01\t60\t0\t0\t0\t50\t0\t-50\t0\t0\t0\t-40\t0\n# end 2\n' > sq.tsv
