@@ -6,7 +6,7 @@
 C=$BP_SRC/tests/fuzz/corpus
 
 # A 1.5 KB C3D file claiming 65488 points and no frames: opening it was
-# quadratic in the points (tens of seconds), and c3dtobp then wrote a
+# quadratic in the points (more than 15 s under ASan), and c3dtobp wrote a
 # stream of 196466 columns that no program reads back.
 cp "$C/c3d/bug-labels-quadratic.c3d" q.c3d
 expect_err 1 "c3dtobp: q.c3d: 65488 points make 196466 columns, more than a stream holds (65536)" \
