@@ -3,12 +3,12 @@
 # once hung or misbehaved, run through the programs: each must end with the
 # documented result.  (The harnesses rerun the whole corpus themselves.)
 . "$(dirname "$0")/lib.sh"
-C=$BP_SRC/tests/fuzz/corpus
+D=$BP_SRC/tests/cli/data
 
 # A 1.5 KB C3D file claiming 65488 points and no frames: opening it was
 # quadratic in the points (more than 15 s under ASan), and c3dtobp wrote a
 # stream of 196466 columns that no program reads back.
-cp "$C/c3d/bug-labels-quadratic.c3d" q.c3d
+cp "$D/c3d-65488-points.c3d" q.c3d
 expect_err 1 "c3dtobp: q.c3d: 65488 points make 196466 columns, more than a stream holds (65536)" \
 	c3dtobp q.c3d
 c3dtobp -p 'P6548*' q.c3d > q.tsv

@@ -315,7 +315,7 @@ END_TEST
 /* Repeated labels get "_2", "_3", ... in file order, for 25000 points
  * (all names repeated 25 times).  The search for repeats was quadratic:
  * fuzz_c3d found a 1.5 KB file claiming 65488 points that took more than
- * 15 s to open (tests/fuzz/corpus/c3d/bug-labels-quadratic.c3d). */
+ * 15 s to open (tests/cli/data/c3d-65488-points.c3d). */
 START_TEST(test_labels_unique)
 {
 	const char *path = write_c3d(BP_C3D_INTEL, 0, 25000, 1, 0, "mm", 1);
