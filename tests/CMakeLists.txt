@@ -23,3 +23,6 @@ foreach(script ${BP_CLI_TESTS})
     SKIP_RETURN_CODE 77
     TIMEOUT 600)
 endforeach()
+
+# Micro-benchmarks (tools/bench runs them; not ctest tests).
+add_subdirectory(bench)

@@ -1,20 +1,24 @@
 /*
  * num.c - number parsing and printing for every stream (see num.h).
  *
- * Parsing: a Clinger fast path.  When the decimal significand has at most
- * 19 digits, fits in 2^53 and the decimal exponent is within +-22, the
- * value is one exactly rounded multiplication or division of two exactly
- * representable doubles, hence the same double strtod() returns.  Every
- * other spelling goes to strtod_l() with a C locale object.
+ * Parsing: a Clinger fast path (bp_num_scan_fast() in num_fast.h).  When
+ * the decimal significand has at most 19 digits, fits in 2^53 and the
+ * decimal exponent is within +-22, the value is one exactly rounded
+ * multiplication or division of two exactly representable doubles, hence
+ * the same double strtod() returns.  Every other spelling is validated
+ * here and goes to strtod_l() with a C locale object.
  *
- * Printing: fixed point.  The integer part is taken exactly (trunc), the
- * fraction (exact too: v - trunc(v) has no rounding error) is scaled by
- * 1e9 and rounded to an integer, so the printed text is within 0.5e-9 (plus
- * one ulp of the fraction) of v.  This is several times faster than
- * printf("%.9f") and gives the same digits except at exact ties.
+ * Printing: fixed point (bp_num_format_fast()).  The integer part is taken
+ * exactly (truncation), the fraction (exact too: v - trunc(v) has no
+ * rounding error) is scaled by 1e9 and rounded half up to an integer, so
+ * the printed text is within 0.5e-9 (plus one ulp of the fraction) of v.
+ * This is several times faster than printf("%.9f") and gives the same
+ * digits except at exact ties.  |v| >= 9.2e18 is printed "%.17g" in the C
+ * locale.
  */
 #define _GNU_SOURCE
 #include "bonepose/bonepose.h"
+#include "num_fast.h"
 
 #include <errno.h>
 #include <locale.h>
@@ -24,9 +28,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const double pow10_exact[23] = {
+const double bp_num_pow10_exact_[23] = {
 	1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
 	1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+const uint64_t bp_num_pow10u_[20] = {
+	1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
+	10000000ULL, 100000000ULL, 1000000000ULL, 10000000000ULL,
+	100000000000ULL, 1000000000000ULL, 10000000000000ULL,
+	100000000000000ULL, 1000000000000000ULL, 10000000000000000ULL,
+	100000000000000000ULL, 1000000000000000000ULL,
+	10000000000000000000ULL};
 
 static int ieq(const char *s, size_t len, const char *word)
 {
@@ -54,60 +66,48 @@ static locale_t c_locale(void)
 /* The exact fallback: strtod_l on a NUL-terminated copy. */
 static int parse_slow(const char *s, size_t len, double *out)
 {
-	char buf[512];
+	char small[512], *buf = small;
 	char *end;
 	double v;
-	if (len >= sizeof buf)
-		return BP_EPARSE;
+	int st = BP_OK;
+	if (len >= sizeof small) {
+		buf = malloc(len + 1);
+		if (!buf)
+			return BP_ENOMEM;
+	}
 	memcpy(buf, s, len);
 	buf[len] = '\0';
 	errno = 0;
 	v = strtod_l(buf, &end, c_locale());
 	if (end != buf + len)
-		return BP_EPARSE;
-	if (isinf(v))
-		return BP_ERANGE;
-	*out = v;
-	return BP_OK;
+		st = BP_EPARSE;
+	else if (isinf(v))
+		st = BP_ERANGE;
+	else
+		*out = v;
+	if (buf != small)
+		free(buf);
+	return st;
 }
 
-int bp_num_parse(const char *s, size_t len, double *out)
+/* The validating general path: the grammar of a decimal number
+ * ([+-]digits[.digits][(e|E)[+-]digits], at least one digit), NaN
+ * spellings, infinities (BP_ERANGE), and strtod_l() for the value. */
+static int parse_general(const char *s, size_t len, double *out)
 {
 	const char *p = s, *e = s + len;
-	int neg = 0, nsig = 0, any = 0;
-	uint64_t m = 0;
-	int exp10 = 0;
+	int any = 0;
 
-	if (len == 0) {
-		*out = NAN;
-		return BP_OK;
-	}
-	if (*p == '-' || *p == '+') {
-		neg = (*p == '-');
+	if (p < e && (*p == '-' || *p == '+'))
 		p++;
-	}
-	/* Integer digits, then fraction digits; leading zeros are not
-	 * significant, and only the first 19 significant digits are kept
-	 * (more than that always takes the exact slow path). */
-	while (p < e && *p >= '0' && *p <= '9') {
+	while (p < e && BP_ISDIGIT_(*p)) {
 		any = 1;
-		if (nsig || *p != '0') {
-			if (nsig < 19)
-				m = m * 10 + (uint64_t)(*p - '0');
-			nsig++;
-		}
 		p++;
 	}
 	if (p < e && *p == '.') {
 		p++;
-		while (p < e && *p >= '0' && *p <= '9') {
+		while (p < e && BP_ISDIGIT_(*p)) {
 			any = 1;
-			if (nsig || *p != '0') {
-				if (nsig < 19)
-					m = m * 10 + (uint64_t)(*p - '0');
-				nsig++;
-			}
-			exp10--;
 			p++;
 		}
 	}
@@ -129,107 +129,49 @@ int bp_num_parse(const char *s, size_t len, double *out)
 	}
 	if (p < e && (*p == 'e' || *p == 'E')) {
 		const char *q = p + 1;
-		int eneg = 0, ev = 0, edig = 0;
-		if (q < e && (*q == '-' || *q == '+')) {
-			eneg = (*q == '-');
+		if (q < e && (*q == '-' || *q == '+'))
 			q++;
-		}
-		while (q < e && *q >= '0' && *q <= '9') {
-			if (ev < 100000)
-				ev = ev * 10 + (*q - '0');
-			edig++;
-			q++;
-		}
-		if (!edig)
+		if (!(q < e && BP_ISDIGIT_(*q)))
 			return BP_EPARSE;
-		exp10 += eneg ? -ev : ev;
+		while (q < e && BP_ISDIGIT_(*q))
+			q++;
 		p = q;
 	}
 	if (p != e)
 		return BP_EPARSE;
-	if (nsig > 19 || m > ((uint64_t)1 << 53) || exp10 < -22 || exp10 > 22)
-		return parse_slow(s, len, out);
-	{
-		double v = (double)m;
-		if (exp10 < 0)
-			v /= pow10_exact[-exp10];
-		else
-			v *= pow10_exact[exp10];
-		*out = neg ? -v : v;
-	}
-	return BP_OK;
+	return parse_slow(s, len, out);
 }
 
-static const char digits2[201] =
+int bp_num_parse(const char *s, size_t len, double *out)
+{
+	const char *e = s + len;
+	if (len == 0) {
+		*out = NAN;
+		return BP_OK;
+	}
+	if (bp_num_scan_fast(s, e, out) == e)
+		return BP_OK;
+	return parse_general(s, len, out);
+}
+
+const char bp_num_digits2_[201] =
 	"00010203040506070809101112131415161718192021222324252627282930313233"
 	"34353637383940414243444546474849505152535455565758596061626364656667"
 	"6869707172737475767778798081828384858687888990919293949596979899";
 
-/* Write the decimal digits of u (u > 0 or u == 0) ending at end; returns
- * the start. */
-static char *utoa_rev(char *end, uint64_t u)
+/* |v| >= 9.2e18: "%.17g" (exact round trip), printed in the C locale
+ * whatever the process's locale is. */
+size_t bp_num_format_big_(char *buf, double v)
 {
-	while (u >= 100) {
-		unsigned d = (unsigned)(u % 100) * 2;
-		u /= 100;
-		*--end = digits2[d + 1];
-		*--end = digits2[d];
-	}
-	if (u >= 10) {
-		unsigned d = (unsigned)u * 2;
-		*--end = digits2[d + 1];
-		*--end = digits2[d];
-	} else {
-		*--end = (char)('0' + u);
-	}
-	return end;
+	locale_t old = uselocale(c_locale());
+	int k = snprintf(buf, BP_NUM_BUFSIZE, "%.17g", v);
+	uselocale(old);
+	return k > 0 ? (size_t)k : 0;
 }
 
 size_t bp_num_format(char *buf, double v)
 {
-	char tmp[BP_NUM_BUFSIZE];
-	char *end = tmp + sizeof tmp, *start;
-	double a, ip, fp;
-	uint64_t iu, fu;
-	int neg;
-	size_t n;
-
-	if (!isfinite(v)) {
-		memcpy(buf, "NaN", 3);
-		return 3;
-	}
-	neg = signbit(v) != 0;
-	a = neg ? -v : v;
-	if (a >= 9.2e18) {
-		int k = snprintf(buf, BP_NUM_BUFSIZE, "%.17g", v);
-		return (size_t)k;
-	}
-	ip = trunc(a);
-	fp = a - ip;                 /* exact */
-	iu = (uint64_t)ip;
-	fu = (uint64_t)llround(fp * 1e9);
-	if (fu >= 1000000000u) {     /* the fraction rounded up to 1 */
-		fu -= 1000000000u;
-		iu++;
-	}
-	if (fu) {
-		int i, nd = 9;
-		while (fu % 10 == 0) {
-			fu /= 10;
-			nd--;
-		}
-		for (i = 0; i < nd; i++) {
-			*--end = (char)('0' + fu % 10);
-			fu /= 10;
-		}
-		*--end = '.';
-	}
-	start = utoa_rev(end, iu);
-	if (neg && (iu || end != tmp + sizeof tmp))
-		*--start = '-';
-	n = (size_t)(tmp + sizeof tmp - start);
-	memcpy(buf, start, n);
-	return n;
+	return bp_num_format_fast(buf, v);
 }
 
 size_t bp_num_format_z(char *buf, double v)

@@ -8,6 +8,7 @@
  * its own buffer and hands it to write(2) in large blocks.
  */
 #include "bonepose/bonepose.h"
+#include "num_fast.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -634,10 +635,11 @@ int bp_reader_row(struct bp_reader *r)
 	p = s;
 	e = s + n;
 	for (k = 0;; k++) {
-		char *t = memchr(p, '\t', (size_t)(e - p));
-		size_t fl = t ? (size_t)(t - p) : (size_t)(e - p);
+		char *t;
+		size_t fl;
 		if (k >= r->ncols) {
 			size_t nf = k + 1;
+			t = memchr(p, '\t', (size_t)(e - p));
 			while (t) {
 				t = memchr(t + 1, '\t', (size_t)(e - t - 1));
 				nf++;
@@ -646,6 +648,21 @@ int bp_reader_row(struct bp_reader *r)
 			            "row has %zu fields, the header has %zu", nf,
 			            r->ncols);
 		}
+		/* Fast path: scan the number and the field in one pass; the
+		 * field must end right where the number does. */
+		if (!r->is_text[k]) {
+			const char *q = bp_num_scan_fast(p, e, &r->vals[k]);
+			if (q && (q == e || *q == '\t')) {
+				r->fstart[k] = p;
+				r->flen[k] = (size_t)(q - p);
+				if (q == e)
+					break;
+				p = (char *)q + 1;
+				continue;
+			}
+		}
+		t = memchr(p, '\t', (size_t)(e - p));
+		fl = t ? (size_t)(t - p) : (size_t)(e - p);
 		r->fstart[k] = p;
 		r->flen[k] = fl;
 		if (r->is_text[k]) {
@@ -854,7 +871,7 @@ void bp_writer_num(struct bp_writer *w, double v)
 		wflush(w);
 	if (w->nfields++)
 		w->buf[w->len++] = '\t';
-	w->len += bp_num_format(w->buf + w->len, v);
+	w->len += bp_num_format_fast(w->buf + w->len, v);
 }
 
 void bp_writer_text(struct bp_writer *w, const char *s)
@@ -882,6 +899,23 @@ int bp_writer_endrow(struct bp_writer *w)
 int bp_writer_row(struct bp_writer *w, const double *v, size_t n)
 {
 	size_t i;
+	if (w->nfields == 0 && n == w->ncols && n &&
+	    n < (WBUF - 1) / (BP_NUM_BUFSIZE + 1)) {
+		/* The whole row into the buffer at once (room checked once). */
+		char *b, *b0;
+		if (WBUF - w->len < n * (BP_NUM_BUFSIZE + 1) + 1)
+			wflush(w);
+		b0 = b = w->buf + w->len;
+		b += bp_num_format_fast(b, v[0]);
+		for (i = 1; i < n; i++) {
+			*b++ = '\t';
+			b += bp_num_format_fast(b, v[i]);
+		}
+		*b++ = '\n';
+		w->len += (size_t)(b - b0);
+		w->nrows++;
+		return w->status;
+	}
 	for (i = 0; i < n; i++)
 		bp_writer_num(w, v[i]);
 	return bp_writer_endrow(w);

@@ -1,0 +1,211 @@
+/*
+ * num_fast.h - the inline fast paths of num.c, shared with stream.c's row
+ * reader and writer (private to libbonepose; the public API is num.h).
+ *
+ * bp_num_scan_fast() parses a plain decimal number ([+-]digits[.digits]
+ * [e[+-]digits], at most 19 significant digits, significand <= 2^53,
+ * decimal exponent within +-22) starting at p and stops at the first byte
+ * that cannot continue it.  In that range the value is one correctly
+ * rounded multiplication or division of two exactly representable doubles
+ * (Clinger 1990), hence bit-identical to strtod().  Anything else returns
+ * NULL and the caller takes the exact, validating path (bp_num_parse()).
+ *
+ * bp_num_format_fast() is the fixed-point printer described in num.h.
+ */
+#ifndef BONEPOSE_NUM_FAST_H
+#define BONEPOSE_NUM_FAST_H
+
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "bonepose/num.h"
+
+extern const double bp_num_pow10_exact_[23];
+extern const char bp_num_digits2_[201];
+extern const uint64_t bp_num_pow10u_[20];
+size_t bp_num_format_big_(char *buf, double v);
+
+#define BP_ISDIGIT_(c) ((unsigned)((unsigned char)(c) - '0') < 10u)
+
+#if defined(__GNUC__)
+#define BP_INLINE_ static inline __attribute__((always_inline))
+#else
+#define BP_INLINE_ static inline
+#endif
+
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#define BP_SWAR_ 1
+/* Eight ASCII digits at once (little-endian load): the bytes are all
+ * '0'..'9' when every high nibble is 3 and adding 6 carries into none. */
+BP_INLINE_ int bp_num_is8_(uint64_t x)
+{
+	return ((x & 0xF0F0F0F0F0F0F0F0ULL) |
+	        (((x + 0x0606060606060606ULL) & 0xF0F0F0F0F0F0F0F0ULL) >> 4)) ==
+	       0x3333333333333333ULL;
+}
+/* Their value: pairs, then quads, then the eight, by multiply-and-shift
+ * (the first byte is the most significant digit). */
+BP_INLINE_ uint64_t bp_num_val8_(uint64_t x)
+{
+	x -= 0x3030303030303030ULL;
+	x = (x * 10) + (x >> 8);                   /* pairs in bytes 0,2,4,6 */
+	x = (((x & 0x000000FF000000FFULL) * (100 + (1000000ULL << 32))) +
+	     (((x >> 16) & 0x000000FF000000FFULL) * (1 + (10000ULL << 32)))) >>
+	    32;
+	return x;
+}
+#else
+#define BP_SWAR_ 0
+#endif
+
+/* Append the digits at *pp to m (8 at a time where possible). */
+BP_INLINE_ const char *bp_num_digits_(const char *p, const char *e,
+                                      uint64_t *mp)
+{
+	uint64_t m = *mp;
+#if BP_SWAR_
+	while (e - p >= 8) {
+		uint64_t x;
+		memcpy(&x, p, 8);
+		if (!bp_num_is8_(x))
+			break;
+		m = m * 100000000u + bp_num_val8_(x);
+		p += 8;
+	}
+#endif
+	while (p < e && BP_ISDIGIT_(*p)) {
+		m = m * 10 + (uint64_t)(*p - '0');
+		p++;
+	}
+	*mp = m;
+	return p;
+}
+
+BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
+                                           double *out)
+{
+	const char *start, *d0, *f0;
+	uint64_t m = 0;
+	long nd, exp10 = 0;
+	int neg = 0;
+	double v;
+
+	if (p < e && (*p == '-' || *p == '+')) {
+		neg = (*p == '-');
+		p++;
+	}
+	start = p;
+	while (p < e && *p == '0')
+		p++;
+	d0 = p;
+	p = bp_num_digits_(p, e, &m);
+	nd = (long)(p - d0);
+	if (p < e && *p == '.') {
+		const char *f1;
+		f0 = ++p;
+		if (nd == 0)            /* 0.000ddd: leading zeros again */
+			while (p < e && *p == '0')
+				p++;
+		f1 = p;
+		p = bp_num_digits_(p, e, &m);
+		nd += (long)(p - f1);
+		exp10 = -(long)(p - f0);
+		if (p == f0 && f0 - 1 == start)
+			return NULL;        /* "." or "-." : no digit at all */
+	} else if (p == start) {
+		return NULL;            /* no digit */
+	}
+	if (nd > 19)
+		return NULL;
+	if (p < e && (*p == 'e' || *p == 'E')) {
+		const char *q = p + 1;
+		long ev = 0;
+		int eneg = 0;
+		if (q < e && (*q == '-' || *q == '+')) {
+			eneg = (*q == '-');
+			q++;
+		}
+		if (!(q < e && BP_ISDIGIT_(*q)))
+			return NULL;
+		while (q < e && BP_ISDIGIT_(*q)) {
+			if (ev < 100000)
+				ev = ev * 10 + (*q - '0');
+			q++;
+		}
+		exp10 += eneg ? -ev : ev;
+		p = q;
+	}
+	if (m > ((uint64_t)1 << 53) || exp10 < -22 || exp10 > 22)
+		return NULL;
+	v = (double)m;
+	if (exp10 < 0)
+		v /= bp_num_pow10_exact_[-exp10];
+	else
+		v *= bp_num_pow10_exact_[exp10];
+	*out = neg ? -v : v;
+	return p;
+}
+
+BP_INLINE_ size_t bp_num_format_fast(char *buf, double v)
+{
+	char *p = buf, *q;
+	double a, x;
+	uint64_t iu, fu;
+	int n;
+
+	if (!isfinite(v)) {
+		memcpy(buf, "NaN", 3);
+		return 3;
+	}
+	a = fabs(v);
+	if (a >= 9.2e18)
+		return bp_num_format_big_(buf, v);
+	iu = (uint64_t)(int64_t)a;           /* trunc: exact, a < 2^63 */
+	x = (a - (double)iu) * 1e9;          /* the fraction is exact */
+	fu = (uint64_t)(int64_t)x;
+	if (x - (double)fu >= 0.5)           /* exact difference: llround */
+		fu++;
+	if (fu >= 1000000000u) {             /* the fraction rounded up to 1 */
+		fu -= 1000000000u;
+		iu++;
+	}
+	if (v < 0 && (iu | fu))
+		*p++ = '-';
+	n = 1;
+	while (n < 20 && iu >= bp_num_pow10u_[n])
+		n++;
+	q = p + n;
+	while (iu >= 100) {
+		unsigned d = (unsigned)(iu % 100) * 2;
+		iu /= 100;
+		*--q = bp_num_digits2_[d + 1];
+		*--q = bp_num_digits2_[d];
+	}
+	if (iu >= 10) {
+		unsigned d = (unsigned)iu * 2;
+		*--q = bp_num_digits2_[d + 1];
+		*--q = bp_num_digits2_[d];
+	} else {
+		*--q = (char)('0' + iu);
+	}
+	p += n;
+	if (fu) {
+		/* digits 1-5 and 6-9 of the fraction, independently */
+		unsigned hi = (unsigned)(fu / 10000u);   /* < 100000 */
+		unsigned lo = (unsigned)(fu % 10000u);
+		unsigned h2 = hi / 100u, l2 = lo / 100u;
+		p[0] = '.';
+		p[1] = (char)('0' + h2 / 100u);
+		memcpy(p + 2, bp_num_digits2_ + 2 * (h2 % 100u), 2);
+		memcpy(p + 4, bp_num_digits2_ + 2 * (hi % 100u), 2);
+		memcpy(p + 6, bp_num_digits2_ + 2 * l2, 2);
+		memcpy(p + 8, bp_num_digits2_ + 2 * (lo % 100u), 2);
+		p += 10;
+		while (p[-1] == '0')
+			p--;
+	}
+	return (size_t)(p - buf);
+}
+
+#endif
