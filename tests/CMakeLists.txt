@@ -26,3 +26,10 @@ endforeach()
 
 # Micro-benchmarks (tools/bench runs them; not ctest tests).
 add_subdirectory(bench)
+
+# The long exactness run of the number parser and printer: 10^7 numbers
+# each (about 10-20 s; the default unit.check_num runs 10^5).
+if(TARGET check_num)
+  add_test(NAME unit.check_num.long COMMAND check_num 10000000)
+  set_tests_properties(unit.check_num.long PROPERTIES TIMEOUT 1500)
+endif()

@@ -10,10 +10,11 @@
  *
  * Printing: fixed point (bp_num_format_fast()).  The integer part is taken
  * exactly (truncation), the fraction (exact too: v - trunc(v) has no
- * rounding error) is scaled by 1e9 and rounded half up to an integer, so
- * the printed text is within 0.5e-9 (plus one ulp of the fraction) of v.
- * This is several times faster than printf("%.9f") and gives the same
- * digits except at exact ties.  |v| >= 9.2e18 is printed "%.17g" in the C
+ * rounding error) is scaled by 1e9 and rounded to an integer, so the
+ * printed text is within 0.5e-9 of v.  When the scaled fraction lands on
+ * exactly .5, fma() gives the exact residual of the product, and an exact
+ * tie goes to even: the digits are those of printf("%.9f") (trailing zeros
+ * removed), at a tenth of its cost.  |v| >= 9.2e18 is printed "%.17g" in the C
  * locale.
  */
 #define _GNU_SOURCE

@@ -164,8 +164,20 @@ BP_INLINE_ size_t bp_num_format_fast(char *buf, double v)
 	iu = (uint64_t)(int64_t)a;           /* trunc: exact, a < 2^63 */
 	x = (a - (double)iu) * 1e9;          /* the fraction is exact */
 	fu = (uint64_t)(int64_t)x;
-	if (x - (double)fu >= 0.5)           /* exact difference: llround */
-		fu++;
+	{
+		double rem = x - (double)fu; /* exact: x < 2^30 */
+		if (rem > 0.5) {
+			fu++;
+		} else if (rem == 0.5) {
+			/* x may be a rounded product: the exact residual
+			 * decides, and an exact tie goes to even (as printf's
+			 * "%.9f" does), so that the digits are exactly those
+			 * of "%.9f". */
+			double res = fma(a - (double)iu, 1e9, -x);
+			if (res > 0 || (res == 0 && (fu & 1)))
+				fu++;
+		}
+	}
 	if (fu >= 1000000000u) {             /* the fraction rounded up to 1 */
 		fu -= 1000000000u;
 		iu++;
