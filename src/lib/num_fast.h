@@ -34,7 +34,8 @@ size_t bp_num_format_big_(char *buf, double v);
 #define BP_INLINE_ static inline
 #endif
 
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
+	__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
 #define BP_SWAR_ 1
 /* Eight ASCII digits at once (little-endian load): the bytes are all
  * '0'..'9' when every high nibble is 3 and adding 6 carries into none. */
@@ -54,6 +55,32 @@ BP_INLINE_ uint64_t bp_num_val8_(uint64_t x)
 	     (((x >> 16) & 0x000000FF000000FFULL) * (1 + (10000ULL << 32)))) >>
 	    32;
 	return x;
+}
+/* A mask with the high bit of every byte of x that is not '0'..'9'
+ * (no carries between bytes). */
+BP_INLINE_ uint64_t bp_num_nondigit_(uint64_t x)
+{
+	const uint64_t hi = 0x8080808080808080ULL;
+	uint64_t y = x & 0x7F7F7F7F7F7F7F7FULL;
+	uint64_t ge30 = (y + 0x5050505050505050ULL) & hi;
+	uint64_t ge3a = (y + 0x4646464646464646ULL) & hi;
+	return (x & hi) | (ge30 ^ hi) | ge3a;
+}
+/* The number of leading digit bytes of x (0..8). */
+BP_INLINE_ int bp_num_ndig_(uint64_t x)
+{
+	uint64_t m = bp_num_nondigit_(x);
+	return m ? __builtin_ctzll(m) >> 3 : 8;
+}
+/* The value of the first k (1..8) digit bytes of x. */
+BP_INLINE_ uint64_t bp_num_valk_(uint64_t x, int k)
+{
+	int sh = 8 * (8 - k);
+	uint64_t d = (x << sh) - (0x3030303030303030ULL << sh);
+	d = (d * 10) + (d >> 8);
+	return (((d & 0x000000FF000000FFULL) * (100 + (1000000ULL << 32))) +
+	        (((d >> 16) & 0x000000FF000000FFULL) * (1 + (10000ULL << 32)))) >>
+	       32;
 }
 #else
 #define BP_SWAR_ 0
@@ -82,8 +109,8 @@ BP_INLINE_ const char *bp_num_digits_(const char *p, const char *e,
 	return p;
 }
 
-BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
-                                           double *out)
+BP_INLINE_ const char *bp_num_scan_scalar_(const char *p, const char *e,
+                                              double *out)
 {
 	const char *start, *d0, *f0;
 	uint64_t m = 0;
@@ -145,6 +172,62 @@ BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
 		v *= bp_num_pow10_exact_[exp10];
 	*out = neg ? -v : v;
 	return p;
+}
+
+/*
+ * The common case without a loop or a data-dependent branch per digit:
+ * integer part and fraction of at most 8 digits each (9 + more digits of
+ * fraction continue byte by byte), no exponent, at most 19 digits in all
+ * (leading zeros counted, which only sends more cases to the scalar scan).
+ * Needs 8 readable bytes at the integer part and at the fraction; what the
+ * number does not cover is looked at only through the non-digit mask.
+ */
+BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
+                                           double *out)
+{
+#if BP_SWAR_
+	const char *s0 = p;
+	uint64_t x, m;
+	int k, j = 0, neg = 0;
+	double v;
+	if (p < e && *p == '-') {
+		neg = 1;
+		p++;
+	}
+	if (e - p < 8)
+		return bp_num_scan_scalar_(s0, e, out);
+	memcpy(&x, p, 8);
+	k = bp_num_ndig_(x);
+	if (k == 0 || k == 8)
+		return bp_num_scan_scalar_(s0, e, out);
+	m = bp_num_valk_(x, k);
+	p += k;
+	if (*p == '.') {
+		p++;
+		if (e - p < 8)
+			return bp_num_scan_scalar_(s0, e, out);
+		memcpy(&x, p, 8);
+		j = bp_num_ndig_(x);
+		if (j) {
+			m = m * bp_num_pow10u_[j] + bp_num_valk_(x, j);
+			p += j;
+			if (j == 8)
+				while (p < e && BP_ISDIGIT_(*p)) {
+					m = m * 10 + (uint64_t)(*p - '0');
+					p++;
+					j++;
+				}
+		}
+	}
+	if ((p < e && (*p == 'e' || *p == 'E')) || k + j > 19 ||
+	    m > ((uint64_t)1 << 53) || j > 22)
+		return bp_num_scan_scalar_(s0, e, out);
+	v = (double)m / bp_num_pow10_exact_[j];
+	*out = neg ? -v : v;
+	return p;
+#else
+	return bp_num_scan_scalar_(p, e, out);
+#endif
 }
 
 BP_INLINE_ size_t bp_num_format_fast(char *buf, double v)

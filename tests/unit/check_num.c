@@ -10,6 +10,7 @@
  * setlocale), compared bit for bit.
  */
 #include "bonepose/bonepose.h"
+#include "num_fast.h"
 
 #include <check.h>
 #include <float.h>
@@ -154,8 +155,8 @@ static size_t make_number(char *s, size_t cap, long i)
 
 START_TEST(test_parse_vs_strtod)
 {
-	char s[256];
-	long i, diffs = 0, range = 0;
+	char s[256], row[300];
+	long i, diffs = 0, range = 0, fast = 0;
 	rs = 0x9E3779B97F4A7C15ULL;
 	for (i = 0; i < g_n; i++) {
 		size_t len = make_number(s, sizeof s, i);
@@ -180,9 +181,32 @@ START_TEST(test_parse_vs_strtod)
 				        s, ref, got, st);
 			diffs++;
 		}
+		/* The reader's in-row scan (the 8-byte paths): the number
+		 * followed by more fields, as in a row. */
+		{
+			static const char *const tail[] = {"\t12345678\t9", "\t-0.5\tx",
+			                                   "\tNaN\t\t\t\t\t"};
+			const char *t = tail[i % 3], *q;
+			size_t tl = strlen(t);
+			double g2 = 12345.0;
+			memcpy(row, s, len);
+			memcpy(row + len, t, tl);
+			q = bp_num_scan_fast(row, row + len + tl, &g2);
+			if (q) {
+				fast++;
+				if (q != row + len || !same_bits(ref, g2)) {
+					if (diffs < 10)
+						fprintf(stderr, "'%s' in a row: %.17g, "
+						        "stopped at %d of %d\n", s, g2,
+						        (int)(q - row), (int)len);
+					diffs++;
+				}
+			}
+		}
 	}
-	fprintf(stderr, "parse: %ld numbers, %ld overflows, %ld differences\n",
-	        g_n, range, diffs);
+	fprintf(stderr, "parse: %ld numbers, %ld overflows, %ld differences "
+	        "(%ld also through the in-row fast scan)\n",
+	        g_n, range, diffs, fast);
 	ck_assert_int_eq(diffs, 0);
 }
 END_TEST
