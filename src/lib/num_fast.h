@@ -82,6 +82,16 @@ BP_INLINE_ uint64_t bp_num_valk_(uint64_t x, int k)
 	        (((d >> 16) & 0x000000FF000000FFULL) * (1 + (10000ULL << 32)))) >>
 	       32;
 }
+/* The eight decimal digits of a < 10^8 as bytes 0..9, the first digit
+ * in byte 0: halves, pairs, digits, by multiply-and-shift in lanes. */
+BP_INLINE_ uint64_t bp_num_dig8_(uint32_t a)
+{
+	uint64_t v = (uint64_t)(a / 10000u) | ((uint64_t)(a % 10000u) << 32);
+	uint64_t q = ((v * 5243u) >> 19) & 0x0000007F0000007FULL; /* /100 */
+	v = q | ((v - q * 100u) << 16);
+	q = ((v * 103u) >> 10) & 0x000F000F000F000FULL;            /* /10 */
+	return q | ((v - q * 10u) << 8);
+}
 #else
 #define BP_SWAR_ 0
 #endif
@@ -188,12 +198,12 @@ BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
 #if BP_SWAR_
 	const char *s0 = p;
 	uint64_t x, m;
-	int k, j = 0, neg = 0;
+	int k, j = 0, neg;
 	double v;
-	if (p < e && *p == '-') {
-		neg = 1;
-		p++;
-	}
+	if (e - p < 9)
+		return bp_num_scan_scalar_(s0, e, out);
+	neg = (*p == '-');           /* no branch: signs are coin tosses */
+	p += neg;
 	if (e - p < 8)
 		return bp_num_scan_scalar_(s0, e, out);
 	memcpy(&x, p, 8);
@@ -223,7 +233,7 @@ BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
 	    m > ((uint64_t)1 << 53) || j > 22)
 		return bp_num_scan_scalar_(s0, e, out);
 	v = (double)m / bp_num_pow10_exact_[j];
-	*out = neg ? -v : v;
+	*out = neg ? -v : v;         /* a select, not a branch */
 	return p;
 #else
 	return bp_num_scan_scalar_(p, e, out);
@@ -249,9 +259,8 @@ BP_INLINE_ size_t bp_num_format_fast(char *buf, double v)
 	fu = (uint64_t)(int64_t)x;
 	{
 		double rem = x - (double)fu; /* exact: x < 2^30 */
-		if (rem > 0.5) {
-			fu++;
-		} else if (rem == 0.5) {
+		fu += (uint64_t)(rem > 0.5);   /* no branch: it is a coin toss */
+		if (rem == 0.5) {
 			/* x may be a rounded product: the exact residual
 			 * decides, and an exact tie goes to even (as printf's
 			 * "%.9f" does), so that the digits are exactly those
@@ -265,8 +274,33 @@ BP_INLINE_ size_t bp_num_format_fast(char *buf, double v)
 		fu -= 1000000000u;
 		iu++;
 	}
-	if (v < 0 && (iu | fu))
-		*p++ = '-';
+	/* The sign, without a branch: written always, kept if negative and
+	 * not rounded to zero (no "-0"). */
+	*p = '-';
+	p += (int)(v < 0) & (int)((iu | fu) != 0);
+#if BP_SWAR_
+	if (iu < 100000000u) {
+		/* Branch-free: 8 digit bytes stored at once, the leading zeros
+		 * shifted out (the bytes past the number are overwritten or
+		 * lie beyond the returned length). */
+		uint64_t w = bp_num_dig8_((uint32_t)iu);
+		int nz = w ? __builtin_ctzll(w) >> 3 : 7;
+		w >>= 8 * nz;
+		w += 0x3030303030303030ULL;
+		memcpy(p, &w, 8);
+		p += 8 - nz;
+		if (fu) {
+			unsigned d9 = (unsigned)(fu % 10u);
+			uint64_t f = bp_num_dig8_((uint32_t)(fu / 10u));
+			uint64_t fz = f + 0x3030303030303030ULL;
+			p[0] = '.';
+			memcpy(p + 1, &fz, 8);
+			p[9] = (char)('0' + d9);
+			p += d9 ? 10 : 9 - (__builtin_clzll(f) >> 3);
+		}
+		return (size_t)(p - buf);
+	}
+#endif
 	n = 1;
 	while (n < 20 && iu >= bp_num_pow10u_[n])
 		n++;
