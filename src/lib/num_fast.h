@@ -24,6 +24,7 @@
 extern const double bp_num_pow10_exact_[23];
 extern const char bp_num_digits2_[201];
 extern const uint64_t bp_num_pow10u_[20];
+extern const double bp_num_sign_[2];
 size_t bp_num_format_big_(char *buf, double v);
 
 #define BP_ISDIGIT_(c) ((unsigned)((unsigned char)(c) - '0') < 10u)
@@ -233,7 +234,9 @@ BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
 	    m > ((uint64_t)1 << 53) || j > 22)
 		return bp_num_scan_scalar_(s0, e, out);
 	v = (double)m / bp_num_pow10_exact_[j];
-	*out = neg ? -v : v;         /* a select, not a branch */
+	/* times +-1 (exact, and -0 for "-0"): a compiler turns ?: into a
+	 * branch here, mispredicted when signs are coin tosses */
+	*out = v * bp_num_sign_[neg];
 	return p;
 #else
 	return bp_num_scan_scalar_(p, e, out);
