@@ -59,7 +59,9 @@ struct bp_reader {
 };
 
 static const char *const known_kinds[] = {"markers", "kinematics", "pose",
-                                          "stats", NULL};
+                                          "stats", "artifacts",
+                                          "artifacts-table", "subject",
+                                          "pattern", "fblparams", NULL};
 
 static int rerr(struct bp_reader *r, int status, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -345,7 +347,9 @@ static int parse_magic(struct bp_reader *r, const char *s, size_t n)
 	if (!known_kinds[i])
 		return rerr(r, BP_EPARSE,
 		            "unknown stream kind '%s' (known: markers, "
-		            "kinematics, pose, stats)", kind);
+		            "kinematics, pose, stats, artifacts, "
+		            "artifacts-table, subject, pattern, fblparams)",
+		            kind);
 	if (version != BP_STREAM_VERSION)
 		return rerr(r, BP_EPARSE,
 		            "unsupported version %lu of the '%s' stream (this "
