@@ -6,6 +6,7 @@
  * landmarks, calibrated in the static posture, with it.  See poseest(1).
  */
 #include "bonepose/bonepose.h"
+#include "bonepose/linalg.h"
 #include "bonepose/pose.h"
 
 #include <getopt.h>
@@ -44,6 +45,8 @@ static void usage(void)
 "  -r, --roles=A,B,C,D   geometric: the markers in the roles of ATH1, ATH2,\n"
 "                        LTH3, PTH1 [ATH1,ATH2,LTH3,PTH1]\n"
 "  -M, --pcta-min=N      pcta: the fewest cluster markers accepted [5]\n"
+"  -L, --linalg=NAME     the 3x3 SVD and eigensolver: native (Jacobi) or\n"
+"                        lapack (dgesvd, dsyev: the reference) [native]\n"
 "  -p, --pose=FILE       also write the technical frame's pose stream\n"
 "  -R, --residual        add diagnostic columns: poseest.rms, poseest.nused;\n"
 "                        PCT: poseest.eig1-3, poseest.close; PCTa:\n"
@@ -73,6 +76,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"segment", required_argument, NULL, 'g'},
 		{"help", no_argument, NULL, 'h'},
 		{"landmarks", required_argument, NULL, 'l'},
+		{"linalg", required_argument, NULL, 'L'},
 		{"method", required_argument, NULL, 'm'},
 		{"output", required_argument, NULL, 'o'},
 		{"pcta-min", required_argument, NULL, 'M'},
@@ -89,7 +93,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	c->method = M_SVD;
 	c->segment = "femur";
 	c->pcta_min = PCTA_MIN_MARKERS;
-	while ((ch = getopt_long(argc, argv, "c:g:hl:M:m:o:p:qRr:s:Vw:", longopts,
+	while ((ch = getopt_long(argc, argv, "c:g:hL:l:M:m:o:p:qRr:s:Vw:", longopts,
 	                         NULL)) != -1) {
 		switch (ch) {
 		case 'c':
@@ -103,6 +107,15 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			break;
 		case 'l':
 			c->landmarks = optarg;
+			break;
+		case 'L':
+			if (strcmp(optarg, "native") == 0)
+				bp_linalg_select(BP_LINALG_NATIVE);
+			else if (strcmp(optarg, "lapack") == 0)
+				bp_linalg_select(BP_LINALG_LAPACK);
+			else
+				bp_usage_error("--linalg: unknown '%s' (native or "
+				               "lapack)", optarg);
 			break;
 		case 'M':
 			c->pcta_min = bp_opt_long("--pcta-min", optarg, 3, 1000000);

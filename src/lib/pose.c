@@ -1,10 +1,12 @@
 /*
  * pose.c - bone pose estimators (pose.h): the paper's geometric frame, the
  * SVD least-squares rigid fit, and the point cluster technique with unit
- * (PCTu) and adjusted (PCTa) masses.  LAPACK (dgesvd, dsyev) does the
- * 3x3 decompositions, NLopt the PCTa mass adjustment.
+ * (PCTu) and adjusted (PCTa) masses.  The 3x3 decompositions are those of
+ * linalg.h (Jacobi, or LAPACK dgesvd and dsyev), NLopt does the PCTa mass
+ * adjustment.
  */
 #include "bonepose/bonepose.h"
+#include "bonepose/linalg.h"
 #include "bonepose/pose.h"
 
 #include <math.h>
@@ -12,45 +14,28 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* LAPACK, Fortran calling convention (gfortran: hidden string lengths). */
-extern void dgesvd_(const char *jobu, const char *jobvt, const int *m,
-                    const int *n, double *a, const int *lda, double *s,
-                    double *u, const int *ldu, double *vt, const int *ldvt,
-                    double *work, const int *lwork, int *info, size_t ljobu,
-                    size_t ljobvt);
-extern void dsyev_(const char *jobz, const char *uplo, const int *n, double *a,
-                   const int *lda, double *w, double *work, const int *lwork,
-                   int *info, size_t ljobz, size_t luplo);
-
 static int finite3(const double *p)
 {
 	return isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]);
-}
-
-/* Eigen-decomposition of a symmetric row-major 3x3 A: eigenvalues w in
- * increasing order, eigenvectors as the columns of row-major V. */
-static int sym3_eig(const double A[9], double w[3], double V[9])
-{
-	double a[9], work[64];
-	int n = 3, lda = 3, lwork = 64, info = 0, i, j;
-	for (i = 0; i < 9; i++)
-		a[i] = A[i]; /* symmetric: row- and column-major agree */
-	dsyev_(V ? "V" : "N", "U", &n, a, &lda, w, work, &lwork, &info, 1, 1);
-	if (info != 0)
-		return BP_ENOCONV;
-	if (V)
-		for (i = 0; i < 3; i++)     /* a is column-major: a[i + 3j] */
-			for (j = 0; j < 3; j++)
-				V[3 * i + j] = a[i + 3 * j];
-	return BP_OK;
 }
 
 /* Is the weighted scatter S (row-major 3x3, positive semidefinite) that
  * of (near-)collinear or coincident points? */
 static int scatter_degenerate(const double S[9])
 {
-	double w[3];
-	if (sym3_eig(S, w, NULL) != BP_OK)
+	double w[3], tr, e2;
+	/* A quick accept without the eigenvalues w1 >= w2 >= w3 >= 0:
+	 * e2 = sum of the principal 2x2 minors = w1 w2 + w1 w3 + w2 w3
+	 * <= 3 w1 w2 and tr = w1 + w2 + w3 >= w1, so w2 / w1 >= e2 / (3 tr^2).
+	 * Well above the threshold (100 times, for the cancellation in e2)
+	 * the points are certainly not collinear; else decide exactly. */
+	tr = S[0] + S[4] + S[8];
+	e2 = (S[0] * S[4] - S[1] * S[3]) + (S[0] * S[8] - S[2] * S[6]) +
+	     (S[4] * S[8] - S[5] * S[7]);
+	if (tr > 0 && isfinite(tr) && isfinite(e2) &&
+	    e2 >= 300 * BP_POSE_COLLINEAR * BP_POSE_COLLINEAR * tr * tr)
+		return 0;
+	if (bp_sym3_eig(S, w, NULL) != BP_OK)
 		return 1;
 	/* w ascending: w[2] the largest; compare singular values sqrt(w). */
 	if (!(w[2] > 0))
@@ -108,8 +93,8 @@ int bp_pose_svd(struct bp_pose *P, const double *x, const double *y,
 {
 	double xm[3] = {0, 0, 0}, ym[3] = {0, 0, 0}, sw = 0;
 	double C[9] = {0}, Sx[9] = {0}, Sy[9] = {0};
-	double a[9], s[3], u[9], vt[9], work[64], R[9], ssq = 0;
-	int three = 3, lwork = 64, lapinfo = 0, i, j, k;
+	double s[3], Um[9], Vm[9], R[9], ssq = 0;
+	int i, j, k;
 	size_t q, nused = 0;
 	struct bp_svd_info dummy;
 	if (!info)
@@ -152,32 +137,20 @@ int bp_pose_svd(struct bp_pose *P, const double *x, const double *y,
 	}
 	if (scatter_degenerate(Sx) || scatter_degenerate(Sy))
 		return BP_EDEGEN;
-	/* LAPACK is column-major: a[i + 3j] = C_ij. */
-	for (i = 0; i < 3; i++)
-		for (j = 0; j < 3; j++)
-			a[i + 3 * j] = C[3 * i + j];
-	dgesvd_("A", "A", &three, &three, a, &three, s, u, &three, vt, &three,
-	        work, &lwork, &lapinfo, 1, 1);
-	if (lapinfo != 0)
+	if (bp_svd3(C, Um, s, Vm) != BP_OK)
 		return BP_ENOCONV;
 	for (i = 0; i < 3; i++)
 		info->s[i] = s[i];
 	{
-		/* d = det(U V^T) = det(U) det(V^T), each +-1. */
-		double Um[9], Vt[9], dd;
-		for (i = 0; i < 3; i++)
-			for (j = 0; j < 3; j++) {
-				Um[3 * i + j] = u[i + 3 * j];
-				Vt[3 * i + j] = vt[i + 3 * j];
-			}
-		dd = bp_mat_det(Um) * bp_mat_det(Vt) < 0 ? -1.0 : 1.0;
+		/* d = det(U V^T) = det(U) det(V), each +-1. */
+		double dd = bp_mat_det(Um) * bp_mat_det(Vm) < 0 ? -1.0 : 1.0;
 		info->reflection = dd < 0;
 		for (i = 0; i < 3; i++)
 			for (j = 0; j < 3; j++) {
 				double acc = 0;
 				for (k = 0; k < 3; k++)
 					acc += Um[3 * i + k] * (k == 2 ? dd : 1.0) *
-					       Vt[3 * k + j];
+					       Vm[3 * j + k];
 				R[3 * i + j] = acc;
 			}
 	}
@@ -287,7 +260,7 @@ int bp_pct_frame(struct bp_pose *P, const double *p, const double *m,
 	S[8] += tr;
 	if (scatter_degenerate(S))
 		return BP_EDEGEN;
-	if (sym3_eig(I, lam, V) != BP_OK)
+	if (bp_sym3_eig(I, lam, V) != BP_OK)
 		return BP_ENOCONV;
 	for (j = 0; j < 3; j++)
 		bp_mat_col(ax[j], V, j);

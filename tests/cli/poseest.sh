@@ -139,4 +139,16 @@ assert_close "$(maxabsdiff move.tsv first.tsv $LM)" 0 1e-9 "first table exact"
 poseest -m pcta -s static.tsv noisy.tsv | tail -n +2 > a.tsv
 LC_ALL=de_DE.UTF-8 poseest -m pcta -s static.tsv noisy.tsv | tail -n +2 > b.tsv
 cmp -s a.tsv b.tsv || fail "pcta output not reproducible"; ok
+
+# --linalg lapack (the reference dgesvd, dsyev) and the default Jacobi
+# agree to the last printed digit; an unknown backend is a usage error.
+for m in svd pctu; do
+	poseest -m $m -s static.tsv noisy.tsv > n.tsv
+	poseest -m $m --linalg lapack -s static.tsv noisy.tsv > l.tsv
+	poseest -m $m --linalg=native -s static.tsv noisy.tsv > n2.tsv
+	assert_close "$(maxabsdiff n.tsv l.tsv $LM)" 0 2e-9 "$m: --linalg lapack = native"
+	cmp -s <(grep -v '^# provenance' n.tsv) <(grep -v '^# provenance' n2.tsv) || fail "--linalg=native is the default"; ok
+done
+expect_err 2 "poseest: --linalg: unknown 'gsl'" poseest --linalg gsl -s static.tsv move.tsv
+poseest --help | grep -q -- '--linalg=NAME' || fail "--linalg in --help"; ok
 done_ok

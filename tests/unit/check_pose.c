@@ -6,6 +6,7 @@
  * and PCTa convergence.
  */
 #include "bonepose/bonepose.h"
+#include "bonepose/linalg.h"
 #include "bonepose/pose.h"
 
 #include <check.h>
@@ -311,22 +312,34 @@ START_TEST(test_svd_reflection)
 		horn_fit(&H, x, y, NULL, NM);
 		err = fmax(err, pose_diff(&P, &H));
 	}
-	/* Coplanar reference (a flat plate of 4 markers), noisy current. */
+	/* Coplanar reference (a flat plate of 4 markers), noisy current: the
+	 * cross-covariance has rank 2, and the sign of U's third column is
+	 * arbitrary.  LAPACK's choice makes U V^T a reflection in about half
+	 * the frames (counted); the Jacobi SVD completes U by u1 x u2.  Both
+	 * must give the proper rotation. */
 	{
 		double xp[12] = {0, 0, 0, 80, 0, 0, 80, 60, 0, 10, 50, 0};
+		struct bp_pose L;
 		for (k = 0; k < 2000; k++) {
 			random_pose(&M, PI);
 			move(y, &M, xp, 4, 1.0);
-			ck_assert_int_eq(bp_pose_svd(&P, xp, y, NULL, 4, &info),
+			bp_linalg_select(BP_LINALG_LAPACK);
+			ck_assert_int_eq(bp_pose_svd(&L, xp, y, NULL, 4, &info),
 			                 BP_OK);
 			nrefl_plane += info.reflection;
+			bp_linalg_select(BP_LINALG_NATIVE);
+			ck_assert_int_eq(bp_pose_svd(&P, xp, y, NULL, 4, &info),
+			                 BP_OK);
 			ck_assert(fabs(bp_mat_det(P.R) - 1) < 1e-12);
+			ck_assert(fabs(bp_mat_det(L.R) - 1) < 1e-12);
 			horn_fit(&H, xp, y, NULL, 4);
 			err = fmax(err, pose_diff(&P, &H));
+			err = fmax(err, pose_diff(&L, &H));
 		}
 	}
 	fprintf(stderr, "svd reflections corrected: %d/500 mirrored, %d/2000 "
-	        "coplanar; max |diff| vs horn %.3g\n", nrefl, nrefl_plane, err);
+	        "coplanar (LAPACK); max |diff| vs horn %.3g\n", nrefl,
+	        nrefl_plane, err);
 	ck_assert_int_eq(nrefl, 500);
 	ck_assert(nrefl_plane > 0);
 	ck_assert(err < 1e-9);
