@@ -191,7 +191,7 @@ static void noisy_table(const struct cmdline *c, struct bp_reader *r,
 		double *v = bp_reader_values(r);
 		for (i = 0; i < ncorr; i++)
 			v[cols[i]] += bp_rng_gauss(rng, c->sd);
-		bp_writer_row(w, v, nc);
+		bp_writer_row_from(w, v, nc, r);
 	}
 	bp_writer_end(w);
 	bp_meta_free(&meta);

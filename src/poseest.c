@@ -828,7 +828,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 			for (i = 0; i < nres; i++)
 				out[t.rescol + (long)i] = res[i];
 		}
-		bp_writer_row(o->w, out, t.nout);
+		bp_writer_row_from(o->w, out, t.nout, r);
 		if (o->pw) {
 			if (t.framecol >= 0)
 				bp_writer_num(o->pw, v[t.framecol]);

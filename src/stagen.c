@@ -391,7 +391,7 @@ static void static_table(const struct cmdline *c, struct bp_reader *r,
 					           "written NaN)");
 			}
 		}
-		bp_writer_row(w, v, nc);
+		bp_writer_row_from(w, v, nc, r);
 	}
 	bp_writer_end(w);
 	bp_meta_free(&meta);
@@ -517,7 +517,7 @@ static void artifact_table(const struct cmdline *c, struct bp_reader *r,
 		if (c->artifacts)
 			bp_writer_endrow(w);
 		else
-			bp_writer_row(w, v, nc);
+			bp_writer_row_from(w, v, nc, r);
 	}
 	if (bad > MAX_FRAME_WARNINGS)
 		bp_warn_at(bp_reader_name(r), bp_reader_line(r),

@@ -135,6 +135,16 @@ void bp_writer_text(struct bp_writer *w, const char *s);
 int bp_writer_endrow(struct bp_writer *w);
 /* A whole numeric row. */
 int bp_writer_row(struct bp_writer *w, const double *v, size_t n);
+/*
+ * The same bytes as bp_writer_row(w, v, n), for a row computed from the
+ * row r read last, whose first columns are r's columns in r's order: a
+ * value still bit for bit the one r parsed is copied as r's own text
+ * when that text is already exactly what bp_num_format() writes (no
+ * leading zeros or '+', at most 6 integer digits, at most 9 decimals and
+ * no trailing zero, or "NaN"), instead of being printed again.
+ */
+int bp_writer_row_from(struct bp_writer *w, const double *v, size_t n,
+                       const struct bp_reader *r);
 /* End the table with "# end N". */
 int bp_writer_end(struct bp_writer *w);
 /* The status of the writer: BP_OK or the first error. */

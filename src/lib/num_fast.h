@@ -186,6 +186,52 @@ BP_INLINE_ const char *bp_num_scan_scalar_(const char *p, const char *e,
 }
 
 /*
+ * Is s[0..n) exactly the text bp_num_format() writes for the value it
+ * parses to?  Canonical: "NaN", or an optional '-', an integer part of 1
+ * to 6 digits without leading zeros, and optionally '.' and 1 to 9
+ * decimals, the last not 0; not "-0".  Such a decimal D is below 1e6 in
+ * magnitude, so the double d nearest to it is within half an ulp (at most
+ * 2^-34, less than 0.5e-9) of D, and the printer's correctly rounded 9
+ * decimals of d, trailing zeros dropped, are D again.
+ */
+BP_INLINE_ int bp_num_canonical_(const char *s, size_t n)
+{
+	size_t i = 0, k;
+	if (n == 3 && s[0] == 'N' && s[1] == 'a' && s[2] == 'N')
+		return 1;
+	if (n > 17 || n == 0)
+		return 0;
+	if (s[0] == '-') {
+		i = 1;
+		if (n == 2 && s[1] == '0')
+			return 0;
+	}
+	k = i;
+	while (i < n && BP_ISDIGIT_(s[i]))
+		i++;
+	k = i - k; /* integer digits */
+	if (k == 0 || k > 6 || (k > 1 && s[i - k] == '0'))
+		return 0;
+	if (i == n)
+		return 1;
+	if (s[i] != '.')
+		return 0;
+	k = ++i;
+	while (i < n && BP_ISDIGIT_(s[i]))
+		i++;
+	return i == n && i - k >= 1 && i - k <= 9 && s[n - 1] != '0';
+}
+
+/* The scalar scan, and whether the number it scanned is canonical. */
+BP_INLINE_ const char *bp_num_scan_scalar_c_(const char *p, const char *e,
+                                             double *out, int *canon)
+{
+	const char *q = bp_num_scan_scalar_(p, e, out);
+	*canon = q ? bp_num_canonical_(p, (size_t)(q - p)) : 0;
+	return q;
+}
+
+/*
  * The common case without a loop or a data-dependent branch per digit:
  * integer part and fraction of at most 8 digits each (9 + more digits of
  * fraction continue byte by byte), no exponent, at most 19 digits in all
@@ -193,30 +239,32 @@ BP_INLINE_ const char *bp_num_scan_scalar_(const char *p, const char *e,
  * Needs 8 readable bytes at the integer part and at the fraction; what the
  * number does not cover is looked at only through the non-digit mask.
  */
-BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
-                                           double *out)
+BP_INLINE_ const char *bp_num_scan_fast_c(const char *p, const char *e,
+                                           double *out, int *canon)
 {
 #if BP_SWAR_
 	const char *s0 = p;
 	uint64_t x, m;
-	int k, j = 0, neg;
+	int k, j = 0, neg, dot, lead0;
 	double v;
 	if (e - p < 9)
-		return bp_num_scan_scalar_(s0, e, out);
+		return bp_num_scan_scalar_c_(s0, e, out, canon);
 	neg = (*p == '-');           /* no branch: signs are coin tosses */
 	p += neg;
 	if (e - p < 8)
-		return bp_num_scan_scalar_(s0, e, out);
+		return bp_num_scan_scalar_c_(s0, e, out, canon);
 	memcpy(&x, p, 8);
 	k = bp_num_ndig_(x);
 	if (k == 0 || k == 8)
-		return bp_num_scan_scalar_(s0, e, out);
+		return bp_num_scan_scalar_c_(s0, e, out, canon);
+	lead0 = (k > 1) & (*p == '0');
 	m = bp_num_valk_(x, k);
 	p += k;
-	if (*p == '.') {
+	dot = (*p == '.');
+	if (dot) {
 		p++;
 		if (e - p < 8)
-			return bp_num_scan_scalar_(s0, e, out);
+			return bp_num_scan_scalar_c_(s0, e, out, canon);
 		memcpy(&x, p, 8);
 		j = bp_num_ndig_(x);
 		if (j) {
@@ -232,15 +280,27 @@ BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
 	}
 	if ((p < e && (*p == 'e' || *p == 'E')) || k + j > 19 ||
 	    m > ((uint64_t)1 << 53) || j > 22)
-		return bp_num_scan_scalar_(s0, e, out);
+		return bp_num_scan_scalar_c_(s0, e, out, canon);
 	v = (double)m / bp_num_pow10_exact_[j];
 	/* times +-1 (exact, and -0 for "-0"): a compiler turns ?: into a
 	 * branch here, mispredicted when signs are coin tosses */
 	*out = v * bp_num_sign_[neg];
+	/* Canonical (bp_num_canonical_()), from what the scan saw. */
+	*canon = (k <= 6) & !lead0 &
+	         (dot ? (j >= 1) & (j <= 9) & (p[-1] != '0')
+	              : !(neg & (m == 0)));
 	return p;
 #else
-	return bp_num_scan_scalar_(p, e, out);
+	return bp_num_scan_scalar_c_(p, e, out, canon);
 #endif
+}
+
+/* bp_num_scan_fast_c() without the canonical flag. */
+BP_INLINE_ const char *bp_num_scan_fast(const char *p, const char *e,
+                                        double *out)
+{
+	int canon;
+	return bp_num_scan_fast_c(p, e, out, &canon);
 }
 
 BP_INLINE_ size_t bp_num_format_fast(char *buf, double v)

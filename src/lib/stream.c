@@ -50,6 +50,8 @@ struct bp_reader {
 	char **names;
 	unsigned char *is_text;
 	double *vals;
+	double *parsed;          /* vals as parsed (bp_writer_row_from()) */
+	unsigned char *canon;    /* field k is canonical (bp_num_canonical_) */
 	const char **fstart;
 	size_t *flen;
 	unsigned long nrows;
@@ -197,12 +199,16 @@ static void free_table(struct bp_reader *r)
 	free(r->names);
 	free(r->is_text);
 	free(r->vals);
+	free(r->parsed);
+	free(r->canon);
 	free(r->fstart);
 	free(r->flen);
 	r->namebuf = NULL;
 	r->names = NULL;
 	r->is_text = NULL;
 	r->vals = NULL;
+	r->parsed = NULL;
+	r->canon = NULL;
 	r->fstart = NULL;
 	r->flen = NULL;
 	r->ncols = 0;
@@ -387,10 +393,12 @@ static int parse_header(struct bp_reader *r, const char *s, size_t n)
 	r->names = malloc(ncols * sizeof *r->names);
 	r->is_text = calloc(ncols, 1);
 	r->vals = malloc(ncols * sizeof *r->vals);
+	r->parsed = malloc(ncols * sizeof *r->parsed);
+	r->canon = malloc(ncols);
 	r->fstart = malloc(ncols * sizeof *r->fstart);
 	r->flen = malloc(ncols * sizeof *r->flen);
 	if (!r->namebuf || !r->names || !r->is_text || !r->vals || !r->fstart ||
-	    !r->flen)
+	    !r->flen || !r->parsed || !r->canon)
 		return rerr(r, BP_ENOMEM, "out of memory");
 	memcpy(r->namebuf, s, n);
 	r->namebuf[n] = '\0';
@@ -655,8 +663,11 @@ int bp_reader_row(struct bp_reader *r)
 		/* Fast path: scan the number and the field in one pass; the
 		 * field must end right where the number does. */
 		if (!r->is_text[k]) {
-			const char *q = bp_num_scan_fast(p, e, &r->vals[k]);
+			int canon;
+			const char *q = bp_num_scan_fast_c(p, e, &r->vals[k],
+			                                   &canon);
 			if (q && (q == e || *q == '\t')) {
+				r->canon[k] = (unsigned char)canon;
 				r->fstart[k] = p;
 				r->flen[k] = (size_t)(q - p);
 				if (q == e)
@@ -669,6 +680,7 @@ int bp_reader_row(struct bp_reader *r)
 		fl = t ? (size_t)(t - p) : (size_t)(e - p);
 		r->fstart[k] = p;
 		r->flen[k] = fl;
+		r->canon[k] = 0;
 		if (r->is_text[k]) {
 			r->vals[k] = NAN;
 		} else {
@@ -679,6 +691,7 @@ int bp_reader_row(struct bp_reader *r)
 				            st == BP_ERANGE ? "number out of range"
 				                            : "invalid number",
 				            quote(p, fl, q, sizeof q));
+			r->canon[k] = (unsigned char)bp_num_canonical_(p, fl);
 		}
 		if (!t)
 			break;
@@ -687,6 +700,7 @@ int bp_reader_row(struct bp_reader *r)
 	if (k + 1 != r->ncols)
 		return rerr(r, BP_EPARSE, "row has %zu fields, the header has %zu",
 		            k + 1, r->ncols);
+	memcpy(r->parsed, r->vals, r->ncols * sizeof *r->vals);
 	r->nrows++;
 	return BP_OK;
 }
@@ -923,6 +937,60 @@ int bp_writer_row(struct bp_writer *w, const double *v, size_t n)
 	for (i = 0; i < n; i++)
 		bp_writer_num(w, v[i]);
 	return bp_writer_endrow(w);
+}
+
+static int same_bits(double a, double b)
+{
+	uint64_t x, y;
+	memcpy(&x, &a, sizeof x);
+	memcpy(&y, &b, sizeof y);
+	return x == y;
+}
+
+int bp_writer_row_from(struct bp_writer *w, const double *v, size_t n,
+                       const struct bp_reader *r)
+{
+	size_t i, m = n < r->ncols ? n : r->ncols;
+	char *b, *b0;
+	if (!(w->nfields == 0 && n == w->ncols && n &&
+	      n < (WBUF - 1) / (BP_NUM_BUFSIZE + 1)) || r->state != R_DATA ||
+	    r->nrows == 0)
+		return bp_writer_row(w, v, n);
+	/* As bp_writer_row(); a canonical field is at most 17 bytes, less
+	 * than any number the printer may write. */
+	if (WBUF - w->len < n * (BP_NUM_BUFSIZE + 1) + 1)
+		wflush(w);
+	b0 = b = w->buf + w->len;
+	for (i = 0; i < n; i++) {
+		if (i)
+			*b++ = '\t';
+		if (i < m && r->canon[i] && same_bits(v[i], r->parsed[i])) {
+			/* 1 to 17 bytes, by overlapping fixed-size copies
+			 * inside the field */
+			const char *f = r->fstart[i];
+			size_t len = r->flen[i];
+			if (len >= 8) {
+				memcpy(b, f, 8);
+				if (len > 16)
+					memcpy(b + 8, f + 8, 8);
+				memcpy(b + len - 8, f + len - 8, 8);
+			} else if (len >= 4) {
+				memcpy(b, f, 4);
+				memcpy(b + len - 4, f + len - 4, 4);
+			} else {
+				size_t j;
+				for (j = 0; j < len; j++)
+					b[j] = f[j];
+			}
+			b += len;
+		} else {
+			b += bp_num_format_fast(b, v[i]);
+		}
+	}
+	*b++ = '\n';
+	w->len += (size_t)(b - b0);
+	w->nrows++;
+	return w->status;
 }
 
 int bp_writer_end(struct bp_writer *w)

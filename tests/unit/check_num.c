@@ -1,7 +1,8 @@
 /*
  * check_num.c - bp_num_parse() against strtod() and bp_num_format()
- * round trips, on seeded generated numbers, plus the rejection cases and
- * the stream reader's fused split-and-parse path.
+ * round trips, on seeded generated numbers, plus the rejection cases, the
+ * stream reader's fused split-and-parse path, the canonical texts that
+ * bp_writer_row_from() copies instead of printing, and that writer itself.
  *
  *   check_num            10^5 numbers per differential test (fast)
  *   check_num N          N numbers (ctest's unit.check_num.long: 10^7)
@@ -427,6 +428,203 @@ START_TEST(test_reader_fields)
 }
 END_TEST
 
+/* A decimal of a shape near the canonical one: sign, 0-8 integer digits
+ * (a leading zero now and then), '.', 0-10 decimals (a trailing zero now
+ * and then), sometimes a '+', an exponent or "NaN"-like spelling. */
+static size_t make_near_canonical(char *s, long i)
+{
+	size_t n = 0;
+	int k, j, d;
+	switch (rint_in(0, 40)) {
+	case 0:
+		return (size_t)sprintf(s, "NaN");
+	case 1:
+		return (size_t)sprintf(s, "nan");
+	case 2:
+		return (size_t)sprintf(s, "-0");
+	case 3:
+		return (size_t)sprintf(s, "%d", rint_in(0, 9));
+	case 4:
+		s[n++] = '+';
+		break;
+	default:
+		break;
+	}
+	if (rnext() & 1)
+		s[n++] = '-';
+	k = rint_in(0, 8);
+	for (d = 0; d < k; d++)
+		s[n++] = (char)('0' + ((d == 0 && (i % 7)) ? rint_in(1, 9)
+		                                             : rint_in(0, 9)));
+	if (k == 0 || rint_in(0, 9))
+		s[n++] = '.';
+	j = rint_in(0, 10);
+	for (d = 0; d < j; d++)
+		s[n++] = (char)('0' + ((d == j - 1 && (i % 5)) ? rint_in(1, 9)
+		                                                 : rint_in(0, 9)));
+	if (rint_in(0, 50) == 0)
+		n += (size_t)sprintf(s + n, "e%d", rint_in(-3, 3));
+	s[n] = '\0';
+	return n;
+}
+
+/* A canonical text is what the printer writes for the value it parses to,
+ * and the reader's in-row scan flags exactly the canonical texts. */
+START_TEST(test_canonical)
+{
+	char s[64], row[96], buf[BP_NUM_BUFSIZE];
+	long i, ncanon = 0, bad = 0, nfast = 0;
+	rs = 0x2545F4914F6CDD1DULL;
+	for (i = 0; i < g_n; i++) {
+		size_t len = make_near_canonical(s, i);
+		double v;
+		int c = bp_num_canonical_(s, len);
+		if (bp_num_parse(s, len, &v) != BP_OK) {
+			if (c && bad++ < 10)
+				fprintf(stderr, "'%s': canonical but rejected\n", s);
+			continue;
+		}
+		if (c) {
+			size_t m = bp_num_format(buf, v);
+			ncanon++;
+			if (m != len || memcmp(buf, s, len) != 0) {
+				if (bad++ < 10)
+					fprintf(stderr, "'%s': canonical, printed "
+					        "'%.*s'\n", s, (int)m, buf);
+			}
+		} else if (len <= 17 && !isnan(v)) {
+			/* not canonical: then the printer writes other text */
+			size_t m = bp_num_format(buf, v);
+			if (m == len && memcmp(buf, s, len) == 0 &&
+			    fabs(v) < 1e6 && bad++ < 10)
+				fprintf(stderr, "'%s': printed as itself but not "
+				        "flagged canonical\n", s);
+		}
+		/* The fused scan's flag, in a row (its 8-byte paths). */
+		{
+			static const char *const tail[] = {"\t1.5\t-2", "\tNaN\t\t\t\t\t\t", ""};
+			const char *t = tail[i % 3], *q;
+			size_t tl = strlen(t);
+			double g;
+			int fc = -1;
+			memcpy(row, s, len);
+			memcpy(row + len, t, tl);
+			q = bp_num_scan_fast_c(row, row + len + tl, &g, &fc);
+			if (q == row + len) {
+				nfast++;
+				if (fc != c && bad++ < 10)
+					fprintf(stderr, "'%s': scan flag %d, "
+					        "canonical %d\n", s, fc, c);
+			}
+		}
+	}
+	fprintf(stderr, "canonical: %ld texts, %ld canonical, %ld through the "
+	        "scan, %ld problems\n", g_n, ncanon, nfast, bad);
+	ck_assert_int_eq(bad, 0);
+	ck_assert(ncanon > g_n / 10);
+}
+END_TEST
+
+/* bp_writer_row_from() writes the same bytes as bp_writer_row(), with
+ * values changed or not, canonical input text or not. */
+START_TEST(test_writer_row_from)
+{
+	char in[] = "/tmp/check_num_inXXXXXX", oa[] = "/tmp/check_num_aXXXXXX",
+	     ob[] = "/tmp/check_num_bXXXXXX";
+	enum { NC = 9 };
+	long i, nrows = (g_n < 2000000 ? g_n / 10 : 200000) + 10;
+	FILE *f, *fa, *fb;
+	struct bp_reader *r;
+	struct bp_writer *wa, *wb;
+	const char *names[NC + 2] = {"frame", "a", "b", "c", "d", "e", "f", "g",
+	                             "h", "extra1", "extra2"};
+	int t;
+	ck_assert(mkstemp(oa) >= 0 && mkstemp(ob) >= 0);
+	f = fdopen(mkstemp(in), "w");
+	ck_assert_ptr_nonnull(f);
+	rs = 0x853C49E6748FEA9BULL;
+	for (t = 0; t < 2; t++) {
+		fputs("# bonepose markers 1\nframe\ta\tb\tc\td\te\tf\tg\th\n", f);
+		for (i = 0; i < nrows; i++) {
+			char s[64];
+			int k;
+			fprintf(f, "%ld", i);
+			for (k = 1; k < NC; k++) {
+				size_t len = make_near_canonical(s, i + k);
+				double v;
+				if (bp_num_parse(s, len, &v) != BP_OK)
+					strcpy(s, k % 2 ? "" : "1.50");
+				fprintf(f, "\t%s", s);
+			}
+			fputc('\n', f);
+		}
+		fprintf(f, "# end %ld\n", nrows);
+	}
+	fclose(f);
+	ck_assert_int_eq(bp_reader_open(&r, in, BP_READ_REWINDABLE), BP_OK);
+	ck_assert_int_eq(bp_writer_open(&wa, oa, 0), BP_OK);
+	ck_assert_int_eq(bp_writer_open(&wb, ob, 0), BP_OK);
+	for (t = 0; t < 2; t++) {
+		size_t nout = t ? NC + 2 : NC; /* more columns out than in */
+		int pass;
+		ck_assert_int_eq(bp_reader_next_table(r), BP_OK);
+		bp_writer_begin(wa, "markers", NULL, nout, names);
+		bp_writer_begin(wb, "markers", NULL, nout, names);
+		for (pass = 0; pass < 2; pass++) { /* again after a rewind */
+			if (pass)
+				ck_assert_int_eq(bp_reader_rewind_table(r), BP_OK);
+			while (bp_reader_row(r) == BP_OK) {
+				double out[NC + 2], *v = bp_reader_values(r);
+				int k;
+				for (k = 0; k < NC; k++)
+					out[k] = v[k];
+				out[NC] = 0.5;
+				out[NC + 1] = NAN;
+				/* change some values, as a program does */
+				out[1 + rnext() % (NC - 1)] += 1e-7;
+				out[1 + rnext() % (NC - 1)] = -0.0;
+				if (rnext() % 3 == 0)
+					out[1 + rnext() % (NC - 1)] = NAN;
+				bp_writer_row(wa, out, nout);
+				if (nout == NC && rnext() % 2) {
+					for (k = 0; k < NC; k++)
+						v[k] = out[k]; /* in place */
+					bp_writer_row_from(wb, v, nout, r);
+				} else {
+					bp_writer_row_from(wb, out, nout, r);
+				}
+			}
+		}
+		bp_writer_end(wa);
+		bp_writer_end(wb);
+	}
+	bp_reader_close(r);
+	ck_assert_int_eq(bp_writer_close(wa), BP_OK);
+	ck_assert_int_eq(bp_writer_close(wb), BP_OK);
+	fa = fopen(oa, "r");
+	fb = fopen(ob, "r");
+	ck_assert(fa && fb);
+	{
+		int ca, cb;
+		long pos = 0;
+		do {
+			ca = getc(fa);
+			cb = getc(fb);
+			pos++;
+		} while (ca == cb && ca != EOF);
+		if (ca != cb)
+			fprintf(stderr, "row_from: see %s %s %s\n", in, oa, ob);
+		ck_assert_msg(ca == cb, "outputs differ at byte %ld", pos);
+		ck_assert(pos > 1000);
+	}
+	fclose(fa);
+	fclose(fb);
+	remove(in);
+	remove(oa);
+	remove(ob);
+}
+END_TEST
+
 int main(int argc, char **argv)
 {
 	Suite *s = suite_create("num");
@@ -441,6 +639,8 @@ int main(int argc, char **argv)
 	tcase_add_test(tc, test_reader_fields);
 	tcase_add_test(tc, test_parse_vs_strtod);
 	tcase_add_test(tc, test_format_roundtrip);
+	tcase_add_test(tc, test_canonical);
+	tcase_add_test(tc, test_writer_row_from);
 	suite_add_tcase(s, tc);
 	sr = srunner_create(s);
 	srunner_run_all(sr, CK_NORMAL);
