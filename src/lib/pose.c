@@ -97,6 +97,13 @@ int bp_pose_svd(struct bp_pose *P, const double *x, const double *y,
 	int i, j, k;
 	size_t q, nused = 0;
 	struct bp_svd_info dummy;
+	/* Which points are in the fit, when there are few enough to keep. */
+	unsigned char use[64];
+	const int keep = n <= sizeof use;
+#define BP_USED_(q)                                                          \
+	(keep ? use[q]                                                       \
+	      : ((w ? w[q] : 1.0) != 0 && finite3(x + 3 * (q)) &&            \
+	         finite3(y + 3 * (q))))
 	if (!info)
 		info = &dummy;
 	memset(info, 0, sizeof *info);
@@ -104,9 +111,13 @@ int bp_pose_svd(struct bp_pose *P, const double *x, const double *y,
 	bp_pose_set_nan(P);
 	for (q = 0; q < n; q++) {
 		double wq = w ? w[q] : 1.0;
+		int u;
 		if (!(wq >= 0) || !isfinite(wq))
 			return BP_EINVAL;
-		if (wq == 0 || !finite3(x + 3 * q) || !finite3(y + 3 * q))
+		u = wq != 0 && finite3(x + 3 * q) && finite3(y + 3 * q);
+		if (keep)
+			use[q] = (unsigned char)u;
+		if (!u)
 			continue;
 		for (i = 0; i < 3; i++) {
 			xm[i] += wq * x[3 * q + i];
@@ -124,10 +135,12 @@ int bp_pose_svd(struct bp_pose *P, const double *x, const double *y,
 	}
 	for (q = 0; q < n; q++) {
 		double wq = w ? w[q] : 1.0, dx[3], dy[3];
-		if (wq == 0 || !finite3(x + 3 * q) || !finite3(y + 3 * q))
+		if (!BP_USED_(q))
 			continue;
-		bp_vec_sub(dx, x + 3 * q, xm);
-		bp_vec_sub(dy, y + 3 * q, ym);
+		for (i = 0; i < 3; i++) {
+			dx[i] = x[3 * q + i] - xm[i];
+			dy[i] = y[3 * q + i] - ym[i];
+		}
 		for (i = 0; i < 3; i++)
 			for (j = 0; j < 3; j++) {
 				C[3 * i + j] += wq * dy[i] * dx[j];
@@ -162,12 +175,17 @@ int bp_pose_svd(struct bp_pose *P, const double *x, const double *y,
 	}
 	for (q = 0; q < n; q++) {
 		double wq = w ? w[q] : 1.0, e[3];
-		if (wq == 0 || !finite3(x + 3 * q) || !finite3(y + 3 * q))
+		const double *xq = x + 3 * q;
+		if (!BP_USED_(q))
 			continue;
-		bp_pose_apply(e, P, x + 3 * q);
-		bp_vec_sub(e, y + 3 * q, e);
-		ssq += wq * bp_vec_dot(e, e);
+		/* e = y - (R x + o), as bp_pose_apply() computes it */
+		for (i = 0; i < 3; i++)
+			e[i] = y[3 * q + i] -
+			       ((R[3 * i] * xq[0] + R[3 * i + 1] * xq[1] +
+			         R[3 * i + 2] * xq[2]) + P->o[i]);
+		ssq += wq * (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
 	}
+#undef BP_USED_
 	info->rms = sqrt(ssq / sw);
 	return BP_OK;
 }
