@@ -69,6 +69,21 @@ static double pow2_scale(const double A[9])
 	return ldexp(1.0, -e);
 }
 
+/* The Jacobi rotation for cot(2 phi) = theta: c = cos(phi), s = sin(phi)
+ * for the smaller root, t = tan(phi) (t^2 + 2 t theta - 1 = 0). */
+static double jacobi_rot(double theta, double *c, double *s)
+{
+	double t;
+	if (fabs(theta) > 1e150)
+		t = 0.5 / theta;
+	else
+		t = (theta >= 0 ? 1.0 : -1.0) /
+		    (fabs(theta) + sqrt(theta * theta + 1));
+	*c = 1 / sqrt(t * t + 1);
+	*s = t * *c;
+	return t;
+}
+
 /* ---- symmetric eigen-decomposition: cyclic Jacobi -------------------- */
 
 int bp_sym3_eig_jacobi(const double A[9], double w[3], double V[9])
@@ -101,16 +116,9 @@ int bp_sym3_eig_jacobi(const double A[9], double w[3], double V[9])
 				a[p][q] = a[q][p] = 0;
 				continue;
 			}
-			/* The rotation that zeroes a_pq: t = tan(phi), phi
-			 * the smaller root of cot(2 phi) = theta. */
+			/* The rotation that zeroes a_pq. */
 			theta = (a[q][q] - a[p][p]) / (2 * apq);
-			if (fabs(theta) > 1e150)
-				t = 0.5 / theta;
-			else
-				t = (theta >= 0 ? 1.0 : -1.0) /
-				    (fabs(theta) + sqrt(theta * theta + 1));
-			c = 1 / sqrt(t * t + 1);
-			s = t * c;
+			t = jacobi_rot(theta, &c, &s);
 			a[p][p] -= t * apq;
 			a[q][q] += t * apq;
 			a[p][q] = a[q][p] = 0;
@@ -200,20 +208,14 @@ int bp_svd3_jacobi(const double A[9], double U[9], double s[3], double V[9])
 		for (k = 0; k < 3; k++) {
 			int p = P[k], q = Q[k];
 			double al = dot3(wc[p], wc[p]), be = dot3(wc[q], wc[q]);
-			double ga = dot3(wc[p], wc[q]), zeta, t, c, sn;
+			double ga = dot3(wc[p], wc[q]), zeta, c, sn;
 			if (ga == 0 || al <= tiny2 || be <= tiny2 ||
 			    fabs(ga) <= 8 * DBL_EPSILON * sqrt(al) * sqrt(be))
 				continue;
 			/* The rotation of columns p, q that makes them
 			 * orthogonal: cot(2 phi) = (be - al) / (2 ga). */
 			zeta = (be - al) / (2 * ga);
-			if (fabs(zeta) > 1e150)
-				t = 0.5 / zeta;
-			else
-				t = (zeta >= 0 ? 1.0 : -1.0) /
-				    (fabs(zeta) + sqrt(zeta * zeta + 1));
-			c = 1 / sqrt(t * t + 1);
-			sn = t * c;
+			(void)jacobi_rot(zeta, &c, &sn);
 			for (i = 0; i < 3; i++) {
 				double wp = wc[p][i], wq = wc[q][i];
 				double vp = vc[p][i], vq = vc[q][i];
