@@ -398,6 +398,21 @@ static void static_table(const struct cmdline *c, struct bp_reader *r,
 	free(names);
 }
 
+/* Skip (1) or parse again (0) every column but the landmarks'. */
+static void skip_but_landmarks(struct bp_reader *r, const struct layout *L,
+                               int skip)
+{
+	const long *lm[7] = {L->fh, L->le, L->me, L->mc, L->lc, L->mm, L->lm};
+	size_t i, nc = bp_reader_ncols(r);
+	int j, k;
+	for (i = 0; i < nc; i++)
+		bp_reader_skip(r, i, skip);
+	for (j = 0; j < 7; j++)
+		for (k = 0; k < 3; k++)
+			if (lm[j][k] >= 0 && (size_t)lm[j][k] < nc)
+				bp_reader_skip(r, (size_t)lm[j][k], 0);
+}
+
 /* One table with artifacts: pass 1 (drivers' statistics), rewind, pass 2. */
 static void artifact_table(const struct cmdline *c, struct bp_reader *r,
                            struct bp_writer *w, struct bp_rng *rng,
@@ -414,14 +429,17 @@ static void artifact_table(const struct cmdline *c, struct bp_reader *r,
 	double mirror = L->side == tab->side ? 1 : -1;
 	long tcol = bp_reader_find(r, "time"), fcol = bp_reader_find(r, "frame");
 
-	/* Pass 1: the drivers' statistics over the usable frames. */
+	/* Pass 1: the drivers' statistics over the usable frames, from the
+	 * landmark columns alone (the others are not parsed). */
 	bp_sta_stats_init(&st);
+	skip_but_landmarks(r, L, 1);
 	while (bp_reader_row_or_die(r)) {
 		struct bp_pose F;
 		double k, h;
 		if (frame_drivers(c, L, bp_reader_values(r), &F, &k, &h))
 			bp_sta_stats_add(&st, k, h);
 	}
+	skip_but_landmarks(r, L, 0);
 	if (bp_reader_rewind_table(r) != BP_OK)
 		bp_reader_die(r);
 

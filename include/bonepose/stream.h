@@ -90,6 +90,12 @@ long bp_reader_trial(const struct bp_reader *r, long first);
 
 /* Declare that column col holds text (it is not parsed as a number). */
 void bp_reader_set_text(struct bp_reader *r, size_t col);
+/* Skip (skip = 1) or parse again (0) the number column col of the current
+ * table: a skipped column is split from the row but not parsed, and its
+ * value reads NaN (the first pass of a two-pass program that needs a few
+ * columns).  A malformed number there is found when it is parsed again.
+ * Text columns stay text. */
+void bp_reader_skip(struct bp_reader *r, size_t col, int skip);
 
 /* Read the next data row.  BP_OK: a row is ready; BP_EOF: the table's end
  * line was read (and checked); anything else: an error. */

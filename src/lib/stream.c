@@ -600,6 +600,14 @@ void bp_reader_set_text(struct bp_reader *r, size_t col)
 		r->is_text[col] = 1;
 }
 
+/* is_text: 0 a number, 1 text, 2 a skipped number (both of the latter go
+ * past the number scan and read NaN). */
+void bp_reader_skip(struct bp_reader *r, size_t col, int skip)
+{
+	if (col < r->ncols && r->is_text[col] != 1)
+		r->is_text[col] = skip ? 2 : 0;
+}
+
 int bp_reader_row(struct bp_reader *r)
 {
 	char *s, *p, *e;

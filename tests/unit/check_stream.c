@@ -436,6 +436,41 @@ START_TEST(test_geom)
 }
 END_TEST
 
+/* Skipped columns read NaN and are not parsed (a malformed number there
+ * passes) until they are parsed again; text columns stay text. */
+START_TEST(test_skip)
+{
+	const char *p = tmpwrite("# bonepose markers 1\nframe\ta\tlabel\tb\n"
+	                         "0\t1.5\tx\t2\n1\toops\ty\t3\n# end 2\n");
+	struct bp_reader *r;
+	const double *v;
+	size_t len;
+	ck_assert_int_eq(bp_reader_open(&r, p, BP_READ_REWINDABLE), BP_OK);
+	ck_assert_int_eq(bp_reader_next_table(r), BP_OK);
+	bp_reader_set_text(r, 2);
+	bp_reader_skip(r, 1, 1);
+	bp_reader_skip(r, 2, 1);
+	ck_assert_int_eq(bp_reader_row(r), BP_OK);
+	v = bp_reader_values(r);
+	ck_assert(v[0] == 0 && isnan(v[1]) && isnan(v[2]) && v[3] == 2);
+	ck_assert(memcmp(bp_reader_field(r, 1, &len), "1.5", 3) == 0 && len == 3);
+	ck_assert_int_eq(bp_reader_row(r), BP_OK);
+	ck_assert(isnan(bp_reader_values(r)[1]) && bp_reader_values(r)[3] == 3);
+	ck_assert_int_eq(bp_reader_row(r), BP_EOF);
+	bp_reader_skip(r, 1, 0);
+	bp_reader_skip(r, 2, 0); /* still text */
+	ck_assert_int_eq(bp_reader_rewind_table(r), BP_OK);
+	ck_assert_int_eq(bp_reader_row(r), BP_OK);
+	v = bp_reader_values(r);
+	ck_assert(v[1] == 1.5 && isnan(v[2]));
+	ck_assert_int_eq(bp_reader_row(r), BP_EPARSE);
+	ck_assert_msg(strstr(bp_reader_error(r), "column 'a': invalid number 'oops'"),
+	              "%s", bp_reader_error(r));
+	bp_reader_close(r);
+	unlink(p);
+}
+END_TEST
+
 static Suite *suite(void)
 {
 	Suite *s = suite_create("stream");
@@ -446,6 +481,7 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_long_line);
 	tcase_add_test(tc, test_too_many_columns);
 	tcase_add_test(tc, test_round_trip);
+	tcase_add_test(tc, test_skip);
 	tcase_add_test(tc, test_rewind_pipe);
 	tcase_add_test(tc, test_write_error);
 	tcase_add_test(tc, test_meta);
