@@ -964,8 +964,8 @@ int bp_writer_row_from(struct bp_writer *w, const double *v, size_t n,
 	      n < (WBUF - 1) / (BP_NUM_BUFSIZE + 1)) || r->state != R_DATA ||
 	    r->nrows == 0)
 		return bp_writer_row(w, v, n);
-	/* As bp_writer_row(); a canonical field is at most 17 bytes, less
-	 * than any number the printer may write. */
+	/* As bp_writer_row(): room for n fields of BP_NUM_BUFSIZE bytes (a
+	 * canonical field has at most 17). */
 	if (WBUF - w->len < n * (BP_NUM_BUFSIZE + 1) + 1)
 		wflush(w);
 	b0 = b = w->buf + w->len;
