@@ -8,6 +8,7 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/linalg.h"
 #include "bonepose/pose.h"
+#include "testutil.h"
 
 #include <check.h>
 #include <gsl/gsl_eigen.h>
@@ -39,33 +40,11 @@ static void make_cluster(double *p, size_t n)
 	}
 }
 
-static void random_rotation(double R[9], double maxangle)
-{
-	double ax[3];
-	do {
-		bp_vec_set(ax, bp_rng_gauss(rng, 1), bp_rng_gauss(rng, 1),
-		           bp_rng_gauss(rng, 1));
-	} while (bp_vec_normalize(ax) < 1e-3);
-	bp_mat_rot_axis(R, ax, maxangle * (2 * bp_rng_uniform(rng) - 1));
-}
-
 static void random_pose(struct bp_pose *T, double maxangle)
 {
-	random_rotation(T->R, maxangle);
+	tu_random_rotation(rng, T->R, maxangle);
 	bp_vec_set(T->o, 2000 * bp_rng_uniform(rng) - 1000,
 	           1000 * bp_rng_uniform(rng), 400 * bp_rng_uniform(rng) - 200);
-}
-
-static void move(double *y, const struct bp_pose *T, const double *x,
-                 size_t n, double sd)
-{
-	size_t q;
-	int i;
-	for (q = 0; q < n; q++) {
-		bp_pose_apply(y + 3 * q, T, x + 3 * q);
-		for (i = 0; i < 3; i++)
-			y[3 * q + i] += sd > 0 ? bp_rng_gauss(rng, sd) : 0;
-	}
 }
 
 static double pose_diff(const struct bp_pose *A, const struct bp_pose *B)
@@ -239,7 +218,7 @@ START_TEST(test_geometric_side)
 		for (k = 0; k < 200; k++) {
 			int j;
 			random_pose(&M, PI);
-			move(y, &M, x, NM, 0);
+			tu_move(rng, y, &M, x, NM, 0);
 			bp_pose_geometric(&Ta, y, y + 3, y + 6, y + 9, NULL);
 			bp_pose_geometric(&Tb, y, y + 3, y + 6, y + 9, &side2);
 			for (j = 0; j < 9; j++)
@@ -263,7 +242,7 @@ START_TEST(test_geometric_landmarks_exact)
 	bp_pose_apply_inv(l, &T0, L0);
 	for (k = 0; k < 1000; k++) {
 		random_pose(&M, PI);
-		move(y, &M, x, NM, 0);
+		tu_move(rng, y, &M, x, NM, 0);
 		ck_assert_int_eq(bp_pose_geometric(&Tk, y, y + 3, y + 6, y + 9, NULL),
 		                 BP_OK);
 		bp_pose_apply(L, &Tk, l);
@@ -289,7 +268,7 @@ START_TEST(test_svd_exact)
 	for (k = 0; k < 1000; k++) {
 		size_t n = k % 2 ? 4 : NM;
 		random_pose(&M, PI);
-		move(y, &M, x, n, 0);
+		tu_move(rng, y, &M, x, n, 0);
 		ck_assert_int_eq(bp_pose_svd(&P, x, y, NULL, n, &info), BP_OK);
 		err = fmax(err, pose_diff(&P, &M));
 		bp_pose_apply(L, &P, L0);
@@ -318,7 +297,7 @@ START_TEST(test_svd_vs_horn_noise)
 	for (k = 0; k < 2000; k++) {
 		size_t n = k % 2 ? 4 : NM;
 		random_pose(&M, PI);
-		move(y, &M, x, n, 1.0);
+		tu_move(rng, y, &M, x, n, 1.0);
 		ck_assert_int_eq(bp_pose_svd(&P, x, y, NULL, n, &info), BP_OK);
 		horn_fit(&H, x, y, NULL, n);
 		err = fmax(err, pose_diff(&P, &H));
@@ -351,7 +330,7 @@ START_TEST(test_svd_reflection)
 	}
 	for (k = 0; k < 500; k++) {
 		random_pose(&M, PI);
-		move(y, &M, mir, NM, 0.5);
+		tu_move(rng, y, &M, mir, NM, 0.5);
 		ck_assert_int_eq(bp_pose_svd(&P, x, y, NULL, NM, &info), BP_OK);
 		nrefl += info.reflection;
 		ck_assert(fabs(bp_mat_det(P.R) - 1) < 1e-12);
@@ -368,7 +347,7 @@ START_TEST(test_svd_reflection)
 		struct bp_pose L;
 		for (k = 0; k < 2000; k++) {
 			random_pose(&M, PI);
-			move(y, &M, xp, 4, 1.0);
+			tu_move(rng, y, &M, xp, 4, 1.0);
 			bp_linalg_select(BP_LINALG_LAPACK);
 			ck_assert_int_eq(bp_pose_svd(&L, xp, y, NULL, 4, &info),
 			                 BP_OK);
@@ -400,7 +379,7 @@ START_TEST(test_svd_missing)
 	size_t q;
 	make_cluster(x, NM);
 	random_pose(&M, 2);
-	move(y, &M, x, NM, 0);
+	tu_move(rng, y, &M, x, NM, 0);
 	/* One and nine missing markers (current or reference side). */
 	y[3 * 5 + 1] = NAN;
 	ck_assert_int_eq(bp_pose_svd(&P, x, y, NULL, NM, &info), BP_OK);
@@ -416,7 +395,7 @@ START_TEST(test_svd_missing)
 	ck_assert_uint_eq(info.nused, 2);
 	ck_assert(isnan(P.o[0]) && isnan(P.R[4]));
 	/* With noise, missing = weight 0 (same as Horn on the rest). */
-	move(y, &M, x, NM, 1);
+	tu_move(rng, y, &M, x, NM, 1);
 	for (q = 0; q < NM; q++)
 		w[q] = q == 2 || q == 7 ? 0 : 1;
 	ck_assert_int_eq(bp_pose_svd(&P, x, y, w, NM, &info), BP_OK);
@@ -437,7 +416,7 @@ START_TEST(test_svd_degenerate)
 	int q;
 	/* Collinear reference. */
 	random_pose(&M, 1);
-	move(y, &M, x, 4, 0);
+	tu_move(rng, y, &M, x, 4, 0);
 	ck_assert_int_eq(bp_pose_svd(&P, x, y, NULL, 4, NULL), BP_EDEGEN);
 	ck_assert(isnan(P.R[0]));
 	/* Coincident current. */
@@ -447,7 +426,7 @@ START_TEST(test_svd_degenerate)
 	ck_assert_int_eq(bp_pose_svd(&P, x, same, NULL, 4, NULL), BP_EDEGEN);
 	ck_assert_int_eq(bp_pose_svd(&P, same, same, NULL, 4, NULL), BP_EDEGEN);
 	/* Near-collinear current (1e-6 mm off a 60 mm line). */
-	move(y, &M, x, 4, 0);
+	tu_move(rng, y, &M, x, 4, 0);
 	{
 		double yl[12] = {0, 0, 0, 10, 20, 30, 20, 40, 60.000001, -5, -10, -15};
 		ck_assert_int_eq(bp_pose_svd(&P, x, yl, NULL, 4, NULL), BP_EDEGEN);
@@ -488,12 +467,12 @@ START_TEST(test_pct_exact)
 			random_pose(&M, PI);
 		else {
 			double dR[9], R2[9];
-			random_rotation(dR, 0.05);
+			tu_random_rotation(rng, dR, 0.05);
 			bp_mat_mul(R2, dR, M.R);
 			memcpy(M.R, R2, sizeof R2);
 			M.o[0] += 10;
 		}
-		move(y, &M, x, NM, 0);
+		tu_move(rng, y, &M, x, NM, 0);
 		ck_assert_int_eq(bp_pct_frame(&Tk, y, NULL, NM, k ? &prev : NULL,
 		                              &ik), BP_OK);
 		prev = Tk;
@@ -644,7 +623,7 @@ START_TEST(test_pcta_exact_and_gradient)
 	}
 	bp_pose_apply_inv(l, &T0, Lm);
 	random_pose(&M, 2);
-	move(y, &M, x, NM, 0);
+	tu_move(rng, y, &M, x, NM, 0);
 	ck_assert_int_eq(bp_pcta_masses(m, y, NM, L0, NULL, &info), BP_OK);
 	for (q = 0; q < NM; q++)
 		ck_assert_double_eq_tol(m[q], 1, 1e-12);
@@ -701,7 +680,7 @@ static void pcta_rate(size_t n, double sd, double stretch, int *nconv,
 				                         (z[3 * q + 1] - 500);
 		}
 		random_pose(&M, 2);
-		move(y, &M, z, n, sd);
+		tu_move(rng, y, &M, z, n, sd);
 		if (bp_pcta_masses(m, y, n, L0, NULL, &info) == BP_OK) {
 			(*nconv)++;
 			*maxres = fmax(*maxres, fabs(info.resid));

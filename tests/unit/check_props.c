@@ -21,6 +21,7 @@
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/pose.h"
+#include "testutil.h"
 
 #include <check.h>
 #include <math.h>
@@ -42,19 +43,9 @@ static double unif(double lo, double hi)
 	return lo + (hi - lo) * bp_rng_uniform(rng);
 }
 
-static void random_rotation(double R[9], double maxangle)
-{
-	double ax[3];
-	do {
-		bp_vec_set(ax, bp_rng_gauss(rng, 1), bp_rng_gauss(rng, 1),
-		           bp_rng_gauss(rng, 1));
-	} while (bp_vec_normalize(ax) < 1e-3);
-	bp_mat_rot_axis(R, ax, maxangle * (2 * bp_rng_uniform(rng) - 1));
-}
-
 static void random_pose(struct bp_pose *T)
 {
-	random_rotation(T->R, PI);
+	tu_random_rotation(rng, T->R, PI);
 	bp_vec_set(T->o, unif(-2000, 2000), unif(-500, 1500), unif(-1000, 1000));
 }
 
@@ -77,18 +68,6 @@ static void random_cluster(double *x, size_t n)
 		for (i = 0; i < 3; i++)
 			u[i] = s[i] * unif(-1, 1);
 		bp_pose_apply(x + 3 * q, &P, u);
-	}
-}
-
-static void move(double *y, const struct bp_pose *T, const double *x,
-                 size_t n, double sd)
-{
-	size_t q;
-	int i;
-	for (q = 0; q < n; q++) {
-		bp_pose_apply(y + 3 * q, T, x + 3 * q);
-		for (i = 0; i < 3; i++)
-			y[3 * q + i] += sd > 0 ? bp_rng_gauss(rng, sd) : 0;
 	}
 }
 
@@ -268,7 +247,7 @@ START_TEST(test_svd_properties)
 		struct bp_svd_info info;
 		random_cluster(x, n);
 		random_pose(&T);
-		move(y, &T, x, n, sd);
+		tu_move(rng, y, &T, x, n, sd);
 		ck_assert_int_eq(bp_pose_svd(&P, x, y, NULL, n, &info), BP_OK);
 		ck_assert_msg(bp_mat_orth_error(P.R) < 1e-9,
 		              "case %d: svd |R^T R - I| %g", k,
@@ -311,7 +290,7 @@ START_TEST(test_geometric_properties)
 		int st, side;
 		random_cluster(x, 4);
 		random_pose(&T);
-		move(y, &T, x, 4, sd);
+		tu_move(rng, y, &T, x, 4, sd);
 		side = 0;   /* calibrated on the reference, as poseest does */
 		st = bp_pose_geometric(&Q, x, x + 3, x + 6, x + 9, &side);
 		if (st != BP_OK) {   /* a random cluster may be degenerate */
@@ -420,7 +399,7 @@ START_TEST(test_pctu_properties)
 		struct bp_pose T;
 		random_cluster(x, n);
 		random_pose(&T);
-		move(y, &T, x, n, sd);
+		tu_move(rng, y, &T, x, n, sd);
 		pct_case(k, x, y, NULL, n, sd, &worst, &checked, "pctu");
 	}
 	fprintf(stderr, "props: pctu %d cases (%d well conditioned), carried "
@@ -443,7 +422,7 @@ START_TEST(test_pcta_properties)
 		int st;
 		random_cluster(x, n);
 		random_pose(&T);
-		move(y, &T, x, n, sd);
+		tu_move(rng, y, &T, x, n, sd);
 		L0 = bp_pct_lambda(x, NULL, n);
 		ck_assert(isfinite(L0) && L0 > 0);
 		st = bp_pcta_masses(m, y, n, L0, NULL, &ai);
@@ -493,7 +472,7 @@ START_TEST(test_collinear)
 				x[3 * q + i] += (k % 2) * bp_rng_gauss(rng, 1e-5);
 		}
 		random_pose(&T);
-		move(y, &T, x, n, 0);
+		tu_move(rng, y, &T, x, n, 0);
 		st = bp_pose_svd(&P, x, y, NULL, n, NULL);
 		ck_assert_int_eq(st, BP_EDEGEN);
 		ck_assert(pose_all_nan(&P));
@@ -527,7 +506,7 @@ START_TEST(test_coplanar_by_noise)
 			bp_pose_apply(x + 3 * q, &F, u);
 		}
 		random_pose(&T);
-		move(y, &T, x, n, sd);
+		tu_move(rng, y, &T, x, n, sd);
 		ck_assert_int_eq(bp_pose_svd(&P, x, y, NULL, n, NULL), BP_OK);
 		ck_assert(bp_mat_orth_error(P.R) < 1e-9);
 		ck_assert(bp_mat_det(P.R) > 0);
@@ -577,7 +556,7 @@ START_TEST(test_equal_moments)
 			bp_pose_apply(x + 3 * q, &F, u);
 		}
 		random_pose(&T);
-		move(y, &T, x, n, 0);
+		tu_move(rng, y, &T, x, n, 0);
 		st = bp_pct_frame(&P, y, NULL, n, NULL, &pi);
 		if (e == 0) {
 			ck_assert_msg(st == BP_EDEGEN, "case %d (n %zu): equal "

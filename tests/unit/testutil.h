@@ -1,0 +1,42 @@
+/*
+ * testutil.h - helpers shared by the unit tests of the pose estimators
+ * (check_pose.c, check_props.c): random rotations about random axes, and
+ * clusters moved rigidly with optional Gaussian noise.  Header-only (each
+ * test is its own program); static inline so that a test need not use all.
+ */
+#ifndef BONEPOSE_TESTUTIL_H
+#define BONEPOSE_TESTUTIL_H
+
+#include "bonepose/bonepose.h"
+#include "bonepose/pose.h"
+
+#include <stddef.h>
+
+/* R: a rotation by an angle uniform in [-maxangle, maxangle] (rad) about
+ * an axis uniform on the sphere. */
+static inline void tu_random_rotation(struct bp_rng *rng, double R[9],
+                                      double maxangle)
+{
+	double ax[3];
+	do {
+		bp_vec_set(ax, bp_rng_gauss(rng, 1), bp_rng_gauss(rng, 1),
+		           bp_rng_gauss(rng, 1));
+	} while (bp_vec_normalize(ax) < 1e-3);
+	bp_mat_rot_axis(R, ax, maxangle * (2 * bp_rng_uniform(rng) - 1));
+}
+
+/* y = T x for n points, plus N(0, sd^2) on every coordinate if sd > 0. */
+static inline void tu_move(struct bp_rng *rng, double *y,
+                           const struct bp_pose *T, const double *x,
+                           size_t n, double sd)
+{
+	size_t q;
+	int i;
+	for (q = 0; q < n; q++) {
+		bp_pose_apply(y + 3 * q, T, x + 3 * q);
+		for (i = 0; i < 3; i++)
+			y[3 * q + i] += sd > 0 ? bp_rng_gauss(rng, sd) : 0;
+	}
+}
+
+#endif
