@@ -93,6 +93,12 @@ long bp_reader_trial(const struct bp_reader *r, long first);
 
 /* Declare that column col holds text (it is not parsed as a number). */
 void bp_reader_set_text(struct bp_reader *r, size_t col);
+/* Skip (skip = 1) or parse again (0) the number column col of the current
+ * table: a skipped column is split from the row but not parsed, and its
+ * value reads NaN (the first pass of a two-pass program that needs a few
+ * columns).  A malformed number there is found when it is parsed again.
+ * Text columns stay text. */
+void bp_reader_skip(struct bp_reader *r, size_t col, int skip);
 
 /* Read the next data row.  BP_OK: a row is ready; BP_EOF: the table's end
  * line was read (and checked); anything else: an error. */
@@ -138,6 +144,16 @@ void bp_writer_text(struct bp_writer *w, const char *s);
 int bp_writer_endrow(struct bp_writer *w);
 /* A whole numeric row. */
 int bp_writer_row(struct bp_writer *w, const double *v, size_t n);
+/*
+ * The same bytes as bp_writer_row(w, v, n), for a row computed from the
+ * row r read last, whose first columns are r's columns in r's order: a
+ * value still bit for bit the one r parsed is copied as r's own text
+ * when that text is already exactly what bp_num_format() writes (no
+ * leading zeros or '+', at most 6 integer digits, at most 9 decimals and
+ * no trailing zero, or "NaN"), instead of being printed again.
+ */
+int bp_writer_row_from(struct bp_writer *w, const double *v, size_t n,
+                       const struct bp_reader *r);
 /* End the table with "# end N". */
 int bp_writer_end(struct bp_writer *w);
 /* The status of the writer: BP_OK or the first error. */
