@@ -77,20 +77,11 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			c->first_trial = bp_opt_long("--first-trial", optarg, 0,
 			                             1000000000L);
 			break;
-		case 'h':
-			usage();
-			break;
 		case 'n':
 			c->trials = bp_opt_long("--trials", optarg, 1, 10000000L);
 			break;
-		case 'o':
-			c->output = optarg;
-			break;
 		case 'p':
 			c->points = optarg;
-			break;
-		case 'q':
-			bp_set_quiet(1);
 			break;
 		case 'S':
 			c->seed = bp_opt_seed("--seed", optarg);
@@ -99,11 +90,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		case 's':
 			c->sd = bp_opt_double("--sd", optarg, 0, 1e6);
 			break;
-		case 'V':
-			bp_cli_version();
-			break;
 		default:
-			bp_usage_error("invalid option");
+			bp_cli_common_option(ch, optarg, &c->output, usage);
 		}
 	}
 	if (optind < argc)

@@ -62,9 +62,6 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	while ((ch = getopt_long(argc, argv, "mn:o:P:qt:hV", longopts, NULL)) !=
 	       -1) {
 		switch (ch) {
-		case 'h':
-			usage();
-			break;
 		case 'm':
 			c->mm = 1;
 			break;
@@ -73,26 +70,17 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 				bp_usage_error("--name may not contain a newline");
 			c->name = optarg;
 			break;
-		case 'o':
-			c->output = optarg;
-			break;
 		case 'P':
 			if (strpbrk(optarg, "\t\n\r"))
 				bp_usage_error("--prefix may not contain TAB or "
 				               "newline");
 			c->prefix = optarg;
 			break;
-		case 'q':
-			bp_set_quiet(1);
-			break;
 		case 't':
 			c->trial = bp_opt_long("--trial", optarg, 0, 1000000000L);
 			break;
-		case 'V':
-			bp_cli_version();
-			break;
 		default:
-			bp_usage_error("invalid option");
+			bp_cli_common_option(ch, optarg, &c->output, usage);
 		}
 	}
 	if (optind < argc)

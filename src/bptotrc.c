@@ -78,17 +78,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 				bp_usage_error("invalid --axes '%s' (three signed "
 				               "letters such as X,Z,-Y)", optarg);
 			break;
-		case 'h':
-			usage();
-			break;
-		case 'o':
-			c->output = optarg;
-			break;
 		case 'p':
 			c->points = optarg;
-			break;
-		case 'q':
-			bp_set_quiet(1);
 			break;
 		case 'r':
 			c->rate = bp_opt_double("--rate", optarg, 1e-6, 1e9);
@@ -102,11 +93,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 				               optarg);
 			c->units = optarg;
 			break;
-		case 'V':
-			bp_cli_version();
-			break;
 		default:
-			bp_usage_error("invalid option");
+			bp_cli_common_option(ch, optarg, &c->output, usage);
 		}
 	}
 	if (optind < argc)

@@ -117,20 +117,11 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		case 'd':
 			c->digits = (int)bp_opt_long("--digits", optarg, 0, 12);
 			break;
-		case 'h':
-			usage();
-			break;
 		case 'l':
 			c->label = optarg;
 			break;
 		case 'm':
 			c->merge = 1;
-			break;
-		case 'o':
-			c->output = optarg;
-			break;
-		case 'q':
-			bp_set_quiet(1);
 			break;
 		case 'r':
 			c->nominal = optarg;
@@ -141,11 +132,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		case 't':
 			c->table = 1;
 			break;
-		case 'V':
-			bp_cli_version();
-			break;
 		default:
-			bp_usage_error("invalid option");
+			bp_cli_common_option(ch, optarg, &c->output, usage);
 		}
 	}
 	c->operands = argv + optind;

@@ -226,20 +226,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		case O_ATT:
 			c->attachments = 1;
 			break;
-		case 'o':
-			c->output = optarg;
-			break;
-		case 'q':
-			bp_set_quiet(1);
-			break;
-		case 'h':
-			usage();
-			break;
-		case 'V':
-			bp_cli_version();
-			break;
 		default:
-			bp_usage_error("invalid option");
+			bp_cli_common_option(ch, optarg, &c->output, usage);
 		}
 	}
 	if (optind < argc)

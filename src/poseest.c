@@ -102,9 +102,6 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		case 'g':
 			c->segment = optarg;
 			break;
-		case 'h':
-			usage();
-			break;
 		case 'l':
 			c->landmarks = optarg;
 			break;
@@ -132,14 +129,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 				               "(geometric, svd, pctu or pcta)",
 				               optarg);
 			break;
-		case 'o':
-			c->output = optarg;
-			break;
 		case 'p':
 			c->pose_path = optarg;
-			break;
-		case 'q':
-			bp_set_quiet(1);
 			break;
 		case 'R':
 			c->residual = 1;
@@ -150,14 +141,11 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		case 's':
 			c->static_path = optarg;
 			break;
-		case 'V':
-			bp_cli_version();
-			break;
 		case 'w':
 			c->weights = optarg;
 			break;
 		default:
-			bp_usage_error("invalid option");
+			bp_cli_common_option(ch, optarg, &c->output, usage);
 		}
 	}
 	if (optind < argc)

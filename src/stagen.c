@@ -119,9 +119,6 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			c->first_trial = bp_opt_long("--first-trial", optarg, 0,
 			                             1000000000L);
 			break;
-		case 'h':
-			usage();
-			break;
 		case 'k':
 			c->scale = bp_opt_double("--scale", optarg, 0, 1000);
 			break;
@@ -143,12 +140,6 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		case 'n':
 			c->trials = bp_opt_long("--trials", optarg, 1, 10000000L);
 			break;
-		case 'o':
-			c->output = optarg;
-			break;
-		case 'q':
-			bp_set_quiet(1);
-			break;
 		case 's':
 			c->is_static = 1;
 			break;
@@ -159,15 +150,12 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		case 't':
 			c->table = optarg;
 			break;
-		case 'V':
-			bp_cli_version();
-			break;
 		case 'w':
 			c->weight = bp_opt_double("--weight", optarg, 0, 1);
 			have_weight = 1;
 			break;
 		default:
-			bp_usage_error("invalid option");
+			bp_cli_common_option(ch, optarg, &c->output, usage);
 		}
 	}
 	if (optind < argc)

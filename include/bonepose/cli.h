@@ -25,6 +25,16 @@ void bp_cli_version(void)
 #endif
 	;
 
+/*
+ * The options every program shares, for the default: branch of its
+ * getopt_long() switch: -o FILE (stored in *output, if output is not
+ * NULL), -q (no warnings), -h (usage(), which exits) and -V (version,
+ * exit).  Any other CH, an unknown option included, is the usage error
+ * "invalid option".
+ */
+void bp_cli_common_option(int ch, const char *arg, const char **output,
+                          void (*usage)(void));
+
 /* The provenance value "PROG VERSION ARG...", malloc'd: the command line
  * as given, with control characters replaced by '?'. */
 char *bp_cli_provenance(int argc, char **argv);

@@ -69,6 +69,30 @@ void bp_cli_version(void)
 	exit(BP_EXIT_OK);
 }
 
+void bp_cli_common_option(int ch, const char *arg, const char **output,
+                          void (*usage)(void))
+{
+	switch (ch) {
+	case 'o':
+		if (output) {
+			*output = arg;
+			return;
+		}
+		break;
+	case 'q':
+		bp_set_quiet(1);
+		return;
+	case 'h':
+		usage();
+		return;
+	case 'V':
+		bp_cli_version();
+	default:
+		break;
+	}
+	bp_usage_error("invalid option");
+}
+
 char *bp_cli_provenance(int argc, char **argv)
 {
 	size_t n = strlen(bp_progname()) + strlen(BP_VERSION) + 2;

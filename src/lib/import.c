@@ -48,20 +48,11 @@ void bp_import_args(struct bp_import *c, int argc, char **argv,
 				               "letters such as X,Z,-Y)", optarg);
 			c->axes_spec = optarg;
 			break;
-		case 'h':
-			usage();
-			break;
 		case 'l':
 			c->landmarks = optarg;
 			break;
-		case 'o':
-			c->output = optarg;
-			break;
 		case 'p':
 			c->points = optarg;
-			break;
-		case 'q':
-			bp_set_quiet(1);
 			break;
 		case 'r':
 			bp_rename_free(&c->ren);
@@ -79,11 +70,8 @@ void bp_import_args(struct bp_import *c, int argc, char **argv,
 							    "twice", c->ren.from[i]);
 			}
 			break;
-		case 'V':
-			bp_cli_version();
-			break;
 		default:
-			bp_usage_error("invalid option");
+			bp_cli_common_option(ch, optarg, &c->output, usage);
 		}
 	}
 	if (optind < argc)
