@@ -9,6 +9,7 @@
  */
 #define _GNU_SOURCE
 #include "bonepose/bonepose.h"
+#include "fuzz_memfile.h"
 #include "bonepose/c3d.h"
 
 #include <math.h>
@@ -19,26 +20,17 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
-static int memfd = -1;
-static char path[64];
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
+	const char *path;
 	struct bp_c3d *c;
 	const struct bp_c3d_info *in;
 	char msg[512], buf[64];
 	double v, *xyz;
 	unsigned long k, nf;
 	size_t i;
-	if (memfd < 0) {
-		memfd = memfd_create("fuzz_c3d", 0);
-		if (memfd < 0)
-			abort();
-		snprintf(path, sizeof path, "/proc/self/fd/%d", memfd);
-	}
-	if (ftruncate(memfd, 0) != 0 || pwrite(memfd, data, size, 0) !=
-	    (ssize_t)size)
-		abort();
+	path = fuzz_memfile("fuzz_c3d", data, size);
 	msg[0] = '\0';
 	if (bp_c3d_open(&c, path, msg, sizeof msg) != BP_OK) {
 		if (c != NULL || !msg[0])

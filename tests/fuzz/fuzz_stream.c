@@ -6,6 +6,7 @@
  */
 #define _GNU_SOURCE
 #include "bonepose/bonepose.h"
+#include "fuzz_memfile.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -15,23 +16,14 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
-static int memfd = -1;
-static char path[64];
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
+	const char *path;
 	struct bp_reader *r;
 	struct bp_writer *w;
 	int st, rewound = 0;
-	if (memfd < 0) {
-		memfd = memfd_create("fuzz_stream", 0);
-		if (memfd < 0)
-			abort();
-		snprintf(path, sizeof path, "/proc/self/fd/%d", memfd);
-	}
-	if (ftruncate(memfd, 0) != 0 || pwrite(memfd, data, size, 0) !=
-	    (ssize_t)size)
-		abort();
+	path = fuzz_memfile("fuzz_stream", data, size);
 	if (bp_reader_open(&r, path, BP_READ_REWINDABLE) != BP_OK)
 		abort();
 	if (bp_writer_open(&w, "/dev/null", 0) != BP_OK)

@@ -7,6 +7,7 @@
  */
 #define _GNU_SOURCE
 #include "bonepose/bonepose.h"
+#include "fuzz_memfile.h"
 #include "bonepose/trc.h"
 
 #include <math.h>
@@ -17,28 +18,20 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
-static int memfd = -1;
-static char path[64];
 static FILE *devnull;
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
+	const char *path;
 	struct bp_trc_reader *t;
 	const struct bp_trc_header *h;
 	char msg[512];
 	double frame, time, *xyz;
 	size_t i;
 	int st;
-	if (memfd < 0) {
-		memfd = memfd_create("fuzz_trc", 0);
-		devnull = fopen("/dev/null", "w");
-		if (memfd < 0 || devnull == NULL)
-			abort();
-		snprintf(path, sizeof path, "/proc/self/fd/%d", memfd);
-	}
-	if (ftruncate(memfd, 0) != 0 || pwrite(memfd, data, size, 0) !=
-	    (ssize_t)size)
+	if (devnull == NULL && (devnull = fopen("/dev/null", "w")) == NULL)
 		abort();
+	path = fuzz_memfile("fuzz_trc", data, size);
 	msg[0] = '\0';
 	if (bp_trc_open(&t, path, msg, sizeof msg) != BP_OK) {
 		if (t != NULL || !msg[0])
