@@ -10,6 +10,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -597,6 +598,10 @@ static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
 			in->nframes = (unsigned long)v;
 			in->frames_source = "POINT:LONG_FRAMES";
 		} else if (pf >= 0) {
+			if (!(pf < 4294967296.0)) {
+				say(msg, msgsize, "POINT:FRAMES is %g", pf);
+				return BP_EPARSE;
+			}
 			in->nframes = (unsigned long)pf;
 			in->frames_source = "POINT:FRAMES";
 		}
@@ -616,9 +621,21 @@ static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
 		size_t ws = in->is_float ? 4 : 2;
 		in->frame_bytes = (in->npoints * 4 + in->analog_per_frame) * ws;
 	}
-	need = (long long)in->data_offset +
-	       (long long)in->nframes * (long long)in->frame_bytes;
-	if (in->npoints > 0 && need > c->fsize) {
+	/* The frame count may come from a 32-bit field or a float: the
+	 * product can exceed any integer type (fuzz_c3d). */
+	if (in->npoints > 0 && (double)in->nframes * (double)in->frame_bytes >
+	                               (double)(LLONG_MAX / 2)) {
+		say(msg, msgsize, "byte offset %lld: truncated: %lu frames of %zu "
+		    "bytes (frame count from %s) need more bytes than any file "
+		    "holds, the file has %lld", c->fsize, in->nframes,
+		    in->frame_bytes, in->frames_source, c->fsize);
+		return BP_ETRUNC;
+	}
+	need = in->npoints > 0 ? (long long)in->data_offset +
+	                                 (long long)in->nframes *
+	                                         (long long)in->frame_bytes
+	                       : 0;
+	if (need > c->fsize) {
 		say(msg, msgsize, "byte offset %lld: truncated: %lu frames of %zu "
 		    "bytes from byte offset %ld (frame count from %s) need %lld "
 		    "bytes, the file has %lld", c->fsize, in->nframes,

@@ -19,4 +19,10 @@ assert_eq "$(grep -v '^#' q.tsv | head -n 1 | cut -f 3,30)" "$(printf 'P6548.x\t
 addnoise -q -S 1 q.tsv > n.tsv
 assert_eq "$(tail -n 1 n.tsv)" "# end 0" "an empty table read back"
 
+# POINT:FRAMES stored as a float of 4e18 (fuzz_c3d, 2026-12-15): the frame
+# count times the frame size overflowed a long long (UB) before the file
+# was found too short.
+cp "$D/c3d-frames-overflow.c3d" f.c3d
+expect_err 1 "c3dtobp: f.c3d: POINT:FRAMES is 4.00581e+18" c3dtobp f.c3d
+
 done_ok
