@@ -6,6 +6,7 @@
  * floats, and truncated files.
  */
 #include "bonepose/bonepose.h"
+#include "testutil.h"
 #include "bonepose/c3d.h"
 
 #include <check.h>
@@ -379,8 +380,6 @@ int main(void)
 {
 	Suite *s = suite_create("c3d");
 	TCase *tc = tcase_create("core");
-	SRunner *sr;
-	int nf;
 	tcase_set_timeout(tc, 60);
 	tcase_add_test(tc, test_variants);
 	tcase_add_test(tc, test_dec_float);
@@ -389,9 +388,5 @@ int main(void)
 	tcase_add_test(tc, test_long_frames);
 	tcase_add_test(tc, test_truncated);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	nf = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return nf ? 1 : 0;
+	return tu_run(s);
 }

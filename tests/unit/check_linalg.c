@@ -9,6 +9,7 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/linalg.h"
 #include "bonepose/pose.h"
+#include "testutil.h"
 
 #include <check.h>
 #include <math.h>
@@ -451,12 +452,4 @@ static Suite *linalg_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(linalg_suite());
-	int nf;
-	srunner_run_all(sr, CK_NORMAL);
-	nf = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+int main(void) { return tu_run(linalg_suite()); }

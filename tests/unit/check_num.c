@@ -11,6 +11,7 @@
  * setlocale), compared bit for bit.
  */
 #include "bonepose/bonepose.h"
+#include "testutil.h"
 #include "num_fast.h"
 
 #include <check.h>
@@ -629,8 +630,6 @@ int main(int argc, char **argv)
 {
 	Suite *s = suite_create("num");
 	TCase *tc = tcase_create("num");
-	SRunner *sr;
-	int nf;
 	if (argc > 1)
 		g_n = strtol(argv[1], NULL, 10);
 	tcase_set_timeout(tc, 1200);
@@ -642,9 +641,5 @@ int main(int argc, char **argv)
 	tcase_add_test(tc, test_canonical);
 	tcase_add_test(tc, test_writer_row_from);
 	suite_add_tcase(s, tc);
-	sr = srunner_create(s);
-	srunner_run_all(sr, CK_NORMAL);
-	nf = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return nf ? 1 : 0;
+	return tu_run(s);
 }

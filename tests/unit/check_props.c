@@ -660,12 +660,4 @@ static Suite *props_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(props_suite());
-	int nf;
-	srunner_run_all(sr, CK_NORMAL);
-	nf = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+int main(void) { return tu_run(props_suite()); }

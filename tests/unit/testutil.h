@@ -1,8 +1,9 @@
 /*
- * testutil.h - helpers shared by the unit tests of the pose estimators
- * (check_pose.c, check_props.c): random rotations about random axes, and
- * clusters moved rigidly with optional Gaussian noise.  Header-only (each
- * test is its own program); static inline so that a test need not use all.
+ * testutil.h - helpers shared by the unit tests: running a Check suite,
+ * and for the pose estimators (check_pose.c, check_props.c) random
+ * rotations about random axes and clusters moved rigidly with optional
+ * Gaussian noise.  Header-only (each test is its own program); static
+ * inline so that a test need not use all.
  */
 #ifndef BONEPOSE_TESTUTIL_H
 #define BONEPOSE_TESTUTIL_H
@@ -10,7 +11,20 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/pose.h"
 
+#include <check.h>
 #include <stddef.h>
+#include <stdlib.h>
+
+/* Run every test of S (then free it): the exit status of a test program. */
+static inline int tu_run(Suite *s)
+{
+	SRunner *sr = srunner_create(s);
+	int nf;
+	srunner_run_all(sr, CK_NORMAL);
+	nf = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
 
 /* R: a rotation by an angle uniform in [-maxangle, maxangle] (rad) about
  * an axis uniform on the sphere. */
