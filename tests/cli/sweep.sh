@@ -94,15 +94,27 @@ if command -v gnuplot >/dev/null; then
 fi
 
 # ---- the same tasks over ssh logins (a stand-in ssh that runs them here,
-# under sh: the task commands must not depend on the login shell) ----
+# under sh: the task commands must not depend on the login shell).  Like
+# sshd, it sets SHELL to the login shell: GNU parallel's remote worker runs
+# each job with $SHELL, whatever the environment of the test run. ----
 cat > fakessh <<EOF
 #!/bin/sh
 while [ \$# -gt 0 ]; do case \$1 in -*) shift ;; *) break ;; esac; done
 echo "\$1" >> "$T/hosts.log"
 shift; [ "\$1" = -- ] && shift
-exec sh -c "\$*"
+SHELL=/bin/sh exec sh -c "\$*"
 EOF
 chmod +x fakessh
+# A login without SHELL: parallel's worker runs nothing and reports
+# success; the driver checks the stats files and says so.
+sed 's|^SHELL=/bin/sh exec|exec env -u SHELL|' fakessh > noshell-ssh
+chmod +x noshell-ssh
+printf '1/labA\n' > host1
+expect_err 1 "sweep: missing task 1	stats/method=svd,scale=1/t000000000.tsv" \
+	"$SW" run-local small.grid --dir noshell --bindir "$BP_BIN" -q --no-bar --slf host1 -- --ssh "$T/noshell-ssh"
+assert_eq "$(tail -n 1 "$T/.err")" "sweep: 8 task(s) reported success but left no stats file (does the login on every host set SHELL? GNU parallel runs remote jobs with \$SHELL)" "a login without SHELL"
+assert_eq "$(grep -c 'missing task' "$T/.err"):$(grep -c '\.\.\. and 3 more' "$T/.err")" 5:1 "five missing tasks named, then a count"
+: > hosts.log
 printf '1/labA\n1/labB\n' > hosts
 sw run-local small.grid --dir ssh --slf hosts -- --ssh "$T/fakessh"
 [ "$(sort -u hosts.log | tr '\n' ' ')" = "labA labB " ] || fail "ssh: both hosts used: $(sort hosts.log | uniq -c)"; ok
