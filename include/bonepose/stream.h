@@ -59,6 +59,14 @@ void bp_reader_die(const struct bp_reader *r)
 #endif
 	;
 
+/* Open path (NULL or "-": standard input), read its first table's header
+ * and check that the table is of the given kind.  BP_OK with *r ready at
+ * the first data row; otherwise *r is NULL and msg holds "FILE:LINE: what
+ * is wrong" (an empty stream is BP_EPARSE).  For the small data files
+ * (patterns, subjects) that programs load whole. */
+int bp_reader_open_kind(struct bp_reader **r, const char *path,
+                        const char *kind, char *msg, size_t msglen);
+
 /* Read the next table's first line, metadata and header.  BP_OK: a table
  * is ready; BP_EOF: the stream ended cleanly; anything else: an error. */
 int bp_reader_next_table(struct bp_reader *r);

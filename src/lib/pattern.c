@@ -5,7 +5,6 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/pattern.h"
 
-#include <errno.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_interp.h>
 #include <math.h>
@@ -57,24 +56,9 @@ int bp_pattern_read(struct bp_pattern **out, const char *path,
 	int st;
 
 	*out = NULL;
-	st = bp_reader_open(&r, path, 0);
-	if (st != BP_OK) {
-		snprintf(msg, msglen, "%s: %s", path ? path : "<stdin>",
-		         strerror(errno));
+	st = bp_reader_open_kind(&r, path, "pattern", msg, msglen);
+	if (st != BP_OK)
 		return st;
-	}
-	st = bp_reader_next_table(r);
-	if (st != BP_OK) {
-		bp_reader_format_error(r, msg, msglen);
-		bp_reader_close(r);
-		return st == BP_EOF ? BP_EPARSE : st;
-	}
-	if (strcmp(bp_reader_kind(r), "pattern") != 0) {
-		snprintf(msg, msglen, "%s:1: expected a 'pattern' stream, got a "
-		         "'%s' stream", bp_reader_name(r), bp_reader_kind(r));
-		bp_reader_close(r);
-		return BP_EPARSE;
-	}
 	xc = bp_reader_find(r, "cycle");
 	if (xc < 0) {
 		snprintf(msg, msglen, "%s:%ld: required column 'cycle' missing",

@@ -594,6 +594,32 @@ size_t bp_reader_points(const struct bp_reader *r, char ***names)
 	return n;
 }
 
+int bp_reader_open_kind(struct bp_reader **r, const char *path,
+                        const char *kind, char *msg, size_t msglen)
+{
+	int st = bp_reader_open(r, path, 0);
+	if (st != BP_OK) {
+		snprintf(msg, msglen, "%s: %s", path ? path : "<stdin>",
+		         strerror(errno));
+		*r = NULL;
+		return st;
+	}
+	st = bp_reader_next_table(*r);
+	if (st != BP_OK) {
+		bp_reader_format_error(*r, msg, msglen);
+		st = st == BP_EOF ? BP_EPARSE : st;
+	} else if (strcmp((*r)->kind, kind) != 0) {
+		snprintf(msg, msglen, "%s:%ld: expected a '%s' stream, got a '%s' "
+		         "stream", (*r)->name, (*r)->magic_line, kind, (*r)->kind);
+		st = BP_EPARSE;
+	}
+	if (st != BP_OK) {
+		bp_reader_close(*r);
+		*r = NULL;
+	}
+	return st;
+}
+
 void bp_reader_expect_kind(const struct bp_reader *r, const char *kind)
 {
 	if (strcmp(r->kind, kind) != 0)

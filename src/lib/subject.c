@@ -4,7 +4,6 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/subject.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -86,24 +85,9 @@ int bp_subject_read(struct bp_subject *s, const char *path, char *msg,
 	s->pt = NULL;
 	s->moved[0] = s->moved[1] = 0;
 	bp_meta_init(&s->meta);
-	st = bp_reader_open(&r, path, 0);
-	if (st != BP_OK) {
-		snprintf(msg, msglen, "%s: %s", path ? path : "<stdin>",
-		         strerror(errno));
+	st = bp_reader_open_kind(&r, path, "subject", msg, msglen);
+	if (st != BP_OK)
 		return st;
-	}
-	st = bp_reader_next_table(r);
-	if (st != BP_OK) {
-		bp_reader_format_error(r, msg, msglen);
-		bp_reader_close(r);
-		return st == BP_EOF ? BP_EPARSE : st;
-	}
-	if (strcmp(bp_reader_kind(r), "subject") != 0) {
-		snprintf(msg, msglen, "%s:1: expected a 'subject' stream, got a "
-		         "'%s' stream", bp_reader_name(r), bp_reader_kind(r));
-		bp_reader_close(r);
-		return BP_EPARSE;
-	}
 	for (j = 0; j < 6; j++) {
 		c[j] = bp_reader_find(r, names[j]);
 		if (c[j] < 0) {
