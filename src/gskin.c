@@ -82,14 +82,12 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			tibia = optarg;
 			break;
 		case 's':
-			if (strcmp(optarg, "right") == 0)
-				c->side = BP_RIGHT;
-			else if (strcmp(optarg, "left") == 0)
-				c->side = BP_LEFT;
-			else
-				bp_usage_error("--side must be 'right' or 'left', "
-				               "not '%s'", optarg);
+		{
+			static const char *const names[] = {"right", "left", NULL};
+			c->side = bp_opt_choice("--side", optarg, names) == 0 ? BP_RIGHT
+			                                                      : BP_LEFT;
 			break;
+		}
 		case 'p':
 			c->pose = optarg;
 			break;

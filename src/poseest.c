@@ -21,7 +21,7 @@
 
 enum method { M_GEOMETRIC, M_SVD, M_PCTU, M_PCTA };
 static const char *const method_names[] = {"geometric", "svd", "pctu",
-                                           "pcta"};
+                                           "pcta", NULL};
 
 static void usage(void)
 {
@@ -88,7 +88,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"version", no_argument, NULL, 'V'},
 		{"weights", required_argument, NULL, 'w'},
 		{NULL, 0, NULL, 0}};
-	int ch, i, found;
+	int ch;
 	memset(c, 0, sizeof *c);
 	c->method = M_SVD;
 	c->segment = "femur";
@@ -106,28 +106,19 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			c->landmarks = optarg;
 			break;
 		case 'L':
-			if (strcmp(optarg, "native") == 0)
-				bp_linalg_select(BP_LINALG_NATIVE);
-			else if (strcmp(optarg, "lapack") == 0)
-				bp_linalg_select(BP_LINALG_LAPACK);
-			else
-				bp_usage_error("--linalg: unknown '%s' (native or "
-				               "lapack)", optarg);
+		{
+			/* In the order of enum bp_linalg. */
+			static const char *const names[] = {"native", "lapack", NULL};
+			bp_linalg_select((enum bp_linalg)bp_opt_choice("--linalg",
+			                                               optarg, names));
 			break;
+		}
 		case 'M':
 			c->pcta_min = bp_opt_long("--pcta-min", optarg, 3, 1000000);
 			break;
 		case 'm':
-			found = 0;
-			for (i = 0; i < 4; i++)
-				if (strcmp(optarg, method_names[i]) == 0) {
-					c->method = (enum method)i;
-					found = 1;
-				}
-			if (!found)
-				bp_usage_error("--method: unknown estimator '%s' "
-				               "(geometric, svd, pctu or pcta)",
-				               optarg);
+			c->method = (enum method)bp_opt_choice("--method", optarg,
+			                                       method_names);
 			break;
 		case 'p':
 			c->pose_path = optarg;

@@ -107,14 +107,13 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			c->artifacts = 1;
 			break;
 		case 'd':
-			if (strcmp(optarg, "shared") == 0)
-				c->share = BP_STA_SHARED;
-			else if (strcmp(optarg, "marker") == 0)
-				c->share = BP_STA_MARKER;
-			else
-				bp_usage_error("invalid --drivers '%s' (shared or "
-				               "marker)", optarg);
+		{
+			/* In the order of enum bp_sta_share. */
+			static const char *const names[] = {"shared", "marker", NULL};
+			c->share = (enum bp_sta_share)bp_opt_choice("--drivers", optarg,
+			                                            names);
 			break;
+		}
 		case 'F':
 			c->first_trial = bp_opt_long("--first-trial", optarg, 0,
 			                             1000000000L);
@@ -127,16 +126,13 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			c->have_mislocate = 1;
 			break;
 		case 'm':
-			if (strcmp(optarg, "knee") == 0)
-				c->model = BP_STA_KNEE;
-			else if (strcmp(optarg, "hip") == 0)
-				c->model = BP_STA_HIP;
-			else if (strcmp(optarg, "mix") == 0)
-				c->model = BP_STA_MIX;
-			else
-				bp_usage_error("invalid --model '%s' (knee, hip or "
-				               "mix)", optarg);
+		{
+			/* In the order of enum bp_sta_model. */
+			static const char *const names[] = {"knee", "hip", "mix", NULL};
+			c->model = (enum bp_sta_model)bp_opt_choice("--model", optarg,
+			                                            names);
 			break;
+		}
 		case 'n':
 			c->trials = bp_opt_long("--trials", optarg, 1, 10000000L);
 			break;

@@ -43,6 +43,9 @@ char *bp_cli_provenance(int argc, char **argv);
  * anything else is a usage error naming the option ("--sd"). */
 double bp_opt_double(const char *opt, const char *arg, double lo, double hi);
 long bp_opt_long(const char *opt, const char *arg, long lo, long hi);
+/* One of a fixed set of words: names is NULL-terminated; the index of the
+ * name arg equals, or the usage error "OPT: unknown 'ARG' (a, b or c)". */
+int bp_opt_choice(const char *opt, const char *arg, const char *const *names);
 /* A seed: a decimal integer from 0 to 2^64 - 1. */
 uint64_t bp_opt_seed(const char *opt, const char *arg);
 

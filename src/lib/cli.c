@@ -138,6 +138,25 @@ long bp_opt_long(const char *opt, const char *arg, long lo, long hi)
 	return v;
 }
 
+int bp_opt_choice(const char *opt, const char *arg, const char *const *names)
+{
+	char list[256];
+	size_t len = 0;
+	int i, n;
+	for (n = 0; names[n]; n++)
+		if (strcmp(arg, names[n]) == 0)
+			return n;
+	list[0] = '\0';
+	for (i = 0; i < n && len < sizeof list; i++) {
+		int k = snprintf(list + len, sizeof list - len, "%s%s",
+		                 i == 0 ? "" : i == n - 1 ? " or " : ", ", names[i]);
+		if (k < 0)
+			break;
+		len += (size_t)k;
+	}
+	bp_usage_error("%s: unknown '%s' (%s)", opt, arg, list);
+}
+
 uint64_t bp_opt_seed(const char *opt, const char *arg)
 {
 	char *end;

@@ -145,7 +145,7 @@ paste <(col nominal.tsv flexion) <(col nominal.tsv abduction) | sort -g |
 # Bad input.
 printf '# bonepose kinematics 1\nframe\n0\n# end 1\n' > kin.tsv
 expect_err 1 "gskin: kin.tsv:1: expected a 'markers' stream" gskin kin.tsv
-expect_err 2 "gskin: --side must be 'right' or 'left'" gskin --side up con.tsv
+expect_err 2 "gskin: --side: unknown 'up' (right or left)" gskin --side up con.tsv
 expect_err 2 "gskin: --femur needs three names" gskin --femur FH,LE con.tsv
 expect_err 1 "gskin: nosuch.tsv: No such file" gskin nosuch.tsv
 head -n 7 con.tsv > cut.tsv

@@ -122,7 +122,7 @@ expect_err 1 "poseest: move.tsv:6: cluster marker 'ATH9' is not in the stream" p
 expect_err 1 "poseest: move.tsv:6: cluster marker 'thigh8' is not in the stream" poseest -c thigh8 -s static.tsv move.tsv
 expect_err 1 "poseest: move.tsv:6: --method=pcta needs at least 5 cluster markers, got 4" poseest -m pcta -c thigh4 -s static.tsv move.tsv
 expect_err 1 "poseest: move.tsv:6: --method=geometric needs exactly 4 markers" poseest -m geometric -c thigh12 -s static.tsv move.tsv
-expect_err 2 "poseest: --method: unknown estimator 'kabsch'" poseest -m kabsch -s static.tsv move.tsv
+expect_err 2 "poseest: --method: unknown 'kabsch' (geometric, svd, pctu or pcta)" poseest -m kabsch -s static.tsv move.tsv
 expect_err 2 "poseest: --static=FILE is required" poseest move.tsv
 expect_err 2 "poseest: --weights applies to --method=svd only" poseest -m pctu -w ATH1=2 -s static.tsv move.tsv
 expect_err 2 "poseest: --weights: 'ATH1=-1' is not NAME=W" poseest -w ATH1=-1 -s static.tsv move.tsv
@@ -149,6 +149,6 @@ for m in svd pctu; do
 	assert_close "$(maxabsdiff n.tsv l.tsv $LM)" 0 2e-9 "$m: --linalg lapack = native"
 	cmp -s <(grep -v '^# provenance' n.tsv) <(grep -v '^# provenance' n2.tsv) || fail "--linalg=native is the default"; ok
 done
-expect_err 2 "poseest: --linalg: unknown 'gsl'" poseest --linalg gsl -s static.tsv move.tsv
+expect_err 2 "poseest: --linalg: unknown 'gsl' (native or lapack)" poseest --linalg gsl -s static.tsv move.tsv
 poseest --help | grep -q -- '--linalg=NAME' || fail "--linalg in --help"; ok
 done_ok

@@ -143,8 +143,8 @@ assert_close "$ang" -5 1e-6 "mislocate -5"
 
 # Bad options and input.
 expect_err 2 "stagen: --mislocate applies to the static" stagen --mislocate 5 in.tsv
-expect_err 2 "stagen: invalid --model 'elbow'" stagen --model elbow in.tsv
-expect_err 2 "stagen: invalid --drivers 'x'" stagen --drivers x in.tsv
+expect_err 2 "stagen: --model: unknown 'elbow' (knee, hip or mix)" stagen --model elbow in.tsv
+expect_err 2 "stagen: --drivers: unknown 'x' (shared or marker)" stagen --drivers x in.tsv
 expect_err 2 "stagen: invalid number 'x' for --scale" stagen --scale x in.tsv
 expect_err 2 "stagen: --weight needs" stagen --weight 0.3 in.tsv
 expect_err 1 "stagen: nosuch.tsv:" stagen --table nosuch.tsv in.tsv
