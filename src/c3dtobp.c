@@ -21,21 +21,7 @@ static void usage(void)
 "bonepose marker stream (millimetres; invalid points as NaN; analog data\n"
 "are skipped).\n"
 "\n"
-"  -a, --axes=MAP        the file's axes that become bonepose x, y, z, for\n"
-"                        example X,Z,-Y for a Z-up laboratory [X,Y,Z]\n"
-"  -r, --rename=LIST     rename points: OLD=NEW,... (R_HJC=FH,R.Knee=LE)\n"
-"  -A, --alias=LIST      also write point OLD under the name NEW: OLD=NEW,...\n"
-"                        (R.Knee=LC: one marker as two landmarks)\n"
-"  -p, --points=LIST     write only these points (names or globs, after\n"
-"                        renaming) [all]\n"
-"  -l, --landmarks=LIST  declare these points anatomical landmarks\n"
-"                        ('# landmarks:' metadata) [none]\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
-"\n"
-"Bonepose axes: X anterior, Y up, Z to the subject's right.\n"
+BP_IMPORT_OPTIONS_HELP
 "See c3dtobp(1), bonepose(7).\n");
 	exit(BP_EXIT_OK);
 }
