@@ -56,10 +56,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"seed", required_argument, NULL, 'S'},
 		{"trials", required_argument, NULL, 'n'},
 		{"first-trial", required_argument, NULL, 'F'},
-		{"output", required_argument, NULL, 'o'},
-		{"quiet", no_argument, NULL, 'q'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
+		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	int ch;
 	c->sd = 1.0;

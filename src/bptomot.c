@@ -49,12 +49,9 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	static const struct option longopts[] = {
 		{"mm", no_argument, NULL, 'm'},
 		{"name", required_argument, NULL, 'n'},
-		{"output", required_argument, NULL, 'o'},
 		{"prefix", required_argument, NULL, 'P'},
-		{"quiet", no_argument, NULL, 'q'},
 		{"trial", required_argument, NULL, 't'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
+		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	int ch;
 	memset(c, 0, sizeof *c);

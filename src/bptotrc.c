@@ -52,14 +52,11 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		{"axes", required_argument, NULL, 'a'},
-		{"output", required_argument, NULL, 'o'},
 		{"points", required_argument, NULL, 'p'},
-		{"quiet", no_argument, NULL, 'q'},
 		{"rate", required_argument, NULL, 'r'},
 		{"trial", required_argument, NULL, 't'},
 		{"units", required_argument, NULL, 'u'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
+		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	int ch, st;
 	memset(c, 0, sizeof *c);

@@ -97,10 +97,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"summary", no_argument, NULL, 's'},
 		{"table", no_argument, NULL, 't'},
 		{"digits", required_argument, NULL, 'd'},
-		{"output", required_argument, NULL, 'o'},
-		{"quiet", no_argument, NULL, 'q'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
+		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	int ch;
 	memset(c, 0, sizeof *c);

@@ -142,10 +142,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"hip-height", required_argument, NULL, O_HIPH},
 		{"pelvic-tilt", required_argument, NULL, O_TILT},
 		{"attachments", no_argument, NULL, O_ATT},
-		{"output", required_argument, NULL, 'o'},
-		{"quiet", no_argument, NULL, 'q'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
+		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	int ch;
 	char msg[256];

@@ -63,10 +63,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"tibia", required_argument, NULL, 't'},
 		{"side", required_argument, NULL, 's'},
 		{"pose", required_argument, NULL, 'p'},
-		{"output", required_argument, NULL, 'o'},
-		{"quiet", no_argument, NULL, 'q'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
+		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	const char *femur = "FH,LE,ME", *tibia = "MC,LC,MM,LM";
 	int ch;

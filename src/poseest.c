@@ -74,19 +74,16 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	static const struct option longopts[] = {
 		{"cluster", required_argument, NULL, 'c'},
 		{"segment", required_argument, NULL, 'g'},
-		{"help", no_argument, NULL, 'h'},
 		{"landmarks", required_argument, NULL, 'l'},
 		{"linalg", required_argument, NULL, 'L'},
 		{"method", required_argument, NULL, 'm'},
-		{"output", required_argument, NULL, 'o'},
 		{"pcta-min", required_argument, NULL, 'M'},
 		{"pose", required_argument, NULL, 'p'},
-		{"quiet", no_argument, NULL, 'q'},
 		{"residual", no_argument, NULL, 'R'},
 		{"roles", required_argument, NULL, 'r'},
 		{"static", required_argument, NULL, 's'},
-		{"version", no_argument, NULL, 'V'},
 		{"weights", required_argument, NULL, 'w'},
+		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	int ch;
 	memset(c, 0, sizeof *c);

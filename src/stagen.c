@@ -81,18 +81,15 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"artifacts", no_argument, NULL, 'a'},
 		{"drivers", required_argument, NULL, 'd'},
 		{"first-trial", required_argument, NULL, 'F'},
-		{"help", no_argument, NULL, 'h'},
 		{"mislocate", required_argument, NULL, 'l'},
 		{"model", required_argument, NULL, 'm'},
 		{"scale", required_argument, NULL, 'k'},
 		{"trials", required_argument, NULL, 'n'},
-		{"output", required_argument, NULL, 'o'},
-		{"quiet", no_argument, NULL, 'q'},
 		{"static", no_argument, NULL, 's'},
 		{"seed", required_argument, NULL, 'S'},
 		{"table", required_argument, NULL, 't'},
-		{"version", no_argument, NULL, 'V'},
 		{"weight", required_argument, NULL, 'w'},
+		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	int ch, have_weight = 0;
 	memset(c, 0, sizeof *c);

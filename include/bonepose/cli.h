@@ -25,6 +25,15 @@ void bp_cli_version(void)
 #endif
 	;
 
+/* The getopt_long() entries of the options bp_cli_common_option() handles
+ * (--output, --quiet, --help, --version), for the end of every program's
+ * table, before its terminator. */
+#define BP_CLI_COMMON_LONGOPTS                    \
+	{"output", required_argument, NULL, 'o'}, \
+	{"quiet", no_argument, NULL, 'q'},        \
+	{"help", no_argument, NULL, 'h'},         \
+	{"version", no_argument, NULL, 'V'}
+
 /*
  * The options every program shares, for the default: branch of its
  * getopt_long() switch: -o FILE (stored in *output, if output is not

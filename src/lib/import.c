@@ -17,12 +17,9 @@ void bp_import_args(struct bp_import *c, int argc, char **argv,
 		{"alias", required_argument, NULL, 'A'},
 		{"axes", required_argument, NULL, 'a'},
 		{"landmarks", required_argument, NULL, 'l'},
-		{"output", required_argument, NULL, 'o'},
 		{"points", required_argument, NULL, 'p'},
-		{"quiet", no_argument, NULL, 'q'},
 		{"rename", required_argument, NULL, 'r'},
-		{"help", no_argument, NULL, 'h'},
-		{"version", no_argument, NULL, 'V'},
+		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	int ch, st;
 	memset(c, 0, sizeof *c);
