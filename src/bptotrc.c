@@ -143,20 +143,7 @@ int main(int argc, char **argv)
 	if (c.points && bp_select_parse(&sel, c.points) != BP_OK)
 		bp_usage_error("invalid --points list '%s'", c.points);
 	r = bp_reader_open_or_die(c.input, BP_READ_REWINDABLE);
-	bp_reader_next_table_or_die(r);
-	while ((long)bp_reader_table_index(r) < c.trial) {
-		while (bp_reader_row_or_die(r))
-			;
-		st = bp_reader_next_table(r);
-		if (st == BP_EOF)
-			bp_fatal("%s: --trial %ld: the stream has only %zu "
-			         "table%s (0 to %zu)", bp_reader_name(r), c.trial,
-			         bp_reader_table_index(r) + 1,
-			         bp_reader_table_index(r) ? "s" : "",
-			         bp_reader_table_index(r));
-		if (st != BP_OK)
-			bp_reader_die(r);
-	}
+	bp_reader_goto_table_or_die(r, (size_t)c.trial, "--trial");
 	bp_reader_expect_kind(r, "markers");
 	tcol = bp_reader_find(r, "time");
 

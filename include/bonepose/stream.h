@@ -73,6 +73,12 @@ int bp_reader_next_table(struct bp_reader *r);
 /* Like bp_reader_next_table(), but BP_EOF and errors are fatal. */
 void bp_reader_next_table_or_die(struct bp_reader *r);
 
+/* Read tables up to the one of ordinal index (from 0), reading through the
+ * rows of those before it; a stream with fewer tables is the fatal error
+ * "FILE: OPT INDEX: the stream has only N tables (0 to N-1)". */
+void bp_reader_goto_table_or_die(struct bp_reader *r, size_t index,
+                                 const char *opt);
+
 const char *bp_reader_kind(const struct bp_reader *r);
 /* Ordinal of the current table in the stream, from 0. */
 size_t bp_reader_table_index(const struct bp_reader *r);

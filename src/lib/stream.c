@@ -518,6 +518,24 @@ void bp_reader_next_table_or_die(struct bp_reader *r)
 		bp_reader_die(r);
 }
 
+void bp_reader_goto_table_or_die(struct bp_reader *r, size_t index,
+                                 const char *opt)
+{
+	int st;
+	bp_reader_next_table_or_die(r);
+	while (r->table_index < index) {
+		while (bp_reader_row_or_die(r))
+			;
+		st = bp_reader_next_table(r);
+		if (st == BP_EOF)
+			bp_fatal("%s: %s %zu: the stream has only %zu table%s (0 to "
+			         "%zu)", r->name, opt, index, r->table_index + 1,
+			         r->table_index ? "s" : "", r->table_index);
+		if (st != BP_OK)
+			bp_reader_die(r);
+	}
+}
+
 const char *bp_reader_kind(const struct bp_reader *r) { return r->kind; }
 size_t bp_reader_table_index(const struct bp_reader *r)
 {
