@@ -191,16 +191,12 @@ int main(int argc, char **argv)
 	struct bp_rng *rng;
 	char *prov;
 	size_t *cols;
-	int st;
 
 	bp_cli_init(argv[0]);
 	parse_args(&c, argc, argv);
 	prov = bp_cli_provenance(argc, argv);
 	if (!c.have_seed) {
-		c.seed = bp_seed_auto();
-		if (!bp_quiet())
-			fprintf(stderr, "%s: no --seed given: using --seed %llu\n",
-			        bp_progname(), (unsigned long long)c.seed);
+		c.seed = bp_cli_seed_auto();
 	}
 	r = bp_reader_open_or_die(c.input, c.trials ? BP_READ_REWINDABLE : 0);
 	w = bp_writer_open_or_die(c.output);
@@ -229,13 +225,7 @@ int main(int argc, char **argv)
 			            bp_reader_trial(r, c.first_trial), cols, ncorr);
 		}
 		free(cols);
-		st = bp_reader_next_table(r);
-		if (st == BP_OK && c.trials)
-			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
-			            "--trials needs an input of a single table");
-	} while (st == BP_OK);
-	if (st != BP_EOF)
-		bp_reader_die(r);
+	} while (bp_reader_another_table(r, c.trials));
 
 	bp_rng_free(rng);
 	bp_reader_close(r);

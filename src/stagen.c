@@ -539,7 +539,6 @@ int main(int argc, char **argv)
 	struct bp_rng *rng;
 	struct bp_sta_table tab = {0, NULL, BP_RIGHT};
 	char *prov, *tabpath = NULL;
-	int st;
 
 	bp_cli_init(argv[0]);
 	parse_args(&c, argc, argv);
@@ -557,11 +556,7 @@ int main(int argc, char **argv)
 			bp_fatal("%s: %s", tabpath, err);
 		}
 		if (c.share == BP_STA_MARKER && !c.have_seed) {
-			c.seed = bp_seed_auto();
-			if (!bp_quiet())
-				fprintf(stderr, "%s: no --seed given: using --seed "
-				        "%llu\n", bp_progname(),
-				        (unsigned long long)c.seed);
+			c.seed = bp_cli_seed_auto();
 		}
 	}
 	r = bp_reader_open_or_die(c.input, c.is_static && !c.trials
@@ -589,13 +584,7 @@ int main(int argc, char **argv)
 				               tabpath);
 		}
 		layout_free(&L);
-		st = bp_reader_next_table(r);
-		if (st == BP_OK && c.trials)
-			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
-			            "--trials needs an input of a single table");
-	} while (st == BP_OK);
-	if (st != BP_EOF)
-		bp_reader_die(r);
+	} while (bp_reader_another_table(r, c.trials));
 
 	bp_rng_free(rng);
 	bp_reader_close(r);

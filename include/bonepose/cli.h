@@ -55,6 +55,10 @@ long bp_opt_long(const char *opt, const char *arg, long lo, long hi);
 /* One of a fixed set of words: names is NULL-terminated; the index of the
  * name arg equals, or the usage error "OPT: unknown 'ARG' (a, b or c)". */
 int bp_opt_choice(const char *opt, const char *arg, const char *const *names);
+/* The seed of a run without --seed: bp_seed_auto(), told on standard
+ * error ("no --seed given: using --seed N", unless -q) so that the run
+ * can be repeated. */
+uint64_t bp_cli_seed_auto(void);
 /* A seed: a decimal integer from 0 to 2^64 - 1. */
 uint64_t bp_opt_seed(const char *opt, const char *arg);
 

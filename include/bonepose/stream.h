@@ -79,6 +79,12 @@ void bp_reader_next_table_or_die(struct bp_reader *r);
 void bp_reader_goto_table_or_die(struct bp_reader *r, size_t index,
                                  const char *opt);
 
+/* The end of a program's loop over tables: 1 when the next table is
+ * ready, 0 at the stream's clean end; an error is fatal, and so is a
+ * second table when trials is not 0 ("--trials needs an input of a
+ * single table": the table is read again for every trial). */
+int bp_reader_another_table(struct bp_reader *r, long trials);
+
 const char *bp_reader_kind(const struct bp_reader *r);
 /* Ordinal of the current table in the stream, from 0. */
 size_t bp_reader_table_index(const struct bp_reader *r);

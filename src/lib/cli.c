@@ -157,6 +157,15 @@ int bp_opt_choice(const char *opt, const char *arg, const char *const *names)
 	bp_usage_error("%s: unknown '%s' (%s)", opt, arg, list);
 }
 
+uint64_t bp_cli_seed_auto(void)
+{
+	uint64_t seed = bp_seed_auto();
+	if (!bp_quiet())
+		fprintf(stderr, "%s: no --seed given: using --seed %llu\n",
+		        bp_progname(), (unsigned long long)seed);
+	return seed;
+}
+
 uint64_t bp_opt_seed(const char *opt, const char *arg)
 {
 	char *end;

@@ -536,6 +536,19 @@ void bp_reader_goto_table_or_die(struct bp_reader *r, size_t index,
 	}
 }
 
+int bp_reader_another_table(struct bp_reader *r, long trials)
+{
+	int st = bp_reader_next_table(r);
+	if (st == BP_EOF)
+		return 0;
+	if (st != BP_OK)
+		bp_reader_die(r);
+	if (trials)
+		bp_fatal_at(r->name, r->line,
+		            "--trials needs an input of a single table");
+	return 1;
+}
+
 const char *bp_reader_kind(const struct bp_reader *r) { return r->kind; }
 size_t bp_reader_table_index(const struct bp_reader *r)
 {
