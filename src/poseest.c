@@ -18,6 +18,10 @@
 
 /* PCTa is refused on clusters smaller than this (see poseest(1)). */
 #define PCTA_MIN_MARKERS 5
+/* A marker coordinate beyond this (mm: a million km, far beyond any
+ * laboratory, far below where the fits' sums of squares overflow) makes
+ * its frame NaN. */
+#define COORD_MAX 1e12
 
 enum method { M_GEOMETRIC, M_SVD, M_PCTU, M_PCTA };
 static const char *const method_names[] = {"geometric", "svd", "pctu",
@@ -725,6 +729,8 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 		                     : (long)bp_reader_nrows(r) - 1;
 		size_t nfin = 0;
 		const char *miss = NULL;
+		double big = 0;
+		size_t bigi = 0;
 		double res[8];
 		int st = BP_OK;
 		for (i = 0; i < 8; i++)
@@ -737,8 +743,22 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 				nfin++;
 			else if (!miss)
 				miss = t.cl[i];
+			for (k = 0; k < 3 && !(big > COORD_MAX); k++)
+				if (fabs(y[3 * i + k]) > big &&
+				    isfinite(y[3 * i + k])) {
+					big = fabs(y[3 * i + k]);
+					bigi = i;
+				}
 		}
-		switch (c->method) {
+		/* Coordinates beyond any laboratory would overflow the squares
+		 * of the fits and pass for a degenerate cluster. */
+		if (big > COORD_MAX) {
+			bp_pose_set_nan(&P);
+			bp_warn_at(file, line, "frame %ld: marker '%s' has a "
+			           "coordinate of %.3g mm, beyond %.0e mm", frame,
+			           t.cl[bigi], big, COORD_MAX);
+			st = -1;
+		} else switch (c->method) {
 		case M_GEOMETRIC:
 			if (miss) {
 				bp_pose_set_nan(&P);

@@ -66,6 +66,9 @@ awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF;
 	$1 == 3 { for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\.[xz]$/) $i = 0 } { print }' m.tsv > m-line.tsv
 awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
 	{ for (i = 1; i <= NF; i++) if (n[i] ~ /^(ATH|LTH|PTH)[0-9]\./ || n[i] ~ /^(FH|LE|ME)\./) $i = $i * 10 } { print }' s.tsv > s-big.tsv
+# a dynamic trial with the LTH3 y coordinate 1e300 mm in frame 2
+awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
+	$1 == 2 { for (i = 1; i <= NF; i++) if (n[i] == "LTH3.y") $i = "1e300" } { print }' m.tsv > m-huge.tsv
 # stats streams whose trial rows are edited into nonsense counts
 errstats -r k.tsv k.tsv > st1.tsv
 awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { h = 1; print; next } !d { $3 = -5; d = 1 } { print }' st1.tsv > st-neg.tsv
