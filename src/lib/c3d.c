@@ -653,6 +653,30 @@ static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
 	return BP_OK;
 }
 
+/* Replace c->f by a temporary file holding the rest of its bytes. */
+static int spool(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	char buf[65536];
+	size_t n;
+	FILE *t = tmpfile();
+	if (!t) {
+		say(msg, msgsize, "cannot create a temporary file: %s",
+		    strerror(errno));
+		return BP_EIO;
+	}
+	while ((n = fread(buf, 1, sizeof buf, c->f)) > 0)
+		if (fwrite(buf, 1, n, t) != n)
+			break;
+	if (ferror(c->f) || ferror(t) || fflush(t) != 0) {
+		say(msg, msgsize, "cannot copy the input: %s", strerror(errno));
+		fclose(t);
+		return BP_EIO;
+	}
+	fclose(c->f);
+	c->f = t;
+	return BP_OK;
+}
+
 int bp_c3d_open(struct bp_c3d **cp, const char *path, char *msg,
                 size_t msgsize)
 {
@@ -665,34 +689,10 @@ int bp_c3d_open(struct bp_c3d **cp, const char *path, char *msg,
 		return BP_ENOMEM;
 	}
 	if (!path || strcmp(path, "-") == 0) {
-		/* Standard input: read in place when it is a file, else copied
-		 * to a temporary file (the reader seeks). */
 		int fd = dup(STDIN_FILENO);
 		c->f = fd >= 0 ? fdopen(fd, "rb") : NULL;
-		if (c->f && fseeko(c->f, 0, SEEK_END) != 0) {
-			char buf[65536];
-			size_t n;
-			FILE *t = tmpfile();
-			if (!t) {
-				say(msg, msgsize, "cannot create a temporary "
-				    "file: %s", strerror(errno));
-				bp_c3d_close(c);
-				return BP_EIO;
-			}
-			clearerr(c->f);
-			while ((n = fread(buf, 1, sizeof buf, c->f)) > 0)
-				if (fwrite(buf, 1, n, t) != n)
-					break;
-			if (ferror(c->f) || ferror(t)) {
-				say(msg, msgsize, "cannot copy standard input: "
-				    "%s", strerror(errno));
-				fclose(t);
-				bp_c3d_close(c);
-				return BP_EIO;
-			}
-			fclose(c->f);
-			c->f = t;
-		}
+		if (!c->f && fd >= 0)
+			close(fd);
 	} else {
 		c->f = fopen(path, "rb");
 	}
@@ -702,11 +702,22 @@ int bp_c3d_open(struct bp_c3d **cp, const char *path, char *msg,
 		return BP_EIO;
 	}
 	{
+		/* The reader seeks: a regular file is read in place; anything
+		 * else (a pipe, a terminal, a /proc file that says it has 0
+		 * bytes) is first copied to a temporary file. */
 		struct stat sb;
 		if (fstat(fileno(c->f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
 			say(msg, msgsize, "%s", strerror(EISDIR));
 			bp_c3d_close(c);
 			return BP_EIO;
+		}
+		if (fstat(fileno(c->f), &sb) != 0 || !S_ISREG(sb.st_mode) ||
+		    sb.st_size == 0) {
+			st = spool(c, msg, msgsize);
+			if (st != BP_OK) {
+				bp_c3d_close(c);
+				return st;
+			}
 		}
 	}
 	if (fseeko(c->f, 0, SEEK_END) != 0 || (c->fsize = ftello(c->f)) < 0) {
