@@ -64,12 +64,14 @@ grep -v '^# ' ref.tsv > got.tsv
 cmp -s expect.tsv got.tsv || { diff expect.tsv got.tsv | head -5 >&2; fail "addnoise --sd 0 differs from printf %.9f of strtod"; }; ok
 
 # -O0 and -O2 builds of the library and addnoise, side by side.
-CFLAGS_BP="-std=c11 -ffp-contract=off -D_POSIX_C_SOURCE=200809L -DBP_DATADIR=\"/nonexistent\" -DBP_SRCDATADIR=\"$BP_SRC/data\" -I$BP_SRC/include -I$BP_SRC/src/lib"
+# (an array: the source tree's path may hold spaces)
+CFLAGS_BP=(-std=c11 -ffp-contract=off -D_POSIX_C_SOURCE=200809L '-DBP_DATADIR="/nonexistent"'
+	"-DBP_SRCDATADIR=\"$BP_SRC/data\"" "-I$BP_SRC/include" "-I$BP_SRC/src/lib")
 LIBS_BP="$(pkg-config --libs gsl nlopt 2>/dev/null || echo -lgsl -lgslcblas -lnlopt) -llapack -lm"
 for o in O0 O2; do
 	mkdir -p $o
 	for f in "$BP_SRC"/src/lib/*.c "$BP_SRC"/src/addnoise.c; do
-		cc $CFLAGS_BP -$o -c "$f" -o $o/$(basename "$f" .c).o || fail "-$o compile of $f"
+		cc "${CFLAGS_BP[@]}" -$o -c "$f" -o $o/$(basename "$f" .c).o || fail "-$o compile of $f"
 	done
 	cc -o $o/addnoise $o/*.o $LIBS_BP || fail "-$o link"
 	run_id ./$o/addnoise > $o.tsv
