@@ -11,6 +11,8 @@
 #include "bonepose/pattern.h"
 #include "bonepose/subject.h"
 
+#include "testutil.h"
+
 #include <check.h>
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_matrix.h>
@@ -434,10 +436,5 @@ static Suite *suite(void)
 
 int main(void)
 {
-	int nf;
-	SRunner *sr = srunner_create(suite());
-	srunner_run_all(sr, CK_NORMAL);
-	nf = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+	return tu_run(suite());
 }

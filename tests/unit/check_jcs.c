@@ -7,6 +7,8 @@
  */
 #include "bonepose/bonepose.h"
 
+#include "testutil.h"
+
 #include <check.h>
 #include <math.h>
 #include <stdlib.h>
@@ -210,10 +212,5 @@ static Suite *suite(void)
 
 int main(void)
 {
-	int nf;
-	SRunner *sr = srunner_create(suite());
-	srunner_run_all(sr, CK_NORMAL);
-	nf = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return nf ? EXIT_FAILURE : EXIT_SUCCESS;
+	return tu_run(suite());
 }

@@ -8,6 +8,8 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/sta.h"
 
+#include "testutil.h"
+
 #include <check.h>
 #include <math.h>
 #include <stdio.h>
@@ -300,10 +302,5 @@ static Suite *suite(void)
 
 int main(void)
 {
-	int nf;
-	SRunner *sr = srunner_create(suite());
-	srunner_run_all(sr, CK_NORMAL);
-	nf = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+	return tu_run(suite());
 }
