@@ -86,8 +86,7 @@ int bp_pattern_read(struct bp_pattern **out, const char *path,
 		if (st == BP_EOF)
 			break;
 		if (st != BP_OK) {
-			snprintf(msg, msglen, "%s:%ld: %s", bp_reader_name(r),
-			         bp_reader_error_line(r), bp_reader_error(r));
+			bp_reader_format_error(r, msg, msglen);
 			goto fail;
 		}
 		v = bp_reader_values(r);

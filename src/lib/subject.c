@@ -110,8 +110,7 @@ int bp_subject_read(struct bp_subject *s, const char *path, char *msg,
 		if (st == BP_EOF)
 			break;
 		if (st != BP_OK) {
-			snprintf(msg, msglen, "%s:%ld: %s", bp_reader_name(r),
-			         bp_reader_error_line(r), bp_reader_error(r));
+			bp_reader_format_error(r, msg, msglen);
 			goto fail;
 		}
 		if (s->n == cap) {
