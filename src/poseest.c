@@ -49,6 +49,8 @@ static void usage(void)
 "  -r, --roles=A,B,C,D   geometric: the markers in the roles of ATH1, ATH2,\n"
 "                        LTH3, PTH1 [ATH1,ATH2,LTH3,PTH1]\n"
 "  -M, --pcta-min=N      pcta: the fewest cluster markers accepted [5]\n"
+"      --pcta-start=FROM pcta: each frame's minimisation starts from unit\n"
+"                        masses, or from the previous frame's [unit]\n"
 "  -L, --linalg=NAME     the 3x3 SVD and eigensolver: native (Jacobi) or\n"
 "                        lapack (dgesvd, dsyev: the reference) [native]\n"
 "  -p, --pose=FILE       also write the technical frame's pose stream\n"
@@ -71,7 +73,10 @@ struct cmdline {
 	const char *roles, *pose_path, *output, *input;
 	int residual;
 	long pcta_min;
+	int pcta_warm;   /* --pcta-start previous */
 };
+
+enum { O_PCTA_START = 256 };
 
 static void parse_args(struct cmdline *c, int argc, char **argv)
 {
@@ -82,6 +87,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"linalg", required_argument, NULL, 'L'},
 		{"method", required_argument, NULL, 'm'},
 		{"pcta-min", required_argument, NULL, 'M'},
+		{"pcta-start", required_argument, NULL, O_PCTA_START},
 		{"pose", required_argument, NULL, 'p'},
 		{"residual", no_argument, NULL, 'R'},
 		{"roles", required_argument, NULL, 'r'},
@@ -121,6 +127,12 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			c->method = (enum method)bp_opt_choice("--method", optarg,
 			                                       method_names);
 			break;
+		case O_PCTA_START: {
+			static const char *const names[] = {"unit", "previous",
+			                                    NULL};
+			c->pcta_warm = bp_opt_choice("--pcta-start", optarg, names);
+			break;
+		}
 		case 'p':
 			c->pose_path = optarg;
 			break;
@@ -606,6 +618,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	char **owned = NULL, *clj, *lmj;
 	size_t nowned = 0, nres = 0, i, k;
 	double *out, *y, *m = NULL;
+	struct bp_pcta_opts popts;
 	struct bp_pose prev;
 	unsigned long nfail = 0, nclose = 0, nnoconv = 0, nframes = 0;
 	const char *file = bp_reader_name(r);
@@ -719,6 +732,10 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	if (!out || !y || (c->method == M_PCTA && !m))
 		bp_fatal("out of memory");
 	bp_pose_set_nan(&prev);
+	bp_pcta_opts_default(&popts);
+	popts.warm = c->pcta_warm;
+	if (m)
+		m[0] = NAN;   /* no previous masses: the first frame starts unit */
 
 	while (bp_reader_row_or_die(r)) {
 		const double *v = bp_reader_values(r);
@@ -803,13 +820,14 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 			}
 			if (c->method == M_PCTA) {
 				struct bp_pcta_info ai;
-				st = bp_pcta_masses(m, y, t.ncl, t.lambda0, NULL,
+				st = bp_pcta_masses(m, y, t.ncl, t.lambda0, &popts,
 				                    &ai);
 				res[6] = ai.resid;
 				res[7] = ai.nevals;
 				if (st != BP_OK) {
 					bp_pose_set_nan(&P);
 					nnoconv++;
+					m[0] = NAN;   /* the next starts unit */
 					bp_warn_at(file, line, "frame %ld: pcta: the "
 					           "mass adjustment did not converge "
 					           "(nlopt: %s, relative residual "

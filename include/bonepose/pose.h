@@ -136,8 +136,10 @@ struct bp_pcta_opts {
 	double mmin, mmax;  /* bounds of each mass (total fixed at n) */
 	double tol;         /* converged when |Lambda/Lambda0 - 1| <= tol */
 	int maxeval;        /* evaluations of the objective, at most */
+	int warm;           /* start from the masses in m (clamped into the
+	                       bounds), not from unit masses */
 };
-/* mmin 0.1, mmax 10, tol 1e-9, maxeval 500. */
+/* mmin 0.1, mmax 10, tol 1e-9, maxeval 500, warm 0. */
 void bp_pcta_opts_default(struct bp_pcta_opts *o);
 
 struct bp_pcta_info {
@@ -149,7 +151,8 @@ struct bp_pcta_info {
 /*
  * PCTa masses: minimise f(m) = (Lambda(m) / Lambda0 - 1)^2, Lambda the sum
  * of squared inertia eigenvalues of the current points, subject to
- * mmin <= m_i <= mmax and sum m_i = n, from unit masses, with NLopt's
+ * mmin <= m_i <= mmax and sum m_i = n, from unit masses (or, with
+ * opts->warm, from the finite masses m holds: the previous frame's), with NLopt's
  * LD_SLSQP and the analytic gradient dLambda/dm_i = 2 <I, A(r_i)>,
  * A(r) = |r|^2 E - r r^T.  m (n values) receives the masses.  BP_OK: the
  * relative residual is within opts->tol; BP_ENOCONV: it is not (m holds

@@ -376,6 +376,7 @@ void bp_pcta_opts_default(struct bp_pcta_opts *o)
 	o->mmax = 10;
 	o->tol = 1e-9;
 	o->maxeval = 500;
+	o->warm = 0;
 }
 
 struct pcta_ctx {
@@ -432,6 +433,13 @@ static double pcta_total(unsigned n, const double *m, double *grad,
 	return s - (double)n;
 }
 
+static void unit_masses(double *m, size_t n)
+{
+	size_t q;
+	for (q = 0; q < n; q++)
+		m[q] = 1.0;
+}
+
 int bp_pcta_masses(double *m, const double *p, size_t n, double lambda0,
                    const struct bp_pcta_opts *opts, struct bp_pcta_info *info)
 {
@@ -451,8 +459,19 @@ int bp_pcta_masses(double *m, const double *p, size_t n, double lambda0,
 		bp_pcta_opts_default(&def);
 		opts = &def;
 	}
-	for (q = 0; q < n; q++)
-		m[q] = 1.0;
+	if (opts->warm) {
+		/* The start given, clamped into the bounds; unit masses if any
+		 * is not a number. */
+		for (q = 0; q < n && isfinite(m[q]); q++)
+			;
+		if (q < n)
+			unit_masses(m, n);
+		for (q = 0; q < n; q++)
+			m[q] = m[q] < opts->mmin ? opts->mmin
+			       : m[q] > opts->mmax ? opts->mmax : m[q];
+	} else {
+		unit_masses(m, n);
+	}
 	if (n < 2 || !(lambda0 > 0) || !isfinite(lambda0))
 		return BP_EINVAL;
 	for (q = 0; q < n; q++)
@@ -462,7 +481,7 @@ int bp_pcta_masses(double *m, const double *p, size_t n, double lambda0,
 	ctx.n = n;
 	ctx.lambda0 = lambda0;
 	ctx.nevals = 0;
-	/* Unit masses may already solve the problem (a rigid cluster). */
+	/* The start may already solve the problem (a rigid cluster). */
 	L = bp_pct_lambda(p, m, n);
 	if (fabs(L / lambda0 - 1) <= opts->tol) {
 		info->resid = L / lambda0 - 1;

@@ -150,5 +150,19 @@ for m in svd pctu; do
 	cmp -s <(grep -v '^# provenance' n.tsv) <(grep -v '^# provenance' n2.tsv) || fail "--linalg=native is the default"; ok
 done
 expect_err 2 "poseest: --linalg: unknown 'gsl' (native or lapack)" poseest --linalg gsl -s static.tsv move.tsv
+
+# --pcta-start previous: each frame's mass adjustment starts from the
+# previous frame's masses.  Exact on the rigid movement (unit masses solve
+# every frame); on the noisy one every frame converges, and the landmarks
+# move by a fraction of the noise against the default start from unit masses.
+poseest -m pcta --pcta-start previous -s static.tsv move.tsv > o.tsv
+assert_close "$(maxabsdiff move.tsv o.tsv $LM)" 0 1e-9 "pcta --pcta-start previous, rigid"
+poseest -m pcta -s static.tsv noisy.tsv > pu.tsv
+poseest -m pcta --pcta-start=previous -s static.tsv noisy.tsv > pp.tsv 2> err.txt
+[ ! -s err.txt ] || fail "--pcta-start previous: warnings: $(head -n 2 err.txt)"; ok
+d=$(maxabsdiff pu.tsv pp.tsv $LM)
+awk -v d="$d" 'BEGIN { exit !(d > 1e-6 && d < 3) }' || fail "--pcta-start previous vs unit: landmarks differ by $d mm"; ok
+poseest -m pcta --pcta-start unit -s static.tsv noisy.tsv | grep -v '^# provenance' | cmp -s - <(grep -v '^# provenance' pu.tsv) || fail "--pcta-start unit is the default"; ok
+expect_err 2 "poseest: --pcta-start: unknown 'last' (unit or previous)" poseest -m pcta --pcta-start last -s static.tsv move.tsv
 poseest --help | grep -q -- '--linalg=NAME' || fail "--linalg in --help"; ok
 done_ok

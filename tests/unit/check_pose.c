@@ -709,6 +709,63 @@ START_TEST(test_pcta_convergence)
 }
 END_TEST
 
+/* The warm start: from a solution it stops at once with those masses;
+ * from masses that are not numbers it is the cold start; a start outside
+ * the bounds is clamped; and it converges from another frame's masses. */
+START_TEST(test_pcta_warm)
+{
+	double x[3 * NM], y[3 * NM], z[3 * NM], m[NM], mc[NM], mw[NM], L0, s;
+	struct bp_pose M;
+	struct bp_pcta_info info, ic;
+	struct bp_pcta_opts o;
+	size_t q;
+	make_cluster(x, NM);
+	L0 = bp_pct_lambda(x, NULL, NM);
+	for (q = 0; q < NM; q++) {
+		bp_vec_copy(z + 3 * q, x + 3 * q);
+		if (q % 2)
+			z[3 * q + 1] = 500 + 1.04 * (z[3 * q + 1] - 500);
+	}
+	random_pose(&M, 2);
+	tu_move(rng, y, &M, z, NM, 1.0);
+	bp_pcta_opts_default(&o);
+	ck_assert_int_eq(o.warm, 0);
+	ck_assert_int_eq(bp_pcta_masses(mc, y, NM, L0, &o, &ic), BP_OK);
+	ck_assert(ic.nevals > 0);
+	/* From its own solution: done without an evaluation, same masses. */
+	o.warm = 1;
+	memcpy(mw, mc, sizeof mw);
+	ck_assert_int_eq(bp_pcta_masses(mw, y, NM, L0, &o, &info), BP_OK);
+	ck_assert_int_eq(info.nevals, 0);
+	for (q = 0; q < NM; q++)
+		ck_assert_double_eq(mw[q], mc[q]);
+	/* NaN start: the cold start, to the bit. */
+	for (q = 0; q < NM; q++)
+		m[q] = q == 3 ? NAN : 2.0;
+	ck_assert_int_eq(bp_pcta_masses(m, y, NM, L0, &o, &info), BP_OK);
+	ck_assert_int_eq(info.nevals, ic.nevals);
+	for (q = 0; q < NM; q++)
+		ck_assert_double_eq(m[q], mc[q]);
+	/* A start outside the bounds, far from unit masses: clamped, and the
+	 * solution meets the constraints. */
+	for (q = 0; q < NM; q++)
+		m[q] = q % 3 == 0 ? 50.0 : q % 3 == 1 ? -4.0 : 1.3;
+	ck_assert_int_eq(bp_pcta_masses(m, y, NM, L0, &o, &info), BP_OK);
+	ck_assert(fabs(info.resid) <= o.tol);
+	s = 0;
+	for (q = 0; q < NM; q++) {
+		ck_assert(m[q] >= o.mmin - 1e-12 && m[q] <= o.mmax + 1e-12);
+		s += m[q];
+	}
+	ck_assert_double_eq_tol(s, (double)NM, 1e-8);
+	/* Not the cold solution: the start matters. */
+	s = 0;
+	for (q = 0; q < NM; q++)
+		s = fmax(s, fabs(m[q] - mc[q]));
+	ck_assert(s > 0.1);
+}
+END_TEST
+
 static Suite *pose_suite(void)
 {
 	Suite *s = suite_create("pose");
@@ -728,6 +785,7 @@ static Suite *pose_suite(void)
 	tcase_add_test(tc, test_pct_degenerate);
 	tcase_add_test(tc, test_pcta_exact_and_gradient);
 	tcase_add_test(tc, test_pcta_convergence);
+	tcase_add_test(tc, test_pcta_warm);
 	suite_add_tcase(s, tc);
 	return s;
 }
