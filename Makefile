@@ -4,6 +4,7 @@
 #   make check        build and run every test through ctest
 #   make check SANITIZE=1   the same under AddressSanitizer and UBSan
 #   make check-slurm  tools/sweep on a real single-node Slurm (root; ~20 s)
+#   make check-ssh    tools/sweep over real ssh logins to this machine (root)
 #   make paper        the paper's study, end to end (see README.md)
 #   make install PREFIX=/usr/local DESTDIR=...
 #   make bench        benchmarks (not part of check)
@@ -31,7 +32,7 @@ FUZZ_SMOKE_SECONDS ?= 20
 FUZZ ?=
 FUZZ_JOBS ?= 1
 
-.PHONY: all deps configure build check check-slurm check-valgrind test paper install bench fuzz fuzz-smoke clean distclean
+.PHONY: all deps configure build check check-slurm check-ssh check-valgrind test paper install bench fuzz fuzz-smoke clean distclean
 
 all: build
 
@@ -57,6 +58,12 @@ test: check
 check-slurm: build
 	@tools/install-deps --check --slurm >/dev/null 2>&1 || tools/install-deps --slurm
 	BP_BIN=$(CURDIR)/$(BUILD) BP_SRC=$(CURDIR) bash tests/slurm/slurm.sh
+
+# tools/sweep run-local --sshlogin through a real OpenSSH server that the
+# test starts and stops itself (tests/ssh/ssh.sh; root, openssh-server).
+check-ssh: build
+	@tools/install-deps --check --ssh >/dev/null 2>&1 || tools/install-deps --ssh
+	BP_BIN=$(CURDIR)/$(BUILD) BP_SRC=$(CURDIR) bash tests/ssh/ssh.sh
 
 # The end-to-end tests with every program under valgrind memcheck.
 check-valgrind: build

@@ -105,6 +105,14 @@ shift; [ "\$1" = -- ] && shift
 SHELL=/bin/sh exec sh -c "\$*"
 EOF
 chmod +x fakessh
+# ssh options inside a login: refused (parallel's --resume cannot read the
+# joblog line back), in --sshlogin and in an --slf file alike.
+expect_err 2 "sweep: --sshlogin: '1/ssh -p 2222 labA' holds white space" \
+	"$SW" run-local small.grid --dir sp --sshlogin '1/ssh -p 2222 labA'
+printf '# lab servers\n1/labA\n\n  2/ssh -p 2222 labB\n' > sp-hosts
+expect_err 2 "sweep: --slf sp-hosts: '2/ssh -p 2222 labB' holds white space" \
+	"$SW" run-local small.grid --dir sp --bindir "$BP_BIN" --slf sp-hosts
+[ ! -e sp ] || fail "a refused login left a sweep directory"; ok
 # A login without SHELL: parallel's worker runs nothing and reports
 # success; the driver checks the stats files and says so.
 sed 's|^SHELL=/bin/sh exec|exec env -u SHELL|' fakessh > noshell-ssh
