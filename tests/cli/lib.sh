@@ -95,3 +95,23 @@ maxabsdiff() {
 		if ($1 == "NaN" || $2 == "NaN") { if ($1 != $2) m = 1e300; next }
 		if (d > m) m = d } END { printf "%.17g\n", m }'
 }
+
+# sweep_vs_serial GRID DIR NTASKS HOW: for the grid of
+# tests/cli/data/sweep-small.grid (2 x 2 configurations, 6 trials) run
+# into DIR: all NTASKS tasks done, and the merged results equal,
+# configuration by configuration, the data rows of the serial run (a
+# header, 6 trials and the pooled row), the table holding the 4
+# configurations.  HOW names the run in messages ("over ssh").
+sweep_vs_serial() {
+	local grid=$1 dir=$2 n=$3 how=$4 c
+	"$BP_SRC/tools/sweep" status "$grid" --dir "$dir" --bindir "$BP_BIN" \
+		| grep -q "^$n of $n tasks done" || fail "$how: status"; ok
+	"$BP_SRC/tools/sweep" merge "$grid" --dir "$dir" --bindir "$BP_BIN" -q
+	"$BP_SRC/tools/sweep" serial "$grid" --dir "$dir" --bindir "$BP_BIN" -q
+	for c in method=svd,scale=1 method=svd,scale=2 method=pctu,scale=1 method=pctu,scale=2; do
+		cmp -s <(grep -v '^#' "$dir/results/$c.tsv") <(grep -v '^#' "$dir/serial/$c.tsv") \
+			|| fail "$c: the results $how differ from the serial run"; ok
+		[ "$(grep -vc '^#' "$dir/results/$c.tsv")" = 8 ] || fail "$c: header, 6 trials, pooled row"; ok
+	done
+	[ "$(grep -vc '^#' "$dir/results.tsv")" = 5 ] || fail "results.tsv: 4 configurations"; ok
+}

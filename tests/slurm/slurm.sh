@@ -84,7 +84,6 @@ up=$(date +%s)
 # element with --array-max 4.
 sed 's/^block 4$/block 2/' "$BP_SRC/tests/cli/data/sweep-small.grid" > small.grid
 grep -q '^block 2$' small.grid || fail "the grid has no 'block 4' line"; ok
-configs="method=svd,scale=1 method=svd,scale=2 method=pctu,scale=1 method=pctu,scale=2"
 
 "$SW" slurm small.grid --dir sw --bindir "$BP_BIN" -q --no-submit --array-max 4
 grep -q '^per=3; ntasks=12$' sw/slurm.sh || fail "slurm.sh: 3 tasks per element"; ok
@@ -94,15 +93,7 @@ case $id in ''|*[!0-9]*) fail "sbatch gave job id '$id'" ;; esac; ok
 done_at=$(date +%s)
 [ "$(ls sw/slurm/ | wc -l)" = 4 ] || fail "4 array elements expected: $(ls sw/slurm)"; ok
 for e in 1 2 3 4; do [ -f "sw/slurm/${id}_$e.out" ] || fail "no output of element $e"; ok; done
-"$SW" status small.grid --dir sw --bindir "$BP_BIN" | grep -q '^12 of 12 tasks done' || fail "status"; ok
-"$SW" merge small.grid --dir sw --bindir "$BP_BIN" -q
-"$SW" serial small.grid --dir sw --bindir "$BP_BIN" -q
-for c in $configs; do
-	cmp -s <(grep -v '^#' "sw/results/$c.tsv") <(grep -v '^#' "sw/serial/$c.tsv") \
-		|| fail "$c: the Slurm array's merged results differ from the serial run"; ok
-	[ "$(grep -vc '^#' "sw/results/$c.tsv")" = 8 ] || fail "$c: header, 6 trials, pooled row"; ok
-done
-[ "$(grep -vc '^#' sw/results.tsv)" = 5 ] || fail "results.tsv: 4 configurations"; ok
+sweep_vs_serial small.grid sw 12 "of the Slurm array"
 
 # A failing task fails its element, and sbatch --wait says so.
 printf 'axis m a b\ntrials 1\npipeline [ {m} = a ] && echo x\n' > fails.grid

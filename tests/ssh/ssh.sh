@@ -81,7 +81,6 @@ up=$(date +%s)
 # parallel's --ssh (a login with spaces is refused: parallel's --resume
 # cannot read it back from the joblog).
 cp "$BP_SRC/tests/cli/data/sweep-small.grid" small.grid
-configs="method=svd,scale=1 method=svd,scale=2 method=pctu,scale=1 method=pctu,scale=2"
 env -u SHELL "$SW" run-local small.grid --dir sw --bindir "$BP_BIN" -q --no-bar \
 	--sshlogin 1/root@127.0.0.2 --sshlogin 1/root@127.0.0.3 -- --ssh "$sshcmd" \
 	|| fail "run-local over ssh failed: $(tail -n 3 sw/joblog 2>/dev/null)"
@@ -91,15 +90,7 @@ awk -F '\t' 'NR > 1 && $7 != 0 { exit 1 }' sw/joblog || fail "a task failed"; ok
 # The joblog's Host column: both logins used.
 hosts=$(awk -F '\t' 'NR > 1 { sub(/.*@/, "", $2); print $2 }' sw/joblog | sort -u | tr '\n' ' ')
 assert_eq "$hosts" "127.0.0.2 127.0.0.3 " "both servers ran tasks"
-"$SW" status small.grid --dir sw --bindir "$BP_BIN" | grep -q '^8 of 8 tasks done' || fail "status"; ok
-"$SW" merge small.grid --dir sw --bindir "$BP_BIN" -q
-"$SW" serial small.grid --dir sw --bindir "$BP_BIN" -q
-for c in $configs; do
-	cmp -s <(grep -v '^#' "sw/results/$c.tsv") <(grep -v '^#' "sw/serial/$c.tsv") \
-		|| fail "$c: the results over ssh differ from the serial run"; ok
-	[ "$(grep -vc '^#' "sw/results/$c.tsv")" = 8 ] || fail "$c: header, 6 trials, pooled row"; ok
-done
-[ "$(grep -vc '^#' sw/results.tsv)" = 5 ] || fail "results.tsv: 4 configurations"; ok
+sweep_vs_serial small.grid sw 8 "over ssh"
 
 # A task that fails on a server is a failed task here, and --resume
 # retries only it.
