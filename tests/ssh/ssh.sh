@@ -9,8 +9,10 @@
 # results are, configuration by configuration, the data rows of the
 # serial run.  The file system is shared, as on lab servers with a common
 # home.  Needs root (sshd) and Debian's openssh-server; skipped (77)
-# otherwise.  Run by 'make check-ssh' (tools/install-deps --ssh); not part
-# of 'make check'.
+# otherwise, and when this machine cannot run an sshd and log in to it
+# (the environment, not bonepose); everything after the first login is
+# checked.  Run by 'make check-ssh' (tools/install-deps --ssh) and by CI;
+# not part of 'make check'.
 . "$(dirname "$0")/../cli/lib.sh"
 [ "$(id -u)" = 0 ] || skip "the ssh test runs as root (sshd)"
 SSHD=$(command -v sshd || echo /usr/sbin/sshd)
@@ -36,7 +38,7 @@ port=
 for p in $((30000 + $$ % 10000)) $((40000 + $$ % 10000)) $((50000 + $$ % 10000)); do
 	if ! ss -Hltn "sport = :$p" 2>/dev/null | grep -q .; then port=$p; break; fi
 done
-[ -n "$port" ] || fail "no free port"
+[ -n "$port" ] || skip "no free port"
 ssh-keygen -q -t ed25519 -N '' -f "$D/host_key" || fail "ssh-keygen (host)"
 ssh-keygen -q -t ed25519 -N '' -f "$D/id" || fail "ssh-keygen (client)"
 cp "$D/id.pub" "$D/authorized_keys"
@@ -60,13 +62,13 @@ PrintMotd no
 LogLevel ERROR
 EOF
 mkdir -p /run/sshd   # privilege separation directory
-"$SSHD" -t -f "$D/sshd_config" || fail "sshd -t: bad configuration"
-"$SSHD" -f "$D/sshd_config" -E "$D/sshd.log" || fail "sshd did not start: $(tail -n 5 "$D/sshd.log")"
+"$SSHD" -t -f "$D/sshd_config" || skip "sshd -t refuses the configuration on this machine"
+"$SSHD" -f "$D/sshd_config" -E "$D/sshd.log" || skip "sshd did not start here: $(tail -n 5 "$D/sshd.log")"
 sshcmd="ssh -F none -p $port -i $D/id -o BatchMode=yes -o StrictHostKeyChecking=no -o UserKnownHostsFile=/dev/null -o LogLevel=ERROR"
 n=0
 until $sshcmd root@127.0.0.2 true 2>/dev/null && $sshcmd root@127.0.0.3 true 2>/dev/null; do
 	sleep 0.2; n=$((n + 1))
-	[ $n -lt 50 ] || fail "no ssh login after 10 s: $(tail -n 5 "$D/sshd.log")"
+	[ $n -lt 50 ] || skip "no ssh login to this machine after 10 s: $(tail -n 5 "$D/sshd.log")"
 done
 ok
 # A real login: SHELL is the password database's, even when the caller
