@@ -57,7 +57,7 @@ test: check
 # and stops itself (tests/slurm/slurm.sh; root, Debian's slurm-wlm).
 check-slurm: build
 	@tools/install-deps --check --slurm >/dev/null 2>&1 || tools/install-deps --slurm
-	BP_BIN=$(CURDIR)/$(BUILD) BP_SRC=$(CURDIR) bash tests/slurm/slurm.sh; st=$$?; [ $$st = 0 ] || [ $$st = 77 ]
+	BP_BIN="$(CURDIR)/$(BUILD)" BP_SRC="$(CURDIR)" bash tests/slurm/slurm.sh; st=$$?; [ $$st = 0 ] || [ $$st = 77 ]
 
 # tools/sweep run-local --sshlogin through a real OpenSSH server that the
 # test starts and stops itself (tests/ssh/ssh.sh; root, openssh-server).
@@ -65,7 +65,7 @@ check-slurm: build
 check-ssh: build
 	@tools/install-deps --check --ssh >/dev/null 2>&1 || tools/install-deps --ssh \
 		|| echo "check-ssh: openssh-server could not be installed: the test skips"
-	BP_BIN=$(CURDIR)/$(BUILD) BP_SRC=$(CURDIR) bash tests/ssh/ssh.sh; st=$$?; [ $$st = 0 ] || [ $$st = 77 ]
+	BP_BIN="$(CURDIR)/$(BUILD)" BP_SRC="$(CURDIR)" bash tests/ssh/ssh.sh; st=$$?; [ $$st = 0 ] || [ $$st = 77 ]
 
 # The end-to-end tests with every program under valgrind memcheck.
 check-valgrind: build
@@ -75,7 +75,7 @@ paper: build
 	tools/paper-study --bindir $(BUILD) $(PAPER_FLAGS)
 
 install: build
-	DESTDIR=$(DESTDIR) cmake --install $(BUILD)
+	DESTDIR="$(DESTDIR)" cmake --install $(BUILD)
 
 bench: build
 	tools/bench --bindir $(BUILD)

@@ -121,6 +121,9 @@ static int run(size_t k, int argc, char **argv, const char *in)
 		close(fd);
 		signal(SIGXFSZ, SIG_IGN);
 		setrlimit(RLIMIT_FSIZE, &rl);
+		/* libFuzzer's own SIGALRM handler (its -timeout) is inherited
+		 * across fork and would swallow the alarm: the default kills. */
+		signal(SIGALRM, SIG_DFL);
 		alarm(3);
 		ws = progs[k].main(argc, argv);
 		fflush(NULL);
