@@ -706,13 +706,13 @@ int bp_c3d_open(struct bp_c3d **cp, const char *path, char *msg,
 		 * else (a pipe, a terminal, a /proc file that says it has 0
 		 * bytes) is first copied to a temporary file. */
 		struct stat sb;
-		if (fstat(fileno(c->f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+		int known = fstat(fileno(c->f), &sb) == 0;
+		if (known && S_ISDIR(sb.st_mode)) {
 			say(msg, msgsize, "%s", strerror(EISDIR));
 			bp_c3d_close(c);
 			return BP_EIO;
 		}
-		if (fstat(fileno(c->f), &sb) != 0 || !S_ISREG(sb.st_mode) ||
-		    sb.st_size == 0) {
+		if (!known || !S_ISREG(sb.st_mode) || sb.st_size == 0) {
 			st = spool(c, msg, msgsize);
 			if (st != BP_OK) {
 				bp_c3d_close(c);
