@@ -143,23 +143,13 @@ static size_t make_set(double *x, enum kind k)
 	return n;
 }
 
-static void random_rotation(double R[9])
-{
-	double ax[3];
-	do {
-		bp_vec_set(ax, bp_rng_gauss(rng, 1), bp_rng_gauss(rng, 1),
-		           bp_rng_gauss(rng, 1));
-	} while (bp_vec_normalize(ax) < 1e-3);
-	bp_mat_rot_axis(R, ax, PI * (2 * bp_rng_uniform(rng) - 1));
-}
-
 /* y = R x + t + noise (sd mm). */
 static void move(double *y, const double *x, size_t n, double sd)
 {
 	double R[9], t[3];
 	size_t q;
 	int i;
-	random_rotation(R);
+	tu_random_rotation(rng, R, PI);
 	bp_vec_set(t, 1000 * bp_rng_uniform(rng), 500, -300);
 	for (q = 0; q < n; q++) {
 		bp_mat_vec(y + 3 * q, R, x + 3 * q);
@@ -295,7 +285,7 @@ static void make_sym(double A[9], int k)
 	/* A random orientation (the sets above are axis-aligned). */
 	{
 		double R[9], T[9];
-		random_rotation(R);
+		tu_random_rotation(rng, R, PI);
 		bp_mat_mul(T, R, I);
 		for (i = 0; i < 3; i++)
 			for (j = 0; j < 3; j++) {

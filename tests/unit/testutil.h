@@ -1,7 +1,7 @@
 /*
  * testutil.h - helpers shared by the unit tests: running a Check suite
- * (every check_*.c), and for the pose estimators (check_pose.c,
- * check_props.c) random rotations about random axes and clusters moved
+ * (every check_*.c), and for the estimators (check_pose.c, check_props.c,
+ * check_linalg.c) random rotations about random axes and clusters moved
  * rigidly with optional Gaussian noise.  Header-only (each test is its
  * own program); static inline so that a test need not use all.
  */
