@@ -103,6 +103,11 @@ int bp_reader_points(const struct bp_reader *r, struct bp_strv *names);
  * metadata line), or else first + its ordinal in the stream. */
 int bp_reader_trial(struct bp_reader *r, long first, long *trial);
 
+/* Whether the column name of a table of kind holds text by the stream
+ * format (bonepose-stream(5)): a stats table's label, an artifacts-table's
+ * marker, a subject's point, segment and role.  Every other column holds
+ * numbers. */
+int bp_stream_text_column(const char *kind, const char *name);
 /* Declare that column col holds text (it is not parsed as a number). */
 void bp_reader_set_text(struct bp_reader *r, size_t col);
 /* Skip (skip = 1) or parse again (0) the number column col of the current

@@ -78,6 +78,25 @@ int bpi_stream_kind_known(const char *kind)
 	return 0;
 }
 
+int bp_stream_text_column(const char *kind, const char *name)
+{
+	/* kind, then its text columns; the list ends with NULL */
+	static const char *const text[] = {
+		"stats", "label", NULL,
+		"artifacts-table", "marker", NULL,
+		"subject", "point", "segment", "role", NULL,
+		NULL};
+	size_t i = 0;
+	while (text[i]) {
+		int mine = strcmp(kind, text[i]) == 0;
+		for (i++; text[i]; i++)
+			if (mine && strcmp(name, text[i]) == 0)
+				return 1;
+		i++;
+	}
+	return 0;
+}
+
 static int rerr(struct bp_reader *r, int status, const char *fmt, ...)
 	BP_PRINTF(3, 4);
 

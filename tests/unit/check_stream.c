@@ -601,6 +601,25 @@ START_TEST(test_writer_truncates_late)
 }
 END_TEST
 
+/* The text columns of the stream format (bonepose-stream(5)): these and
+ * no others, and only in their own kind of table. */
+START_TEST(test_text_columns)
+{
+	ck_assert_int_eq(bp_stream_text_column("stats", "label"), 1);
+	ck_assert_int_eq(bp_stream_text_column("artifacts-table", "marker"), 1);
+	ck_assert_int_eq(bp_stream_text_column("subject", "point"), 1);
+	ck_assert_int_eq(bp_stream_text_column("subject", "segment"), 1);
+	ck_assert_int_eq(bp_stream_text_column("subject", "role"), 1);
+	ck_assert_int_eq(bp_stream_text_column("stats", "trials"), 0);
+	ck_assert_int_eq(bp_stream_text_column("stats", "marker"), 0);
+	ck_assert_int_eq(bp_stream_text_column("kinematics", "label"), 0);
+	ck_assert_int_eq(bp_stream_text_column("markers", "point"), 0);
+	ck_assert_int_eq(bp_stream_text_column("subject", "x"), 0);
+	ck_assert_int_eq(bp_stream_text_column("nope", "label"), 0);
+	ck_assert_int_eq(bp_stream_text_column("", ""), 0);
+}
+END_TEST
+
 START_TEST(test_meta)
 {
 	struct bp_meta m, c;
@@ -789,6 +808,7 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_abandon);
 	tcase_add_test(tc, test_writer_refuses);
 	tcase_add_test(tc, test_writer_truncates_late);
+	tcase_add_test(tc, test_text_columns);
 	tcase_add_test(tc, test_meta);
 	tcase_add_test(tc, test_meta_lines);
 	tcase_add_test(tc, test_stats);
