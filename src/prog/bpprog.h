@@ -249,6 +249,12 @@ void bp_input_note_or_die(const char *path);
  * message, exit 1). */
 FILE *bp_output_open_or_die(const char *path);
 void bp_output_close_or_die(FILE *f);
+/* Refuse now what bp_output_open_or_die(path) would refuse (an output
+ * that is an input or another output, a directory), neither creating nor
+ * opening it:
+ * for a program that makes its output before it opens it (bpplot runs
+ * gnuplot first, so that a failure leaves the file as it was). */
+void bp_output_check_or_die(const char *path);
 
 /* For bp_writer_open_or_die() and bp_writer_close_or_die(): note the
  * stream writer w of path as an output (a clash discards w, leaving the

@@ -175,6 +175,22 @@ void bp_output_closed(const struct bp_writer *w)
 			used[i].w = NULL;
 }
 
+void bp_output_check_or_die(const char *path)
+{
+	struct stat st;
+	size_t i;
+	int std = is_std(path);
+	if (!(std ? fstat(STDOUT_FILENO, &st) == 0 : stat(path, &st) == 0))
+		return;   /* a new file, or one that opening will refuse */
+	if (!std && S_ISDIR(st.st_mode))
+		bp_fatal("%s: %s", path, strerror(EISDIR));
+	for (i = 0; i < nused; i++) {
+		const char *why = clash(&used[i], &st, 1, 1, std);
+		if (why)
+			clash_die(&used[i], std ? "<stdout>" : path, why);
+	}
+}
+
 FILE *bp_output_open_or_die(const char *path)
 {
 	struct stat st;
