@@ -4,10 +4,16 @@
  * mean +- SD band over the tables, several columns as panels, PNG or SVG.
  * See bpplot(1).
  *
- * The program reads every table into memory (table.h), writes one
- * gnuplot script that holds its data as inline data blocks, and pipes it
- * to gnuplot (or writes it to a file with --script, for a machine without
- * gnuplot).
+ * The program reads every table into memory (table.h) and writes one
+ * gnuplot script that holds its data as inline data blocks, every text in
+ * it (names, labels, titles) an inert string (gp_string()).  gnuplot runs
+ * without a shell on that script and writes the figure to a pipe; bpplot
+ * checks that the figure is whole and only then writes it to the output,
+ * through the one output path (files.c): an output that is an input is
+ * refused, a device or a symbolic link is written through, a full disk is
+ * an error, and a failing gnuplot leaves the output as it was.  With
+ * --script the script goes to a file instead, for a machine without
+ * gnuplot.
  */
 #include "bpprog.h"
 #include "bonepose/table.h"
@@ -18,9 +24,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
-#include <signal.h>
 #include <unistd.h>
 
 static void usage(void)
@@ -32,7 +36,8 @@ static void usage(void)
 "mean +- SD band over the tables; several FILEs are groups drawn in\n"
 "colours of their own (left and right cycles, two conditions).\n"
 "\n"
-"  -o, --output=FIG      the figure, PNG or SVG by its extension\n"
+"  -o, --output=FIG      the figure, PNG or SVG by its extension ('-':\n"
+"                        standard output, with --terminal)\n"
 "  -T, --terminal=NAME   png or svg, whatever the extension says\n"
 "  -x, --x=COLUMN        the abscissa [percent if the stream has it (gait\n"
 "                        cycles), else time, else frame]\n"
@@ -333,26 +338,32 @@ static void table_events(const struct bp_meta *m, struct evsum *e)
 	const char *side = bp_meta_get(m, "cycle.side");
 	size_t i;
 	for (i = 0; i < m->n; i++) {
-		const char *l = m->lines[i] + 1, *colon;
-		char key[128];
+		const char *l = m->lines[i] + 1, *colon, *rest;
+		char *key;
 		struct bp_strv w = BP_STRV_INIT;
-		size_t j;
+		size_t j, len;
 		while (*l == ' ')
 			l++;
 		if (strncmp(l, "cycle.events.", 13) != 0 || !(colon = strchr(l, ':')))
 			continue;
-		snprintf(key, sizeof key, "%.*s", (int)(colon - l - 13), l + 13);
-		if (side && (strcmp(side, "left") == 0 || strcmp(side, "right") == 0)) {
-			char *dot = strchr(key, '.');
-			if (dot && (strncmp(key, "left.", 5) == 0 ||
-			            strncmp(key, "right.", 6) == 0)) {
-				char tmp[128];
-				int same = (size_t)(dot - key) == strlen(side) &&
-				           strncmp(key, side, strlen(side)) == 0;
-				snprintf(tmp, sizeof tmp, "%s%s", same ? "" : "opposite ",
-				         dot + 1);
-				strcpy(key, tmp);
-			}
+		l += 13;
+		len = (size_t)(colon - l);
+		/* (room for "opposite " in front: the key is never cut short,
+		 * so that two labels that differ only late stay apart) */
+		if (!(key = malloc(len + 10)))
+			bp_fatal_nomem();
+		memcpy(key, l, len);
+		key[len] = '\0';
+		rest = strchr(key, '.');
+		if (side && (strcmp(side, "left") == 0 || strcmp(side, "right") == 0) &&
+		    rest && (strncmp(key, "left.", 5) == 0 ||
+		             strncmp(key, "right.", 6) == 0)) {
+			int same = (size_t)(rest - key) == strlen(side) &&
+			           strncmp(key, side, strlen(side)) == 0;
+			len = strlen(rest + 1);
+			memmove(key + (same ? 0 : 9), rest + 1, len + 1);
+			if (!same)
+				memcpy(key, "opposite ", 9);
 		}
 		bp_nomem_or_die(bp_strv_split_words(&w, colon + 1));
 		for (j = 0; j < w.n; j++) {
@@ -362,6 +373,7 @@ static void table_events(const struct bp_meta *m, struct evsum *e)
 				evsum_add(e, key, v);
 		}
 		bp_strv_free(&w);
+		free(key);
 	}
 }
 
@@ -390,10 +402,15 @@ static void read_group(const struct cmdline *c, struct plot *p, const char *path
 		cols[0] = (size_t)x;
 		for (k = 0; k < p->cols.n; k++) {
 			long j = bp_reader_find(r, p->cols.v[k]);
-			if (j < 0)
+			if (j < 0 && g == p->g)
 				bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r),
 				            "column '%s' is not in table %zu (it is in the "
 				            "first)", p->cols.v[k], bp_reader_table_index(r));
+			if (j < 0)
+				bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r),
+				            "column '%s' is not in table %zu (it is in the "
+				            "first table of %s)", p->cols.v[k],
+				            bp_reader_table_index(r), p->g[0].name);
 			cols[k + 1] = (size_t)j;
 		}
 		t = realloc(g->tab, (g->ntab + 1) * sizeof *t);
@@ -429,21 +446,30 @@ static const char *const palette[] = {"#1f77b4", "#d62728", "#2ca02c",
                                       "#17becf"};
 #define NPAL (sizeof palette / sizeof palette[0])
 
-/* A gnuplot string literal of s (double quotes, \ and " escaped, a
- * newline as \n: a title of two lines; other control characters
- * dropped). */
+/*
+ * s as a gnuplot string that gnuplot expands in no way: single-quoted
+ * pieces, in which it substitutes neither backquotes (shell commands)
+ * nor '@' (macros) nor backslashes.  A quote is the constant "'" between
+ * two pieces ('it'."'".'s': gnuplot's '' escape is not safe, its scanner
+ * taking '''' for the end of a string), a newline the constant "\n" (a
+ * title of two lines), any other control character '?'.  The terminals
+ * are noenhanced, so ^ _ @ & { } are drawn as they are.
+ */
 static void gp_string(FILE *f, const char *s)
 {
-	fputc('"', f);
+	fputc('\'', f);
 	for (; *s; s++) {
-		if (*s == '"' || *s == '\\')
-			fputc('\\', f);
-		if (*s == '\n')
-			fputs("\\n", f);
-		else if ((unsigned char)*s >= 32)
-			fputc(*s, f);
+		unsigned char ch = (unsigned char)*s;
+		if (ch == '\'')
+			fputs("'.\"'\".'", f);
+		else if (ch == '\n')
+			fputs("'.\"\\n\".'", f);
+		else if (ch < 32 || ch == 127)
+			fputc('?', f);
+		else
+			fputc(ch, f);
 	}
-	fputc('"', f);
+	fputc('\'', f);
 }
 
 /* The unit of a column, from its name: kinematics components, marker
@@ -574,6 +600,35 @@ static void data_blocks(const struct cmdline *c, const struct plot *p, FILE *f)
 			fputc('\n', f);
 		}
 		fputs("EOD\n", f);
+	}
+}
+
+/* Every panel has something to draw: a row with a finite abscissa and a
+ * finite value of one of its columns, in one of the tables (else gnuplot
+ * fails with a message about its ranges). */
+static void check_drawable(const struct plot *p)
+{
+	size_t i, g, t, k, row;
+	for (i = 0; i < p->npan; i++) {
+		const struct panel *pn = &p->pan[i];
+		int any = 0;
+		for (g = 0; g < p->ng && !any; g++)
+			for (t = 0; t < p->g[g].ntab && !any; t++) {
+				const struct bp_table *T = &p->g[g].tab[t];
+				for (row = 0; row < T->nrows && !any; row++) {
+					const double *v = T->v + row * T->ncols;
+					for (k = 0; k < pn->n && !any; k++)
+						any = isfinite(v[0]) &&
+						      isfinite(v[pn->first + k + 1]);
+				}
+			}
+		if (!any)
+			bp_fatal("%s%snothing to draw in the panel of '%s'%s: no row "
+			         "of %s has a finite '%s' and a finite value there",
+			         p->ng == 1 ? p->g[0].name : "", p->ng == 1 ? ": " : "",
+			         p->cols.v[pn->first], pn->n > 1 ? " and others" : "",
+			         p->ng > 1 ? "any input" : p->g[0].ntab == 1 ?
+			         "the table" : "any table", p->xname);
 	}
 }
 
@@ -723,7 +778,10 @@ static void layout_or_die(struct cmdline *c, const struct plot *p)
 		               c->rows, c->cols, c->rows * c->cols, p->npan);
 }
 
-static void script(const struct cmdline *c, const struct plot *p, FILE *f)
+/* The script: the figure to standard output, or (fig not NULL) to the
+ * file fig, for a script that runs elsewhere. */
+static void script(const struct cmdline *c, const struct plot *p,
+                   const char *fig, FILE *f)
 {
 	long rows = c->rows, cols = c->cols, w = c->width, h = c->height;
 	size_t i, ntab = 0;
@@ -738,8 +796,11 @@ static void script(const struct cmdline *c, const struct plot *p, FILE *f)
 	else
 		fprintf(f, "set terminal svg noenhanced size %ld,%ld font \"Sans,10\" "
 		        "background rgb \"white\"\n", w, h);
-	fputs("set output ", f);
-	gp_string(f, c->output);
+	fputs("set output", f);
+	if (fig) {
+		fputc(' ', f);
+		gp_string(f, fig);
+	}
 	fputc('\n', f);
 	fputs("set datafile separator \"\\t\"\n"
 	      "set datafile missing \"NaN\"\n"
@@ -827,57 +888,182 @@ static void relay(FILE *f, int failed)
 	}
 }
 
-/* Run the script through gnuplot; a missing gnuplot is an error that
- * says what to do, and gnuplot's own messages follow ours. */
-static void run_gnuplot(const struct cmdline *c, const struct plot *p)
+/* A temporary file, or the fatal error that says why not. */
+static FILE *temporary_or_die(void)
 {
-	const char *gp = getenv("BP_GNUPLOT"), *tmp = getenv("TMPDIR");
-	char cmd[8400], errpath[4200];
-	struct stat sb;
-	void (*old)(int);
-	FILE *f, *ef;
-	int st, fd;
+	FILE *f = tmpfile();
+	if (!f)
+		bp_fatal("cannot create a temporary file: %s", strerror(errno));
+	return f;
+}
+
+/* The figure gnuplot wrote: its bytes in a temporary file, their number,
+ * the first 8 and the last 16 of them. */
+struct figure {
+	FILE *f;
+	size_t n;
+	unsigned char head[8], tail[16];
+};
+
+/* Read gnuplot's standard output (fd) to its end into fig. */
+static void spool_figure(int fd, struct figure *fig)
+{
+	static unsigned char buf[65536];
+	fig->f = temporary_or_die();
+	fig->n = 0;
+	for (;;) {
+		ssize_t k = read(fd, buf, sizeof buf);
+		size_t m;
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k < 0)
+			bp_fatal("reading gnuplot's figure: %s", strerror(errno));
+		if (k == 0)
+			break;
+		m = (size_t)k;
+		if (fig->n < sizeof fig->head)
+			memcpy(fig->head + fig->n, buf, m < sizeof fig->head - fig->n ?
+			       m : sizeof fig->head - fig->n);
+		if (m >= sizeof fig->tail) {
+			memcpy(fig->tail, buf + m - sizeof fig->tail, sizeof fig->tail);
+		} else {
+			memmove(fig->tail, fig->tail + m, sizeof fig->tail - m);
+			memcpy(fig->tail + sizeof fig->tail - m, buf, m);
+		}
+		if (fwrite(buf, 1, m, fig->f) != m)
+			bp_fatal("a temporary file: write error: %s", strerror(errno));
+		fig->n += m;
+	}
+	if (fflush(fig->f) != 0 || ferror(fig->f))
+		bp_fatal("a temporary file: write error: %s", strerror(errno));
+	rewind(fig->f);
+}
+
+/* Is fig a whole PNG (its signature, then its IEND chunk last) or SVG
+ * file (an XML or svg start, then </svg> last)? */
+static int figure_complete(const struct figure *fig, const char *terminal)
+{
+	static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n',
+	                                     0x1a, '\n'};
+	static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D',
+	                                       0xae, 0x42, 0x60, 0x82};
+	size_t t = sizeof fig->tail;
+	if (strcmp(terminal, "png") == 0)
+		return fig->n >= sizeof sig + sizeof iend &&
+		       memcmp(fig->head, sig, sizeof sig) == 0 &&
+		       memcmp(fig->tail + t - sizeof iend, iend, sizeof iend) == 0;
+	while (t > 0 && (fig->tail[t - 1] == '\n' || fig->tail[t - 1] == ' ' ||
+	                 fig->tail[t - 1] == '\r' || fig->tail[t - 1] == '\t'))
+		t--;
+	return fig->n >= sizeof fig->tail &&
+	       (memcmp(fig->head, "<?xml", 5) == 0 ||
+	        memcmp(fig->head, "<svg", 4) == 0) &&
+	       t >= 6 && memcmp(fig->tail + t - 6, "</svg>", 6) == 0;
+}
+
+/*
+ * Run gnuplot on the script and keep the figure it writes.  gnuplot runs
+ * without a shell: its standard input is the script (a temporary file),
+ * its standard output a pipe read into fig, its messages another
+ * temporary file that follows ours.  A missing gnuplot is an error that
+ * says what to do; so are a failing one and a figure that is not whole
+ * (gnuplot's terminals do not report their own write errors).  Nothing
+ * is written to the output here.
+ */
+static void run_gnuplot(const struct cmdline *c, const struct plot *p,
+                        struct figure *fig)
+{
+	const char *gp = getenv("BP_GNUPLOT");
+	const char *name = strcmp(c->output, "-") ? c->output : "<stdout>";
+	FILE *sf, *ef;
+	int pfd[2], st;
+	pid_t pid;
 	if (!gp || !*gp)
 		gp = "gnuplot";
-	if (strlen(gp) > 4000 || strchr(gp, '\''))
+	if (strlen(gp) > 4000)
 		bp_fatal("BP_GNUPLOT: not a usable command name");
 	if (!found(gp))
 		bp_fatal("%s not found: install gnuplot (Debian: gnuplot-nox), or "
 		         "write the script with --script", gp);
-	if (!tmp || !*tmp || strlen(tmp) > 4000 || strchr(tmp, '\''))
-		tmp = "/tmp";
-	snprintf(errpath, sizeof errpath, "%s/bpplot.XXXXXX", tmp);
-	if ((fd = mkstemp(errpath)) < 0 || !(ef = fdopen(fd, "w+")))
-		bp_fatal("cannot create a temporary file in %s: %s", tmp,
-		         strerror(errno));
-	unlink(errpath);
-	/* exec: the shell is replaced, so the status is gnuplot's; its
-	 * messages go to the temporary file (still open here). */
-	snprintf(cmd, sizeof cmd, "exec '%s' >/dev/null 2>/dev/fd/%d", gp, fd);
-	fflush(NULL);
-	remove(c->output);
-	/* A gnuplot that fails early must not kill us with SIGPIPE: its
-	 * status says what happened. */
-	old = signal(SIGPIPE, SIG_IGN);
-	f = popen(cmd, "w");
-	if (!f)
+	sf = temporary_or_die();
+	script(c, p, NULL, sf);
+	if (fflush(sf) != 0 || ferror(sf))
+		bp_fatal("a temporary file: write error: %s", strerror(errno));
+	rewind(sf);
+	ef = temporary_or_die();
+	if (pipe(pfd) != 0)
 		bp_fatal("cannot run %s: %s", gp, strerror(errno));
-	script(c, p, f);
-	st = pclose(f);
-	signal(SIGPIPE, old);
-	if (st == -1)
-		bp_fatal("%s: %s", gp, strerror(errno));
+	fflush(NULL);
+	pid = fork();
+	if (pid < 0)
+		bp_fatal("cannot run %s: %s", gp, strerror(errno));
+	if (pid == 0) {
+		char *av[2];
+		av[0] = (char *)gp;
+		av[1] = NULL;
+		if (dup2(fileno(sf), STDIN_FILENO) < 0 ||
+		    dup2(pfd[1], STDOUT_FILENO) < 0 ||
+		    dup2(fileno(ef), STDERR_FILENO) < 0)
+			_exit(127);
+		close(pfd[0]);
+		close(pfd[1]);
+		execvp(gp, av);
+		dprintf(STDERR_FILENO, "cannot run %s: %s\n", gp, strerror(errno));
+		_exit(127);
+	}
+	close(pfd[1]);
+	spool_figure(pfd[0], fig);
+	close(pfd[0]);
+	fclose(sf);
+	while (waitpid(pid, &st, 0) < 0)
+		if (errno != EINTR)
+			bp_fatal("%s: %s", gp, strerror(errno));
 	if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
-		fprintf(stderr, "%s: %s failed (status %d) on the script (write it "
-		        "with --script to see it)%s\n", bp_progname(), gp,
-		        WIFEXITED(st) ? WEXITSTATUS(st) : -1, "; it says:");
+		int said = fseek(ef, 0, SEEK_END) == 0 && ftell(ef) > 0;
+		char how[64];
+		if (WIFSIGNALED(st))
+			snprintf(how, sizeof how, "was killed by signal %d",
+			         WTERMSIG(st));
+		else
+			snprintf(how, sizeof how, "failed (status %d)",
+			         WEXITSTATUS(st));
+		fprintf(stderr, "%s: %s %s on the script (write it with --script "
+		        "to see it)%s\n", bp_progname(), gp, how,
+		        said ? "; it says:" : "");
 		relay(ef, 1);
 		exit(BP_EXIT_FAILURE);
 	}
 	relay(ef, 0);
 	fclose(ef);
-	if (stat(c->output, &sb) != 0 || sb.st_size == 0)
-		bp_fatal("%s: gnuplot wrote no figure", c->output);
+	if (fig->n == 0)
+		bp_fatal("%s: gnuplot wrote no figure", name);
+	if (!figure_complete(fig, c->terminal))
+		bp_fatal("%s: gnuplot's %s figure (%zu bytes) is not whole", name,
+		         c->terminal, fig->n);
+}
+
+/* Write the figure to the output, through the one output path (which
+ * refuses an output that is an input, and writes through a device or a
+ * symbolic link); a write error is fatal. */
+static void write_figure(const char *path, struct figure *fig)
+{
+	static char buf[65536];
+	FILE *out = bp_output_open_or_die(path);
+	size_t k;
+	while ((k = fread(buf, 1, sizeof buf, fig->f)) > 0)
+		if (fwrite(buf, 1, k, out) != k) {
+			/* the reason now: closing again would not give it */
+			int e = errno;
+			if (out == stdout)
+				bp_cli_close_stdout();
+			else
+				fclose(out);
+			bp_fatal("write error: %s", strerror(e));
+		}
+	if (ferror(fig->f))
+		bp_fatal("a temporary file: read error: %s", strerror(errno));
+	bp_output_close_or_die(out);
+	fclose(fig->f);
 }
 
 int main(int argc, char **argv)
@@ -900,22 +1086,24 @@ int main(int argc, char **argv)
 		const char *path = c.ninputs ? c.inputs[i] : NULL;
 		struct group *G = &p.g[i];
 		bp_strv_init(&G->ev.keys);
-		read_group(&c, &p, path, G);
 		G->name = c.legend.n ? c.legend.v[i] :
 		          path && strcmp(path, "-") ? path : "<stdin>";
+		read_group(&c, &p, path, G);
 	}
+	check_drawable(&p);
 	if (c.mean)
 		check_mean(&p);
 	layout_or_die(&c, &p);
 	if (c.script) {
-		FILE *f = strcmp(c.script, "-") ? fopen(c.script, "w") : stdout;
-		if (!f)
-			bp_fatal("%s: %s", c.script, strerror(errno));
-		script(&c, &p, f);
-		if (f != stdout && (fflush(f) != 0 || ferror(f) || fclose(f) != 0))
-			bp_fatal("%s: write error: %s", c.script, strerror(errno));
+		FILE *f = bp_output_open_or_die(c.script);
+		script(&c, &p, strcmp(c.output, "-") ? c.output : NULL, f);
+		bp_output_close_or_die(f);
 	} else {
-		run_gnuplot(&c, &p);
+		struct figure fig;
+		/* refused before gnuplot runs; opened once it has succeeded */
+		bp_output_check_or_die(c.output);
+		run_gnuplot(&c, &p, &fig);
+		write_figure(c.output, &fig);
 	}
 	for (g = 0; g < p.ng; g++) {
 		for (t = 0; t < p.g[g].ntab; t++) {

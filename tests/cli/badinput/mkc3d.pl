@@ -36,6 +36,7 @@ $ps .= param('UNITS', 1, -1, [length $units], $units);
 $ps .= param('FRAMES', 1, 2, [], pack('s<', defined $long ? -1 : $nf));
 $ps .= param('LONG_FRAMES', 1, 4, [], pack('f<', $long)) if defined $long;
 my $w = 4;
+$w = length $_ > $w ? length $_ : $w for @lab;
 $ps .= param('LABELS', 1, -1, [$w, $np], join('', map { sprintf "%-${w}s", $_ } @lab));
 if (defined $angles && $angles ne '') {
 	my @a = split /,/, $angles;
