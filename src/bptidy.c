@@ -84,6 +84,8 @@ struct layout {
 	size_t nfront;        /* columns before the table's */
 	int *text;            /* per --meta key: 1 if text */
 	struct bp_strv first; /* the first table's column names */
+	char kind[64];        /* the first table's kind */
+	unsigned char *istext; /* per column: text by the stream format */
 };
 
 /* A metadata value of the table as a number into *v: its first word,
@@ -119,6 +121,10 @@ static void plan(const struct cmdline *c, const struct bp_reader *r,
 		bp_nomem_or_die(bp_strv_push(&l->names, c->meta.v[i]));
 	}
 	l->nfront = l->names.n;
+	snprintf(l->kind, sizeof l->kind, "%s", bp_reader_kind(r));
+	l->istext = calloc(nc + 1, 1);
+	if (!l->istext)
+		bp_fatal_nomem();
 	for (i = 0; i < nc; i++) {
 		const char *n = bp_reader_colname(r, i);
 		if (bp_strv_find(&l->names, n) >= 0)
@@ -126,12 +132,13 @@ static void plan(const struct cmdline *c, const struct bp_reader *r,
 			            "the table has a column '%s' already: it cannot "
 			            "be added", n);
 		bp_nomem_or_die(bp_strv_push(&l->first, n));
+		l->istext[i] = (unsigned char)bp_stream_text_column(l->kind, n);
 	}
 	for (i = 0; i < nc; i++)
 		bp_nomem_or_die(bp_strv_push(&l->names, l->first.v[i]));
 }
 
-/* Every table has the first table's columns. */
+/* Every table is of the first table's kind and has its columns. */
 static void same_columns(const struct bp_reader *r, const struct layout *l)
 {
 	size_t i, nc = bp_reader_ncols(r);
@@ -147,6 +154,11 @@ static void same_columns(const struct bp_reader *r, const struct layout *l)
 			            "'%s': the tables must have the same columns",
 			            bp_reader_table_index(r), i + 1,
 			            bp_reader_colname(r, i), l->first.v[i]);
+	if (strcmp(bp_reader_kind(r), l->kind) != 0)
+		bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r), "table %zu "
+		            "is a '%s' table, the first table a '%s' table: the "
+		            "tables must be of one kind", bp_reader_table_index(r),
+		            bp_reader_kind(r), l->kind);
 }
 
 /* Where the rows go: the stream writer, or (--blocks) plain lines. */
@@ -154,21 +166,33 @@ struct sink {
 	struct bp_writer *w;
 	FILE *f;
 	int nfields;  /* fields of the current line so far */
+	char *buf;    /* a field, NUL-terminated for the writer */
+	size_t cap;
 };
 
+/* One field of len bytes: a TAB or a line break in it (a metadata value)
+ * is a space, as the stream writer writes it, so that it stays one
+ * field. */
 static void sink_text(struct sink *s, const char *txt, size_t len)
 {
+	size_t i;
+	if (len + 1 > s->cap) {
+		char *nb = realloc(s->buf, len + 1);
+		if (!nb)
+			bp_fatal_nomem();
+		s->buf = nb;
+		s->cap = len + 1;
+	}
+	for (i = 0; i < len; i++)
+		s->buf[i] = txt[i] == '\t' || txt[i] == '\n' || txt[i] == '\r'
+		            ? ' ' : txt[i];
+	s->buf[len] = '\0';
 	if (s->w) {
-		char buf[4096];
-		if (len >= sizeof buf)
-			len = sizeof buf - 1;
-		memcpy(buf, txt, len);
-		buf[len] = '\0';
-		bp_writer_text(s->w, buf);
+		bp_writer_text(s->w, s->buf);
 	} else {
 		if (s->nfields)
 			fputc('\t', s->f);
-		fwrite(txt, 1, len, s->f);
+		fwrite(s->buf, 1, len, s->f);
 	}
 	s->nfields++;
 }
@@ -190,12 +214,15 @@ static void sink_endrow(struct sink *s)
 }
 
 /* One row: the front columns (trial, cycle, --meta), then the table's
- * fields as they were written (an empty field, missing, as NaN). */
+ * fields: a number as it was written (the reader has checked it), a
+ * missing value (an empty field, NaN in any case) as NaN, a text field
+ * as it is (empty: NaN). */
 static void write_row(struct sink *s, const struct cmdline *c,
-                      const struct layout *l, const struct bp_reader *r,
+                      const struct layout *l, struct bp_reader *r,
                       const double *front)
 {
 	const struct bp_meta *m = bp_reader_meta(r);
+	const double *v = bp_reader_values(r);
 	size_t i, nc = bp_reader_ncols(r), nid = 1 + (size_t)l->cycle;
 	for (i = 0; i < l->nfront; i++) {
 		if (i >= nid && l->text[i - nid]) {
@@ -208,7 +235,7 @@ static void write_row(struct sink *s, const struct cmdline *c,
 	for (i = 0; i < nc; i++) {
 		size_t len;
 		const char *f = bp_reader_field(r, i, &len);
-		if (len)
+		if (len && (l->istext[i] || !isnan(v[i])))
 			sink_text(s, f, len);
 		else
 			sink_text(s, "NaN", 3);
@@ -216,11 +243,25 @@ static void write_row(struct sink *s, const struct cmdline *c,
 	sink_endrow(s);
 }
 
+/* The --blocks output while it is written: a program that exits part
+ * way (a bad row, a stream cut short) ends it with the line that every
+ * bonepose stream ends with then (bonepose(7), FAULTS), so that a person
+ * or a script reading it later is told that it is incomplete; gnuplot
+ * skips it as a comment. */
+static FILE *blocks;
+
+static void blocks_at_exit(void)
+{
+	if (blocks)
+		fputs("# bonepose: the program writing this stream failed; the "
+		      "stream is incomplete", blocks);
+}
+
 int main(int argc, char **argv)
 {
 	struct cmdline c;
 	struct bp_reader *r;
-	struct sink sk = {NULL, NULL, 0};
+	struct sink sk = {NULL, NULL, 0, NULL, 0};
 	struct layout l;
 	char *prov;
 	double *front;
@@ -238,9 +279,9 @@ int main(int argc, char **argv)
 	if (!front)
 		bp_fatal_nomem();
 	if (c.blocks) {
-		sk.f = c.output ? fopen(c.output, "w") : stdout;
-		if (!sk.f)
-			bp_fatal("%s: %s", c.output, strerror(errno));
+		sk.f = bp_output_open_or_die(c.output);
+		blocks = sk.f;
+		atexit(blocks_at_exit);
 	} else {
 		struct bp_meta m;
 		bp_meta_init(&m);
@@ -261,10 +302,13 @@ int main(int argc, char **argv)
 		const struct bp_meta *m = bp_reader_meta(r);
 		size_t nc = bp_reader_ncols(r), i;
 		same_columns(r, &l);
-		/* Every field is copied as text: numbers pass bit for bit, and
-		 * a text column (a stats stream's label) stays text. */
+		/* The numbers are read as every program reads them (a field
+		 * that is no number, an infinity, is a located error) and
+		 * copied as they were written, bit for bit; a text column of
+		 * the format (a stats stream's label) stays text. */
 		for (i = 0; i < nc; i++)
-			bp_reader_set_text(r, i);
+			if (l.istext[i])
+				bp_reader_set_text(r, i);
 		front[0] = (double)bp_reader_trial_or_die(r, 0);
 		if (l.cycle) {
 			const char *cy = bp_meta_get(m, "cycle");
@@ -294,15 +338,17 @@ int main(int argc, char **argv)
 	if (sk.w) {
 		bp_writer_end(sk.w);
 		bp_writer_close_or_die(sk.w);
-	} else if (sk.f != stdout &&
-	           (fflush(sk.f) != 0 || ferror(sk.f) || fclose(sk.f) != 0)) {
-		bp_fatal("write error: %s", strerror(errno));
+	} else {
+		blocks = NULL;
+		bp_output_close_or_die(sk.f);
 	}
 	bp_reader_close(r);
 	bp_strv_free(&l.names);
 	bp_strv_free(&l.first);
 	bp_strv_free(&c.meta);
 	free(l.text);
+	free(l.istext);
+	free(sk.buf);
 	free(front);
 	free(prov);
 	return BP_EXIT_OK;

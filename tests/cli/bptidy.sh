@@ -79,6 +79,22 @@ if command -v man > /dev/null; then
 	grep -qF 'read_csv(sep="\t", comment="#")' page.txt || fail "bonepose-stream(5): the pandas recipe"; ok
 fi
 
+# Numbers are read as every program reads them (issue 20): a missing value
+# in any spelling is NaN, a number stays as it was written (bit for bit);
+# text, an infinity, blanks around a number are the reader's located
+# errors, with --blocks too; a stats stream's label stays text.
+printf '# bonepose markers 1\nframe\ttime\tA.x\tA.y\tA.z\n0\t0\tnan\t\t+5\n1\t0.01\tNAN\t1e3\t0.1000000000001\n# end 2\n' > num.tsv
+assert_eq "$(bptidy num.tsv | grep '^[0-9]')" "$(printf '0\t0\t0\tNaN\tNaN\t+5\n0\t1\t0.01\tNaN\t1e3\t0.1000000000001')" "numbers as written, missing as NaN"
+for v in zz inf -inf ' 12 ' 12x 0x10 1,5 1e400; do
+	sed "s/^1\t0.01\tNAN\t1e3/1\t0.01\tNAN\t$v/" num.tsv > bad.tsv
+	for b in "" -b; do
+		expect_err 1 "bptidy: bad.tsv:4: column 'A.y': " bptidy $b bad.tsv
+		grep -qF "'$v'" .err || fail "bptidy $b: the field '$v' not named: $(cat .err)"; ok
+	done
+done
+printf '# bonepose stats 1\nlabel\ttrials\tframes\nsvd 12\t3\t330\n1e3\t1\tnan\n# end 2\n' > st.tsv
+assert_eq "$(bptidy st.tsv | grep -v '^#' | sed 1d)" "$(printf '0\tsvd 12\t3\t330\n0\t1e3\t1\tNaN')" "a stats label"
+
 # Refused: tables of other columns, a 'trial' column already.
 { cat kin3.tsv; fblgen; } > mixed.tsv
 expect_err 1 "bptidy: mixed.tsv:" bptidy mixed.tsv
