@@ -3,7 +3,8 @@
 # include/bonepose) never prints and never exits; the program-support tier
 # (src/prog, bpprog.h) is used by the programs only, and each of its
 # functions that can end the program says so in its name (bp_fatal*,
-# *_or_die, *_or_exit).
+# *_or_die, *_or_exit); a program's outputs are opened by that tier alone
+# (src/prog/files.c).
 . "$(dirname "$0")/lib.sh"
 cd "$BP_SRC"
 
@@ -55,4 +56,38 @@ $(cat "$T/misnamed")"; ok
 # 4. The installed headers do not declare the program tier's functions.
 bad=$(grep -nE '\b(bp_fatal|bp_warn|bp_cli_|bp_opt_|bp_import_)[a-z_]*\(' include/bonepose/*.h || true)
 [ -z "$bad" ] || fail "program-tier declarations in installed headers: $bad"; ok
+# 5. One output path (bonepose(7), FAULTS; issue 20): no program opens,
+# creates, truncates, removes or renames a file, or runs a shell, itself.
+# Its outputs go through src/prog/files.c (bp_output_open_or_die(),
+# bp_writer_open_or_die() in die.c, the one caller of the core's
+# bp_writer_open()), which refuses an output that is one of the inputs and
+# writes through a device or a symbolic link; so no program can forget it.
+# (tmpfile() is allowed: an anonymous scratch file.)  In the core, only
+# the stream writer (writer.c) opens a file for writing, and nothing
+# removes or renames one.
+fs='\b(fopen|freopen|fdopen|open|openat|creat|popen|system|mkstemp|mkostemp|mkfifo|mknod|remove|unlink|unlinkat|rename|renameat|truncate|ftruncate|link|symlink|rmdir)[[:space:]]*\('
+: > "$T/outputs"
+for f in src/*.c src/prog/*.c; do
+	case $f in src/prog/files.c) continue ;; esac
+	p=$fs
+	[ "$f" = src/prog/die.c ] || p="$fs|\bbp_writer_open[[:space:]]*\("
+	strip "$f" | grep -nE "$p" | sed "s|^|$f:|" >> "$T/outputs" || true
+done
+for f in src/lib/*.c; do
+	strip "$f" | grep -nE '\b(creat|popen|system|mkstemp|mkostemp|mkfifo|mknod|remove|unlink|unlinkat|rename|renameat|truncate|link|symlink|rmdir)[[:space:]]*\(' |
+		sed "s|^|$f:|" >> "$T/outputs" || true
+	[ "$f" = src/lib/writer.c ] && continue
+	strip "$f" | grep -nE '\b(O_WRONLY|O_RDWR|O_CREAT|O_TRUNC|O_APPEND|ftruncate)\b' | sed "s|^|$f:|" >> "$T/outputs" || true
+	# (the modes of fopen and the like, string literals: comments dropped only)
+	${CC:-cc} -fpreprocessed -dD -E -P "$f" 2>/dev/null |
+		grep -nE '\b(fopen|fdopen|freopen)[[:space:]]*\([^;]*"[^"]*[wa+]' | sed "s|^|$f:|" >> "$T/outputs" || true
+done
+[ ! -s "$T/outputs" ] || fail "files opened for writing, or removed, outside src/prog/files.c:
+$(cat "$T/outputs")"; ok
+# The checks must see such a call.
+printf 'int f(char *p) { /* remove(p) */ FILE *f = fopen(p, "w"); return rename(p, "x") + open(p, O_CREAT); }\n' > "$T/probe.c"
+[ "$(strip "$T/probe.c" | grep -oE "$fs" | tr '\n' ' ')" = "fopen( rename( open( " ] ||
+	fail "the probe: $(strip "$T/probe.c" | grep -oE "$fs" | tr '\n' ' ')"; ok
+[ "$(${CC:-cc} -fpreprocessed -dD -E -P "$T/probe.c" 2>/dev/null | grep -cE '\b(fopen|fdopen|freopen)[[:space:]]*\([^;]*"[^"]*[wa+]')" = 1 ] ||
+	fail "the probe: fopen's mode"; ok
 done_ok

@@ -191,5 +191,28 @@ awk 'BEGIN { print "# bonepose markers 1"; print "# rate: 100"; printf "frame\tt
 sed 's/^# landmarks:/# events.right: 0.5\n# landmarks:/' m.tsv > ev-bad.tsv
 printf '# bonepose kinematics 1\nframe\ttime\ttrial\n0\t0\t1\n# end 1\n' > k-trial.tsv
 { cat m.tsv; cat k.tsv; } > mk.tsv
+# bptidy (issue 20): a numeric field that is text, an infinity, a number
+# among blanks; a stats label (text) and a bad count; two tables of one
+# header but two kinds; two tables, the second cut short
+printf '# bonepose markers 1\nframe\ttime\tA.x\tA.y\tA.z\n0\t0\t1\tzz\t3\n# end 1\n' > tidy-zz.tsv
+printf '# bonepose markers 1\nframe\ttime\tA.x\tA.y\tA.z\n0\t0\t1\tinf\t3\n# end 1\n' > tidy-inf.tsv
+printf '# bonepose markers 1\nframe\ttime\tA.x\tA.y\tA.z\n0\t0\t1\t 12 \t3\n# end 1\n' > tidy-sp.tsv
+printf '# bonepose stats 1\nlabel\ttrials\tframes\nsvd 12\t1\t110\nnan\t1\t1e3\n# end 2\n' > tidy-st.tsv
+printf '# bonepose stats 1\nlabel\ttrials\tframes\nsvd\tzz\t110\n# end 1\n' > tidy-stzz.tsv
+printf '# bonepose kinematics 1\nframe\ttime\tflexion\n0\t0\t1\n# end 1\n# bonepose pose 1\nframe\ttime\tflexion\n0\t0\t1\n# end 1\n' > tidy-kinds.tsv
+{ cat m.tsv; head -n 30 m.tsv; } > tidy-cut2.tsv
+# a stats label of 10000 bytes, a metadata value with a TAB
+awk 'BEGIN { printf "# bonepose stats 1\n# note: a\tb\nlabel\ttrials\n"; for (i = 0; i < 10000; i++) printf "a"; printf "\t1\n# end 1\n" }' > tidy-long.tsv
+# bpplot (issue 20): a table without rows, one whose abscissa is NaN; a
+# second input without the first's column; stand-ins for gnuplot that
+# fail, die, write nothing, or a figure cut short with status 0
+printf '# bonepose kinematics 1\nframe\ttime\tflexion\n# end 0\n' > k0.tsv
+printf '# bonepose kinematics 1\nframe\ttime\tflexion\n0\tNaN\t1\n1\tNaN\t2\n# end 2\n' > k-nantime.tsv
+printf '# bonepose kinematics 1\nframe\ttime\tabduction\n0\t0\t1\n# end 1\n' > k-abd.tsv
+printf '#!/bin/sh\ncat > /dev/null; echo "line 3: undefined variable: x" >&2; exit 1\n' > gp-fail
+printf '#!/bin/sh\nkill -9 $$\n' > gp-die
+printf '#!/bin/sh\ncat > /dev/null\n' > gp-none
+printf '#!/bin/sh\ncat > /dev/null; printf "\\211PNG\\r\\n\\032\\n0123456789012345678901"\n' > gp-cut
+chmod +x gp-fail gp-die gp-none gp-cut
 # a C3D file whose EVENT:USED claims more events than it holds
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ev-used.c3d FH 5 '' '' '' '' 'USED=3;Right:Foot Strike:0.02'
