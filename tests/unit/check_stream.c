@@ -605,18 +605,17 @@ END_TEST
  * no others, and only in their own kind of table. */
 START_TEST(test_text_columns)
 {
-	ck_assert_int_eq(bp_stream_text_column("stats", "label"), 1);
-	ck_assert_int_eq(bp_stream_text_column("artifacts-table", "marker"), 1);
-	ck_assert_int_eq(bp_stream_text_column("subject", "point"), 1);
-	ck_assert_int_eq(bp_stream_text_column("subject", "segment"), 1);
-	ck_assert_int_eq(bp_stream_text_column("subject", "role"), 1);
-	ck_assert_int_eq(bp_stream_text_column("stats", "trials"), 0);
-	ck_assert_int_eq(bp_stream_text_column("stats", "marker"), 0);
-	ck_assert_int_eq(bp_stream_text_column("kinematics", "label"), 0);
-	ck_assert_int_eq(bp_stream_text_column("markers", "point"), 0);
-	ck_assert_int_eq(bp_stream_text_column("subject", "x"), 0);
-	ck_assert_int_eq(bp_stream_text_column("nope", "label"), 0);
-	ck_assert_int_eq(bp_stream_text_column("", ""), 0);
+	static const struct { const char *kind, *name; int text; } c[] = {
+		{"stats", "label", 1}, {"artifacts-table", "marker", 1},
+		{"subject", "point", 1}, {"subject", "segment", 1},
+		{"subject", "role", 1}, {"stats", "trials", 0},
+		{"stats", "marker", 0}, {"kinematics", "label", 0},
+		{"markers", "point", 0}, {"subject", "x", 0},
+		{"nope", "label", 0}, {"", "", 0}};
+	size_t i;
+	for (i = 0; i < sizeof c / sizeof c[0]; i++)
+		ck_assert_msg(bp_stream_text_column(c[i].kind, c[i].name) ==
+		              c[i].text, "%s %s", c[i].kind, c[i].name);
 }
 END_TEST
 
