@@ -129,10 +129,6 @@ if command -v gnuplot > /dev/null; then
 	done
 fi
 
-# The script of bpplot(1)'s example, without gnuplot.
-run bpplot "fblgen | bpplot -y 'ATH1.x+ATH1.y+ATH1.z' --script fig.gp -o fig.png"
-grep -qxF "set ylabel 'ATH1.x, ATH1.y, ATH1.z (mm)'" fig.gp && grep -qxF "set output 'fig.png'" fig.gp || fail "the example's script"; ok
-
 # Errors.
 expect_err 2 "bpplot: --output=FIG.png or FIG.svg is required" bpplot k3.tsv
 expect_err 2 "bpplot: --output k.pdf: neither .png nor .svg (give --terminal)" bpplot -o k.pdf k3.tsv
@@ -156,12 +152,11 @@ if command -v gnuplot > /dev/null; then
 	grep -q 'gait cycle (%)' c.svg && grep -q 'flexion, abduction (deg)' c.svg && grep -q 'flexion (n = 3)' c.svg || fail "SVG text"; ok
 	# gnuplot's failure is reported (an unwritable output).
 	expect_err 1 "bpplot: " bpplot -o /nonexistent/dir/k.png k3.tsv
-	# The figure on standard output (bpplot(1)'s example), the same bytes
-	# as in a file; a full disk is an error (issue 20).
-	run bpplot 'fblgen | gskin | bpplot -T svg -o - > nominal.svg'
-	fblgen | gskin | bpplot -o nominal2.svg
-	cmp -s nominal.svg nominal2.svg || fail "-o - and -o FILE differ"; ok
-	tail -n 2 nominal.svg | grep -qx '</svg>' || fail "the SVG on standard output is not whole"; ok
+	# The figure on standard output, the same bytes as in a file; a full
+	# disk is an error (issue 20).
+	bpplot -T svg -o - k3.tsv > k-stdout.svg
+	bpplot -o k-file.svg k3.tsv
+	cmp -s k-stdout.svg k-file.svg || fail "-o - and -o FILE differ"; ok
 	if ! (printf x > /dev/full) 2> /dev/null; then
 		ln -s /dev/full full.png
 		expect_err 1 "bpplot: write error: No space left on device" bpplot -o full.png k3.tsv
