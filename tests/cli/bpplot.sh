@@ -157,11 +157,17 @@ if command -v gnuplot > /dev/null; then
 	bpplot -T svg -o - k3.tsv > k-stdout.svg
 	bpplot -o k-file.svg k3.tsv
 	cmp -s k-stdout.svg k-file.svg || fail "-o - and -o FILE differ"; ok
-	if ! (printf x > /dev/full) 2> /dev/null; then
-		ln -s /dev/full full.png
+	# (need_full and FULL are lib.sh's where it has them; until then, the
+	# same probe in short: a write to the full device fails)
+	type need_full > /dev/null 2>&1 || {
+		FULL=/dev/full
+		need_full() { ! { printf x > "$FULL"; } 2> /dev/null && return 0; printf 'SKIP: %s\n' "$1" >&2; return 1; }
+	}
+	if need_full "bpplot on a full disk"; then
+		ln -s "$FULL" full.png
 		expect_err 1 "bpplot: write error: No space left on device" bpplot -o full.png k3.tsv
-		expect_err 1 "bpplot: write error: No space left on device" bash -c 'bpplot -T svg -o - k3.tsv > /dev/full'
-		[ -L full.png ] || fail "the link to /dev/full was replaced"; ok
+		expect_err 1 "bpplot: write error: No space left on device" bash -c "bpplot -T svg -o - k3.tsv > $FULL"
+		[ -L full.png ] || fail "the link to the full device was replaced"; ok
 	fi
 else
 	printf 'gnuplot is not installed: the figures are not rendered\n'

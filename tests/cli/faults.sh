@@ -273,56 +273,6 @@ got=$(status_of "gskin -p /dev/full m.tsv > /dev/null")
 assert_eq "$got" 1 "gskin --pose /dev/full"
 got=$(status_of "poseest --static s.tsv -p /dev/full m.tsv > /dev/null")
 assert_eq "$got" 1 "poseest --pose /dev/full"
-# bpplot's figure and script, bptidy's blocks (issue 20).  A stand-in for
-# gnuplot writes a whole SVG of 200 kB (more than any buffer) to bpplot,
-# so that this runs without gnuplot too; /dev/full is also named through a
-# symbolic link, which stays (bpplot used to remove its output first, then
-# gnuplot, which reports no write error, wrote a regular file there).
-cat > fakegp <<'END'
-#!/bin/sh
-cat > /dev/null
-printf '<?xml version="1.0"?>\n<svg>\n'
-awk 'BEGIN { for (i = 0; i < 4000; i++) printf "<!-- %045d -->\n", i }'
-printf '</svg>\n'
-END
-chmod +x fakegp
-ln -s /dev/full full.svg
-if ! (printf x > /dev/full) 2> /dev/null; then
-	for cmd in "bptidy -b m.tsv > /dev/full" "bptidy -b -o /dev/full m.tsv" \
-		"bpplot --script /dev/full -o k.png k.tsv" "bpplot --script - -o k.png k.tsv > /dev/full" \
-		"BP_GNUPLOT=./fakegp bpplot -T svg -o - k.tsv > /dev/full" \
-		"BP_GNUPLOT=./fakegp bpplot -T svg -o /dev/full k.tsv" \
-		"BP_GNUPLOT=./fakegp bpplot -o full.svg k.tsv"; do
-		got=$(status_of "$cmd")
-		assert_eq "$got" 1 "'$cmd' exit status"
-		grep -Eq "^(bpplot|bptidy): write error: No space left on device$" err.txt || fail "'$cmd': $(cat err.txt)"; ok
-		assert_eq "$(wc -l < err.txt)" 1 "'$cmd': lines on stderr"
-	done
-	[ -L full.svg ] && [ "$(readlink full.svg)" = /dev/full ] && [ -c /dev/full ] ||
-		fail "bpplot -o full.svg replaced the link to /dev/full"; ok
-else
-	printf '/dev/full is not the full device here: its bpplot and bptidy cases are skipped\n'
-fi
-# An output is opened and written through, never removed or replaced
-# (issue 20): a symbolic link to a file (the file is written), one to
-# /dev/null, a FIFO (its reader gets the figure); the paths stay as they
-# were.
-./fakegp < /dev/null > want.svg
-ln -s target.svg link.svg
-BP_GNUPLOT=./fakegp bpplot -o link.svg k.tsv
-[ -L link.svg ] && cmp -s target.svg want.svg || fail "bpplot -o LINK: not written through the link"; ok
-bptidy -b m.tsv > want.txt
-ln -s target.txt link.txt
-bptidy -b -o link.txt m.tsv
-[ -L link.txt ] && cmp -s target.txt want.txt || fail "bptidy -b -o LINK: not written through the link"; ok
-ln -s /dev/null null.svg
-BP_GNUPLOT=./fakegp bpplot -o null.svg k.tsv
-[ -L null.svg ] && [ "$(readlink null.svg)" = /dev/null ] && [ -c /dev/null ] || fail "bpplot -o LINK-TO-/dev/null"; ok
-mkfifo fig.fifo
-timeout 60 cat fig.fifo > got.svg &
-BP_GNUPLOT=./fakegp timeout 60 bpplot -T svg -o fig.fifo k.tsv
-wait $!
-[ -p fig.fifo ] && cmp -s got.svg want.svg || fail "bpplot -o FIFO: the FIFO replaced, or its reader without the figure"; ok
 for p in fblgen addnoise stagen poseest gskin errstats bptotrc bptomot trctobp c3dtobp; do
 	got=$(status_of "$p --version > /dev/full")
 	assert_eq "$got" 1 "$p --version > /dev/full"
@@ -350,5 +300,61 @@ errstats --merge part.tsv rest.tsv > merged.tsv
 assert_eq "$(grep -v '^#' merged.tsv)" "$(grep -v '^#' full.tsv)" "resumed and merged = uninterrupted"
 # the broken output of errstats itself is still a complete stats stream
 assert_eq "$(tail -n 1 part.tsv)" "# end 4" "part.tsv is a complete table"
+
+# --- bpplot's figure and script, bptidy's blocks (issue 20) -------------
+# need_full and FULL are lib.sh's where it has them; until then, the same
+# probe in short (a write to the full device fails).
+type need_full > /dev/null 2>&1 || {
+	FULL=/dev/full
+	need_full() { ! { printf x > "$FULL"; } 2> /dev/null && return 0; printf 'SKIP: %s\n' "$1" >&2; return 1; }
+}
+# A full disk is an error.  A stand-in for gnuplot writes a whole SVG of
+# 200 kB (more than any buffer) to bpplot, so that this runs without
+# gnuplot too; the full device is also named through a symbolic link,
+# which stays (bpplot used to remove its output first, then gnuplot,
+# which reports no write error, wrote a regular file there).
+cat > fakegp <<'END'
+#!/bin/sh
+cat > /dev/null
+printf '<?xml version="1.0"?>\n<svg>\n'
+awk 'BEGIN { for (i = 0; i < 4000; i++) printf "<!-- %045d -->\n", i }'
+printf '</svg>\n'
+END
+chmod +x fakegp
+ln -s "$FULL" full.svg
+if need_full "bpplot and bptidy -b on a full disk"; then
+	for cmd in "bptidy -b m.tsv > $FULL" "bptidy -b -o $FULL m.tsv" \
+		"bpplot --script $FULL -o k.png k.tsv" "bpplot --script - -o k.png k.tsv > $FULL" \
+		"BP_GNUPLOT=./fakegp bpplot -T svg -o - k.tsv > $FULL" \
+		"BP_GNUPLOT=./fakegp bpplot -T svg -o $FULL k.tsv" \
+		"BP_GNUPLOT=./fakegp bpplot -o full.svg k.tsv"; do
+		got=$(status_of "$cmd")
+		assert_eq "$got" 1 "'$cmd' exit status"
+		grep -Eq "^(bpplot|bptidy): write error: No space left on device$" err.txt || fail "'$cmd': $(cat err.txt)"; ok
+		assert_eq "$(wc -l < err.txt)" 1 "'$cmd': lines on stderr"
+	done
+	[ -L full.svg ] && [ "$(readlink full.svg)" = "$FULL" ] && [ -c "$FULL" ] ||
+		fail "bpplot -o full.svg replaced the link to the full device"; ok
+fi
+# An output is opened and written through, never removed or replaced
+# (issue 20): a symbolic link to a file (the file is written), one to
+# /dev/null, a FIFO (its reader gets the figure); the paths stay as they
+# were.
+./fakegp < /dev/null > want.svg
+ln -s target.svg link.svg
+BP_GNUPLOT=./fakegp bpplot -o link.svg k.tsv
+[ -L link.svg ] && cmp -s target.svg want.svg || fail "bpplot -o LINK: not written through the link"; ok
+bptidy -b m.tsv > want.txt
+ln -s target.txt link.txt
+bptidy -b -o link.txt m.tsv
+[ -L link.txt ] && cmp -s target.txt want.txt || fail "bptidy -b -o LINK: not written through the link"; ok
+ln -s /dev/null null.svg
+BP_GNUPLOT=./fakegp bpplot -o null.svg k.tsv
+[ -L null.svg ] && [ "$(readlink null.svg)" = /dev/null ] && [ -c /dev/null ] || fail "bpplot -o LINK-TO-/dev/null"; ok
+mkfifo fig.fifo
+timeout 60 cat fig.fifo > got.svg &
+BP_GNUPLOT=./fakegp timeout 60 bpplot -T svg -o fig.fifo k.tsv
+wait $!
+[ -p fig.fifo ] && cmp -s got.svg want.svg || fail "bpplot -o FIFO: the FIFO replaced, or its reader without the figure"; ok
 
 done_ok
