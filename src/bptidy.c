@@ -117,6 +117,9 @@ static void plan(const struct cmdline *c, const struct bp_reader *r,
 		bp_fatal_nomem();
 	for (i = 0; i < c->meta.n; i++) {
 		double v;
+		if (bp_strv_find(&l->names, c->meta.v[i]) >= 0)
+			bp_fatal_usage("--meta: '%s' is a column of the output already",
+			               c->meta.v[i]);
 		l->text[i] = !meta_number(bp_meta_get(m, c->meta.v[i]), &v);
 		bp_nomem_or_die(bp_strv_push(&l->names, c->meta.v[i]));
 	}
@@ -319,9 +322,15 @@ int main(int argc, char **argv)
 			front[1] = cy ? v : (double)ord;
 		}
 		for (k = 0; k < c.meta.n; k++) {
+			const char *mv = bp_meta_get(m, c.meta.v[k]);
 			front[nid + k] = NAN;
-			if (!l.text[k])
-				meta_number(bp_meta_get(m, c.meta.v[k]), &front[nid + k]);
+			if (!l.text[k] && !meta_number(mv, &front[nid + k]))
+				bp_fatal_at(bp_reader_name(r),
+				            bp_reader_meta_line(r, c.meta.v[k]),
+				            "metadata '%s': '%.40s' is not a number, and "
+				            "the column is numeric (the first table's "
+				            "value is a number or missing)",
+				            c.meta.v[k], mv);
 		}
 		ord++;
 		if (sk.f) {

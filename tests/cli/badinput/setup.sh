@@ -201,6 +201,8 @@ printf '# bonepose stats 1\nlabel\ttrials\tframes\nsvd 12\t1\t110\nnan\t1\t1e3\n
 printf '# bonepose stats 1\nlabel\ttrials\tframes\nsvd\tzz\t110\n# end 1\n' > tidy-stzz.tsv
 printf '# bonepose kinematics 1\nframe\ttime\tflexion\n0\t0\t1\n# end 1\n# bonepose pose 1\nframe\ttime\tflexion\n0\t0\t1\n# end 1\n' > tidy-kinds.tsv
 { cat m.tsv; head -n 30 m.tsv; } > tidy-cut2.tsv
+# a --meta value that is a number in the first table, a word in the second
+printf '# bonepose kinematics 1\n# cycle.duration: 1 s\nframe\ttime\tflexion\n0\t0\t1\n# end 1\n# bonepose kinematics 1\n# cycle.duration: one s\nframe\ttime\tflexion\n0\t0\t1\n# end 1\n' > tidy-meta.tsv
 # a stats label of 10000 bytes, a metadata value with a TAB
 awk 'BEGIN { printf "# bonepose stats 1\n# note: a\tb\nlabel\ttrials\n"; for (i = 0; i < 10000; i++) printf "a"; printf "\t1\n# end 1\n" }' > tidy-long.tsv
 # bpplot (issue 20): a table without rows, one whose abscissa is NaN; a
