@@ -1005,8 +1005,11 @@ static void run_gnuplot(const struct cmdline *c, const struct plot *p,
 		    dup2(pfd[1], STDOUT_FILENO) < 0 ||
 		    dup2(fileno(ef), STDERR_FILENO) < 0)
 			_exit(127);
+		/* gnuplot keeps only its three standard streams */
 		close(pfd[0]);
 		close(pfd[1]);
+		close(fileno(sf));
+		close(fileno(ef));
 		execvp(gp, av);
 		dprintf(STDERR_FILENO, "cannot run %s: %s\n", gp, strerror(errno));
 		_exit(127);
