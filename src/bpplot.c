@@ -19,6 +19,7 @@
 #include "bonepose/table.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -879,6 +880,8 @@ static void relay(FILE *f, int failed)
 			line[--n] = '\0';
 		while (*s == ' ')
 			s++;
+		if (strncmp(s, "\"/dev/fd/0\" ", 12) == 0)
+			s += 12;   /* the script's name: "line N: ..." */
 		if (!*s || strncmp(s, "gnuplot>", 8) == 0 || *s == '^')
 			continue;
 		if (failed)
@@ -998,18 +1001,34 @@ static void run_gnuplot(const struct cmdline *c, const struct plot *p,
 	if (pid < 0)
 		bp_fatal("cannot run %s: %s", gp, strerror(errno));
 	if (pid == 0) {
-		char *av[2];
-		av[0] = (char *)gp;
-		av[1] = NULL;
-		if (dup2(fileno(sf), STDIN_FILENO) < 0 ||
-		    dup2(pfd[1], STDOUT_FILENO) < 0 ||
-		    dup2(fileno(ef), STDERR_FILENO) < 0)
+		/* The script as gnuplot's file operand, /dev/fd/0, where the
+		 * system has it: gnuplot reads its standard input a byte at a
+		 * time, a file through stdio (a script of 1.8 MB: 0.8 s rather
+		 * than 2 s). */
+		char *av[3];
+		/* (through descriptors above 2 first: with a standard stream
+		 * closed, a source may be one of 0, 1 and 2 itself) */
+		int in = fcntl(fileno(sf), F_DUPFD, 3);
+		int out = fcntl(pfd[1], F_DUPFD, 3);
+		int err = fcntl(fileno(ef), F_DUPFD, 3);
+		if (in < 0 || out < 0 || err < 0 || dup2(in, STDIN_FILENO) < 0 ||
+		    dup2(out, STDOUT_FILENO) < 0 || dup2(err, STDERR_FILENO) < 0)
 			_exit(127);
 		/* gnuplot keeps only its three standard streams */
-		close(pfd[0]);
-		close(pfd[1]);
-		close(fileno(sf));
-		close(fileno(ef));
+		close(in);
+		close(out);
+		close(err);
+		if (pfd[0] > 2)
+			close(pfd[0]);
+		if (pfd[1] > 2)
+			close(pfd[1]);
+		if (fileno(sf) > 2)
+			close(fileno(sf));
+		if (fileno(ef) > 2)
+			close(fileno(ef));
+		av[0] = (char *)gp;
+		av[1] = access("/dev/fd/0", R_OK) == 0 ? (char *)"/dev/fd/0" : NULL;
+		av[2] = NULL;
 		execvp(gp, av);
 		dprintf(STDERR_FILENO, "cannot run %s: %s\n", gp, strerror(errno));
 		_exit(127);

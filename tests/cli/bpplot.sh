@@ -157,6 +157,9 @@ if command -v gnuplot > /dev/null; then
 	bpplot -T svg -o - k3.tsv > k-stdout.svg
 	bpplot -o k-file.svg k3.tsv
 	cmp -s k-stdout.svg k-file.svg || fail "-o - and -o FILE differ"; ok
+	# standard input closed: a temporary file then takes descriptor 0
+	bpplot -o k-closed.svg k3.tsv <&-
+	cmp -s k-closed.svg k-file.svg || fail "bpplot with standard input closed"; ok
 	# (need_full and FULL are lib.sh's where it has them; until then, the
 	# same probe in short: a write to the full device fails)
 	type need_full > /dev/null 2>&1 || {
