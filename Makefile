@@ -18,8 +18,11 @@
 #   make distclean    everything generated: builds, out/, bench-results/
 #
 # Missing Debian packages are installed as root (tools/install-deps) or
-# named otherwise: make needs the build packages only, make check the test
-# tools too, make paper gnuplot for its figures.
+# named otherwise: make, make install and make paper need the build
+# packages only (make paper gnuplot too for its figures), make check the
+# test tools too.  Check is for the unit tests alone: configured without
+# it, a build says the unit tests are off, and its ctest fails on a test
+# that says why; make check installs Check before it configures.
 #
 # PREFIX is given to CMake only when set on the command line or in the
 # environment, so "make PREFIX=/opt/bp" then "make install" installs into
@@ -65,7 +68,10 @@ deps-plot:
 $(BUILD)/CMakeCache.txt: | deps
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 
-configure: deps
+# The goals that run tests have their packages (Check) installed before
+# the configure that looks for them, also under make -j.
+CHECK_GOALS = check test check-valgrind check-slurm check-ssh
+configure: deps $(if $(filter $(CHECK_GOALS),$(MAKECMDGOALS)),deps-test)
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 
 build: configure
@@ -96,9 +102,12 @@ check-ssh: deps-test build
 check-valgrind: deps-test build
 	cd $(BUILD) && BP_VALGRIND=1 ctest --output-on-failure -j $(JOBS) -R '^cli\.'
 
+# PAPER_FLAGS: more options of tools/paper-study; PAPER_FREQ_FLAGS: the
+# size of the small frequencies run.
+PAPER_FREQ_FLAGS ?= --seeds 4 --trials 5
 paper: deps-plot build
 	tools/paper-study --bindir "$(BIN)" $(PAPER_FLAGS)
-	tools/paper-frequencies --bindir "$(BIN)" --seeds 4 --trials 5 --out out/paper/frequencies --quiet
+	tools/paper-frequencies --bindir "$(BIN)" $(PAPER_FREQ_FLAGS) --out out/paper/frequencies --quiet
 
 # The paper's findings as frequencies over artifact realisations, in full.
 paper-frequencies: build

@@ -1,9 +1,23 @@
 # Tests: Check unit tests (tests/unit/check_*.c), one executable each, and
 # end-to-end scripts (tests/cli/*.sh), all registered with ctest.  Every
 # test reads only the tree: the samples it needs are in tests/data/.
-pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
-
+#
+# Check is for the unit tests only: building, installing and make paper
+# do not need it.  Without it the unit tests are off, configure says so,
+# and one test stands in for them and fails, so that ctest never passes
+# without them; make check installs Check first (tools/install-deps
+# --test), and the next configure of the same build finds it (a module
+# not found is looked for again).
+pkg_check_modules(CHECK IMPORTED_TARGET check)
 file(GLOB BP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/check_*.c)
+if(NOT CHECK_FOUND)
+  set(bp_why "the Check library (Debian package: check) was not found by pkg-config")
+  message(STATUS "bonepose: the unit tests are off: ${bp_why}; "
+    "make check installs it (as root; tools/install-deps --test names it otherwise)")
+  add_test(NAME unit.check-missing COMMAND sh -c
+    "echo 'bonepose: the unit tests are off: ${bp_why} when this build was configured; install it (tools/install-deps --test) and run make check again' >&2; exit 1")
+  set(BP_UNIT_TESTS "")
+endif()
 foreach(src ${BP_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
