@@ -59,7 +59,7 @@ expect_err 1 "addnoise: nosuch.tsv: No such file" addnoise -S 1 nosuch.tsv
 expect_err 1 "addnoise: t3.tsv:" addnoise -S 1 -n 2 t3.tsv
 printf '# bonepose kinematics 1\nframe\n0\n# end 1\n' > kin.tsv
 expect_err 1 "addnoise: kin.tsv:1: expected a 'markers' stream" addnoise -S 1 kin.tsv
-expect_err 1 "addnoise: write error" addnoise -S 1 -o /dev/full small.tsv
+need_full "addnoise -o /dev/full" && expect_err 1 "addnoise: write error" addnoise -S 1 -o "$FULL" small.tsv
 head -n 8 small.tsv > cut.tsv
 expect_err 1 "addnoise: cut.tsv:8: stream cut short" addnoise -S 1 cut.tsv
 addnoise --help | grep -q '^Usage: addnoise' || fail "--help"; ok

@@ -4,7 +4,9 @@
 # message prefix; none crashes (a signal) or is silent.
 . "$(dirname "$0")/lib.sh"
 . "$BP_SRC/tests/cli/badinput/setup.sh"
-n=0 want=0
+# BP_BADINPUT_CASES (for tests/cli/fulldevice.sh): another catalogue.
+cases=${BP_BADINPUT_CASES:-$BP_SRC/tests/cli/badinput/cases.tsv}
+n=0 want=0 nfull=0
 # (Fields split by hand: with IFS=TAB, read would merge the two TABs around
 # an empty PREFIX, and such cases ran as nothing.)
 while IFS= read -r line; do
@@ -17,6 +19,12 @@ while IFS= read -r line; do
 	prog=${cmd%% *}
 	[ -n "$cmd" ] && [ "$cmd" != "$rest" ] || fail "malformed case: $line"
 	command -v "$prog" >/dev/null || fail "'$cmd': no program '$prog'"
+	# A case on a full disk writes to $FULL (lib.sh), skipped where that
+	# is not the full device.
+	case $cmd in *"/dev/full"*)
+		need_full "$cmd" || { nfull=$((nfull + 1)); continue; }
+		cmd=${cmd//\/dev\/full/$FULL} ;;
+	esac
 	set +e
 	bash -c "$cmd" > out.txt 2> err.txt < /dev/null
 	got=$?
@@ -29,8 +37,10 @@ while IFS= read -r line; do
 	# although the program's own message came first
 	! grep -q 'Sanitizer' err.txt || fail "'$cmd': $(grep -m 1 -A 4 'Sanitizer' err.txt)"
 	ok; n=$((n + 1))
-done < "$BP_SRC/tests/cli/badinput/cases.tsv"
-[ $n -eq $want ] && [ $n -ge 40 ] || fail "only $n of $want cases ran"
+done < "$cases"
+[ $((n + nfull)) -eq $want ] && { [ $n -ge 40 ] || [ -n "${BP_BADINPUT_CASES:-}" ]; } ||
+	fail "only $n of $want cases ran ($nfull skipped)"
+printf 'badinput.sh: %d cases passed, %d skipped for want of a full device\n' "$n" "$nfull"
 # A bad option is told once (getopt's message), then where to look: not
 # getopt's message and a second one of the program's own.
 for p in addnoise bptomot bptotrc c3dtobp errstats fblgen gskin poseest stagen trctobp; do

@@ -10,7 +10,8 @@
 #  - 'prog | head -1' ends the upstream program silently, killed by SIGPIPE
 #    (status 141), also when SIGPIPE was ignored by the parent;
 #  - a full disk (/dev/full, standard output or -o) is an error for every
-#    program;
+#    program (skipped, with a message, where /dev/full is not the full
+#    device: lib.sh, need_full);
 #  - an interrupted Monte Carlo run: errstats writes the complete trials of
 #    a broken stream and exits 1; resuming with --first-trial and merging
 #    gives the same bytes as the uninterrupted run.
@@ -244,12 +245,13 @@ assert_eq "$got" 141 "fblgen | head: killed by SIGPIPE although the parent ignor
 printf 'PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t1\t1\tmm\t100\t1\t1\nFrame#\tTime\tFH\nX1\tY1\tZ1\n\n1\t0\t1\t2\t3\n' > t.trc
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ok.c3d FH,LE,ME 3
 errstats -r k.tsv k.tsv > st1.tsv
+if need_full "a full disk for every program: standard output, -o, --pose, --version, --help"; then
 for cmd in "fblgen" "fblgen --static" "addnoise -S 1 m.tsv" "stagen -S 1 m.tsv" \
 	"poseest --static s.tsv m.tsv" "gskin m.tsv" "errstats -r k.tsv k.tsv" \
 	"errstats -r k.tsv -t k.tsv" "errstats --merge st1.tsv" "bptotrc m.tsv" \
 	"bptomot k.tsv" "trctobp t.trc" "c3dtobp ok.c3d"; do
 	prog=${cmd%% *}
-	for out in "> /dev/full" "-o /dev/full"; do
+	for out in "> $FULL" "-o $FULL"; do
 		got=$(status_of "$cmd $out")
 		assert_eq "$got" 1 "'$cmd $out' exit status"
 		grep -q "^$prog: .*No space left on device" err.txt || fail "'$cmd $out': $(cat err.txt)"
@@ -258,16 +260,17 @@ for cmd in "fblgen" "fblgen --static" "addnoise -S 1 m.tsv" "stagen -S 1 m.tsv" 
 		assert_eq "$(wc -l < err.txt)" 1 "'$cmd $out': lines on stderr"
 	done
 done
-got=$(status_of "gskin -p /dev/full m.tsv > /dev/null")
-assert_eq "$got" 1 "gskin --pose /dev/full"
-got=$(status_of "poseest --static s.tsv -p /dev/full m.tsv > /dev/null")
-assert_eq "$got" 1 "poseest --pose /dev/full"
+got=$(status_of "gskin -p $FULL m.tsv > /dev/null")
+assert_eq "$got" 1 "gskin --pose $FULL"
+got=$(status_of "poseest --static s.tsv -p $FULL m.tsv > /dev/null")
+assert_eq "$got" 1 "poseest --pose $FULL"
 for p in fblgen addnoise stagen poseest gskin errstats bptotrc bptomot trctobp c3dtobp; do
-	got=$(status_of "$p --version > /dev/full")
-	assert_eq "$got" 1 "$p --version > /dev/full"
-	got=$(status_of "$p --help > /dev/full")
-	assert_eq "$got" 1 "$p --help > /dev/full"
+	got=$(status_of "$p --version > $FULL")
+	assert_eq "$got" 1 "$p --version > $FULL"
+	got=$(status_of "$p --help > $FULL")
+	assert_eq "$got" 1 "$p --help > $FULL"
 done
+fi
 
 # --- an interrupted Monte Carlo run loses no complete trial ---------------
 addnoise -S 7 --trials 6 m.tsv > n6.tsv

@@ -100,5 +100,5 @@ expect_err 1 "fblgen: tilted.tsv: the tibial attachments are not in one sagittal
 	fblgen --subject tilted.tsv
 grep -v '^MC' "$BP_SRC/data/subject-male-1.8m.tsv" | sed 's/^# end 27$/# end 26/' > nomc.tsv
 expect_err 1 "fblgen: nomc.tsv: point 'MC' on the tibia is required" fblgen --subject nomc.tsv
-expect_err 1 "fblgen: write error" fblgen -o /dev/full
+need_full "fblgen -o /dev/full" && expect_err 1 "fblgen: write error" fblgen -o "$FULL"
 done_ok

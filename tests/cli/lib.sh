@@ -26,6 +26,51 @@ ok() { NCHECK=$((NCHECK + 1)); }
 skip() { printf 'SKIP: %s\n' "$*" >&2; exit 77; }
 done_ok() { printf '%s: %d checks passed\n' "$(basename "$0")" "$NCHECK"; exit 0; }
 
+# The full device, where every write fails with ENOSPC: the tests of a
+# full disk write to $FULL.  In some containers /dev/full is not that
+# device; there need_full says so and the assertion that needs it is
+# skipped, while the rest of the test runs.  BP_FULL_DEVICE (for the
+# tests only) names another path to take for it: tests/cli/fulldevice.sh
+# gives /dev/null, so that the skips are tested too.
+FULL=${BP_FULL_DEVICE:-/dev/full}
+FULL_WHY=
+# full_device: 0 if $FULL is the full device; otherwise 1, the reason in
+# FULL_WHY.  (A path that is not a character device is never written.)
+full_device() {
+	local err
+	if [ ! -e "$FULL" ]; then
+		FULL_WHY="it does not exist"
+	elif [ ! -c "$FULL" ]; then
+		FULL_WHY="not a character device"
+	elif ! { : > "$FULL"; } 2>/dev/null; then
+		FULL_WHY="it cannot be opened for writing"
+	elif err=$( { printf x > "$FULL"; } 2>&1 ); then
+		FULL_WHY="a write to it succeeds"
+	else
+		case $err in
+		*"No space left on device"*) FULL_WHY=; return 0 ;;
+		esac
+		FULL_WHY="a write to it fails otherwise: ${err##*: }"
+	fi
+	return 1
+}
+# need_full WHAT: 0 if $FULL is the full device; otherwise say that the
+# assertion WHAT is skipped (and why, the first time) and return 1:
+#   need_full "prog -o /dev/full" && expect_err 1 "prog: write error" prog -o "$FULL"
+FULL_STATE=
+need_full() {
+	if [ -z "$FULL_STATE" ]; then
+		if full_device; then FULL_STATE=yes; else
+			FULL_STATE=no
+			printf 'SKIP: %s is not the full device (%s): the assertions on a full disk are skipped:\n' \
+				"$FULL" "$FULL_WHY" >&2
+		fi
+	fi
+	[ "$FULL_STATE" = yes ] && return 0
+	printf 'SKIP:   %s\n' "$1" >&2
+	return 1
+}
+
 # BP_VALGRIND=1: every program runs under valgrind memcheck
 # (tests/tools/vgrun); a memory error, or a definite leak of a run that
 # succeeds, makes it exit 99, which fails the test.

@@ -167,7 +167,7 @@ expect_err 1 "stagen: notib.tsv:" stagen notib.tsv
 grep -q "landmark 'LE'\|landmark 'FH'\|landmark 'MC'" "$T/.err" || fail "missing landmark named ($(cat "$T/.err"))"; ok
 printf '# bonepose kinematics 1\nframe\n0\n# end 1\n' > kin.tsv
 expect_err 1 "stagen: kin.tsv:1: expected a 'markers' stream" stagen kin.tsv
-expect_err 1 "stagen: write error" stagen -o /dev/full in.tsv
+need_full "stagen -o /dev/full" && expect_err 1 "stagen: write error" stagen -o "$FULL" in.tsv
 # A frame without the femoral landmarks: thigh markers NaN, warning, goes on.
 awk -F '\t' -v OFS='\t' '/^#/ { print; next } !h { h = 1; for (i = 1; i <= NF; i++) if ($i == "FH.x") c = i; print; next }
 	{ if ($1 == 50) $c = "NaN"; print }' in.tsv > hole.tsv

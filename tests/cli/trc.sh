@@ -95,7 +95,7 @@ grep -q 'warning: 49 data rows, but NumFrames says 50' cut.err || fail "NumFrame
 printf '# bonepose kinematics 1\nframe\ttime\tflexion\n0\t0\t1\n# end 1\n' > kin.tsv
 expect_err 1 "bptotrc: kin.tsv:1: expected a 'markers' stream" bptotrc kin.tsv
 expect_err 2 "bptotrc: invalid --units 'ft'" bptotrc -u ft in.tsv
-expect_err 1 "bptotrc: write error" bptotrc -o /dev/full in.tsv
+need_full "bptotrc -o /dev/full" && expect_err 1 "bptotrc: write error" bptotrc -o "$FULL" in.tsv
 # Multi-table streams: one table per TRC file, chosen with --trial.
 { cat in.tsv; sed 's/^0\t0\t100/0\t0\t777/' in.tsv; } > two.tsv
 bptotrc -t 1 two.tsv > t1.trc

@@ -312,8 +312,11 @@ START_TEST(test_write_error)
 {
 	struct bp_writer *w;
 	const char *names[1] = {"x"};
+	const char *full = tu_full_device("a writer on /dev/full fails with BP_EIO");
 	int i;
-	ck_assert_int_eq(bp_writer_open(&w, "/dev/full", NULL), BP_OK);
+	if (!full)
+		return;
+	ck_assert_int_eq(bp_writer_open(&w, full, NULL), BP_OK);
 	bp_writer_begin(w, "stats", NULL, 1, names);
 	for (i = 0; i < 100000; i++)
 		bp_writer_row(w, (double[]){1.0}, 1);

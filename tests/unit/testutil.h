@@ -1,8 +1,9 @@
 /*
  * testutil.h - helpers shared by the unit tests: running a Check suite
- * (every check_*.c), and for the estimators (check_pose.c, check_props.c,
- * check_linalg.c) random rotations about random axes and clusters moved
- * rigidly with optional Gaussian noise.  Header-only (each test is its
+ * (every check_*.c), the full device of the write-error tests, and for
+ * the estimators (check_pose.c, check_props.c, check_linalg.c) random
+ * rotations about random axes and clusters moved rigidly with optional
+ * Gaussian noise.  Header-only (each test is its
  * own program); static inline so that a test need not use all.
  */
 #ifndef BONEPOSE_TESTUTIL_H
@@ -12,9 +13,14 @@
 #include "bonepose/pose.h"
 
 #include <check.h>
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 /* Run every test of S (then free it): the exit status of a test program. */
 static inline int tu_run(Suite *s)
@@ -25,6 +31,41 @@ static inline int tu_run(Suite *s)
 	nf = srunner_ntests_failed(sr);
 	srunner_free(sr);
 	return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
+
+/* The full device, where every write fails with ENOSPC: $BP_FULL_DEVICE
+ * (for the tests only; tests/cli/fulldevice.sh gives /dev/null), else
+ * /dev/full.  Its path when it is that device; otherwise NULL, after a
+ * "SKIP:" line on standard error saying why and what (the assertion
+ * WHAT) is skipped.  Some containers have a /dev/full that is not one.
+ * A path that is not a character device is never written. */
+static inline const char *tu_full_device(const char *what)
+{
+	const char *p = getenv("BP_FULL_DEVICE");
+	const char *why = NULL;
+	struct stat st;
+	if (!p || !*p)
+		p = "/dev/full";
+	if (stat(p, &st) != 0) {
+		why = "it does not exist";
+	} else if (!S_ISCHR(st.st_mode)) {
+		why = "not a character device";
+	} else {
+		int fd = open(p, O_WRONLY);
+		if (fd < 0) {
+			why = "it cannot be opened for writing";
+		} else {
+			ssize_t n = write(fd, "x", 1);
+			int e = errno;
+			close(fd);
+			if (n < 0 && e == ENOSPC)
+				return p;
+			why = n < 0 ? "a write to it fails otherwise" : "a write to it succeeds";
+		}
+	}
+	fprintf(stderr, "SKIP: %s is not the full device (%s): skipped: %s\n", p,
+	        why, what);
+	return NULL;
 }
 
 /* R: a rotation by an angle uniform in [-maxangle, maxangle] (rad) about
