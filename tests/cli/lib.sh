@@ -168,13 +168,35 @@ sweep_vs_serial() {
 	[ "$(grep -vc '^#' "$dir/results.tsv")" = 5 ] || fail "results.tsv: 4 configurations"; ok
 }
 
+# man_unescape: lines of a page's source as roff prints them (the escapes
+# the pages use in examples: \e \(dq \(aq \- \&).
+man_unescape() {
+	sed 's/\\e/\x01/g; s/\\(dq/"/g; s/\\(aq/'"'"'/g; s/\\-/-/g; s/\\&//g; s/\x01/\\/g'
+}
+# man_text FILE: the page as man(1) shows it (UTF-8 where the C.UTF-8
+# locale exists), 1000 columns wide so that no line is broken, without
+# the indents; cached in $T/.man.
+man_text() {
+	local r=$T/.man/${1//\//_} loc=C
+	if [ ! -f "$r" ]; then
+		mkdir -p "$T/.man"
+		locale -a 2>/dev/null | grep -qix 'c\.utf-\{0,1\}8' && loc=C.UTF-8
+		LC_ALL=$loc MANWIDTH=1000 man -l "$1" 2>/dev/null | sed 's/^ *//' > "$r" ||
+			fail "man -l $1"
+	fi
+	cat "$r"
+}
 # in_page PAGE CMD: CMD is one of the example lines (.Dl) of the EXAMPLES
-# of man page PAGE (section 1; "PAGE.7" for another section).
+# of man page PAGE (section 1; "PAGE.7" for another section), and man(1)
+# shows it as written, so that a reader can paste it.
 in_page() {
 	local f=$BP_SRC/man/man1/$1.1
 	case $1 in *.[0-9]) f=$BP_SRC/man/man${1##*.}/$1 ;; esac
 	sed -n '/^\.Sh EXAMPLES/,/^\.Sh /p' "$f" | sed -n 's/^\.Dl //p' |
-		sed 's/\\e/\\/g' | grep -qxF -- "$2" || fail "'$2' is not an example of $1"
+		man_unescape | grep -qxF -- "$2" || fail "'$2' is not an example of $1"
+	if command -v man >/dev/null; then
+		man_text "$f" | grep -qxF -- "$2" || fail "$1: man shows the example '$2' otherwise"
+	fi
 	ok
 }
 # run PAGE CMD: CMD is an example of PAGE, and it succeeds.

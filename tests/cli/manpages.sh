@@ -24,6 +24,31 @@ for page in "$BP_BUILD"/share/man/man*/*.[157]; do
 		[ ! -s err.txt ] || fail "man -l $page: $(cat err.txt)"; ok
 	fi
 done
+# As man(1) shows them: every example line (.Dl) and every line of a
+# literal display (but those holding a TAB, shown as spaces) as written,
+# so that it can be pasted; no option with three dashes (.Fl --x); no
+# quotation opened inside another (.Ql A , Ql B nests the second in the
+# first); no escape left unprinted.
+command -v man >/dev/null || fail "no man(1) (Debian package man-db)"
+for page in "$BP_BUILD"/share/man/man*/*.[157]; do
+	man_text "$page" > shown.txt
+	{ sed -n 's/^\.Dl //p' "$page"
+	  awk '/^\.Bd -literal/ { b = 1; next } /^\.Ed/ { b = 0 } b && !/^\./ && !/\t/' "$page"; } |
+		man_unescape | sed 's/^ *//' | grep -v '^$' > examples.txt || true
+	while IFS= read -r l; do
+		grep -qxF -- "$l" shown.txt || fail "${page##*/}: man shows '$l' otherwise"
+	done < examples.txt; ok
+	! grep -n -- '---[A-Za-z]' shown.txt || fail "${page##*/}: an option with three dashes"; ok
+	! grep -n '\\[([]' shown.txt || fail "${page##*/}: an escape left in the text"; ok
+	LC_ALL=C awk -v f="${page##*/}" '{ s = $0; gsub(/\342\200\230/, "\001", s); gsub(/\342\200\231/, "\002", s)
+		gsub(/\342\200\234/, "\003", s); gsub(/\342\200\235/, "\004", s)
+		n = split(s, ch, "")
+		for (i = 1; i <= n; i++)
+			if (ch[i] == "\001" || ch[i] == "\003") { if (d[ch[i]]++) { print f ": a quotation inside another: " $0; bad = 1 } }
+			else if (ch[i] == "\002" && d["\001"]) d["\001"]--
+			else if (ch[i] == "\004" && d["\003"]) d["\003"]--
+	} END { exit bad }' shown.txt >&2 || fail "${page##*/}: nested quotations"; ok
+done
 for src in "$BP_SRC"/src/*.c; do
 	prog=$(basename "$src" .c)
 	[ -f "$BP_BUILD/share/man/man1/$prog.1" ] || fail "$prog has no man page"; ok

@@ -23,8 +23,10 @@ assert_eq "$(col trials.tsv trial | sort -u | tr '\n' ' ')" "0 1 2 " "three tria
 run bptidy 'fblgen | addnoise -S 1 -n 3 | gskin | bptidy -b > blocks.tsv'
 run bpplot "fblgen | bpplot -y 'ATH1.x+ATH1.y+ATH1.z' --script fig.gp -o fig.png"
 grep -q '^set output "fig.png"$' fig.gp || fail "script"; ok
+gp="gnuplot -e \"set datafile separator '\\t'; set term dumb; plot 'blocks.tsv' index 1 using 'time':'flexion' with lines\""
+in_page bptidy "$gp"
 if [ $have_gp = 1 ]; then
-	run bptidy "gnuplot -e \"set datafile separator '\\t'; set term dumb; plot 'blocks.tsv' index 1 using 'time':'flexion' with lines\"" > dumb.txt
+	run bptidy "$gp" > dumb.txt
 	grep -q "index 1" dumb.txt || fail "gnuplot index"; ok
 	run bpplot 'fblgen | gskin | bpplot -o nominal.png'
 	run bpplot 'fblgen | addnoise -S 1 -n 5 | poseest -q -s static.tsv | gskin | bpplot -y flexion,abduction -o trials.svg'
