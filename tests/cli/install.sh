@@ -7,7 +7,9 @@
 # installed programs and tools find the installed data from their own place
 # (the tree is relocatable); and a C program built with
 # "cc $(pkg-config --cflags --libs bonepose)" links against the installed
-# library and reads a stream.
+# library and reads a stream, and so does doc/library.md's example program
+# (ptmean.c, taken from the installed doc: it compiles without a warning
+# and prints what awk computes from the same stream).
 #
 # BP_SHARED_TEST=1 (the ctest test cli.install-shared): the same with
 # a second build of bonepose as a shared library (-DBUILD_SHARED_LIBS=ON,
@@ -150,6 +152,15 @@ fi
 cc -std=c11 -o "$P/bin/bpcount" bpcount.c $(pkg-config --cflags --libs bonepose) 2> cc.log \
 	|| { cat cc.log >&2; fail "cc \$(pkg-config --cflags --libs bonepose)"; }
 ok
+# The example program of doc/library.md, as installed, compiles without a
+# warning.
+awk '/^```c$/ { getline; if ($0 ~ /^\/\* ptmean\.c:/) b = 1 } /^```$/ { b = 0 } b' \
+	"$P/share/doc/bonepose/library.md" > ptmean.c
+grep -q '^int main' ptmean.c || fail "no ptmean.c in doc/library.md"; ok
+# shellcheck disable=SC2046
+cc -std=c11 -Wall -Wextra -Wpedantic -o "$P/bin/ptmean" ptmean.c $(pkg-config --cflags --libs bonepose) 2> cc.log ||
+	{ cat cc.log >&2; fail "doc/library.md's ptmean.c does not compile"; }
+[ ! -s cc.log ] || fail "doc/library.md's ptmean.c: $(cat cc.log)"; ok
 # ---- the installed tree works on its own, from wherever it is -----------
 # Only the installed programs on PATH; no BONEPOSE_DATADIR.
 unset BONEPOSE_DATADIR
@@ -174,7 +185,27 @@ grep -q '^2. Table 3' study/report.txt || fail "bonepose-paper-study: no report"
 grep -q 'paper' study/report.txt || fail "bonepose-paper-study: the paper's numbers"; ok
 
 printf '# bonepose markers 1\nframe\ttime\tA.x\tA.y\tA.z\n0\t0\t1.5\t0\t0\n1\t0.01\t2\tNaN\t0\n2\t0.02\t4\t1\t1\n# end 3\n' > in.tsv
-run=(env "LD_LIBRARY_PATH=$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" "$P/bin/bpcount")
+lib=(env "LD_LIBRARY_PATH=$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}")
+# doc/library.md's ptmean on three noisy trials after a table without the
+# point: the means and times that awk computes from the same text.
+{ cat in.tsv; PATH=$IPATH fblgen | PATH=$IPATH addnoise -S 1 -n 3; } > pt.tsv
+"${lib[@]}" "$P/bin/ptmean" ATH1 pt.tsv > pt.out 2> pt.err || { cat pt.err >&2; fail "ptmean"; }
+awk -F '\t' -v P=ATH1 '/^# bonepose/ { k++; h = 0; n = 0; sx = sy = sz = 0; split("", c); next }
+	/^# end/ { if (n) printf "table %d: %s %.3f %.3f %.3f mm, %d frames, %g to %g s\n", k - 1, P,
+		sx / n, sy / n, sz / n, n, t0, t1; next }
+	/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+	(P ".x") in c && $(c[P ".x"]) != "NaN" { sx += $(c[P ".x"]); sy += $(c[P ".y"]); sz += $(c[P ".z"])
+		if (!n) t0 = $(c["time"]); t1 = $(c["time"]); n++ }' pt.tsv > pt.want
+assert_eq "$(wc -l < pt.want)" 3 "ptmean: awk's three tables"
+assert_eq "$(cat pt.out)" "$(cat pt.want)" "ptmean: doc/library.md's example"
+assert_eq "$("${lib[@]}" "$P/bin/ptmean" A < pt.tsv)" "table 0: A 2.750 0.500 0.500 mm, 2 frames, 0 to 0.02 s" \
+	"ptmean: standard input, a row with NaN left out"
+head -c 20000 pt.tsv > ptcut.tsv
+if "${lib[@]}" "$P/bin/ptmean" ATH1 ptcut.tsv > /dev/null 2> pt.err; then fail "ptmean read a cut stream"; fi
+grep -q '^ptmean: ptcut.tsv:[0-9]*: stream cut short' pt.err || fail "ptmean: '$(cat pt.err)'"; ok
+if "${lib[@]}" "$P/bin/ptmean" ATH1 nosuch.tsv 2> pt.err; then fail "ptmean read no file"; fi
+assert_eq "$(cat pt.err)" "ptmean: nosuch.tsv: No such file or directory" "ptmean: no file"
+run=("${lib[@]}" "$P/bin/bpcount")
 "${run[@]}" < in.tsv > out.txt 2> err.txt || { cat err.txt >&2; fail "bpcount"; }
 v=$(echo "$version" | awk -F . '{ print 10000 * $1 + 100 * $2 + $3 }')
 assert_eq "$(sed -n 1p out.txt)" "bonepose $version ($v): 3 rows, mean A.x 2.500" "bpcount: the stream"
