@@ -202,17 +202,18 @@ install(FILES "${PROJECT_BINARY_DIR}/bonepose.pc"
 # helpers they run go to libexec, the ready grids beside the data.  A tool
 # finds the programs, its helpers and the data relative to its own
 # directory: its installed copy has the line "BP_LAYOUT=source" replaced
-# by the relative places of this configuration.
+# by the relative places of this configuration, its installed name (for
+# its messages and usage) and the version (--version).
 file(RELATIVE_PATH bp_bin_to_libexec "${CMAKE_INSTALL_FULL_BINDIR}"
      "${CMAKE_INSTALL_FULL_LIBEXECDIR}/bonepose")
-set(BP_LAYOUT_INSTALLED "BP_LAYOUT=installed BP_LIBEXEC_REL=${bp_bin_to_libexec} BP_DATA_REL=${BP_DATADIR_REL}")
+set(BP_LAYOUT_INSTALLED "BP_LAYOUT=installed BP_LIBEXEC_REL=${bp_bin_to_libexec} BP_DATA_REL=${BP_DATADIR_REL} BP_VERSION=${PROJECT_VERSION}")
 foreach(tool sweep paper-study)
   file(READ tools/${tool} bp_text)
   string(FIND "${bp_text}" "\nBP_LAYOUT=source\n" bp_at)
   if(bp_at EQUAL -1)
     message(FATAL_ERROR "tools/${tool} has no line BP_LAYOUT=source")
   endif()
-  string(REPLACE "\nBP_LAYOUT=source\n" "\n${BP_LAYOUT_INSTALLED}\n" bp_text "${bp_text}")
+  string(REPLACE "\nBP_LAYOUT=source\n" "\n${BP_LAYOUT_INSTALLED} BP_NAME=bonepose-${tool}\n" bp_text "${bp_text}")
   file(WRITE "${PROJECT_BINARY_DIR}/tools/bonepose-${tool}" "${bp_text}")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS tools/${tool})
   install(PROGRAMS "${PROJECT_BINARY_DIR}/tools/bonepose-${tool}"

@@ -47,6 +47,7 @@ for p in "$BP_SRC"/src/*.c; do
 done; ok
 for t in bonepose-sweep bonepose-paper-study; do
 	[ -x "$P/bin/$t" ] || fail "tool $t not installed"
+	[ -f "$P/share/man/man1/$t.1" ] || fail "man page of $t not installed"
 done; ok
 for h in "$BP_SRC"/include/bonepose/*.h; do
 	cmp -s "$h" "$P/include/bonepose/$(basename "$h")" || fail "header $(basename "$h") not installed"
@@ -178,11 +179,33 @@ PATH=$IPATH bonepose-sweep serial "$BP_SRC/tests/cli/data/sweep-small.grid" --di
 assert_eq "$(grep -vc '^#' sw/serial/method=svd,scale=1.tsv)" 8 "bonepose-sweep: a header, 6 trials, the pooled row"
 grep -q "^# provenance: poseest $version " sw/serial/method=svd,scale=1.tsv \
 	|| fail "bonepose-sweep ran other programs than the installed ones"; ok
-PATH=$IPATH bonepose-sweep tasks artifact-scale --dir ready -q
-[ -s ready/tasks.tsv ] || fail "bonepose-sweep: the ready grid by name"; ok
-PATH=$IPATH bonepose-paper-study --trials 1 --seed 5 --out study --no-figures -q
+PATH=$IPATH run bonepose-sweep 'bonepose-sweep tasks artifact-scale --dir scale -q'
+PATH=$IPATH run bonepose-sweep 'head -n 3 scale/tasks.tsv' > scale.txt
+grep -q "^# bonepose sweep tasks: grid $P/.*/share/bonepose/grids/artifact-scale.grid, 30 configurations" scale.txt ||
+	fail "bonepose-sweep: the ready grid by name: $(head -n 1 scale.txt)"; ok
+assert_eq "$(sed -n '3p' scale.txt | cut -f 1-3)" "1	estimator=geometric-4,scale=1	geometric-4" "bonepose-sweep: the first task"
+PATH=$IPATH run bonepose-paper-study 'bonepose-paper-study --trials 1 --seed 5 --out study --no-figures -q'
 grep -q '^2. Table 3' study/report.txt || fail "bonepose-paper-study: no report"; ok
 grep -q 'paper' study/report.txt || fail "bonepose-paper-study: the paper's numbers"; ok
+PATH=$IPATH run bonepose-paper-study "sed -n '/^2. Table 3/,/^3. Table 4/p' study/report.txt" > t3.txt
+[ "$(grep -c '^   SVD 12 markers  *paper' t3.txt)" = 1 ] && [ "$(tail -n 1 t3.txt | cut -c 1-10)" = "3. Table 4" ] ||
+	fail "bonepose-paper-study: Table 3 $(head -n 3 t3.txt)"; ok
+# The tools installed call themselves by their installed names, and say
+# their version.
+for t in bonepose-sweep bonepose-paper-study; do
+	assert_eq "$(PATH=$IPATH $t --version)" "$t (bonepose) $version" "$t --version"
+	PATH=$IPATH $t --help > help.txt
+	head -n 1 help.txt | grep -q "^$t: " || fail "$t --help: $(head -n 1 help.txt)"; ok
+	! grep -n 'tools/\(sweep\|paper-study\)' help.txt || fail "$t --help names its source"; ok
+done
+expect_err 2 "bonepose-sweep: unknown command 'frobnicate'" env PATH="$IPATH" bonepose-sweep frobnicate
+assert_eq "$(tail -n 1 "$T/.err")" "Try 'bonepose-sweep --help'." "bonepose-sweep: where to look"
+expect_err 1 "bonepose-sweep: cannot read grid 'nosuch'" env PATH="$IPATH" bonepose-sweep tasks nosuch
+expect_err 2 "bonepose-paper-study: unknown argument '--frobnicate'" env PATH="$IPATH" bonepose-paper-study --frobnicate
+expect_err 2 "bonepose-paper-study: --trials must be" env PATH="$IPATH" bonepose-paper-study --trials x
+PATH=$IPATH bonepose-paper-study --trials 1 --seed 5 --out study2 --no-figures --no-chain 2> log.txt
+grep -q '^bonepose-paper-study: done in [0-9]* s: ' log.txt && ! grep -v '^bonepose-paper-study: ' log.txt ||
+	fail "bonepose-paper-study's messages: $(head -n 3 log.txt)"; ok
 
 printf '# bonepose markers 1\nframe\ttime\tA.x\tA.y\tA.z\n0\t0\t1.5\t0\t0\n1\t0.01\t2\tNaN\t0\n2\t0.02\t4\t1\t1\n# end 3\n' > in.tsv
 lib=(env "LD_LIBRARY_PATH=$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}")

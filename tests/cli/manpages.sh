@@ -2,7 +2,8 @@
 # Every man page, as configured into the build tree (BUILD/share/man, what
 # make install installs), renders without warnings (groff -ww, mandoc
 # -Tlint) and carries the project's version; every program has a man page
-# and answers --help and --version with that version.
+# and answers --help and --version with that version, and so do the
+# installed tools (bonepose-sweep, bonepose-paper-study).
 . "$(dirname "$0")/lib.sh"
 BP_BUILD=${BP_BUILD:?BP_BUILD must name the build tree}
 version=$(sed -n 's/^#define BP_VERSION "\(.*\)"$/\1/p' "$BP_BUILD/include/bonepose/version.h")
@@ -55,5 +56,13 @@ for src in "$BP_SRC"/src/*.c; do
 	"$prog" --help | head -n 1 | grep -q "^Usage: $prog" || fail "$prog --help"; ok
 	assert_eq "$("$prog" --version | head -n 1)" "$prog (bonepose) $version" "$prog --version"
 	expect_err 2 "$prog: " "$prog" --no-such-option
+done
+# The installed tools (shell scripts, no main()): a page each, and in the
+# source tree their own names (install.sh checks the installed ones).
+for t in sweep paper-study; do
+	[ -f "$BP_BUILD/share/man/man1/bonepose-$t.1" ] || fail "bonepose-$t has no man page"; ok
+	"$BP_SRC/tools/$t" --help | head -n 1 | grep -q "^$t: " || fail "tools/$t --help"; ok
+	assert_eq "$("$BP_SRC/tools/$t" --version)" "$t (bonepose) $version" "tools/$t --version"
+	assert_eq "$("$BP_SRC/tools/$t" -V)" "$t (bonepose) $version" "tools/$t -V"
 done
 done_ok
