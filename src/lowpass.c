@@ -4,9 +4,10 @@
  * and Winter's residual analysis to suggest a cutoff.  See lowpass(1).
  *
  * The filter runs backwards from the end of a run, so each table is read
- * twice (a pipe is spooled to a temporary file): the filtered columns go
- * into memory on the first pass (filter.h, table.h) and the rows are
- * written on the second, the other columns copied as they were.
+ * twice (a pipe is spooled to a temporary file): the filtered columns and
+ * the time go into memory on the first pass (filter.h, table.h), the time
+ * is checked against the rate, and the rows are written on the second,
+ * the other columns copied as they were.
  */
 #include "bpprog.h"
 #include "bonepose/filter.h"
@@ -29,14 +30,16 @@ static void usage(void)
 "With --residual, write instead a table of the cutoffs that Winter's\n"
 "residual analysis suggests, per column and pooled.\n"
 "\n"
-"  -f, --cutoff=HZ       the cutoff: the double pass is -3 dB there\n"
+"  -f, --cutoff=HZ       the cutoff: the double pass is -3 dB there (1e-6 to\n"
+"                        0.4999 of the rate)\n"
 "  -n, --order=N         order of each pass, 1 to 10 (the double pass rolls\n"
 "                        off as 2N) [2]\n"
 "  -c, --columns=LIST    columns: comma-separated names or globs\n"
 "                        [markers: every point coordinate; other kinds:\n"
 "                        every column but frame and time]\n"
 "  -r, --rate=HZ         the sampling rate [the '# rate:' metadata, else the\n"
-"                        time column's step]\n"
+"                        time column's step]; a time column must step by\n"
+"                        1/rate\n"
 "  -u, --uncorrected     design each pass at the cutoff itself, so that the\n"
 "                        double pass is -6 dB there (no Winter correction)\n"
 "  -p, --pad=N           samples of odd reflection at each end of a run\n"
@@ -143,6 +146,33 @@ static size_t columns(const struct cmdline *c, const struct bp_reader *r,
 	return n;
 }
 
+/* The filter assumes uniform samples at the rate: the time column must
+ * step by 1 / rate (bp_table_check_time()), whatever gave the rate. */
+static void check_time(const struct cmdline *c, const struct bp_reader *r,
+                       const double *time, size_t n, size_t stride,
+                       double rate)
+{
+	const char *file = bp_reader_name(r);
+	const char *meta = bp_meta_get(bp_reader_meta(r), "rate");
+	struct bp_error err;
+	size_t row;
+	int st = bp_table_check_time(time, n, stride, rate, &row, &err);
+	if (st == BP_OK)
+		return;
+	bp_nomem_or_die(st);
+	if (row < n)
+		bp_fatal_at(file, bp_reader_header_line(r) + 1 + (long)row, "%s",
+		            err.msg);
+	if (!isnan(c->rate))
+		bp_fatal_at(file, bp_reader_header_line(r), "--rate %g Hz %s",
+		            c->rate, err.msg);
+	if (meta)
+		bp_fatal_at(file, bp_reader_meta_line(r, "rate"), "'# rate: %s' %s",
+		            meta, err.msg);
+	bp_fatal_at(file, bp_reader_header_line(r), "the rate %g Hz %s", rate,
+	            err.msg);
+}
+
 /* The first pass: the columns into t (time last, if the table has one),
  * the other columns skipped; the rate. */
 static double read_columns(const struct cmdline *c, struct bp_reader *r,
@@ -176,6 +206,8 @@ static double read_columns(const struct cmdline *c, struct bp_reader *r,
 	                  t->nrows, t->ncols, &rate, &err) != BP_OK)
 		bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r),
 		            "%s: give --rate", err.msg);
+	if (tc >= 0)
+		check_time(c, r, t->v + n, t->nrows, t->ncols, rate);
 	free(rc);
 	return rate;
 }
@@ -204,10 +236,20 @@ static void filter_table(const struct cmdline *c, struct bp_reader *r,
 		           "unchanged");
 	bp_table_init(&t);
 	rate = read_columns(c, r, cols, n, &t);
+	if (c->cutoff < BP_FILTER_FC_MIN * rate)
+		bp_fatal_at(file, hl, "--cutoff %g Hz: below %g Hz, the lowest "
+		            "cutoff the filter keeps accurate at %g Hz (%g of the "
+		            "rate)", c->cutoff, BP_FILTER_FC_MIN * rate, rate,
+		            BP_FILTER_FC_MIN);
+	if (c->cutoff > BP_FILTER_FC_MAX * rate)
+		bp_fatal_at(file, hl, "--cutoff %g Hz: above %g Hz, the highest "
+		            "cutoff the filter keeps accurate at %g Hz (%g of the "
+		            "rate, below half of it)", c->cutoff,
+		            BP_FILTER_FC_MAX * rate, rate, BP_FILTER_FC_MAX);
 	if (bp_filter_design(&f, (int)c->order, c->cutoff, rate,
 	                     c->uncorrected ? BP_FILTER_UNCORRECTED : 0) != BP_OK)
-		bp_fatal_at(file, hl, "--cutoff %g Hz: must be below half the "
-		            "sampling rate (%g Hz)", c->cutoff, rate / 2);
+		bp_fatal_at(file, hl, "--cutoff %g Hz at %g Hz: no filter",
+		            c->cutoff, rate);
 	bp_filter_opts_default(&fo);
 	if (c->pad >= 0)
 		fo.pad = (size_t)c->pad;
@@ -219,12 +261,16 @@ static void filter_table(const struct cmdline *c, struct bp_reader *r,
 		sum.runs_filtered += d.runs_filtered;
 		sum.runs_shortpad += d.runs_shortpad;
 		sum.samples_unfiltered += d.samples_unfiltered;
+		sum.samples_filtered += d.samples_filtered;
 		sum.pad = d.pad;
 	}
 	if (sum.runs_shortpad)
 		bp_warn_at(file, hl, "%zu of %zu runs are shorter than the padding "
 		           "(%zu samples): their ends may keep some of the filter's "
 		           "transient", sum.runs_shortpad, sum.runs, sum.pad);
+	if (n && !sum.samples_filtered && !sum.samples_unfiltered)
+		bp_warn_at(file, hl, "no finite sample in the %zu selected "
+		           "columns: nothing filtered", n);
 	if (sum.samples_unfiltered)
 		bp_warn_at(file, hl, "%zu samples in runs of fewer than %zu left "
 		           "unfiltered", sum.samples_unfiltered, fo.minrun);

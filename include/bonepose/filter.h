@@ -1,10 +1,11 @@
 /*
  * filter.h - zero-lag low-pass filtering of sampled series: a Butterworth
  * filter designed by the bilinear transform and run as cascaded
- * second-order sections, applied forwards and backwards (the "double
- * pass" of Winter, Biomechanics and Motor Control of Human Movement, 4th
- * ed., Wiley 2009, chapter 3) with odd reflection at the ends, gap-free runs
- * filtered one by one, and Winter's residual analysis to suggest a cutoff.
+ * second-order sections in delta form, applied forwards and backwards (the
+ * "double pass" of Winter, Biomechanics and Motor Control of Human
+ * Movement, 4th ed., Wiley 2009, chapter 3) with odd reflection at the
+ * ends, gap-free runs filtered one by one, and Winter's residual analysis
+ * to suggest a cutoff.
  *
  * A series is m samples x[0], x[stride], ..., x[(m - 1) stride] taken at
  * fs Hz (one coordinate of a marker in an m x 3 array has stride 3; a
@@ -48,18 +49,40 @@
 #define BP_FILTER_UNCORRECTED 1 /* each pass at fc: the double pass is 1/2
                                    there, not 1/sqrt(2) */
 
+/*
+ * The cutoffs the design keeps accurate, as fractions of the sampling
+ * rate: from BP_FILTER_FC_MIN fs to BP_FILTER_FC_MAX fs.  Within them a
+ * constant passes exactly, and a line and a sine of a tenth of the
+ * cutoff come out as the closed form says (the line unchanged, the sine
+ * times |H(f)|^2) to 1e-11 of their amplitude or better, two paddings or
+ * more from the ends of a run (measured for every order at 1e-5 fs and
+ * 0.4999 fs, for orders 1 to 4 at 1e-6 fs; check_filter.c tests orders
+ * 2, 3 and 10 to 1e-9).  The transposed direct form that the delta form
+ * replaced was off by 4e-8 at 1e-5 fs (order 2) and 2e-9 at 1e-4 fs
+ * (order 10).  Beyond 0.4999 fs the poles approach z = -1 and the
+ * rounding grows (7e-10 at 0.49999 fs, order 10).
+ */
+#define BP_FILTER_FC_MIN 1e-6
+#define BP_FILTER_FC_MAX 0.4999
+
 /* The double-pass magnitude at the requested cutoff of the default
  * (corrected) design. */
 #define BP_FILTER_GAIN_AT_FC 0.70710678118654752440
 
 /*
  * One second-order section, y[i] = b0 x[i] + b1 x[i-1] + b2 x[i-2]
- * - a1 y[i-1] - a2 y[i-2], run in the transposed direct form II.  A
- * first-order section has b2 = a2 = 0.
+ * - a1 y[i-1] - a2 y[i-2] (b1 = 2 b0, b2 = b0: the bilinear transform's
+ * double zero at z = -1).  It runs in delta form (filter.c): with
+ * u = 1 - z^-1 the denominator is u^2 + c1 z^-1 u + 4 b0 z^-2, c1 = 2 + a1
+ * computed from the design without cancellation, so the poles near z = 1
+ * of a low cutoff are held to full precision and the gain at 0 Hz is
+ * exactly 1 (1 + a1 + a2 = 4 b0).  A first-order section has b2 = a2 = 0,
+ * b1 = b0, c1 = 0 (its denominator is u + 2 b0 z^-1).
  */
 struct bp_biquad {
 	double b0, b1, b2; /* numerator (feed-forward) coefficients */
 	double a1, a2;     /* denominator coefficients, a0 = 1 */
+	double c1;         /* 2 + a1, the delta form's (0: first order) */
 };
 
 /* A designed low-pass filter: plain data, no memory to free. */
@@ -85,7 +108,8 @@ struct bp_butter {
  * paired into sections; each section's gain at 0 Hz is 1.
  * Returns BP_OK, or BP_EINVAL (and *f with order 0 and NaN frequencies,
  * which every other function refuses) for an order out of range, a
- * non-finite or non-positive fs, fc <= 0 or fc >= fs / 2, or an unknown
+ * non-finite or non-positive fs, fc outside [BP_FILTER_FC_MIN fs,
+ * BP_FILTER_FC_MAX fs] (so also fc <= 0 and fc >= fs / 2), or an unknown
  * flag.
  */
 int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,

@@ -64,4 +64,34 @@ double bp_table_row_at(const struct bp_table *t, size_t col, double s);
 int bp_table_rate(const struct bp_meta *m, const double *time, size_t n,
                   size_t stride, double *rate, struct bp_error *err);
 
+/*
+ * Check a time column (time[0], time[stride], ..., n samples, s) against
+ * the sampling rate RATE (Hz) that a filter or a resampling will assume:
+ *   1. the median step between rows with finite times (per row between
+ *      them) must be 1 / rate within BP_TABLE_TIME_TOL of a sample, else
+ *      "disagrees with the time column, whose median step is S s (R Hz)"
+ *      and *row = n (the fault is the rate's, not a row's: the caller
+ *      names the rate's source first, "'# rate: 100' disagrees ...");
+ *   2. every finite time t_i must lie within BP_TABLE_TIME_TOL of a
+ *      sample of its place on the rate's grid, t_f + (i - f) / rate (f
+ *      the first row with a finite time), else *row = i and the message
+ *      says either that the step from the previous finite row is not one
+ *      sample ("time T s is K samples (at R Hz) after the previous row's,
+ *      not 1: rows missing, or not sampled at a constant rate": a dropped
+ *      stretch or uneven rows; "rows repeated or out of order" when it
+ *      is less than one sample), or that steps near 1 / rate
+ *      add up to another rate ("time T s is K samples (at R Hz) after the
+ *      first row's, not N: the time column's rate is R' Hz").
+ * Rows whose time is not finite are not checked (and count as rows).  A
+ * tolerance of a quarter of a sample admits times printed to a quarter
+ * of a sample (a TRC file's 0.008 s at 120 Hz), and refuses a dropped
+ * row, which is a whole sample.  Returns BP_OK (*row = n); BP_EDEGEN
+ * with *row and the message in err; BP_EINVAL for a rate that is not
+ * positive and finite; BP_ENOMEM (the median takes a copy of the steps,
+ * 8 bytes a row, freed before returning).
+ */
+#define BP_TABLE_TIME_TOL 0.25
+int bp_table_check_time(const double *time, size_t n, size_t stride,
+                        double rate, size_t *row, struct bp_error *err);
+
 #endif

@@ -21,6 +21,12 @@ static int designed(const struct bp_butter *f)
 	       isfinite(f->wc) && f->wc > 0;
 }
 
+/* Is section k the first-order section of an odd order? */
+static int first_order(const struct bp_butter *f, int k)
+{
+	return f->order % 2 && k == f->nsect - 1;
+}
+
 int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
                      int flags)
 {
@@ -31,8 +37,8 @@ int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
 	memset(f, 0, sizeof *f);
 	f->fs = f->fc = f->fc_pass = f->wc = NAN;
 	if (order < 1 || order > BP_FILTER_MAXORDER || !isfinite(fs) ||
-	    fs <= 0 || !isfinite(fc) || fc <= 0 || fc >= fs / 2 ||
-	    (flags & ~BP_FILTER_UNCORRECTED))
+	    fs <= 0 || !isfinite(fc) || !(fc >= BP_FILTER_FC_MIN * fs) ||
+	    !(fc <= BP_FILTER_FC_MAX * fs) || (flags & ~BP_FILTER_UNCORRECTED))
 		return BP_EINVAL;
 	/* Pre-warping: the analogue prototype's cutoff is tan(pi fc / fs)
 	 * (the factor 2 fs of s = 2 fs (z - 1) / (z + 1) cancels out). */
@@ -55,7 +61,10 @@ int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
 	 * is the section Kp^2 / (s^2 + 2 c Kp s + Kp^2); with
 	 * s = (1 - 1/z) / (1 + 1/z) it becomes
 	 * Kp^2 (1 + 2/z + 1/z^2) / ((1 + 2 c Kp + Kp^2)
-	 *   + 2 (Kp^2 - 1) / z + (1 - 2 c Kp + Kp^2) / z^2). */
+	 *   + 2 (Kp^2 - 1) / z + (1 - 2 c Kp + Kp^2) / z^2).
+	 * Its delta form: c1 = 2 + a1 = 4 Kp (c + Kp) / a0 and
+	 * 1 + a1 + a2 = 4 Kp^2 / a0 = 4 b0, written so that nothing cancels
+	 * however small Kp is. */
 	for (k = 0; k < N / 2; k++) {
 		double zeta = sin((2 * k + 1) * PI / (2.0 * N));
 		double a0 = 1 + 2 * zeta * Kp + K2;
@@ -65,6 +74,7 @@ int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
 		s->b2 = s->b0;
 		s->a1 = 2 * (K2 - 1) / a0;
 		s->a2 = (1 - 2 * zeta * Kp + K2) / a0;
+		s->c1 = 4 * Kp * (zeta + Kp) / a0;
 	}
 	/* The real pole -Kp of an odd order: Kp / (s + Kp) becomes
 	 * Kp (1 + 1/z) / ((1 + Kp) + (Kp - 1) / z). */
@@ -75,28 +85,46 @@ int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
 		s->b2 = 0;
 		s->a1 = (Kp - 1) / (1 + Kp);
 		s->a2 = 0;
+		s->c1 = 0; /* 1 + a1 = 2 b0: the delta form needs no more */
 	}
 	return BP_OK;
 }
 
 double bp_filter_response(const struct bp_butter *f, double freq)
 {
-	double w, c1, s1, c2, s2, g = 1;
+	double w, c1, s1, c2, s2, ur, ui, g = 1;
 	int k;
 	if (!designed(f) || !isfinite(freq))
 		return NAN;
 	w = 2 * PI * freq / f->fs;
-	/* z^-1 = cos w - i sin w, z^-2 = cos 2w - i sin 2w. */
+	/* z^-1 = cos w - i sin w, z^-2 = cos 2w - i sin 2w, and
+	 * u = 1 - z^-1 = 2 sin^2(w / 2) + i sin w, without cancellation near
+	 * 0 Hz. */
 	c1 = cos(w);
 	s1 = sin(w);
 	c2 = cos(2 * w);
 	s2 = sin(2 * w);
+	ur = 2 * sin(w / 2) * sin(w / 2);
+	ui = s1;
 	for (k = 0; k < f->nsect; k++) {
 		const struct bp_biquad *s = &f->sect[k];
-		double nr = s->b0 + s->b1 * c1 + s->b2 * c2;
-		double ni = -(s->b1 * s1 + s->b2 * s2);
-		double dr = 1 + s->a1 * c1 + s->a2 * c2;
-		double di = -(s->a1 * s1 + s->a2 * s2);
+		double nr, ni, dr, di;
+		if (first_order(f, k)) {
+			/* b0 (1 + z^-1) / (u + 2 b0 z^-1) */
+			nr = s->b0 * (1 + c1);
+			ni = -s->b0 * s1;
+			dr = ur + 2 * s->b0 * c1;
+			di = ui - 2 * s->b0 * s1;
+		} else {
+			/* b0 (1 + z^-1)^2 / (u^2 + c1 z^-1 u + 4 b0 z^-2) */
+			double zr = c1, zi = -s1; /* z^-1 */
+			nr = s->b0 * (1 + 2 * c1 + c2);
+			ni = -s->b0 * (2 * s1 + s2);
+			dr = ur * ur - ui * ui + s->c1 * (zr * ur - zi * ui) +
+			     4 * s->b0 * c2;
+			di = 2 * ur * ui + s->c1 * (zr * ui + zi * ur) -
+			     4 * s->b0 * s2;
+		}
 		g *= (nr * nr + ni * ni) / (dr * dr + di * di);
 	}
 	return g;
@@ -134,26 +162,46 @@ void bp_filter_opts_default(struct bp_filter_opts *o)
 	o->minrun = 3;
 }
 
-/* One pass of the cascade over y[0..n-1] in place, each section started
- * in the steady state of a constant input equal to its first input. */
+/*
+ * One pass of the cascade over y[0..n-1] in place, each section started
+ * in the steady state of a constant input equal to its first input.
+ * Each section runs in delta form: with u = 1 - z^-1, a second-order
+ * section's denominator 1 + a1 z^-1 + a2 z^-2 is
+ * u^2 + c1 z^-1 u + 4 b0 z^-2, so its recursion is carried by the output
+ * y1 and its last step d = y1 - y2:
+ *     d <- d - c1 d + b0 ((x - y2) + 2 (x1 - y2) + (x2 - y2)),
+ *     y <- y1 + d,
+ * and a first-order section's is y <- y1 + b0 ((x - y1) + (x1 - y1)).
+ * The coefficients that decide the poles near z = 1 (c1, of the order of
+ * the cutoff, b0 of its square) are then held to full relative
+ * precision, where a1 = -2 + c1 and a2 = 1 - c1 + 4 b0 would round them
+ * away at low cutoffs; and a constant input is a fixed point exactly (no
+ * rounded gain at 0 Hz), so a constant passes unchanged to the bit.
+ */
 static void cascade(const struct bp_butter *f, double *y, size_t n)
 {
 	int k;
 	for (k = 0; k < f->nsect; k++) {
 		const struct bp_biquad *s = &f->sect[k];
-		double b0 = s->b0, b1 = s->b1, b2 = s->b2, a1 = s->a1, a2 = s->a2;
-		double x0 = y[0];
-		/* Steady state of the transposed direct form II under a constant
-		 * input x0: output g x0 with g the gain at 0 Hz (1 up to
-		 * rounding), z1 = y - b0 x, z2 = b2 x - a2 y. */
-		double g = (b0 + b1 + b2) / (1 + a1 + a2), yss = g * x0;
-		double z1 = yss - b0 * x0, z2 = b2 * x0 - a2 * yss;
+		double b0 = s->b0, c1 = s->c1;
+		double x1 = y[0], x2 = y[0], y1 = y[0], d = 0;
 		size_t i;
+		if (first_order(f, k)) {
+			for (i = 0; i < n; i++) {
+				double xi = y[i];
+				y1 += b0 * ((xi - y1) + (x1 - y1));
+				x1 = xi;
+				y[i] = y1;
+			}
+			continue;
+		}
 		for (i = 0; i < n; i++) {
-			double xi = y[i], yi = b0 * xi + z1;
-			z1 = b1 * xi - a1 * yi + z2;
-			z2 = b2 * xi - a2 * yi;
-			y[i] = yi;
+			double xi = y[i], y2 = y1 - d;
+			d = d - c1 * d + b0 * ((xi - y2) + 2 * (x1 - y2) + (x2 - y2));
+			y1 += d;
+			x2 = x1;
+			x1 = xi;
+			y[i] = y1;
 		}
 	}
 }

@@ -1,6 +1,7 @@
 /*
- * table.c - a stream table read into memory (table.h), and the sampling
- * rate of a table from its metadata or its time column.
+ * table.c - a stream table read into memory (table.h), the sampling rate
+ * of a table from its metadata or its time column, and the check of a
+ * time column against a rate.
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/table.h"
@@ -160,5 +161,77 @@ int bp_table_rate(const struct bp_meta *m, const double *time, size_t n,
 		return bp_error_set(err, BP_EDEGEN, "no '# rate:' metadata, and the "
 		                    "time column is not sampled at a constant rate");
 	*rate = 1 / step;
+	return BP_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+int bp_table_check_time(const double *time, size_t n, size_t stride,
+                        double rate, size_t *row, struct bp_error *err)
+{
+	size_t i, f = n, p, nst = 0;
+	double *st, med;
+	*row = n;
+	if (!isfinite(rate) || rate <= 0 || (!time && n > 0) || stride == 0)
+		return bp_error_set(err, BP_EINVAL, "no rate to check the time "
+		                    "column against");
+	for (i = 0; i < n; i++)
+		if (isfinite(time[i * stride])) {
+			f = i;
+			break;
+		}
+	if (f == n)
+		return BP_OK;
+	st = malloc(n * sizeof *st);
+	if (!st)
+		return bp_error_set(err, BP_ENOMEM, "out of memory");
+	for (i = f + 1, p = f; i < n; i++) {
+		double t = time[i * stride];
+		if (!isfinite(t))
+			continue;
+		st[nst++] = (t - time[p * stride]) / (double)(i - p);
+		p = i;
+	}
+	if (nst == 0) {
+		free(st);
+		return BP_OK;
+	}
+	qsort(st, nst, sizeof *st, cmp_double);
+	med = nst % 2 ? st[nst / 2] : 0.5 * (st[nst / 2 - 1] + st[nst / 2]);
+	free(st);
+	if (!(fabs(med * rate - 1) <= BP_TABLE_TIME_TOL))
+		return bp_error_set(err, BP_EDEGEN, "disagrees with the time "
+		                    "column, whose median step is %.9g s (%.9g Hz)",
+		                    med, 1 / med);
+	for (i = f + 1, p = f; i < n; i++) {
+		double t = time[i * stride], k, kp;
+		if (!isfinite(t))
+			continue;
+		k = (t - time[f * stride]) * rate;
+		if (fabs(k - (double)(i - f)) > BP_TABLE_TIME_TOL) {
+			*row = i;
+			kp = (t - time[p * stride]) * rate;
+			if (fabs(kp - (double)(i - p)) > BP_TABLE_TIME_TOL)
+				return bp_error_set(err, BP_EDEGEN, "time %.9g s is "
+				                    "%.6g samples (at %.9g Hz) after the "
+				                    "previous row's, not %zu: rows %s, or "
+				                    "not sampled at a constant rate", t,
+				                    kp, rate, i - p,
+				                    kp > (double)(i - p)
+				                            ? "missing"
+				                            : "repeated or out of order");
+			return bp_error_set(err, BP_EDEGEN, "time %.9g s is %.6g "
+			                    "samples (at %.9g Hz) after the first "
+			                    "row's, not %zu: the time column's rate "
+			                    "is %.9g Hz", t, k, rate, i - f,
+			                    (double)(i - f) /
+			                            (t - time[f * stride]));
+		}
+		p = i;
+	}
 	return BP_OK;
 }

@@ -82,8 +82,39 @@ grep -q '^# lowpass.filter: Butterworth, order 2 each way, zero lag (forwards an
 # The rate: from the time column without '# rate:'; --rate overrides.
 grep -v '^# rate' sine.tsv > norate.tsv
 lowpass -q -f 6 norate.tsv | grep -q '^# lowpass.rate: 100 Hz$' || fail "rate from time"; ok
-lowpass -q -f 6 -r 200 sine.tsv | grep -q '^# lowpass.rate: 200 Hz$' || fail "--rate"; ok
-expect_err 1 "lowpass: sine.tsv:3: --cutoff 50 Hz: must be below half the sampling rate (50 Hz)" lowpass -f 50 sine.tsv
+cut -f 1,3- sine.tsv > notime.tsv
+lowpass -q -f 6 -r 200 notime.tsv | grep -q '^# lowpass.rate: 200 Hz$' || fail "--rate"; ok
+# The time column, when there is one, must step by 1/rate whatever gave
+# the rate: a wrong '# rate:' or --rate, or rows dropped, would be
+# filtered at the wrong cutoff (12 Hz for 6 at 200 Hz under '# rate: 100'),
+# so they are refused, at the rate's line or at the row.
+expect_err 1 "lowpass: sine.tsv:3: --rate 200 Hz disagrees with the time column, whose median step is 0.01 s (100 Hz)" lowpass -f 6 -r 200 sine.tsv
+sed 's/^# rate: 100$/# rate: 200/' sine.tsv > rate200.tsv
+expect_err 1 "lowpass: rate200.tsv:2: '# rate: 200' disagrees with the time column, whose median step is 0.01 s (100 Hz)" lowpass -f 6 rate200.tsv
+expect_err 1 "lowpass: rate200.tsv:2: '# rate: 200' disagrees" lowpass -R rate200.tsv
+awk -F '\t' '/^[0-9]/ && $1 >= 400 && $1 < 420 { next } /^# end/ { print "# end 980"; next } { print }' sine.tsv > drop.tsv
+expect_err 1 "lowpass: drop.tsv:404: time 4.2 s is 21 samples (at 100 Hz) after the previous row's, not 1: rows missing, or not sampled at a constant rate" lowpass -f 6 drop.tsv
+awk -F '\t' -v OFS='\t' '/^[0-9]/ { $2 = sprintf("%.9f", $1 / 100.2) } { print }' sine.tsv > drift.tsv
+expect_err 1 "lowpass: drift.tsv:130: time 1.25748503 s is 125.749 samples (at 100 Hz) after the first row's, not 126: the time column's rate is 100.2 Hz" lowpass -f 6 drift.tsv
+# Times printed to 3 decimals at 120 Hz (a fifth of a sample) pass.
+awk -F '\t' -v OFS='\t' '/^# rate/ { $0 = "# rate: 120" } /^[0-9]/ { $2 = sprintf("%.3f", $1 / 120) } { print }' sine.tsv > t120.tsv
+lowpass -q -f 6 t120.tsv | grep -q '^# lowpass.rate: 120 Hz$' || fail "times to 3 decimals"; ok
+
+# The cutoffs the design keeps accurate: 1e-6 to 0.4999 of the rate.  At
+# the lowest a constant passes exactly (the former transposed direct form
+# gave 99.99977799 for 100 there, and 104.685644614 at 1e-6 Hz, which it
+# accepted).
+expect_err 1 "lowpass: sine.tsv:3: --cutoff 50 Hz: above 49.99 Hz, the highest cutoff the filter keeps accurate at 100 Hz (0.4999 of the rate, below half of it)" lowpass -f 50 sine.tsv
+expect_err 1 "lowpass: sine.tsv:3: --cutoff 9e-05 Hz: below 0.0001 Hz, the lowest cutoff the filter keeps accurate at 100 Hz (1e-06 of the rate)" lowpass -f 9e-5 sine.tsv
+awk -F '\t' -v OFS='\t' '/^[0-9]/ { $3 = 100 } { print }' sine.tsv > const.tsv
+lowpass -q -f 0.0001 -c at6 const.tsv > fconst.tsv
+assert_eq "$(col fconst.tsv at6 | sort -u | awk '{ print $1 + 0 }')" 100 "a constant at the lowest cutoff"
+lowpass -q -f 49.99 -c at6 const.tsv > fconst.tsv
+assert_eq "$(col fconst.tsv at6 | sort -u | awk '{ print $1 + 0 }')" 100 "a constant at the highest cutoff"
+# Nothing to filter is said.
+awk -F '\t' -v OFS='\t' '/^[0-9]/ { $5 = "NaN" } { print }' sine.tsv > allnan.tsv
+lowpass -f 6 -c mid allnan.tsv > /dev/null 2> err.txt
+assert_eq "$(cat err.txt)" "lowpass: allnan.tsv:3: warning: no finite sample in the 1 selected columns: nothing filtered" "all NaN"
 awk -F '\t' -v OFS='\t' '/^[0-9]/ && $1 == 7 { $2 = 0.075 } { print }' norate.tsv > uneven.tsv
 expect_err 1 "lowpass: uneven.tsv:2: no '# rate:' metadata, and the time column is not sampled at a constant rate: give --rate" lowpass -f 6 uneven.tsv
 # A markers stream: every point coordinate by default; two tables.

@@ -6,11 +6,14 @@
  * unchanged up to the ends, sines far above attenuated as designed, zero
  * phase (fitted phase and the centre of a symmetric pulse), gaps (NaN
  * runs) left alone and runs filtered independently, argument errors, and
- * Winter's residual analysis on harmonics plus white noise.
+ * Winter's residual analysis on harmonics plus white noise; SciPy's
+ * sosfiltfilt values, the accuracy over the range of cutoffs, and the
+ * check of a time column against the rate (table.h) that lowpass makes.
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/filter.h"
 #include "bonepose/rng.h"
+#include "bonepose/table.h"
 #include "testutil.h"
 
 #include <check.h>
@@ -118,10 +121,8 @@ START_TEST(test_response)
 					             fabs(g - BP_FILTER_GAIN_AT_FC));
 				else
 					ck_assert_double_eq_tol(g, 0.5, 1e-12);
-				/* 1 + a1 + a2 cancels for low cutoffs: rounding
-				 * of about 1e-12 at fc = fs / 200, N = 10. */
-				ck_assert_double_eq_tol(bp_filter_response(&f, 0), 1,
-				                        1e-10);
+				/* The delta form: exactly 1 at 0 Hz. */
+				ck_assert(bp_filter_response(&f, 0) == 1);
 				ck_assert_double_eq_tol(bp_filter_response(&f, 50), 0,
 				                        1e-12);
 				/* Periodic in f with period fs, even in f. */
@@ -141,6 +142,217 @@ START_TEST(test_response)
 			}
 	ck_assert_double_le(maxfc, 1e-12);
 	ck_assert_double_le(maxerr, 1e-11);
+}
+END_TEST
+
+/* The input of the reference values below: three sines and a line,
+ * 240 samples at 100 Hz. */
+static double ref_input(size_t i)
+{
+	double t = (double)i / 100;
+	return 40 * sin(2 * PI * 0.8 * t + 0.5) + 7 * sin(2 * PI * 9 * t + 1.1) +
+	       3 * cos(2 * PI * 23 * t) + 0.25 * (double)i;
+}
+
+/*
+ * Against SciPy: the same input filtered by scipy.signal.sosfiltfilt
+ * (SciPy 1.17.1, NumPy 2.4.6) with sos = butter(N, 2 fc_pass / fs,
+ * output='sos'), padtype='odd' and padlen the padding used here (the
+ * automatic one, cut to 239 for N = 8), fc_pass the pass's own cutoff of
+ * filter.h (Winter's correction, or fc itself uncorrected).  SciPy's pass
+ * is the same filter (odd extension, each pass started in the steady
+ * state of its first sample) run in the transposed direct form; the two
+ * agree to rounding.  Samples 0, 1, 2, 10, 60, 119, 180, 237, 238, 239.
+ */
+START_TEST(test_scipy)
+{
+	static const struct {
+		int order, flags;
+		double fc;
+		double y[10];
+	} ref[] = {
+		{2, 0, 6, {28.415473676007053, 27.463705517918193,
+		           26.634183650474125, 36.967329333263891,
+		           -0.6046713179419636, 36.189405966328302,
+		           41.612329866619973, 53.359229836661797,
+		           53.812568026823179, 54.155523758541619}},
+		{3, BP_FILTER_UNCORRECTED, 10,
+		 {28.415474037710535, 27.276119105523673, 26.15229170157891,
+		  38.557542009696654, -1.7288331622531024, 34.567162102094414,
+		  43.360233543490068, 54.772357540030086, 54.55303110139586,
+		  54.155526877765773}},
+		{8, 0, 4, {28.415474262771511, 28.643080207231989,
+		           28.901663425949554, 34.516162929305473,
+		           0.25672412559458169, 37.637136117119553,
+		           40.150336047630169, 51.018473054477141,
+		           52.593529866434153, 54.15554129485114}},
+		{1, 0, 2, {28.415472694027045, 28.601761030841658,
+		           28.819334321974726, 35.809525846370413,
+		           0.96886357883991692, 36.649783656650435,
+		           40.8701333126278, 51.434915934187366,
+		           52.773464113882646, 54.155532082871339}},
+	};
+	static const size_t at[10] = {0, 1, 2, 10, 60, 119, 180, 237, 238, 239};
+	double x[240], maxe = 0;
+	size_t k, i;
+	for (k = 0; k < sizeof ref / sizeof *ref; k++) {
+		struct bp_butter f;
+		ck_assert_int_eq(bp_filter_design(&f, ref[k].order, ref[k].fc, 100,
+		                                  ref[k].flags), BP_OK);
+		for (i = 0; i < 240; i++)
+			x[i] = ref_input(i);
+		ck_assert_int_eq(bp_filter_zerolag(&f, x, 240, 1, NULL, NULL),
+		                 BP_OK);
+		for (i = 0; i < 10; i++)
+			maxe = fmax(maxe, fabs(x[at[i]] - ref[k].y[i]));
+	}
+	ck_assert_double_le(maxe, 1e-11);
+}
+END_TEST
+
+/*
+ * Low cutoffs and the highest: the delta form keeps the poles near z = 1
+ * to full precision, so a constant passes exactly and a line and a sine
+ * at a tenth of the cutoff come out as the closed form says, to 1e-9 of
+ * their amplitude two paddings from the ends (the transposed direct form
+ * was 4e-8 off at 1e-5 fs, order 2, and 2e-9 at 1e-4 fs, order 10), and
+ * the design refuses cutoffs outside [BP_FILTER_FC_MIN, BP_FILTER_FC_MAX]
+ * times fs.
+ */
+START_TEST(test_cutoff_range)
+{
+	static const struct {
+		int order;
+		double r; /* fc / fs */
+	} c[] = {{2, 1e-5}, {3, 1e-5}, {10, 1e-4}, {2, BP_FILTER_FC_MAX},
+	         {10, BP_FILTER_FC_MAX}};
+	const double fs = 100;
+	struct bp_butter f;
+	size_t k, i;
+	for (k = 0; k < sizeof c / sizeof *c; k++) {
+		double fc = c[k].r * fs, w = 2 * PI * fc / 10 / fs, h, ec = 0,
+		       el = 0, es = 0, top;
+		size_t pad, m;
+		double *y;
+		ck_assert_int_eq(bp_filter_design(&f, c[k].order, fc, fs, 0), BP_OK);
+		h = bp_filter_response(&f, fc / 10);
+		ck_assert_double_eq_tol(h, closed_form(c[k].order, fc, fs, 1,
+		                                       fc / 10), 1e-12);
+		pad = bp_filter_padlen(&f);
+		m = 4 * pad + 1000;
+		y = malloc(m * sizeof *y);
+		ck_assert_ptr_nonnull(y);
+		for (i = 0; i < m; i++)
+			y[i] = 100;
+		ck_assert_int_eq(bp_filter_zerolag(&f, y, m, 1, NULL, NULL), BP_OK);
+		for (i = 0; i < m; i++)
+			ec = fmax(ec, fabs(y[i] - 100));
+		top = 100 + 0.1 * (double)m;
+		for (i = 0; i < m; i++)
+			y[i] = 100 + 0.1 * (double)i;
+		ck_assert_int_eq(bp_filter_zerolag(&f, y, m, 1, NULL, NULL), BP_OK);
+		for (i = 2 * pad; i < m - 2 * pad; i++)
+			el = fmax(el, fabs(y[i] - (100 + 0.1 * (double)i)) / top);
+		for (i = 0; i < m; i++)
+			y[i] = 100 * sin(w * (double)i + 0.3);
+		ck_assert_int_eq(bp_filter_zerolag(&f, y, m, 1, NULL, NULL), BP_OK);
+		for (i = 2 * pad; i < m - 2 * pad; i++)
+			es = fmax(es, fabs(y[i] - h * 100 * sin(w * (double)i + 0.3)) /
+			                      100);
+		free(y);
+		ck_assert_msg(ec == 0, "order %d, fc %g fs: a constant off by %g",
+		              c[k].order, c[k].r, ec);
+		ck_assert_msg(el <= 1e-9, "order %d, fc %g fs: a line off by %g",
+		              c[k].order, c[k].r, el);
+		ck_assert_msg(es <= 1e-9, "order %d, fc %g fs: a sine off by %g",
+		              c[k].order, c[k].r, es);
+	}
+	/* The limits, and just outside them. */
+	ck_assert_int_eq(bp_filter_design(&f, 2, BP_FILTER_FC_MIN * fs, fs, 0),
+	                 BP_OK);
+	ck_assert_double_eq_tol(bp_filter_response(&f, f.fc),
+	                        BP_FILTER_GAIN_AT_FC, 1e-12);
+	ck_assert_double_eq_tol(bp_filter_response(&f, f.fc / 10),
+	                        closed_form(2, f.fc, fs, 1, f.fc / 10), 1e-12);
+	ck_assert_int_eq(bp_filter_design(&f, 2, 0.99 * BP_FILTER_FC_MIN * fs,
+	                                  fs, 0), BP_EINVAL);
+	ck_assert_int_eq(bp_filter_design(&f, 2, 1.0001 * BP_FILTER_FC_MAX * fs,
+	                                  fs, 0), BP_EINVAL);
+	ck_assert_int_eq(bp_filter_design(&f, 2, 1e-9, 100, 0), BP_EINVAL);
+}
+END_TEST
+
+/*
+ * The time column against the rate (table.h), which lowpass checks before
+ * it filters: uniform times pass (rounded to a fifth of a sample too, and
+ * with NaN times), another rate is told by the median step, a dropped
+ * stretch, a repeated row and a slowly drifting rate by their row.
+ */
+START_TEST(test_time_check)
+{
+	enum { M = 400 };
+	double t[M], u[M];
+	struct bp_error err;
+	size_t i, row;
+	for (i = 0; i < M; i++)
+		t[i] = 2.5 + (double)i / 100;
+	ck_assert_int_eq(bp_table_check_time(t, M, 1, 100, &row, &err), BP_OK);
+	ck_assert_uint_eq(row, M);
+	/* Times to 3 decimals at 120 Hz (a fifth of a sample), NaN times. */
+	for (i = 0; i < M; i++)
+		u[i] = round((double)i / 120 * 1000) / 1000;
+	u[7] = u[8] = NAN;
+	ck_assert_int_eq(bp_table_check_time(u, M, 1, 120, &row, &err), BP_OK);
+	/* Sampled at 200 Hz under a rate of 100: the median. */
+	for (i = 0; i < M; i++)
+		u[i] = (double)i / 200;
+	ck_assert_int_eq(bp_table_check_time(u, M, 1, 100, &row, &err),
+	                 BP_EDEGEN);
+	ck_assert_uint_eq(row, M);
+	ck_assert_str_eq(err.msg, "disagrees with the time column, whose "
+	                 "median step is 0.005 s (200 Hz)");
+	/* Rows 100 to 109 dropped: the first row after them. */
+	for (i = 0; i < M; i++)
+		u[i] = (double)(i < 100 ? i : i + 10) / 100;
+	ck_assert_int_eq(bp_table_check_time(u, M, 1, 100, &row, &err),
+	                 BP_EDEGEN);
+	ck_assert_uint_eq(row, 100);
+	ck_assert_str_eq(err.msg, "time 1.1 s is 11 samples (at 100 Hz) after "
+	                 "the previous row's, not 1: rows missing, or not sampled "
+	                 "at a constant rate");
+	/* A row repeated (the same time twice). */
+	memcpy(u, t, sizeof u);
+	u[50] = u[49];
+	ck_assert_int_eq(bp_table_check_time(u, M, 1, 100, &row, &err),
+	                 BP_EDEGEN);
+	ck_assert_uint_eq(row, 50);
+	ck_assert_str_eq(err.msg, "time 2.99 s is 0 samples (at 100 Hz) after "
+	                 "the previous row's, not 1: rows repeated or out of "
+	                 "order, or not sampled at a constant rate");
+	/* A rate 1 % off: every step within a quarter of a sample, the sum
+	 * off by more after 26 rows. */
+	for (i = 0; i < M; i++)
+		u[i] = (double)i / 101;
+	ck_assert_int_eq(bp_table_check_time(u, M, 1, 100, &row, &err),
+	                 BP_EDEGEN);
+	ck_assert_uint_eq(row, 26);
+	ck_assert_str_eq(err.msg, "time 0.257425743 s is 25.7426 samples (at "
+	                 "100 Hz) after the first row's, not 26: the time "
+	                 "column's rate is 101 Hz");
+	/* A strided column, NaN before the first time; no time at all. */
+	for (i = 0; i < M / 2; i++) {
+		u[2 * i] = i < 3 ? NAN : (double)i / 100;
+		u[2 * i + 1] = -1;
+	}
+	ck_assert_int_eq(bp_table_check_time(u, M / 2, 2, 100, &row, &err),
+	                 BP_OK);
+	for (i = 0; i < M; i++)
+		u[i] = NAN;
+	ck_assert_int_eq(bp_table_check_time(u, M, 1, 100, &row, &err), BP_OK);
+	ck_assert_int_eq(bp_table_check_time(t, M, 1, 0, &row, &err),
+	                 BP_EINVAL);
+	ck_assert_int_eq(bp_table_check_time(t, M, 1, NAN, &row, &err),
+	                 BP_EINVAL);
 }
 END_TEST
 
@@ -503,6 +715,9 @@ static Suite *filter_suite(void)
 	tcase_set_timeout(tc, 60);
 	tcase_add_test(tc, test_design_errors);
 	tcase_add_test(tc, test_response);
+	tcase_add_test(tc, test_scipy);
+	tcase_add_test(tc, test_cutoff_range);
+	tcase_add_test(tc, test_time_check);
 	tcase_add_test(tc, test_sines);
 	tcase_add_test(tc, test_ends);
 	tcase_add_test(tc, test_zero_lag_pulse);
