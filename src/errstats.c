@@ -732,11 +732,30 @@ static void next_nominal(struct cmp *m)
 		bp_reader_die(m->nom);
 }
 
+/* Before the first comparison: a first estimated trial that is not the
+ * nominal's first is right only against a nominal of one table for all
+ * trials, so read on to see which it is (the table is read again). */
+static void first_pairing(struct cmp *m)
+{
+	int sn;
+	if (m->first_est == m->first_nom)
+		return;
+	sn = bp_reader_next_table(m->nom);
+	if (sn == BP_OK)
+		check_pairing(m, m->first_est, m->first_nom, m->first_nom_line);
+	if (sn != BP_EOF)
+		bp_reader_die(m->nom);
+	m->single_nominal = 1;
+	if (bp_reader_rewind_table(m->nom) != BP_OK)
+		bp_reader_die(m->nom);
+}
+
 static void compare(struct state *s)
 {
 	struct cmp m;
 	int st;
 	open_streams(s, &m);
+	first_pairing(&m);
 	do {
 		st = compare_table(s, &m);
 		if (st == BP_OK && (st = bp_reader_next_table(m.est)) == BP_OK)
@@ -750,7 +769,9 @@ static void compare(struct state *s)
 	}
 	if (m.single_nominal != 1 && !s->failed) {
 		st = bp_reader_next_table(m.nom);
-		if (st == BP_OK && m.single_nominal == 0)
+		/* (single_nominal -1: one estimated table against a nominal
+		 * of several, paired by trial number all the same) */
+		if (st == BP_OK)
 			bp_fatal_at(bp_reader_name(m.nom), bp_reader_line(m.nom),
 			            "the nominal stream has more tables than the "
 			            "estimated one");
