@@ -864,15 +864,21 @@ static void knee_text(const struct cmdline *c, const struct table *t,
 		used += (size_t)snprintf(buf + used, len - used, ": static flexion "
 		                         "%.4f deg, static fit %.3g mm",
 		                         ki->q0 / RAD, ki->match);
-	if (ki->calibrated && used < len)
-		snprintf(buf + used, len - used, "; calibrated%s%s: rms %.4g -> "
-		         "%.4g mm over %zu frames, se %.3g %.3g %.3g%s%.3g (%s)",
-		         ki->kept_start ? " (refused: start kept)" : "",
-		         ki->cal.fallback ? " (nested after the joint method)" : "",
-		         ki->cal.rms0, ki->cal.rms, ki->cal.nframes, ki->cal.se[0],
-		         ki->cal.se[1], ki->cal.se[2],
-		         c->joint == BP_KNEE_HINGE ? " " : "",
-		         c->joint == BP_KNEE_HINGE ? ki->cal.se[3] : 0.0,
+	if (!ki->calibrated || used >= len)
+		return;
+	used += (size_t)snprintf(buf + used, len - used, "; calibrated%s%s: "
+	                         "rms %.4g -> %.4g mm over %zu frames, se",
+	                         ki->kept_start ? " (refused: start kept)" : "",
+	                         ki->cal.fallback ? " (nested after the joint "
+	                                            "method)" : "",
+	                         ki->cal.rms0, ki->cal.rms, ki->cal.nframes);
+	/* one standard error per calibration parameter: 4 for the hinge,
+	 * 3 for a centre (the fourth of a centre is no number to print) */
+	for (k = 0; k < (size_t)bp_knee_ntheta(c->joint) && used < len; k++)
+		used += (size_t)snprintf(buf + used, len - used, " %.3g",
+		                         ki->cal.se[k]);
+	if (used < len)
+		snprintf(buf + used, len - used, " (%s)",
 		         c->joint == BP_KNEE_HINGE ? "rad, rad, mm, mm" : "mm");
 }
 

@@ -35,7 +35,8 @@ int bp_meta_set(struct bp_meta *m, const char *key, const char *value);
  * spaces.  BP_OK or BP_ENOMEM. */
 int bp_meta_set_words(struct bp_meta *m, const char *key,
                       const struct bp_strv *w);
-/* printf-style value. */
+/* printf-style value, of any length (BP_ENOMEM, or BP_EINVAL for a
+ * format vsnprintf() refuses). */
 int bp_meta_setf(struct bp_meta *m, const char *key, const char *fmt, ...)
 #if defined(__GNUC__)
 	__attribute__((format(printf, 3, 4)))

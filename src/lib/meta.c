@@ -119,12 +119,27 @@ int bp_meta_set(struct bp_meta *m, const char *key, const char *value)
 
 int bp_meta_setf(struct bp_meta *m, const char *key, const char *fmt, ...)
 {
-	char buf[1024];
+	char buf[1024], *v = buf;
 	va_list ap;
+	int n, st;
 	va_start(ap, fmt);
-	vsnprintf(buf, sizeof buf, fmt, ap);
+	n = vsnprintf(buf, sizeof buf, fmt, ap);
 	va_end(ap);
-	return bp_meta_set(m, key, buf);
+	if (n < 0)
+		return BP_EINVAL;
+	/* a longer value (a long list given on the command line) whole, not
+	 * cut at the buffer */
+	if ((size_t)n >= sizeof buf) {
+		if (!(v = malloc((size_t)n + 1)))
+			return BP_ENOMEM;
+		va_start(ap, fmt);
+		vsnprintf(v, (size_t)n + 1, fmt, ap);
+		va_end(ap);
+	}
+	st = bp_meta_set(m, key, v);
+	if (v != buf)
+		free(v);
+	return st;
 }
 
 size_t bp_meta_remove(struct bp_meta *m, const char *key)

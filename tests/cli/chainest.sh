@@ -64,6 +64,19 @@ for how in functional calibrate; do
 	chainest -q --joint hinge --axis $how --save-params $how.tsv -s static.tsv hnoisy.tsv > /dev/null
 	assert_close "$(angle $how.tsv)" 0 0.5 "--axis $how: the axis"
 done
+# The calibration's standard errors in '# chainest.knee:' are those saved
+# with --save-params (se1, se2, ...), one per parameter, each as %.3g:
+# a centre's three were printed with a '0' after the third ("0.795" as
+# "0.7950", "nan" as "nan0").
+fblgen --knee spherical --cycles 2 | addnoise -q --seed 7 --points '*' > snoisy.tsv
+for j in spherical universal hinge; do
+	chainest -q --joint $j --axis calibrate --save-params se-$j.tsv -s static.tsv snoisy.tsv > se-$j.out
+	want=$(awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) if ($i ~ /^se[0-9]$/) c[++n] = i; h = 1; next }
+		{ for (k = 1; k <= n; k++) s = s sprintf(" %.3g", $(c[k])); print "se" s }' se-$j.tsv)
+	unit="(mm)"; [ $j = hinge ] && unit="(rad, rad, mm, mm)"
+	got=$(sed -n 's/^# chainest\.knee: .* frames, \(se .*\)$/\1/p' se-$j.out)
+	assert_eq "$got" "$want $unit" "$j: the standard errors in the metadata"
+done
 # Saved and read back: the same estimates, to the 9 decimals of the
 # parameters' file (1e-9 of the axis, a few 1e-7 mm over 400 mm).
 chainest -q --joint hinge --axis calibrate -s static.tsv hnoisy.tsv > a.tsv

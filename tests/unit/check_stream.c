@@ -623,6 +623,20 @@ START_TEST(test_meta)
 	ck_assert_uint_eq(bp_meta_remove(&c, "provenance"), 2);
 	ck_assert_uint_eq(c.n, 2);
 	ck_assert_uint_eq(m.n, 4);
+	{
+		/* a formatted value longer than any buffer, whole: the list of
+		 * a long --columns option, say (it was cut at 1023 bytes) */
+		char big[3001];
+		memset(big, 'x', 3000);
+		big[3000] = '\0';
+		big[1500] = 'y';
+		ck_assert_int_eq(bp_meta_setf(&c, "long", "%zu (%s)", (size_t)42,
+		                              big), BP_OK);
+		ck_assert_uint_eq(strlen(bp_meta_get(&c, "long")), 3005);
+		ck_assert_int_eq(strncmp(bp_meta_get(&c, "long"), "42 (", 4), 0);
+		ck_assert_str_eq(bp_meta_get(&c, "long") + 3004, ")");
+		ck_assert_int_eq(bp_meta_get(&c, "long")[1504], 'y');
+	}
 	ck_assert_int_eq(bp_strv_split_words(&w, " FH, LE  ME\t"), BP_OK);
 	ck_assert_uint_eq(w.n, 3);
 	ck_assert_str_eq(w.v[2], "ME");
