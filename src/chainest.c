@@ -110,6 +110,9 @@ struct cmdline {
 	double noise_sd, shank_sd, shank_weight, static_flexion, max_se_deg,
 	       max_se_mm;
 	int sta_iso, sta_mean;
+	int start_given;          /* --start */
+	const char *calib_opt;    /* the last calibration option given */
+	const char *iter_opt;     /* the last of --max-iter and --xtol */
 	struct bp_chain_opts copt;
 	struct bp_chain_calib_opts calib;
 	const char *pose_path, *coords_path, *resid_path, *output, *input;
@@ -129,7 +132,7 @@ static void defaults(struct cmdline *c)
 	c->start = SRC_FUNCTIONAL;
 	c->femur = "FH,LE,ME";
 	c->tibia = "MC,LC,MM,LM";
-	c->noise_sd = 1;
+	c->noise_sd = NAN;
 	c->shank_sd = NAN;
 	c->shank_weight = 1;
 	c->static_flexion = NAN;
@@ -143,6 +146,19 @@ static void defaults(struct cmdline *c)
 static int solver_option(struct cmdline *c, int ch, const char *arg)
 {
 	static const char *const cm[] = {"joint", "nested", NULL};
+	/* for the options that do nothing in some combinations */
+	if (ch == O_MAXIT)
+		c->iter_opt = "--max-iter";
+	else if (ch == O_XTOL)
+		c->iter_opt = "--xtol";
+	else if (ch == O_CITER)
+		c->calib_opt = "--calib-iter";
+	else if (ch == O_CXTOL)
+		c->calib_opt = "--calib-xtol";
+	else if (ch == O_CMETHOD)
+		c->calib_opt = "--calib-method";
+	else if (ch == O_MAXSE)
+		c->calib_opt = "--max-se";
 	switch (ch) {
 	case O_MAXIT:
 		c->copt.max_iter = (int)bp_opt_long_or_die("--max-iter", arg, 1,
@@ -200,6 +216,7 @@ static int model_option(struct cmdline *c, int ch, const char *arg)
 		return 1;
 	case O_START:
 		c->start = start_src[bp_opt_choice_or_die("--start", arg, starts)];
+		c->start_given = 1;
 		return 1;
 	case 'P': c->params = arg; return 1;
 	case 'S': c->save = arg; return 1;
@@ -245,7 +262,7 @@ static void check_args(struct cmdline *c, int source_given)
 		               "configuration)");
 	if (c->params && !source_given)
 		c->source = SRC_FILE;
-	if (!rot && source_given && c->source != SRC_STATIC)
+	if (!rot && source_given)
 		bp_fatal_usage("--axis=%s: the %s model has no axis or centre",
 		               source_names[c->source],
 		               bp_knee_model_name(c->joint));
@@ -268,9 +285,28 @@ static void check_args(struct cmdline *c, int source_given)
 	    c->joint != BP_KNEE_LINKAGE)
 		bp_fatal_usage("--fbl-params, --subject and --static-flexion "
 		               "apply to --joint=linkage only");
-	if ((c->sta_iso || c->sta_mean || !isnan(c->shank_sd)) && !c->sta)
-		bp_fatal_usage("--sta-isotropic, --sta-mean and --shank-noise-sd "
-		               "qualify --sta-weights, which is not given");
+	/* An option that would do nothing here is a usage error naming what
+	 * it needs, never a silent no-op. */
+	if (!c->sta && (c->sta_iso || c->sta_mean || !isnan(c->noise_sd) ||
+	                !isnan(c->shank_sd)))
+		bp_fatal_usage("%s qualifies --sta-weights, which is not given",
+		               c->sta_iso ? "--sta-isotropic"
+		               : c->sta_mean ? "--sta-mean"
+		               : !isnan(c->noise_sd) ? "--noise-sd"
+		                                     : "--shank-noise-sd");
+	if (c->source != SRC_CALIBRATE && (c->start_given || c->calib_opt))
+		bp_fatal_usage("%s applies to --axis=calibrate only",
+		               c->start_given ? "--start" : c->calib_opt);
+	/* free, unless the thigh is weighted per axis, is two closed-form
+	 * SVD fits: nothing iterates */
+	if (c->joint == BP_KNEE_FREE && c->iter_opt && (!c->sta || c->sta_iso))
+		bp_fatal_usage("%s: --joint=free is solved in closed form (an SVD "
+		               "fit per segment) unless --sta-weights weights the "
+		               "thigh per axis", c->iter_opt);
+	if (c->weights) /* checked now, before any input is read */
+		bp_opt_weights_check_or_die("--weights", c->weights);
+	if (isnan(c->noise_sd))
+		c->noise_sd = 1;
 	if (isnan(c->shank_sd))
 		c->shank_sd = c->noise_sd;
 	c->copt.w_shank_cluster = c->shank_weight;

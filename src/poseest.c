@@ -89,6 +89,8 @@ struct cmdline {
 	long pcta_min;
 	int pcta_warm;   /* --pcta-start previous */
 	double max_residual;  /* mm; 0: no limit */
+	const char *pcta_opt;  /* the last of --pcta-min, --pcta-start given */
+	int linalg_given;      /* --linalg */
 };
 
 enum { O_PCTA_START = 256, O_MAX_RESIDUAL };
@@ -141,10 +143,12 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			static const char *const names[] = {"native", "lapack", NULL};
 			bp_linalg_select((enum bp_linalg)bp_opt_choice_or_die(
 			        "--linalg", optarg, names));
+			c->linalg_given = 1;
 			break;
 		}
 		case 'M':
 			c->pcta_min = bp_opt_long_or_die("--pcta-min", optarg, 3, 1000000);
+			c->pcta_opt = "--pcta-min";
 			break;
 		case 'm':
 			c->method = (enum bp_est_method)bp_opt_choice_or_die("--method", optarg,
@@ -154,6 +158,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			static const char *const names[] = {"unit", "previous",
 			                                    NULL};
 			c->pcta_warm = bp_opt_choice_or_die("--pcta-start", optarg, names);
+			c->pcta_opt = "--pcta-start";
 			break;
 		}
 		case 'p':
@@ -188,8 +193,15 @@ static void check_args(const struct cmdline *c)
 		               "configuration)");
 	if (c->weights && c->method != BP_EST_SVD)
 		bp_fatal_usage("--weights applies to --method=svd only");
+	if (c->weights) /* checked now, before any input is read */
+		bp_opt_weights_check_or_die("--weights", c->weights);
 	if (c->roles && c->method != BP_EST_GEOMETRIC)
 		bp_fatal_usage("--roles applies to --method=geometric only");
+	if (c->pcta_opt && c->method != BP_EST_PCTA)
+		bp_fatal_usage("%s applies to --method=pcta only", c->pcta_opt);
+	if (c->linalg_given && c->method == BP_EST_GEOMETRIC)
+		bp_fatal_usage("--linalg applies to --method=svd, pctu and pcta "
+		               "(geometric decomposes no matrix)");
 	if (c->method == BP_EST_GEOMETRIC && c->roles && c->cluster)
 		bp_fatal_usage("--method=geometric: give --roles or --cluster, "
 		               "not both");

@@ -151,9 +151,12 @@ void bp_opt_axes_or_die(const char *opt, const char *arg, struct bp_axes *a);
 /* Marker weights "NAME=W,...": the names into *names (initialised here),
  * their weights into *w (malloc'd, names->n of them); a W that is not a
  * finite number >= 0, or an item without NAME, is the usage error "OPT:
- * 'ITEM' is not NAME=W with W >= 0". */
+ * 'ITEM' is not NAME=W with W >= 0", a NAME given twice the usage error
+ * "OPT names 'NAME' twice". */
 void bp_opt_weights_or_die(const char *opt, const char *arg,
                            struct bp_strv *names, double **w);
+/* The same check alone, at option time (the weights kept for later). */
+void bp_opt_weights_check_or_die(const char *opt, const char *arg);
 /* The seed of a run without --seed: bp_seed_auto(), told on standard
  * error ("no --seed given: using --seed N", unless -q) so that the run
  * can be repeated. */

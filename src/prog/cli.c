@@ -194,6 +194,24 @@ void bp_opt_weights_or_die(const char *opt, const char *arg,
 		bp_nomem_or_die(bp_strv_pushn(names, it, (size_t)(eq - it)));
 	}
 	bp_strv_free(&items);
+	{
+		/* one weight per name: a second would silently win */
+		int st;
+		const char *d = bp_names_dup((const char *const *)names->v,
+		                             names->n, &st);
+		bp_nomem_or_die(st);
+		if (d)
+			bp_fatal_usage("%s names '%s' twice", opt, d);
+	}
+}
+
+void bp_opt_weights_check_or_die(const char *opt, const char *arg)
+{
+	struct bp_strv names;
+	double *w;
+	bp_opt_weights_or_die(opt, arg, &names, &w);
+	bp_strv_free(&names);
+	free(w);
 }
 
 uint64_t bp_cli_seed_auto(void)

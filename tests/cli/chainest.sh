@@ -150,8 +150,10 @@ for j in free spherical universal hinge linkage; do
 	for a in static functional calibrate; do
 		case $j:$a in free:[fc]*|linkage:[fc]*) continue ;; esac
 		case $j:$a in universal:[fc]*|spherical:[fc]*) q=-q ;; *) q= ;; esac
+		# (free and linkage have no axis to take: --axis is refused)
+		ax="--axis $a"; case $j in free|linkage) ax= ;; esac
 		fblgen | addnoise -q --seed 1 --points 'ATH*,LTH*,PTH*' | stagen -q --seed 2 \
-			| chainest $q --joint $j --axis $a -s static.tsv | gskin | errstats -q -r nominal.tsv > e.tsv \
+			| chainest $q --joint $j $ax -s static.tsv | gskin | errstats -q -r nominal.tsv > e.tsv \
 			|| fail "pipeline $j $a"
 		col e.tsv flexion.rms | awk '$1 != $1 + 0 || $1 > 10 { exit 1 }' || fail "pipeline $j $a: flexion RMS"; ok
 	done
@@ -181,7 +183,31 @@ chainest -s static.tsv --sta-weights default wtrial.tsv > waxis.tsv
 chainest -s static.tsv --sta-weights default --sta-isotropic wtrial.tsv > wiso.tsv
 maxabsdiff waxis.tsv wiso.tsv $LM | awk '$1 > 0.01 { f = 1 } END { exit !f }' \
 	|| fail "weights per femoral axis should differ from one weight per marker"; ok
-expect_err 2 "chainest: --sta-isotropic, --sta-mean and --shank-noise-sd qualify --sta-weights" chainest --sta-mean -s static.tsv
+# An option that would do nothing in the combination given is a usage
+# error naming what it needs ('--noise-sd' without '--sta-weights' was
+# ignored; '--weights A=1,A=2' used the last).
+expect_err 2 "chainest: --sta-mean qualifies --sta-weights, which is not given" chainest --sta-mean -s static.tsv
+expect_err 2 "chainest: --noise-sd qualifies --sta-weights, which is not given" chainest --noise-sd 2 -s static.tsv
+expect_err 2 "chainest: --shank-noise-sd qualifies --sta-weights, which is not given" chainest --shank-noise-sd 2 -s static.tsv
+expect_err 2 "chainest: --weights names 'ATH1' twice" chainest --weights ATH1=1,LTH1=3,ATH1=2 -s static.tsv
+expect_err 2 "chainest: --start applies to --axis=calibrate only" chainest --start static -s static.tsv
+for o in "--max-se 1,2" "--calib-iter 5" "--calib-xtol 1e-3" "--calib-method nested"; do
+	expect_err 2 "chainest: ${o%% *} applies to --axis=calibrate only" chainest $o --axis functional -s static.tsv
+done
+expect_err 2 "chainest: --axis=static: the free model has no axis or centre" chainest --joint free --axis static -s static.tsv
+expect_err 2 "chainest: --axis=static: the linkage model has no axis or centre" chainest --joint linkage --axis static -s static.tsv
+expect_err 2 "chainest: --max-iter: --joint=free is solved in closed form" chainest --joint free --max-iter 5 -s static.tsv
+expect_err 2 "chainest: --xtol: --joint=free is solved in closed form" chainest --joint free --sta-weights default --sta-isotropic --xtol 1e-3 -s static.tsv
+# ... and where they do something, they are taken: --noise-sd changes the
+# weights of --sta-weights, --xtol the free model weighted per axis.
+chainest -q --sta-weights default -s static.tsv wtrial.tsv > n1.tsv
+chainest -q --sta-weights default --noise-sd 3 -s static.tsv wtrial.tsv > n3.tsv
+d=$(maxabsdiff n1.tsv n3.tsv $LM)
+awk -v d="$d" 'BEGIN { exit !(d > 1e-6) }' || fail "--noise-sd 3 changes nothing ($d mm)"; ok
+chainest -q --joint free --sta-weights default --xtol 1e-3 -s static.tsv wtrial.tsv > x1.tsv
+chainest -q --joint free --sta-weights default -s static.tsv wtrial.tsv > x0.tsv
+d=$(maxabsdiff x0.tsv x1.tsv $LM)
+awk -v d="$d" 'BEGIN { exit !(d > 0) }' || fail "--xtol changes nothing for free weighted per axis"; ok
 
 # ---- usage errors -------------------------------------------------------
 expect_err 2 "chainest: --static=FILE is required" chainest

@@ -125,6 +125,12 @@ expect_err 1 "poseest: move.tsv:6: --method=geometric needs exactly 4 markers" p
 expect_err 2 "poseest: --method: unknown 'kabsch' (geometric, svd, pctu or pcta)" poseest -m kabsch -s static.tsv move.tsv
 expect_err 2 "poseest: --static=FILE is required" poseest move.tsv
 expect_err 2 "poseest: --weights applies to --method=svd only" poseest -m pctu -w ATH1=2 -s static.tsv move.tsv
+# One weight per name (the last of two was used); the options of one
+# method are refused with another, where they would do nothing.
+expect_err 2 "poseest: --weights names 'ATH1' twice" poseest -w ATH1=1,LTH1=2,ATH1=2 -s static.tsv move.tsv
+expect_err 2 "poseest: --pcta-min applies to --method=pcta only" poseest -m svd --pcta-min 4 -s static.tsv move.tsv
+expect_err 2 "poseest: --pcta-start applies to --method=pcta only" poseest -m pctu --pcta-start unit -s static.tsv move.tsv
+expect_err 2 "poseest: --linalg applies to --method=svd, pctu and pcta" poseest -m geometric --linalg native -s static.tsv move.tsv
 expect_err 2 "poseest: --weights: 'ATH1=-1' is not NAME=W" poseest -w ATH1=-1 -s static.tsv move.tsv
 expect_err 1 "poseest: no-such.tsv: " poseest -s no-such.tsv move.tsv
 expect_err 1 "poseest: move.tsv:6: no landmarks of segment 'shank'" poseest -g shank -s static.tsv move.tsv < /dev/null
