@@ -254,22 +254,37 @@ static const char *meta_either(const struct bp_reader *r,
  * of a '# cluster.NAME:' list of the metadata.  Without --cluster, the
  * segment's own '# cluster.SEG:' list when the metadata has one (jointfit
  * writes '# cluster.pelvis:'), else the conventional names: the pelvis's
- * LASI,RASI,LPSI,RPSI, the paper's thigh cluster for any other segment. */
+ * LASI,RASI,LPSI,RPSI, the paper's thigh cluster for any other segment.
+ * from (len bytes) says where the list came from, for messages. */
 static void cluster_items(const struct cmdline *c, const struct bp_reader *r,
-                          const struct bp_static *s, struct bp_strv *items)
+                          const struct bp_static *s, struct bp_strv *items,
+                          char *from, size_t len)
 {
 	const char *list = c->cluster;
 	char own[256];
 	snprintf(own, sizeof own, "cluster.%s", c->segment);
-	if (c->method == BP_EST_GEOMETRIC && !list)
-		list = c->roles ? c->roles : NULL;
-	if (!list && meta_either(r, s, own))
+	if (list)
+		snprintf(from, len, "--cluster %s", list);
+	if (c->method == BP_EST_GEOMETRIC && !list && c->roles) {
+		list = c->roles;
+		snprintf(from, len, "--roles %s", list);
+	}
+	if (!list && meta_either(r, s, own)) {
 		list = c->segment;
+		snprintf(from, len, "the metadata's '# %s:'", own);
+	}
 	if (!list && c->method == BP_EST_GEOMETRIC)
 		list = "ATH1,ATH2,LTH3,PTH1";
 	if (!list)
 		list = strcmp(c->segment, "pelvis") == 0 ? "LASI,RASI,LPSI,RPSI"
 		                                          : "ATH*,LTH*,PTH*";
+	if (list != c->cluster && list != c->roles && list != c->segment)
+		snprintf(from, len, "the default %s of %s%s, the metadata having "
+		         "no '# %s:'; give --cluster%s", list,
+		         c->method == BP_EST_GEOMETRIC ? "--method=geometric"
+		                                       : "segment ",
+		         c->method == BP_EST_GEOMETRIC ? "" : c->segment, own,
+		         c->method == BP_EST_GEOMETRIC ? " or --roles" : "");
 	if (bp_strv_split_list(items, list) != BP_OK)
 		bp_fatal_usage("--cluster: invalid list '%s'", list);
 	if (items->n == 1 && !bp_is_glob(items->v[0])) {
@@ -295,7 +310,8 @@ static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
 	const char *file = bp_reader_name(r);
 	long line = bp_reader_line(r);
 	size_t i, j;
-	cluster_items(c, r, s, &items);
+	char from[512];
+	cluster_items(c, r, s, &items, from, sizeof from);
 	bp_reader_points_or_die(r, &pts);
 	for (i = 0; i < items.n; i++) {
 		const char *it = items.v[i];
@@ -315,7 +331,7 @@ static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
 		} else {
 			if (bp_strv_find(&pts, it) < 0)
 				bp_fatal_at(file, line, "cluster marker '%s' is "
-				            "not in the stream", it);
+				            "not in the stream (from %s)", it, from);
 			bp_nomem_or_die(bp_strv_add_unique(&t->cl, it));
 		}
 	}
@@ -323,11 +339,11 @@ static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
 	bp_strv_free(&pts);
 	if (c->method == BP_EST_GEOMETRIC && t->cl.n != 4)
 		bp_fatal_at(file, line, "--method=geometric needs exactly 4 "
-		            "markers (roles of ATH1, ATH2, LTH3, PTH1), got %zu",
-		            t->cl.n);
+		            "markers (roles of ATH1, ATH2, LTH3, PTH1), got %zu "
+		            "(from %s)", t->cl.n, from);
 	if (t->cl.n < 3)
-		bp_fatal_at(file, line, "the cluster has %zu markers: at least 3 "
-		            "are needed", t->cl.n);
+		bp_fatal_at(file, line, "the cluster has %zu markers, at least 3 "
+		            "are needed (from %s)", t->cl.n, from);
 	if (c->method == BP_EST_PCTA && t->cl.n < (size_t)c->pcta_min)
 		bp_fatal_at(file, line, "--method=pcta needs at least %ld cluster "
 		            "markers, got %zu: the paper found the PCTa "
@@ -515,6 +531,15 @@ struct outputs {
 	const char *prov;
 };
 
+/* The metadata key "poseest.SEG.NAME" of the segment's record (the
+ * segment's name has no '.', blank or ','); the buffer of one call. */
+static const char *seg_key(const struct cmdline *c, const char *name)
+{
+	static char key[512];
+	snprintf(key, sizeof key, "poseest.%s.%s", c->segment, name);
+	return key;
+}
+
 /* The pose stream's header: frame, time, then SEG.ox ... SEG.r33. */
 static void begin_pose(const struct cmdline *c, const struct table *t,
                        struct bp_meta *meta, struct bp_writer *pw)
@@ -530,7 +555,7 @@ static void begin_pose(const struct cmdline *c, const struct table *t,
 		bp_nomem_or_die(bp_strv_push(&pn, "time"));
 	for (k = 0; k < 12; k++)
 		add_column(&pn, c->segment, ".", suffix[k]);
-	bp_meta_setf(meta, "poseest.frame", "technical frame of %s (%s)",
+	bp_meta_setf(meta, seg_key(c, "frame"), "technical frame of %s (%s)",
 	             c->segment,
 	             c->method == BP_EST_SVD
 	                     ? "the static laboratory frame carried by the fit"
@@ -548,11 +573,13 @@ static void begin_outputs(const struct cmdline *c, struct bp_reader *r,
 	struct bp_meta meta;
 	bp_meta_init(&meta);
 	bp_meta_copy(&meta, bp_reader_meta(r));
-	bp_meta_set(&meta, "poseest.method", method_names[c->method]);
-	bp_meta_set(&meta, "poseest.segment", c->segment);
-	bp_nomem_or_die(bp_meta_set_words(&meta, "poseest.cluster", &t->cl));
-	bp_nomem_or_die(bp_meta_set_words(&meta, "poseest.landmarks", &t->lm));
-	bp_meta_set(&meta, "poseest.static", s->path);
+	/* One record per segment: a second pass (the tibia after the femur)
+	 * keeps the first's. */
+	bp_meta_set(&meta, seg_key(c, "method"), method_names[c->method]);
+	bp_nomem_or_die(bp_meta_set_words(&meta, seg_key(c, "cluster"), &t->cl));
+	bp_nomem_or_die(bp_meta_set_words(&meta, seg_key(c, "landmarks"),
+	                                  &t->lm));
+	bp_meta_set(&meta, seg_key(c, "static"), s->path);
 	bp_meta_add(&meta, "provenance", o->prov);
 	bp_writer_begin(o->w, bp_reader_kind(r), &meta, t->out.n,
 	                (const char *const *)t->out.v);

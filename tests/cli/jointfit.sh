@@ -69,8 +69,8 @@ run 'poseest --static static-hjc.tsv --segment pelvis walk.tsv > walk-hjc.tsv'
 jointfit --hip harrington --rename RHJC=RH,LHJC=LH walk-hjc.tsv > both.tsv
 assert_close "$(dist both.tsv RHJC RH)" 0 1e-6 "pelvis-carried = per-frame regression (right)"
 assert_close "$(dist both.tsv LHJC LH)" 0 1e-6 "pelvis-carried = per-frame regression (left)"
-grep -qx '# poseest.segment: pelvis' walk-hjc.tsv || fail "poseest pelvis metadata"; ok
-grep -qx '# poseest.cluster: LASI RASI LPSI RPSI' walk-hjc.tsv || fail "poseest's default pelvis cluster"; ok
+grep -qx '# poseest.pelvis.method: svd' walk-hjc.tsv || fail "poseest pelvis metadata"; ok
+grep -qx '# poseest.pelvis.cluster: LASI RASI LPSI RPSI' walk-hjc.tsv || fail "poseest's default pelvis cluster"; ok
 
 # 3. Davis with the subject's measurements: row 0 against the equations
 # (Davis et al. 1991 in the ISB frame), PW = 227 mm replacing the markers'.

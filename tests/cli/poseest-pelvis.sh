@@ -21,9 +21,9 @@ sed 's/TRUEHJC\./RHJC./g' static.tsv > s-bare.tsv
 # those it names.
 expect_err 1 "poseest: s-bare.tsv: landmark 'LHJC' missing from the static" poseest --static s-bare.tsv --segment pelvis walk.tsv
 poseest --static s-true.tsv --segment pelvis -p pose.tsv -R walk.tsv > out.tsv
-grep -qx '# poseest.landmarks: RHJC' out.tsv || fail "default landmarks filtered by '# landmarks:'"; ok
-grep -qx '# poseest.cluster: LASI RASI LPSI RPSI' out.tsv || fail "default pelvis cluster"; ok
-grep -qx '# poseest.segment: pelvis' out.tsv || fail "segment metadata"; ok
+grep -qx '# poseest.pelvis.landmarks: RHJC' out.tsv || fail "default landmarks filtered by '# landmarks:'"; ok
+grep -qx '# poseest.pelvis.cluster: LASI RASI LPSI RPSI' out.tsv || fail "default pelvis cluster"; ok
+grep -qx '# poseest.pelvis.method: svd' out.tsv || fail "segment metadata"; ok
 m=$(awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) { if ($i == "RHJC.x") a = i; if ($i == "TRUEHJC.x") b = i }; h = 1; next }
 	{ d = 0; for (k = 0; k < 3; k++) d += ($(a + k) - $(b + k)) ^ 2; if (d > m) m = d } END { printf "%.9f", sqrt(m) }' out.tsv)
 assert_close "$m" 0 1e-5 "the static's hip centre carried by the pelvis (noise-free)"
@@ -33,7 +33,7 @@ assert_close "$(col out.tsv poseest.pelvis.rms | sort -g | tail -n 1)" 0 1e-5 "r
 # With jointfit's metadata nothing needs naming: cluster and landmarks.
 jointfit --hip harrington static.tsv > s-hjc.tsv
 poseest --static s-hjc.tsv --segment pelvis noisy.tsv > carried.tsv
-grep -qx '# poseest.landmarks: RHJC LHJC' carried.tsv || fail "landmarks from '# segment.pelvis:'"; ok
+grep -qx '# poseest.pelvis.landmarks: RHJC LHJC' carried.tsv || fail "landmarks from '# segment.pelvis:'"; ok
 # Under 1 mm of noise the carried centre stays within a few mm of the
 # regression of each noisy frame (both noisy) and follows the pelvis.
 jointfit --hip harrington --rename RHJC=RREG,LHJC=LREG noisy.tsv > reg.tsv

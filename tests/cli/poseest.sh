@@ -19,11 +19,23 @@ for m in geometric svd pctu pcta; do
 	assert_close "$(maxabsdiff move.tsv out.$m.tsv $LM)" 0 1e-9 "$m noise-free landmarks"
 	assert_close "$(maxabsdiff move.tsv out.$m.tsv $MK frame time)" 0 6e-10 "$m pass-through"
 	[ ! -s err.$m.txt ] || fail "$m: unexpected messages: $(cat err.$m.txt)"; ok
-	grep -q "^# poseest.method: $m\$" out.$m.tsv || fail "$m: no method metadata"; ok
+	grep -q "^# poseest.femur.method: $m\$" out.$m.tsv || fail "$m: no method metadata"; ok
 done
-grep -q '^# poseest.cluster: ATH1 ATH2 LTH3 PTH1$' out.geometric.tsv || fail "geometric cluster metadata"; ok
-grep -q '^# poseest.cluster: ATH1 ATH2 ATH3 ATH4 LTH1 LTH2 LTH3 LTH4 PTH1 PTH2 PTH3 PTH4$' out.svd.tsv || fail "svd cluster metadata"; ok
-grep -q '^# poseest.landmarks: FH LE ME$' out.svd.tsv || fail "landmarks from segment metadata"; ok
+grep -q '^# poseest.femur.cluster: ATH1 ATH2 LTH3 PTH1$' out.geometric.tsv || fail "geometric cluster metadata"; ok
+grep -q '^# poseest.femur.cluster: ATH1 ATH2 ATH3 ATH4 LTH1 LTH2 LTH3 LTH4 PTH1 PTH2 PTH3 PTH4$' out.svd.tsv || fail "svd cluster metadata"; ok
+grep -q '^# poseest.femur.landmarks: FH LE ME$' out.svd.tsv || fail "landmarks from segment metadata"; ok
+# A second pass on another segment keeps the first's record: one per
+# segment (a single '# poseest.method:' and so on lost the femur's when
+# the tibia was estimated).
+poseest -m pctu -s static.tsv move.tsv | poseest -s static.tsv -g tibia -c ATH1,ATH2,LTH3,PTH1 -l MC -p tpose.tsv > two.tsv
+assert_eq "$(grep '^# poseest\.' two.tsv | tr '\n' '|')" "# poseest.femur.method: pctu|# poseest.femur.cluster: ATH1 ATH2 ATH3 ATH4 LTH1 LTH2 LTH3 LTH4 PTH1 PTH2 PTH3 PTH4|# poseest.femur.landmarks: FH LE ME|# poseest.femur.static: static.tsv|# poseest.tibia.method: svd|# poseest.tibia.cluster: ATH1 ATH2 LTH3 PTH1|# poseest.tibia.landmarks: MC|# poseest.tibia.static: static.tsv|" "two passes, two records"
+grep -qx '# poseest.tibia.frame: technical frame of tibia (the static laboratory frame carried by the fit)' tpose.tsv || fail "the pose stream's frame"; ok
+# A cluster too small says where it came from: the defaults tried, and
+# the option.
+awk -F '\t' -v OFS='\t' '/^#/ { print; next } !h { for (i = 1; i <= NF; i++) keep[i] = $i !~ /^(ATH|LTH|PTH)/; h = 1 }
+	{ s = ""; for (i = 1; i <= NF; i++) if (keep[i]) s = s (s == "" ? "" : "\t") $i; print s }' move.tsv > nothigh.tsv
+expect_err 1 "poseest: nothigh.tsv:$(grep -c '^#' move.tsv): the cluster has 0 markers, at least 3 are needed (from the default ATH*,LTH*,PTH* of segment femur, the metadata having no '# cluster.femur:'; give --cluster)" poseest -s static.tsv nothigh.tsv
+expect_err 1 "poseest: nothigh.tsv:$(grep -c '^#' move.tsv): cluster marker 'ATH1' is not in the stream (from the default ATH1,ATH2,LTH3,PTH1 of --method=geometric, the metadata having no '# cluster.femur:'; give --cluster or --roles)" poseest -m geometric -s static.tsv nothigh.tsv
 # Metadata cluster names, other roles, 4-marker SVD and PCTu: exact too.
 poseest -c thigh4 -s static.tsv move.tsv > o.tsv
 assert_close "$(maxabsdiff move.tsv o.tsv $LM)" 0 1e-9 "svd --cluster thigh4"

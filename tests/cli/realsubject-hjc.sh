@@ -47,7 +47,7 @@ grep -q '^# jointfit.hip.right: harrington (Harrington et al. 2007), in the pelv
 # 2. FH carried by the pelvis's cluster into the walk (cluster and landmark
 # from jointfit's metadata), then the thigh and shank as in section 3.
 poseest -q --static static.tsv --segment pelvis walk.tsv > pelvis.tsv
-grep -qx '# poseest.landmarks: FH LFH' pelvis.tsv || fail "the pelvis carries both centres"; ok
+grep -qx '# poseest.pelvis.landmarks: FH LFH' pelvis.tsv || fail "the pelvis carries both centres"; ok
 poseest -q --static static.tsv --cluster 'R.TH*' --landmarks LE,ME pelvis.tsv |
 	poseest -q --static static.tsv --cluster 'R.SH*' --landmarks LC,MC,LM,MM --segment tibia |
 	gskin > kin.tsv
