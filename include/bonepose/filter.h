@@ -190,6 +190,9 @@ struct bp_filter_diag {
  * and last samples themselves are kept (to about 1e-8 A, what is left of
  * the start-up transient), the odd extension being symmetric about them;
  * so noise on an end sample stays there.
+ * A run with a sample beyond 2^1000 in magnitude is filtered scaled by a
+ * power of two and scaled back, exactly (the filter is linear), so that
+ * samples of any finite size come out finite; other runs are not scaled.
  * Runs of fewer than opts->minrun samples are left as they were (counted
  * in samples_unfiltered).  Non-finite samples are neither read nor
  * written.  opts NULL: bp_filter_opts_default(); diag may be NULL.
@@ -251,6 +254,8 @@ struct bp_residual_result {
  * up to 5 Hz (3 to 100 mm) at 100 Hz with white noise of 0.1, 0.32 and
  * 1 mm: 9.9, 7.3 and 5.4 Hz, a within 10 % of the noise SD; on white
  * noise alone a comes out 2 to 5 % above R(fmin) (BP_EDEGEN below).
+ * Samples whose squares would overflow are summed scaled by a power of
+ * two, so that R, a and rfit stay finite.
  * curve_fc and curve_r (each NULL or ngrid doubles, caller-owned) receive
  * the grid and R.  Allocates about 5 m doubles of work memory, freed
  * before returning.

@@ -217,25 +217,37 @@ static void reverse(double *y, size_t n)
 	}
 }
 
+/* Above this a run is scaled: the reflection (up to 3 times a sample)
+ * and the sections' sums (about 10 times more) would overflow near
+ * DBL_MAX. */
+#define RUN_SCALE_ABOVE 0x1p1000
+
 /* Filter one run x[0], x[stride], ... of n finite samples with padding p
- * (p <= n - 1), through buf (n + 2 p doubles). */
+ * (p <= n - 1), through buf (n + 2 p doubles).  A run of samples beyond
+ * RUN_SCALE_ABOVE is filtered scaled by a power of two (exactly: the
+ * filter is linear), so that it comes out finite; others are not
+ * scaled at all. */
 static void filter_run(const struct bp_butter *f, double *x, size_t n,
                        size_t stride, size_t p, double *buf)
 {
 	size_t i, k, L = n + 2 * p;
-	double x0 = x[0], x1 = x[(n - 1) * stride];
+	double s = 1, big = 0;
 	for (i = 0; i < n; i++)
-		buf[p + i] = x[i * stride];
+		big = fmax(big, fabs(x[i * stride]));
+	if (big > RUN_SCALE_ABOVE)
+		s = ldexp(1, -ilogb(big));
+	for (i = 0; i < n; i++)
+		buf[p + i] = s * x[i * stride];
 	for (k = 1; k <= p; k++) {
-		buf[p - k] = 2 * x0 - x[k * stride];
-		buf[p + n - 1 + k] = 2 * x1 - x[(n - 1 - k) * stride];
+		buf[p - k] = 2 * buf[p] - buf[p + k];
+		buf[p + n - 1 + k] = 2 * buf[p + n - 1] - buf[p + n - 1 - k];
 	}
 	cascade(f, buf, L);
 	reverse(buf, L);
 	cascade(f, buf, L);
 	reverse(buf, L);
 	for (i = 0; i < n; i++)
-		x[i * stride] = buf[p + i];
+		x[i * stride] = buf[p + i] / s;
 }
 
 /* bp_filter_zerolag() with its work array (at least m + 2 pad doubles)
@@ -325,6 +337,9 @@ struct resid_ctx {
 	double *buf;       /* work of zerolag_work() */
 	size_t m;
 	double fs;
+	double rscale;     /* the residuals are summed divided by this: 1,
+	                      or a power of two for samples whose squares
+	                      would overflow */
 	int order, flags;
 	size_t minrun;
 };
@@ -345,11 +360,11 @@ static double residual_at(struct resid_ctx *c, double fc)
 	zerolag_work(&f, c->y, c->m, 1, pad, c->minrun, c->buf, &d);
 	for (i = 0; i < c->m; i++)
 		if (isfinite(c->x[i])) {
-			double e = c->x[i] - c->y[i];
+			double e = (c->x[i] - c->y[i]) / c->rscale;
 			ss += e * e;
 			n++;
 		}
-	return n ? sqrt(ss / (double)n) : NAN;
+	return n ? c->rscale * sqrt(ss / (double)n) : NAN;
 }
 
 /* Is grid cutoff g within the fitted range? */
@@ -429,8 +444,12 @@ int bp_filter_residual(const double *x, size_t m, size_t stride, double fs,
 		st = BP_ENOMEM;
 		goto done;
 	}
-	for (i = 0; i < m; i++)
+	c.rscale = 1;
+	for (i = 0; i < m; i++) {
 		xc[i] = x[i * stride];
+		if (isfinite(xc[i]) && fabs(xc[i]) > 0x1p500)
+			c.rscale = fmax(c.rscale, ldexp(1, ilogb(xc[i])));
+	}
 	c.x = xc;
 
 	for (k = 0; k < o.ngrid; k++) {
@@ -460,10 +479,11 @@ int bp_filter_residual(const double *x, size_t m, size_t stride, double fs,
 		r.intercept = mr - r.slope * mf;
 		for (k = 0; k < o.ngrid; k++)
 			if (in_fit(G[k], &o, step)) {
-				double e = R[k] - (r.intercept + r.slope * G[k]);
+				double e = (R[k] - (r.intercept + r.slope * G[k])) /
+				           c.rscale;
 				ss += e * e;
 			}
-		r.rfit = sqrt(ss / nn);
+		r.rfit = c.rscale * sqrt(ss / nn);
 	}
 	if (!(r.slope < 0) || !(R[0] > r.intercept)) {
 		st = BP_EDEGEN;

@@ -111,6 +111,13 @@ lowpass -q -f 0.0001 -c at6 const.tsv > fconst.tsv
 assert_eq "$(col fconst.tsv at6 | sort -u | awk '{ print $1 + 0 }')" 100 "a constant at the lowest cutoff"
 lowpass -q -f 49.99 -c at6 const.tsv > fconst.tsv
 assert_eq "$(col fconst.tsv at6 | sort -u | awk '{ print $1 + 0 }')" 100 "a constant at the highest cutoff"
+# Samples near the largest double come out finite, the same as at 1 times
+# 1e307 (they came out NaN without a word).
+awk -F '\t' -v OFS='\t' '/^[0-9]/ { $3 = sprintf("%.17g", $3 * 1e307) } { print }' sine.tsv > huge.tsv
+lowpass -q -f 6 -c at6 huge.tsv > fhuge.tsv
+lowpass -q -f 6 -c at6 sine.tsv > fsmall.tsv
+d=$(paste <(col fhuge.tsv at6) <(col fsmall.tsv at6) | awk '{ d = $1 / 1e307 - $2; if (d < 0) d = -d; if (d > m || $1 != $1 + 0) m = ($1 != $1 + 0) ? 1e300 : d } END { printf "%.3g\n", m }')
+assert_close "$d" 0 1e-8 "samples of 1e308"
 # Nothing to filter is said.
 awk -F '\t' -v OFS='\t' '/^[0-9]/ { $5 = "NaN" } { print }' sine.tsv > allnan.tsv
 lowpass -f 6 -c mid allnan.tsv > /dev/null 2> err.txt

@@ -283,6 +283,42 @@ START_TEST(test_cutoff_range)
 END_TEST
 
 /*
+ * Samples near the largest double: the filter is linear, so a run beyond
+ * 2^1000 is filtered scaled by a power of two and comes out as the same
+ * run at 1 would, times that power, to the bit (the reflection and the
+ * sections' sums overflowed: every sample NaN); so does the residual
+ * analysis (its squares overflowed: no cutoff).
+ */
+START_TEST(test_huge_samples)
+{
+	enum { M = 400 };
+	double x[M], y[M];
+	struct bp_butter f;
+	struct bp_residual_result a, b;
+	struct bp_rng *rng = bp_rng_new(11);
+	size_t i;
+	for (i = 0; i < M; i++)
+		x[i] = 1.5 * sin(0.1 * (double)i) / (1 + 1e-3 * (double)i) +
+		       bp_rng_gauss(rng, 0.01);
+	ck_assert_int_eq(bp_filter_design(&f, 4, 6, 100, 0), BP_OK);
+	for (i = 0; i < M; i++)
+		y[i] = ldexp(x[i], 1020);
+	ck_assert_int_eq(bp_filter_zerolag(&f, x, M, 1, NULL, NULL), BP_OK);
+	ck_assert_int_eq(bp_filter_zerolag(&f, y, M, 1, NULL, NULL), BP_OK);
+	for (i = 0; i < M; i++)
+		ck_assert(y[i] == ldexp(x[i], 1020));
+	ck_assert_int_eq(bp_filter_residual(x, M, 1, 100, NULL, &a, NULL, NULL),
+	                 BP_OK);
+	ck_assert_int_eq(bp_filter_residual(y, M, 1, 100, NULL, &b, NULL, NULL),
+	                 BP_OK);
+	ck_assert(a.fc == b.fc);
+	ck_assert(b.intercept == ldexp(a.intercept, 1020));
+	ck_assert(b.rfit == ldexp(a.rfit, 1020));
+	bp_rng_free(rng);
+}
+END_TEST
+
+/*
  * The time column against the rate (table.h), which lowpass checks before
  * it filters: uniform times pass (rounded to a fifth of a sample too, and
  * with NaN times), another rate is told by the median step, a dropped
@@ -718,6 +754,7 @@ static Suite *filter_suite(void)
 	tcase_add_test(tc, test_scipy);
 	tcase_add_test(tc, test_cutoff_range);
 	tcase_add_test(tc, test_time_check);
+	tcase_add_test(tc, test_huge_samples);
 	tcase_add_test(tc, test_sines);
 	tcase_add_test(tc, test_ends);
 	tcase_add_test(tc, test_zero_lag_pulse);
