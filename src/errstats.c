@@ -526,9 +526,14 @@ static void open_streams(struct state *s, struct cmp *m)
 	m->first_nom = bp_reader_trial_or_die(m->nom, 0);
 	m->first_nom_line = bp_reader_line(m->nom);
 	choose_components(s, m->est, m->nom);
-	if (c->angles)
-		bp_nomem_or_die(bp_strv_split_list(&angles, c->angles) ==
-		                BP_ENOMEM ? BP_ENOMEM : BP_OK);
+	if (c->angles) {
+		/* a malformed list wraps nothing: 'flexion,,abduction' would
+		 * leave every angle unwrapped, silently */
+		int st = bp_strv_split_list(&angles, c->angles);
+		bp_nomem_or_die(st);
+		if (st != BP_OK)
+			bp_fatal_usage("invalid --angles list '%s'", c->angles);
+	}
 	else if (strcmp(bp_reader_kind(m->est), "kinematics") == 0)
 		bp_nomem_or_die(bp_strv_split_list(&angles,
 		                                   "flexion,abduction,internal"));
