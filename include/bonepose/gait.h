@@ -135,7 +135,8 @@ int bp_gait_toe_offs(double *ev, size_t cap, size_t *n, const double *toe,
  * whose two neighbouring samples are not both finite is NaN, and
  * *nmissing (if not NULL) counts those.  Measured on a periodic signal
  * (harmonics of 25, 10 and 3 deg over a 1.07 s cycle, 100 Hz): within
- * 1.1e-5 deg.
+ * 1.1e-5 deg.  The samples are taken as equally spaced: a series sampled
+ * at times of its own (rows missing) is bp_gait_resample()'s.
  * Returns BP_OK; BP_EINVAL (out all NaN) for out or x NULL, stride 0,
  * start or end not finite, start < 0, end > m - 1 or end <= start;
  * BP_ENOMEM.
@@ -143,6 +144,33 @@ int bp_gait_toe_offs(double *ev, size_t cap, size_t *n, const double *toe,
 int bp_gait_normalize(double out[BP_GAIT_NPOINTS], const double *x,
                       size_t m, size_t stride, double start, double end,
                       size_t *nmissing);
+
+/*
+ * One cycle of the series x sampled at the times t, resampled in time:
+ * out[k] = x(start + k (end - start) / (npoints - 1)), k = 0 ..
+ * npoints - 1 (the last point at end itself), for m samples at the
+ * times t[i tstride] (s, finite, strictly increasing) of the values
+ * x[i xstride] (NaN where missing).  The interpolant is the natural cubic
+ * spline (gsl_interp_cspline) with the times as abscissae, through the
+ * run of samples that holds the point: consecutive finite samples, each
+ * at most maxstep after the one before (a longer step, rows missing or
+ * NaN samples in between, ends a run), taken from BP_GAIT_MARGIN samples
+ * before start to BP_GAIT_MARGIN after end where the series has them;
+ * linear on a run of 2.  A point that no run of two samples or more
+ * spans is NaN, counted in *nmissing (if not NULL).  So a cycle is
+ * resampled at equal times whatever rows its table lacks, and a
+ * stretch wider than maxstep is never bridged.  With t[i] = i and maxstep
+ * 1.5 it is bp_gait_normalize() at npoints 101.
+ * Returns BP_OK; BP_EINVAL (out all NaN, if out is not NULL) for t, x or
+ * out NULL, a stride 0, npoints < 2, m < 2, start or end not finite,
+ * end <= start, start < t[0], end > t[(m - 1) tstride], maxstep not
+ * positive (or NaN), or times within the samples used that do not
+ * increase; BP_ENOMEM.
+ */
+int bp_gait_resample(double *out, size_t npoints, const double *t,
+                     size_t tstride, const double *x, size_t xstride,
+                     size_t m, double start, double end, double maxstep,
+                     size_t *nmissing);
 
 /*
  * The complete cycles of x between consecutive heel strikes hs[0..nhs-1]

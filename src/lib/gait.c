@@ -207,98 +207,191 @@ int bp_gait_toe_offs(double *ev, size_t cap, size_t *n, const double *toe,
 
 /* ---- cycles ---------------------------------------------------------- */
 
-int bp_gait_normalize(double out[BP_GAIT_NPOINTS], const double *x,
-                      size_t m, size_t stride, double start, double end,
-                      size_t *nmissing)
+/* The time of sample i: t[i tstride], or i itself when t is NULL. */
+static double sample_time(const double *t, size_t tstride, size_t i)
 {
-	double *t, *y;
-	size_t lo, hi, n, k, i, r0 = 0, r1 = 0, miss = 0;
+	return t ? t[i * tstride] : (double)i;
+}
+
+/* The last sample at or before s (0 if none), and the first at or after
+ * it (m - 1 if none), of increasing times: by bisection. */
+static void bracket(const double *t, size_t tstride, size_t m, double s,
+                    size_t *below, size_t *above)
+{
+	size_t lo = 0, hi = m - 1;
+	if (!t) {
+		double f = floor(s), c = ceil(s);
+		*below = f < 0 ? 0 : f > (double)(m - 1) ? m - 1 : (size_t)f;
+		*above = c < 0 ? 0 : c > (double)(m - 1) ? m - 1 : (size_t)c;
+		return;
+	}
+	/* t[lo] <= s < t[hi] throughout, when s is within them. */
+	if (s <= t[0]) {
+		*below = *above = 0;
+		return;
+	}
+	if (s >= t[hi * tstride]) {
+		*below = *above = hi;
+		return;
+	}
+	while (hi - lo > 1) {
+		size_t mid = lo + (hi - lo) / 2;
+		if (t[mid * tstride] <= s)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	*below = lo;
+	*above = t[lo * tstride] == s ? lo : hi;
+}
+
+/*
+ * bp_gait_resample(), and bp_gait_normalize() with t NULL (sample i at
+ * time i).  The finite samples of the window [lo, hi] are gathered with
+ * their times into ct, cy; a step between two consecutive ones longer
+ * than maxstep ends a run, and each point is interpolated on the run
+ * that holds it (the spline built once per run).
+ */
+static int resample(double *out, size_t npoints, const double *t,
+                    size_t tstride, const double *x, size_t xstride,
+                    size_t m, double start, double end, double maxstep,
+                    size_t *nmissing)
+{
+	double *ct, *cy, t0, tm;
+	size_t lo, hi, i, k, j = 0, nf = 0, r0 = 0, r1 = 0, miss = 0, below;
+	size_t above;
 	gsl_interp *sp = NULL;
-	int have = 0; /* 1: [r0, r1] is the current run (indices into t) */
+	int have = 0; /* 1: [r0, r1] is the current run (indices into ct) */
 	if (nmissing)
 		*nmissing = 0;
 	if (!out)
 		return BP_EINVAL;
-	for (k = 0; k < BP_GAIT_NPOINTS; k++)
+	for (k = 0; k < npoints; k++)
 		out[k] = NAN;
-	if (!x || stride == 0 || !isfinite(start) || !isfinite(end) ||
-	    start < 0 || end <= start || m < 2 || end > (double)(m - 1))
+	if (!x || xstride == 0 || (t && tstride == 0) || npoints < 2 ||
+	    m < 2 || !isfinite(start) || !isfinite(end) || end <= start ||
+	    !(maxstep > 0))
+		return BP_EINVAL;
+	t0 = sample_time(t, tstride, 0);
+	tm = sample_time(t, tstride, m - 1);
+	if (!(start >= t0) || !(end <= tm))
 		return BP_EINVAL;
 	/* BP_GAIT_MARGIN samples beyond the cycle keep the spline's natural
 	 * end conditions away from it. */
-	lo = (size_t)floor(start);
-	lo = lo >= BP_GAIT_MARGIN ? lo - BP_GAIT_MARGIN : 0;
-	hi = (size_t)ceil(end) + BP_GAIT_MARGIN;
-	if (hi > m - 1)
-		hi = m - 1;
-	n = hi - lo + 1;
-	t = malloc(n * sizeof *t);
-	y = malloc(n * sizeof *y);
-	if (!t || !y) {
-		free(t);
-		free(y);
+	bracket(t, tstride, m, start, &below, &above);
+	lo = below >= BP_GAIT_MARGIN ? below - BP_GAIT_MARGIN : 0;
+	bracket(t, tstride, m, end, &below, &above);
+	hi = above + BP_GAIT_MARGIN < m - 1 ? above + BP_GAIT_MARGIN : m - 1;
+	ct = malloc((hi - lo + 1) * sizeof *ct);
+	cy = malloc((hi - lo + 1) * sizeof *cy);
+	if (!ct || !cy) {
+		free(ct);
+		free(cy);
 		return BP_ENOMEM;
 	}
-	for (i = 0; i < n; i++) {
-		t[i] = (double)(lo + i);
-		y[i] = x[(lo + i) * stride];
+	for (i = lo; i <= hi; i++) {
+		double ti = sample_time(t, tstride, i), yi = x[i * xstride];
+		if (!isfinite(ti) ||
+		    (i > lo && !(ti > sample_time(t, tstride, i - 1)))) {
+			free(ct);
+			free(cy);
+			return BP_EINVAL;
+		}
+		if (isfinite(yi)) {
+			ct[nf] = ti;
+			cy[nf++] = yi;
+		}
 	}
-	for (k = 0; k < BP_GAIT_NPOINTS; k++) {
-		double tk = k + 1 == BP_GAIT_NPOINTS ? end :
+	for (k = 0; k < npoints; k++) {
+		double tk = k + 1 == npoints ? end :
 		            start + (double)k * (end - start) /
-		            (BP_GAIT_NPOINTS - 1);
-		size_t j = (size_t)floor(tk) - lo; /* t[j] <= tk < t[j + 1] */
-		if (j + 1 >= n)
-			j = n - 2; /* tk at the last sample */
-		/* On a sample whose right neighbour is missing, the interval
-		 * to its left serves as well. */
-		if (tk == t[j] && j > 0 && !isfinite(y[j + 1]))
-			j--;
-		if (!isfinite(y[j]) || !isfinite(y[j + 1])) {
+		            (double)(npoints - 1);
+		size_t use;
+		if (nf < 2 || tk < ct[0] || tk > ct[nf - 1]) {
 			miss++;
 			continue;
 		}
-		if (!have || j < r0 || j + 1 > r1) {
-			/* The run of finite samples around j. */
+		/* ct[j] <= tk < ct[j + 1], or tk = ct[j + 1] at the last. */
+		while (j + 2 < nf && ct[j + 1] <= tk)
+			j++;
+		use = j;
+		/* On a sample that ends a run, the step to its left serves. */
+		if (ct[j + 1] - ct[j] > maxstep && tk == ct[j] && j > 0 &&
+		    ct[j] - ct[j - 1] <= maxstep)
+			use = j - 1;
+		if (ct[use + 1] - ct[use] > maxstep) {
+			miss++;
+			continue;
+		}
+		if (!have || use < r0 || use + 1 > r1) {
+			/* The run around the step [use, use + 1]. */
 			if (sp) {
 				gsl_interp_free(sp);
 				sp = NULL;
 			}
-			for (r0 = j; r0 > 0 && isfinite(y[r0 - 1]); r0--)
+			for (r0 = use; r0 > 0 && ct[r0] - ct[r0 - 1] <= maxstep; r0--)
 				;
-			for (r1 = j + 1; r1 + 1 < n && isfinite(y[r1 + 1]); r1++)
+			for (r1 = use + 1; r1 + 1 < nf && ct[r1 + 1] - ct[r1] <= maxstep;
+			     r1++)
 				;
 			have = 1;
 			if (r1 - r0 + 1 >= 3) {
 				sp = gsl_interp_alloc(gsl_interp_cspline, r1 - r0 + 1);
 				if (!sp) {
-					free(t);
-					free(y);
-					for (k = 0; k < BP_GAIT_NPOINTS; k++)
+					free(ct);
+					free(cy);
+					for (k = 0; k < npoints; k++)
 						out[k] = NAN;
 					return BP_ENOMEM;
 				}
-				gsl_interp_init(sp, t + r0, y + r0, r1 - r0 + 1);
+				gsl_interp_init(sp, ct + r0, cy + r0, r1 - r0 + 1);
 			}
 		}
 		if (sp) {
-			if (gsl_interp_eval_e(sp, t + r0, y + r0, tk, NULL, &out[k]) !=
+			if (gsl_interp_eval_e(sp, ct + r0, cy + r0, tk, NULL, &out[k]) !=
 			    GSL_SUCCESS) {
 				out[k] = NAN;
 				miss++;
 			}
 		} else {
-			double s = tk - t[j];
-			out[k] = y[j] + s * (y[j + 1] - y[j]);
+			double s = (tk - ct[use]) / (ct[use + 1] - ct[use]);
+			out[k] = cy[use] + s * (cy[use + 1] - cy[use]);
 		}
 	}
 	if (sp)
 		gsl_interp_free(sp);
-	free(t);
-	free(y);
+	free(ct);
+	free(cy);
 	if (nmissing)
 		*nmissing = miss;
 	return BP_OK;
+}
+
+int bp_gait_normalize(double out[BP_GAIT_NPOINTS], const double *x,
+                      size_t m, size_t stride, double start, double end,
+                      size_t *nmissing)
+{
+	/* Samples at 0, 1, ..., m - 1: a step of more than one sample is a
+	 * missing one. */
+	return resample(out, BP_GAIT_NPOINTS, NULL, 0, x, stride, m, start, end,
+	                1.5, nmissing);
+}
+
+int bp_gait_resample(double *out, size_t npoints, const double *t,
+                     size_t tstride, const double *x, size_t xstride,
+                     size_t m, double start, double end, double maxstep,
+                     size_t *nmissing)
+{
+	size_t k;
+	if (!t) {
+		if (nmissing)
+			*nmissing = 0;
+		for (k = 0; out && k < npoints; k++)
+			out[k] = NAN;
+		return BP_EINVAL;
+	}
+	return resample(out, npoints, t, tstride, x, xstride, m, start, end,
+	                maxstep, nmissing);
 }
 
 int bp_gait_cycles(double *out, size_t cap, size_t *ncycles, const double *x,

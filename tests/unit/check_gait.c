@@ -5,7 +5,8 @@
  * synthetic foot trajectories with known events walking along an oblique
  * direction (noise-free, with noise, and filtered), the treadmill case,
  * cycles of exactly 101 points reproducing a known periodic signal, gaps
- * in a cycle, and the status of a trial with no complete cycle.
+ * in a cycle, and the status of a trial with no complete cycle; cycles
+ * resampled in time, rows missing, against the closed form.
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/filter.h"
@@ -429,6 +430,149 @@ START_TEST(test_cycles_errors)
 }
 END_TEST
 
+/* The knee curve of a cycle from T0 + 2 T, sampled at 100 Hz with the
+ * rows of [drop0, drop1) missing: times and values, compacted, into t
+ * and x (2 columns: time, value); returns the rows kept. */
+static size_t dropped(double *tx, size_t drop0, size_t drop1)
+{
+	size_t i, n = 0;
+	for (i = 0; i < NF; i++) {
+		if (i >= drop0 && i < drop1)
+			continue;
+		tx[2 * n] = (double)i / FS;
+		tx[2 * n + 1] = knee(2 * PI * ((double)i / FS - T0) / T);
+		n++;
+	}
+	return n;
+}
+
+/* Resampling in time: a cycle whose table lacks a stretch of rows is
+ * resampled at equal times (the points against the closed form), the
+ * stretch NaN unless maxstep bridges it, within the spline's accuracy
+ * then; a straight line exact at irregular times; bp_gait_normalize()
+ * bit for bit on regular samples; other numbers of points. */
+START_TEST(test_resample)
+{
+	static double tx[2 * NF], o[BP_GAIT_NPOINTS], o2[BP_GAIT_NPOINTS];
+	double s = T0 + 2 * T, e = s + T, err = 0, near = 0, worst;
+	size_t n, k, miss, nan_pts = 0;
+	/* 30 rows (0.3 s) missing in mid-cycle: 3.00 to 3.29 s. */
+	n = dropped(tx, 300, 330);
+	ck_assert_uint_eq(n, NF - 30);
+	ck_assert_int_eq(bp_gait_resample(o, BP_GAIT_NPOINTS, tx, 2, tx + 1, 2,
+	                                  n, s, e, 1.5 / FS, &miss), BP_OK);
+	for (k = 0; k < BP_GAIT_NPOINTS; k++) {
+		double tk = s + (double)k * T / 100, want = knee(2 * PI * k / 100.0);
+		if (tk > 2.99 + 1e-9 && tk < 3.30 - 1e-9) {
+			ck_assert(isnan(o[k]));
+			nan_pts++;
+		} else if (tk > 2.99 - 0.05 && tk < 3.30 + 0.05) {
+			near = fmax(near, fabs(o[k] - want));
+		} else {
+			err = fmax(err, fabs(o[k] - want));
+		}
+	}
+	ck_assert_uint_eq(miss, nan_pts);
+	ck_assert_uint_eq(nan_pts, 29); /* 31 % of the cycle, 0.31 s */
+	/* Measured 1.1e-5 deg away from the stretch, as on a whole cycle;
+	 * within 5 frames of it the natural ends of the runs, 5.3e-3. */
+	ck_assert_double_lt(err, 5e-5);
+	ck_assert_double_lt(near, 1e-2);
+	/* Resampled by row instead (the samples taken as equally spaced),
+	 * the same rows put the curve at the wrong times: 36 deg off. */
+	{
+		/* The rows of s and e: 30 fewer before e. */
+		double rs = s * FS, re = (e - 0.30) * FS;
+		ck_assert_int_eq(bp_gait_normalize(o2, tx + 1, n, 2, rs, re, &miss),
+		                 BP_OK);
+		for (k = 0, worst = 0; k < BP_GAIT_NPOINTS; k++)
+			worst = fmax(worst, fabs(o2[k] - knee(2 * PI * k / 100.0)));
+		ck_assert_double_gt(worst, 10);
+	}
+	/* Five rows missing, bridged (maxstep 0.1 s): every point, within
+	 * the spline's error across the 0.06 s step (measured 5.5e-3). */
+	n = dropped(tx, 290, 295);
+	ck_assert_int_eq(bp_gait_resample(o, BP_GAIT_NPOINTS, tx, 2, tx + 1, 2,
+	                                  n, s, e, 1.5 / FS, &miss), BP_OK);
+	ck_assert_uint_eq(miss, 5);
+	ck_assert_int_eq(bp_gait_resample(o, BP_GAIT_NPOINTS, tx, 2, tx + 1, 2,
+	                                  n, s, e, 0.1, &miss), BP_OK);
+	ck_assert_uint_eq(miss, 0);
+	for (k = 0, err = 0; k < BP_GAIT_NPOINTS; k++)
+		err = fmax(err, fabs(o[k] - knee(2 * PI * k / 100.0)));
+	ck_assert_double_lt(err, 1e-2);
+	/* A straight line at irregular times: exact. */
+	for (k = 0; k < 50; k++) {
+		tx[2 * k] = 0.1 * (double)k + 0.03 * sin(1.7 * (double)k);
+		tx[2 * k + 1] = 3 * tx[2 * k] - 7;
+	}
+	ck_assert_int_eq(bp_gait_resample(o, 51, tx, 2, tx + 1, 2, 50, 0.5, 4.5,
+	                                  1, &miss), BP_OK);
+	ck_assert_uint_eq(miss, 0);
+	for (k = 0; k < 51; k++)
+		ck_assert_double_eq_tol(o[k], 3 * (0.5 + 0.08 * (double)k) - 7,
+		                        1e-12);
+	/* Regular samples, t = i: bp_gait_normalize(), bit for bit, NaN
+	 * samples included. */
+	for (k = 0; k < NF; k++) {
+		tx[2 * k] = (double)k;
+		tx[2 * k + 1] = knee(2 * PI * ((double)k / FS - T0) / T);
+	}
+	tx[2 * 250 + 1] = tx[2 * 251 + 1] = NAN;
+	ck_assert_int_eq(bp_gait_resample(o, BP_GAIT_NPOINTS, tx, 2, tx + 1, 2,
+	                                  NF, 203.7, 311.2, 1.5, &miss), BP_OK);
+	ck_assert_int_eq(bp_gait_normalize(o2, tx + 1, NF, 2, 203.7, 311.2,
+	                                   &n), BP_OK);
+	ck_assert_uint_eq(miss, n);
+	ck_assert_uint_eq(miss, 2);
+	for (k = 0; k < BP_GAIT_NPOINTS; k++)
+		ck_assert(memcmp(&o[k], &o2[k], sizeof o[k]) == 0 ||
+		          (isnan(o[k]) && isnan(o2[k])));
+}
+END_TEST
+
+START_TEST(test_resample_errors)
+{
+	double tx[20], o[5];
+	size_t k, miss = 7;
+	for (k = 0; k < 10; k++) {
+		tx[2 * k] = (double)k;
+		tx[2 * k + 1] = (double)k;
+	}
+	ck_assert_int_eq(bp_gait_resample(o, 5, tx, 2, tx + 1, 2, 10, 1, 5, 1.5,
+	                                  &miss), BP_OK);
+	ck_assert_double_eq_tol(o[2], 3, 1e-12);
+	ck_assert_int_eq(bp_gait_resample(o, 1, tx, 2, tx + 1, 2, 10, 1, 5, 1.5,
+	                                  &miss), BP_EINVAL);
+	ck_assert(isnan(o[0]));
+	ck_assert_int_eq(bp_gait_resample(o, 5, NULL, 2, tx + 1, 2, 10, 1, 5,
+	                                  1.5, &miss), BP_EINVAL);
+	ck_assert(isnan(o[4]));
+	ck_assert_uint_eq(miss, 0);
+	ck_assert_int_eq(bp_gait_resample(o, 5, tx, 0, tx + 1, 2, 10, 1, 5, 1.5,
+	                                  &miss), BP_EINVAL);
+	ck_assert_int_eq(bp_gait_resample(o, 5, tx, 2, tx + 1, 2, 10, -0.5, 5,
+	                                  1.5, &miss), BP_EINVAL);
+	ck_assert_int_eq(bp_gait_resample(o, 5, tx, 2, tx + 1, 2, 10, 1, 9.5,
+	                                  1.5, &miss), BP_EINVAL);
+	ck_assert_int_eq(bp_gait_resample(o, 5, tx, 2, tx + 1, 2, 10, 5, 5, 1.5,
+	                                  &miss), BP_EINVAL);
+	ck_assert_int_eq(bp_gait_resample(o, 5, tx, 2, tx + 1, 2, 10, 1, 5, 0,
+	                                  &miss), BP_EINVAL);
+	ck_assert_int_eq(bp_gait_resample(o, 5, tx, 2, tx + 1, 2, 10, 1, 5, NAN,
+	                                  &miss), BP_EINVAL);
+	/* Times that do not increase among the samples used. */
+	tx[2 * 4] = tx[2 * 3];
+	ck_assert_int_eq(bp_gait_resample(o, 5, tx, 2, tx + 1, 2, 10, 1, 5, 1.5,
+	                                  &miss), BP_EINVAL);
+	tx[2 * 4] = NAN;
+	ck_assert_int_eq(bp_gait_resample(o, 5, tx, 2, tx + 1, 2, 10, 1, 5, 1.5,
+	                                  &miss), BP_EINVAL);
+	ck_assert_int_eq(bp_gait_resample(NULL, 5, tx, 2, tx + 1, 2, 10, 1, 5,
+	                                  1.5, &miss), BP_EINVAL);
+}
+END_TEST
+
 static Suite *gait_suite(void)
 {
 	Suite *s = suite_create("gait");
@@ -440,6 +584,8 @@ static Suite *gait_suite(void)
 	tcase_add_test(tc, test_treadmill);
 	tcase_add_test(tc, test_cycles);
 	tcase_add_test(tc, test_cycles_errors);
+	tcase_add_test(tc, test_resample);
+	tcase_add_test(tc, test_resample_errors);
 	suite_add_tcase(s, tc);
 	return s;
 }
