@@ -275,6 +275,14 @@ size_t bp_select_points_or_die(const struct bp_reader *r, const char *list,
 size_t bp_select_columns_or_die(const struct bp_reader *r, const char *list,
                                 const char *opt, size_t *cols);
 
+/* ---- events named in messages (eventmsg.c) -------------------------- */
+
+struct bp_events;
+/* The kinds of events of e with their counts, in the order of
+ * bp_events_sort(): "left.foot-strike (4), general.rhs (3)", or "no
+ * events"; malloc'd.  For the messages that say a kind is missing. */
+char *bp_events_present_or_die(const struct bp_events *e);
+
 /* ---- the importers' options (import.c: c3dtobp, trctobp) ------------ */
 
 struct bp_import {

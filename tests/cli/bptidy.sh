@@ -37,12 +37,13 @@ paste <(col t1.tsv flexion) <(awk -F '\t' '!/^#/ && $1 == 1 { print $4 }' tidy.t
 errstats -q -r kin3.tsv -c flexion tidy.tsv > /dev/null 2>&1 || true
 gaitevents -q -e right.foot-strike=0 tidy.tsv > /dev/null || fail "tidy output read as a stream"; ok
 
-# Gait cycles with their side (text) and number.
+# Gait cycles with their side (text) and number (within the trial, both
+# sides in the order they start: one key per cycle).
 fblgen --cycles 3 | gskin | gaitevents -q -F -e right.foot-strike=0,110,220 -e left.foot-strike=55,165 > k.tsv
 { gaitcycles -q -s right -c flexion k.tsv; gaitcycles -q -s left -c flexion k.tsv; } > cyc.tsv
 bptidy -m cycle.side,cycle.duration cyc.tsv > ct.tsv
 assert_eq "$(grep -v '^#' ct.tsv | head -n 1)" "$(printf 'trial\tcycle\tcycle.side\tcycle.duration\tframe\ttime\tpercent\tflexion')" "cycle header"
-assert_eq "$(grep -v '^#' ct.tsv | awk -F '\t' 'NR > 1 { print $2, $3 }' | uniq -c | awk '{ printf "%s %s %s, ", $1, $2, $3 }')" "101 0 right, 101 1 right, 101 0 left, " "cycles and sides"
+assert_eq "$(grep -v '^#' ct.tsv | awk -F '\t' 'NR > 1 { print $2, $3 }' | uniq -c | awk '{ printf "%s %s %s, ", $1, $2, $3 }')" "101 0 right, 101 2 right, 101 1 left, " "cycles and sides"
 assert_eq "$(col ct.tsv cycle.duration | sort -u)" "1.1" "duration column"
 # R-style parsing: one table, every column numeric but the side.
 assert_eq "$(sed 's/#.*//' ct.tsv | awk -F '\t' 'NF && !h { h = 1; next } NF { if ($3 != "right" && $3 != "left") b++; for (i = 1; i <= NF; i++) if (i != 3 && $i !~ /^-?[0-9.]+$/) b++ } END { print b + 0 }')" 0 "cycles parse"

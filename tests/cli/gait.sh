@@ -89,7 +89,10 @@ assert_eq "$(head -n 1 err.txt)" "gaitcycles: ev.tsv: table 0: 3 right cycles (4
 awk '/^# bonepose/ { t++ } t == 2' cyc.tsv > c1.tsv
 assert_eq "$(col c1.tsv frame | tr '\n' ' ' | cut -d' ' -f1-3,99-101)" "0 1 2 98 99 100" "frame 0..100"
 assert_eq "$(paste <(col c1.tsv frame) <(col c1.tsv percent) | awk '$1 != $2' | wc -l)" 0 "percent = frame"
-grep -q '^# cycle: 1$' c1.tsv || fail "cycle number"; ok
+# Numbered within the trial, both sides' cycles together in the order
+# they start (right at 0.31, 1.41, 2.51 s, left at 0.86, 1.96 s): the
+# second right cycle is the trial's third.
+grep -q '^# cycle: 2$' c1.tsv || fail "cycle number"; ok
 grep -q '^# cycle.side: right$' c1.tsv || fail "cycle side"; ok
 grep -q '^# trial: 0$' c1.tsv || fail "cycle trial"; ok
 # The cycle's times are the strikes found, and a column linear in time
@@ -132,7 +135,8 @@ c3dtobp ev.c3d > e.tsv
 grep -q '^# events.right.foot-strike: 0.05 0.35$' e.tsv || fail "c3d right foot strikes: $(grep events e.tsv)"; ok
 grep -q '^# events.left.foot-off: 74.1$' e.tsv || fail "c3d left foot off"; ok
 grep -q '^# c3d.events: 3 (EVENT group; times less 1 s' e.tsv || fail "c3d events count"; ok
-gaitcycles -q e.tsv > ec.tsv
+# (a cycle of 0.3 s, 30 frames: shorter than a stride, accepted)
+gaitcycles -q --min-frames 30 e.tsv > ec.tsv
 grep -q '^# cycle.start: 0.05 s (frame 5.0000)$' ec.tsv || fail "cycle from C3D events: $(grep cycle.start ec.tsv)"; ok
 
 # The walking trial: the events found against the file's EVENT group.

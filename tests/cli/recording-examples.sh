@@ -56,4 +56,7 @@ if [ $have_gp = 1 ]; then
 	run bpplot 'bpplot -m -e -L right,left -y flexion -o knee.png right.tsv left.tsv'
 	[ -s knee.png ] || fail "knee.png"; ok
 fi
+mkdir n51 && cp events.tsv n51/ && cd n51
+run gaitcycles 'gaitcycles -n 51 -g 5 events.tsv > right.tsv' 2> /dev/null
+assert_eq "$(grep -c '^# end 51$' right.tsv) $(col right.tsv percent | sed -n 2p)" "1 2" "51 points, 2 % apart"
 done_ok
