@@ -184,10 +184,86 @@ struct trial {
 	long hl;
 };
 
+/*
+ * The table on the frames of its rate: events are found frame by frame,
+ * so rows missing (a step of k frames, k a whole number) become k - 1
+ * rows of NaN markers, at their frames' times, and a step that is not a
+ * whole number of frames within a quarter (a '# rate:' that the time
+ * column belies) is an error at its row.  A warning counts the frames
+ * missing: no event is found next to them.
+ */
+static void regrid(struct trial *tr, size_t index)
+{
+	struct bp_table *t = &tr->t;
+	size_t n = t->nrows, nc = t->ncols, i, j, m = 1, first = 0;
+	double *v, *k = malloc(n * sizeof *k);
+	if (!k)
+		bp_fatal_nomem();
+	k[0] = 0;
+	for (i = 1; i < n; i++) {
+		double a = t->v[(i - 1) * nc], b = t->v[i * nc];
+		double q = (b - a) * tr->rate, f = floor(q + 0.5);
+		if (!(f >= 1 && fabs(q - f) <= 0.25 && f <= 1e6)) {
+			free(k);
+			bp_fatal_at(tr->file, tr->hl + 1 + (long)i, "the time steps by "
+			            "%.9g s from the row before, and the rate of %.9g Hz "
+			            "makes frames of %.9g s (%s): events are found frame "
+			            "by frame", b - a, tr->rate, 1 / tr->rate,
+			            isnan(q) ? "a time that is NaN" :
+			            q < 0.75 ? "the rate wrong, or times that do not "
+			                       "increase" :
+			                       "not a whole number of frames: the rate "
+			                       "wrong?");
+		}
+		if (f > 1 && !first)
+			first = i;
+		k[i] = k[i - 1] + f;
+	}
+	if (k[n - 1] + 1 == (double)n) {
+		free(k);
+		return;
+	}
+	if (k[n - 1] + 1 > 16.0 * (double)n + 1000) {
+		double span = k[n - 1] + 1;
+		free(k);
+		bp_fatal_at(tr->file, tr->hl, "the time column spans %.0f frames "
+		            "at %.9g Hz for %zu rows: more rows missing than the "
+		            "table has", span, tr->rate, n);
+	}
+	m = (size_t)k[n - 1] + 1;
+	v = malloc(m * nc * sizeof *v);
+	if (!v)
+		bp_fatal_nomem();
+	for (i = 0, j = 0; j < m; j++) {
+		size_t c;
+		if ((double)j == k[i]) {
+			memcpy(v + j * nc, t->v + i * nc, nc * sizeof *v);
+			i++;
+			continue;
+		}
+		/* A frame missing between rows i - 1 and i. */
+		v[j * nc] = t->v[(i - 1) * nc] + (t->v[i * nc] - t->v[(i - 1) * nc]) *
+		            ((double)j - k[i - 1]) / (k[i] - k[i - 1]);
+		for (c = 1; c < nc; c++)
+			v[j * nc + c] = NAN;
+	}
+	bp_warn_at(tr->file, tr->hl, "table %zu: %zu frame%s missing from the "
+	           "time column at %.9g Hz (the first after %.9g s): no event is "
+	           "found next to them", index, m - n, m - n == 1 ? "" : "s",
+	           tr->rate, t->v[(first - 1) * nc]);
+	free(t->v);
+	t->v = v;
+	t->nrows = t->cap = m;
+	free(k);
+}
+
 /* Read the time column and the named points (each 3 columns, in order)
- * of the table: point k's x is at column 1 + 3 k. */
+ * of the table: point k's x is at column 1 + 3 k.  hint[k] says what
+ * point k is and which option names it, for the message when it is not
+ * in the stream.  With points (events to find), the rate too, and the
+ * table on the frames of the rate (regrid()). */
 static void read_trial(struct bp_reader *r, const struct bp_strv *pts,
-                       struct trial *tr)
+                       const struct bp_strv *hint, struct trial *tr)
 {
 	size_t nc = bp_reader_ncols(r), n = 1 + 3 * pts->n, i, k;
 	size_t tcol = bp_reader_require_or_die(r, "time");
@@ -206,7 +282,7 @@ static void read_trial(struct bp_reader *r, const struct bp_strv *pts,
 			 * none. */
 			free(cols);
 			bp_fatal_at(tr->file, tr->hl, "point '%s' is not in the "
-			            "stream", pts->v[k]);
+			            "stream (%s)", pts->v[k], hint->v[k]);
 		}
 		for (i = 0; i < 3; i++)
 			cols[1 + 3 * k + i] = (size_t)idx[i];
@@ -226,29 +302,60 @@ static void read_trial(struct bp_reader *r, const struct bp_strv *pts,
 	if (tr->t.nrows < 3)
 		bp_fatal_at(tr->file, tr->hl, "the table has %zu rows: no events "
 		            "to find", tr->t.nrows);
+	tr->rate = NAN;
+	free(cols);
+	if (!pts->n)
+		return; /* events given: in seconds, or rows of the table */
 	if (bp_table_rate(bp_reader_meta(r), tr->t.v, tr->t.nrows, tr->t.ncols,
 	                  &tr->rate, &err) != BP_OK)
 		bp_fatal_at(tr->file, tr->hl, "%s", err.msg);
-	free(cols);
+	regrid(tr, bp_reader_table_index(r));
 }
 
 /* ---- detection ---------------------------------------------------------- */
 
 static const char *const side_slug[3] = {"", "right", "left"};
 
-/* The pelvis points: --pelvis, else SACR, else LPSI and RPSI. */
+/* The pelvis points: --pelvis, else SACR, else LPSI and RPSI; and for
+ * each its hint (read_trial()). */
 static void pelvis_points(const struct cmdline *c, const struct bp_reader *r,
-                          struct bp_strv *p)
+                          struct bp_strv *p, struct bp_strv *hint)
 {
 	long idx[3];
+	size_t n = p->n;
+	const char *h;
 	if (c->pelvis) {
 		if (bp_strv_split_list(p, c->pelvis) != BP_OK)
 			bp_fatal_usage("--pelvis: invalid list '%s'", c->pelvis);
+		h = "a pelvis point of --pelvis";
 	} else if (bp_reader_find_point(r, "SACR", idx) == BP_OK) {
 		bp_nomem_or_die(bp_strv_push(p, "SACR"));
+		h = "the pelvis: choose it with --pelvis";
 	} else {
 		bp_nomem_or_die(bp_strv_push(p, "LPSI"));
 		bp_nomem_or_die(bp_strv_push(p, "RPSI"));
+		h = "the pelvis, the stream having no SACR: choose it with --pelvis";
+	}
+	for (; n < p->n; n++)
+		bp_nomem_or_die(bp_strv_push(hint, h));
+}
+
+/* The heel and toe of side, with their hints (read_trial()). */
+static void foot_points(const struct cmdline *c, int side, struct bp_strv *p,
+                        struct bp_strv *hint)
+{
+	char h[160];
+	size_t j;
+	for (j = 0; j < 2; j++) {
+		snprintf(h, sizeof h, "the %s %s: choose it with --%s=HEEL,TOE%s",
+		         side_slug[side], j ? "toe" : "heel", side_slug[side],
+		         c->sides == (SIDE_RIGHT | SIDE_LEFT) ?
+		         side == SIDE_LEFT ? ", or --side right for the right foot "
+		                             "alone" :
+		                             ", or --side left for the left foot "
+		                             "alone" : "");
+		bp_nomem_or_die(bp_strv_push(p, c->foot[side][j]));
+		bp_nomem_or_die(bp_strv_push(hint, h));
 	}
 }
 
@@ -330,14 +437,28 @@ static void given_events(const struct cmdline *c, const struct trial *tr,
 		char side[BP_EVENT_SIDE_MAX], label[BP_EVENT_LABEL_MAX];
 		dot = strchr(spec, '.');
 		if (!eq || !dot || dot > eq || dot == spec || dot + 1 == eq ||
-		    (size_t)(dot - spec) >= sizeof side ||
-		    (size_t)(eq - dot - 1) >= sizeof label ||
 		    bp_strv_split_list(&vals, eq + 1) != BP_OK)
 			bp_fatal_usage("--event: '%s' is not SIDE.LABEL=T,T,...", spec);
+		if ((size_t)(dot - spec) >= sizeof side ||
+		    (size_t)(eq - dot - 1) >= sizeof label)
+			bp_fatal_usage("--event: '%.*s': a side of %zu characters at "
+			               "most, a label of %zu", (int)(eq - spec > 100 ? 100 :
+			               eq - spec), spec, sizeof side - 1,
+			               sizeof label - 1);
 		memcpy(side, spec, (size_t)(dot - spec));
 		side[dot - spec] = '\0';
 		memcpy(label, dot + 1, (size_t)(eq - dot - 1));
 		label[eq - dot - 1] = '\0';
+		/* The stream's sides (bonepose-stream(5)), and a label that is
+		 * a slug once its blanks and signs are dashes. */
+		bp_event_slug(side, sizeof side, side);
+		if (strcmp(side, "right") && strcmp(side, "left") &&
+		    strcmp(side, "general"))
+			bp_fatal_usage("--event: '%s': the side is right, left or "
+			               "general", spec);
+		if (bp_event_slug(label, sizeof label, label) == 0)
+			bp_fatal_usage("--event: '%s': the label has no letter or "
+			               "digit", spec);
 		for (j = 0; j < vals.n; j++) {
 			double v = bp_opt_double_or_die("--event", vals.v[j], -1e9, 1e9);
 			if (c->frames) {
@@ -429,9 +550,18 @@ static void compare(const struct cmdline *c, const struct trial *tr,
 			if (!(txt = bp_strv_join(&w, " ")))
 				bp_fatal_nomem();
 			bp_meta_set(m, key, nr ? txt : "no events in the input");
-			bp_note_at(tr->file, 0, "%s %s: %zu found, %zu in the input; "
-			           "found - input: %s frames", side_slug[side], label, nf,
-			           nr, nr ? txt : "-");
+			if (nr) {
+				bp_note_at(tr->file, 0, "%s %s: %zu found, %zu in the input; "
+				           "found - input: %s frames", side_slug[side], label,
+				           nf, nr, txt);
+			} else {
+				char *has = bp_events_present_or_die(ref);
+				bp_warn_at(tr->file, 0, "%s %s: %zu found, none in the input "
+				           "to compare with (no events.%s.%s; the input has: "
+				           "%s)", side_slug[side], label, nf, side_slug[side],
+				           label, has);
+				free(has);
+			}
 			free(txt);
 			bp_strv_free(&w);
 			free(rt);
@@ -518,34 +648,75 @@ static void method_meta(const struct cmdline *c, const struct bp_strv *pts,
 	bp_strv_free(&pl);
 }
 
-/* The events found replace the input's of the same side and label; the
- * counts are noted unless --compare said more. */
+/* "s" unless n is 1. */
+static const char *plural(size_t n)
+{
+	return n == 1 ? "" : "s";
+}
+
+/* The events found replace the input's of the same side and label; a kind
+ * of which none is found keeps the input's, with a warning (the stream
+ * goes on, as with a frame an estimator cannot solve) and a
+ * '# gaitevents.not-found:' line.  The counts are noted unless --compare
+ * said more. */
 static void events_meta(const struct cmdline *c, const struct bp_reader *r,
                         const struct trial *tr, const struct bp_events *e,
-                        struct bp_meta *meta)
+                        const struct bp_events *ref, struct bp_meta *meta)
 {
-	char key[64];
+	struct bp_strv nf = BP_STRV_INIT;
+	char key[64], item[128], why[400];
+	size_t j, n[2];
 	int side;
-	for (side = SIDE_RIGHT; side <= SIDE_LEFT && !c->given.n; side++)
-		if (c->sides & side) {
-			snprintf(key, sizeof key, "events.%s.foot-strike",
-			         side_slug[side]);
-			bp_meta_remove(meta, key);
-			snprintf(key, sizeof key, "events.%s.foot-off", side_slug[side]);
-			bp_meta_remove(meta, key);
+	for (side = SIDE_RIGHT; side <= SIDE_LEFT && !c->given.n; side++) {
+		if (!(c->sides & side))
+			continue;
+		for (j = 0; j < 2; j++) {
+			const char *label = j == 0 ? "foot-strike" : "foot-off";
+			size_t nref = bp_events_times(ref, side_slug[side], label, NULL,
+			                              0);
+			n[j] = bp_events_times(e, side_slug[side], label, NULL, 0);
+			snprintf(key, sizeof key, "events.%s.%s", side_slug[side], label);
+			if (n[j]) {
+				bp_meta_remove(meta, key);
+				continue;
+			}
+			snprintf(why, sizeof why, "table %zu: no %s %s found (%s %s "
+			         "never %s by --prominence within --min-interval)",
+			         bp_reader_table_index(r), side_slug[side],
+			         j == 0 ? "foot strike" : "foot off",
+			         j == 0 ? "the heel" : "the toe", c->foot[side][j],
+			         j == 0 ? "peaks ahead of the pelvis" :
+			                  "dips behind the pelvis");
+			if (nref) {
+				snprintf(item, sizeof item, "%s.%s (the input's %zu kept)",
+				         side_slug[side], label, nref);
+				bp_warn_at(tr->file, 0, "%s: the input's %zu %s kept", why,
+				           nref, key);
+			} else {
+				char *has = bp_events_present_or_die(ref);
+				snprintf(item, sizeof item, "%s.%s (none in the input)",
+				         side_slug[side], label);
+				bp_warn_at(tr->file, 0, "%s, and the input has no %s; it "
+				           "has: %s", why, key, has);
+				free(has);
+			}
+			bp_nomem_or_die(bp_strv_push(&nf, item));
 		}
+		if (!c->compare)
+			bp_note_at(tr->file, 0, "table %zu: %s: %zu foot strike%s, %zu "
+			           "foot off%s", bp_reader_table_index(r),
+			           side_slug[side], n[0], plural(n[0]), n[1],
+			           plural(n[1]));
+	}
+	if (nf.n) {
+		char *txt = bp_strv_join(&nf, ", ");
+		if (!txt)
+			bp_fatal_nomem();
+		bp_meta_set(meta, "gaitevents.not-found", txt);
+		free(txt);
+	}
+	bp_strv_free(&nf);
 	bp_nomem_or_die(bp_events_to_meta(e, meta));
-	if (c->compare)
-		return;
-	for (side = SIDE_RIGHT; side <= SIDE_LEFT && !c->given.n; side++)
-		if (c->sides & side)
-			bp_note_at(tr->file, 0, "table %zu: %s: %zu foot strikes, %zu "
-			           "foot offs", bp_reader_table_index(r),
-			           side_slug[side],
-			           bp_events_times(e, side_slug[side], "foot-strike",
-			                           NULL, 0),
-			           bp_events_times(e, side_slug[side], "foot-off",
-			                           NULL, 0));
 }
 
 /* The table again, with the events in its metadata. */
@@ -570,7 +741,7 @@ static void copy_table(struct bp_reader *r, struct bp_writer *w,
 static void process_table(const struct cmdline *c, struct bp_reader *r,
                           struct bp_writer *w, const char *prov, int first)
 {
-	struct bp_strv pts = BP_STRV_INIT;
+	struct bp_strv pts = BP_STRV_INIT, hint = BP_STRV_INIT;
 	struct bp_events e, ref;
 	struct trial tr;
 	struct bp_meta meta;
@@ -587,15 +758,13 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	if (!c->given.n) {
 		bp_reader_expect_kind_or_die(r, "markers");
 		for (side = SIDE_RIGHT; side <= SIDE_LEFT; side++)
-			if (c->sides & side) {
-				bp_nomem_or_die(bp_strv_push(&pts, c->foot[side][0]));
-				bp_nomem_or_die(bp_strv_push(&pts, c->foot[side][1]));
-			}
+			if (c->sides & side)
+				foot_points(c, side, &pts, &hint);
 		npelvis = pts.n;
-		pelvis_points(c, r, &pts);
+		pelvis_points(c, r, &pts, &hint);
 		npelvis = pts.n - npelvis;
 	}
-	read_trial(r, &pts, &tr);
+	read_trial(r, &pts, &hint, &tr);
 	if (c->given.n)
 		given_events(c, &tr, &e);
 	else
@@ -611,7 +780,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 			bp_fatal_nomem();
 		compare(c, &tr, &ref, &e, &meta, cref, cdiff);
 	}
-	events_meta(c, r, &tr, &e, &meta);
+	events_meta(c, r, &tr, &e, &ref, &meta);
 	bp_meta_add(&meta, "provenance", prov);
 	if (c->list)
 		/* Read to the end of the table: it has been, by read_trial(). */
@@ -622,6 +791,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	bp_events_free(&e);
 	bp_events_free(&ref);
 	bp_strv_free(&pts);
+	bp_strv_free(&hint);
 	bp_table_free(&tr.t);
 	free(cref);
 	free(cdiff);

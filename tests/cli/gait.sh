@@ -70,7 +70,47 @@ assert_eq "$(head -n 1 err.txt)" "gaitevents: walk.tsv: table 0: right: 4 foot s
 # One side, other markers, SACR as the pelvis.
 sed 's/RPSI\./SACR./g' walk.tsv > sacr.tsv
 gaitevents -q -s left -L LHEE,LTOE sacr.tsv | grep -q '^# gaitevents.markers: left LHEE LTOE, pelvis SACR$' || fail "SACR"; ok
-expect_err 1 "gaitevents: walk.tsv:3: point 'LHEEL' is not in the stream" gaitevents -L LHEEL,LTOE walk.tsv
+# A foot or pelvis marker absent: the message names the option that
+# chooses it.
+expect_err 1 "gaitevents: walk.tsv:3: point 'LHEEL' is not in the stream (the left heel: choose it with --left=HEEL,TOE, or --side right for the right foot alone)" gaitevents -L LHEEL,LTOE walk.tsv
+expect_err 1 "gaitevents: walk.tsv:3: point 'RHEEL' is not in the stream (the right heel: choose it with --right=HEEL,TOE)" gaitevents -s right -R RHEEL,RTOE walk.tsv
+expect_err 1 "gaitevents: walk.tsv:3: point 'SACRUM' is not in the stream (a pelvis point of --pelvis)" gaitevents -P SACRUM walk.tsv
+sed 's/LPSI\./LASI./g' walk.tsv > nopsi.tsv
+expect_err 1 "gaitevents: nopsi.tsv:3: point 'LPSI' is not in the stream (the pelvis, the stream having no SACR: choose it with --pelvis)" gaitevents nopsi.tsv
+
+# A kind of event not found (the first 0.6 s: no right foot off, no left
+# foot strike) keeps the input's events of that kind, says so, and the
+# stream goes on (exit 0, as with a frame an estimator cannot solve);
+# the message lists the events the input has.
+awk '/^# end/ { print "# end 60"; exit } /^#/ || /^frame/ { print; next } ++n <= 60' walk.tsv |
+	sed '2a # events.right.foot-strike: 0.31\n# events.right.foot-off: 0.99\n# events.general.rhs: 0.31' > short.tsv
+gaitevents short.tsv > se.tsv 2> err.txt || fail "no event found: exit status"; ok
+assert_eq "$(grep '^# events\.' se.tsv | tr '\n' '|')" "# events.right.foot-off: 0.99|# events.general.rhs: 0.31|# events.left.foot-off: 0.445658965|# events.right.foot-strike: 0.313765118|" "no event found: the input's kept"
+grep -qx '# gaitevents.not-found: right.foot-off (the input.s 1 kept), left.foot-strike (none in the input)' se.tsv || fail "no event found: metadata"; ok
+assert_eq "$(sed -n 1p err.txt)" "gaitevents: short.tsv: warning: table 0: no right foot off found (the toe RTOE never dips behind the pelvis by --prominence within --min-interval): the input's 1 events.right.foot-off kept" "no event found: the warning"
+assert_eq "$(sed -n 2p err.txt)" "gaitevents: short.tsv: table 0: right: 1 foot strike, 0 foot offs" "the summary, in the singular"
+assert_eq "$(sed -n 3p err.txt)" "gaitevents: short.tsv: warning: table 0: no left foot strike found (the heel LHEE never peaks ahead of the pelvis by --prominence within --min-interval), and the input has no events.left.foot-strike; it has: general.rhs (1), right.foot-off (1), right.foot-strike (1)" "no event found, none in the input: what it has"
+# --compare with a kind the input lacks (an export without contexts, its
+# events 'general'): what the input has.  With the standard lines that
+# an importer writes for such labels, the comparison works.
+sed 's/^# events.right.foot-strike:/# events.general.rhs:/' ev.tsv | sed '/^# events.\(left\|right\)/d' > vend.tsv
+gaitevents -k -s right vend.tsv > /dev/null 2> err.txt
+assert_eq "$(sed -n 1p err.txt)" "gaitevents: vend.tsv: warning: right foot-strike: 4 found, none in the input to compare with (no events.right.foot-strike; the input has: general.rhs (4))" "--compare: the events the input has"
+sed 's/^# events.general.rhs:/# events.right.foot-strike:/' vend.tsv | gaitevents -k -s right 2>&1 > /dev/null | sed -n 1p > k.txt
+assert_eq "$(cat k.txt)" "gaitevents: <stdin>: right foot-strike: 4 found, 4 in the input; found - input: 0 0 0 0 frames" "--compare: standard lines"
+# Rows missing from a stream at 100 Hz (frames 100 to 109): the table is
+# taken on its frames, the missing ones NaN: the events away from them
+# are the same as with every row, the frame of --list counts frames, not
+# rows, and the foot off next to the gap (99.57) is not found, with a
+# warning.  A '# rate:' that the time column belies is an error.
+awk -F '\t' '/^#/ || /^frame/ { print; next } !($1 >= 100 && $1 < 110)' walk.tsv | sed 's/^# end 400$/# end 390/' > wd.tsv
+gaitevents -l wd.tsv > wdl.tsv 2> err.txt
+assert_eq "$(head -n 1 err.txt)" "gaitevents: wd.tsv:3: warning: table 0: 10 frames missing from the time column at 100 Hz (the first after 0.99 s): no event is found next to them" "rows missing: the warning"
+assert_eq "$(diff <(gaitevents -q -l walk.tsv | grep -v '^#') <(grep -v '^#' wdl.tsv) | grep '^[<>]' | tr '\t' ' ')" "< 0 right.foot-off 99.5658965 0.995658965" "rows missing: the events, one lost"
+expect_err 1 "gaitevents: <stdin>:5: the time steps by 0.01 s from the row before, and the rate of 50 Hz makes frames of 0.02 s (the rate wrong, or times that do not increase)" bash -c "sed 's/^# rate: 100/# rate: 50/' walk.tsv | gaitevents"
+expect_err 1 "gaitevents: <stdin>:54: the time steps by 0.015 s from the row before, and the rate of 100 Hz makes frames of 0.01 s (not a whole number of frames: the rate wrong?)" bash -c "awk -F '\t' -v OFS='\t' '!/^#/ && \$1 == 50 { \$2 = 0.505 } { print }' walk.tsv | gaitevents"
+# Given events need no rate: a time column of any steps.
+sed '/^# rate:/d' wd.tsv | gaitevents -q -e right.foot-strike=0.5 | grep -q '^# events.right.foot-strike: 0.5$' || fail "given events, irregular times"; ok
 
 # Events given: seconds, or frames turned into times.
 gaitevents -q -e right.foot-strike=0.5,1.6 -e left.foot-off=2 walk.tsv > g.tsv

@@ -186,6 +186,17 @@ awk 'BEGIN { print "# bonepose markers 1"; print "# rate: 100"; printf "frame\tt
 		for (k = 1; k <= n; k++) printf "\t%.3f\t50\t%d", (k < 5 ? 300 * sin(i / 17) : 0), k
 		printf "\n" }
 	print "# end 300" }' > still.tsv
+# the same stated at 50 Hz (its time steps at 100), and cut; a kinematics
+# trial with events (right strikes 0.2, 1.3, 2.4 s, left 0.75, 1.85 s),
+# the same with its right strikes a microsecond apart, with vendor labels
+# for them (no side), with a time that is NaN
+sed 's/^# rate: 100$/# rate: 50/' still.tsv > still50.tsv
+head -n 20 still.tsv > still-cut.tsv
+awk 'BEGIN { print "# bonepose kinematics 1"; print "# events.right.foot-strike: 0.2 1.3 2.4"; print "# events.left.foot-strike: 0.75 1.85"
+	print "frame\ttime\tflexion"; for (i = 0; i < 300; i++) printf "%d\t%.2f\t%.6f\n", i, i / 100, 20 + 30 * sin(i / 17.5); print "# end 300" }' > kev.tsv
+sed 's/^# events.right.foot-strike: .*/# events.right.foot-strike: 0.5 0.500001/' kev.tsv > kev-close.tsv
+sed 's/^# events.right.foot-strike:/# events.general.rhs:/' kev.tsv > kev-vendor.tsv
+awk -F '\t' -v OFS='\t' '$1 == 7 { $2 = "NaN" } { print }' kev.tsv > kev-tnan.tsv
 # a malformed events line; a table with a 'trial' column; a stream of
 # two tables of different columns
 sed 's/^# landmarks:/# events.right: 0.5\n# landmarks:/' m.tsv > ev-bad.tsv
