@@ -32,6 +32,8 @@ done
 for s in right left; do
 	assert_eq "$(grep -c '^# end 101$' $s.tsv)" 1 "$s: one cycle"
 done
+# numbered within the trial, both sides together: the right one first
+assert_eq "$(grep '^# cycle: ' right.tsv left.tsv | tr '\n' ' ')" "right.tsv:# cycle: 0 left.tsv:# cycle: 1 " "cycle numbers"
 feat() {
 	awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) if ($i == "flexion") c = i; h = 1; next }
 		{ p = $1; v = $c; if (p == 0) hs = v; if (p <= 25 && v > lp) { lp = v; lpp = p }
