@@ -449,7 +449,7 @@ static int write_cycle(const struct cmdline *c, const struct bp_reader *r,
 	size_t np = c->points, j, p, miss, nmiss = 0;
 	double minf = c->min_frames < 0 ? (double)(np - 1) :
 	                                  (double)c->min_frames;
-	double t0 = cy->start, t1 = cy->end, d = t1 - t0, gap, gap_at, dev;
+	double t0 = cy->start, t1 = cy->end, d = t1 - t0, gap, gap_at, dev, lost;
 	/* Its frames: the duration in sampling periods, whatever rows are
 	 * missing (to 0.01 frame). */
 	double frames = floor(100 * d / tr->step + 0.5) / 100;
@@ -461,13 +461,15 @@ static int write_cycle(const struct cmdline *c, const struct bp_reader *r,
 	if (frames < minf) {
 		if (c->min_frames < 0)
 			bp_warn_capped_at(&cu->wshort, tr->file, tr->hl, "%s spans %.9g "
-			                  "frames, fewer than the %zu intervals of its %zu "
+			                  "frame%s, fewer than the %zu intervals of its %zu "
 			                  "points: left out (--min-frames accepts shorter "
-			                  "cycles)", what, frames, np - 1, np);
+			                  "cycles)", what, frames, frames == 1 ? "" : "s",
+			                  np - 1, np);
 		else
 			bp_warn_capped_at(&cu->wshort, tr->file, tr->hl, "%s spans %.9g "
-			                  "frames, fewer than --min-frames %ld: left out",
-			                  what, frames, c->min_frames);
+			                  "frame%s, fewer than --min-frames %ld: left out",
+			                  what, frames, frames == 1 ? "" : "s",
+			                  c->min_frames);
 		return 0;
 	}
 	longest_step(t, t0, t1, &gap, &gap_at);
@@ -523,13 +525,13 @@ static int write_cycle(const struct cmdline *c, const struct bp_reader *r,
 	}
 	bp_writer_end(w);
 	bp_meta_free(&m);
+	lost = floor(gap / tr->step + 0.5) - 1;
 	if (nmiss && gap > cu->maxstep)
 		bp_warn_capped_at(&cu->wnan, tr->file, tr->hl, "%s: %zu of %zu "
 		                  "values NaN: rows missing from %.9g to %.9g s (%.0f "
-		                  "frames: --max-gap %.0f bridges them)", what, nmiss,
-		                  np * cu->nkeep, gap_at, gap_at + gap,
-		                  floor(gap / tr->step + 0.5) - 1,
-		                  floor(gap / tr->step + 0.5) - 1);
+		                  "frame%s: --max-gap %.0f bridges %s)", what, nmiss,
+		                  np * cu->nkeep, gap_at, gap_at + gap, lost,
+		                  lost == 1 ? "" : "s", lost, lost == 1 ? "it" : "them");
 	else if (nmiss)
 		bp_warn_capped_at(&cu->wnan, tr->file, tr->hl, "%s: %zu of %zu "
 		                  "values NaN: samples missing (fill the gaps first, "

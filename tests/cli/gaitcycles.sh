@@ -74,6 +74,9 @@ set -- $(err <(cycle b.tsv 1))
 assert_eq "$2" 0 "bridged: no NaN"
 assert_close "$1" 0 "$bound" "bridged: within the spline's bound $bound deg"
 printf 'ten rows missing, bridged: largest error %s deg (bound %s)\n' "$1" "$bound"
+# One row missing: one frame, in the singular.
+sine -v d0=60 -v d1=61 | gaitcycles 2>&1 > /dev/null | head -n 1 > w.txt
+assert_eq "$(cat w.txt)" "gaitcycles: <stdin>:6: warning: trial 0, cycle 0 (right, 0.2 to 1.3 s): 2 of 101 values NaN: rows missing from 0.59 to 0.61 s (1 frame: --max-gap 1 bridges it)" "one row missing"
 # --max-gap 9 does not bridge ten.
 sine -v d0=60 -v d1=70 | gaitcycles -q -g 9 > b9.tsv
 set -- $(err <(cycle b9.tsv 1) 0.59 0.7)
