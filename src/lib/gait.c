@@ -160,7 +160,7 @@ static int events(double *ev, size_t cap, size_t *n, const double *foot,
 		if (st != BP_OK)
 			return st;
 	} else {
-		double len = sqrt(o.dir[0] * o.dir[0] + o.dir[2] * o.dir[2]);
+		double len = hypot(o.dir[0], o.dir[2]); /* no underflow */
 		if (!(len > 0))
 			return BP_EINVAL; /* vertical: no horizontal direction */
 		dir[0] = o.dir[0] / len;

@@ -275,6 +275,13 @@ START_TEST(test_treadmill)
 	ck_assert_double_lt(event_error(hs, n, 0), 0.05);
 	ck_assert_double_eq_tol(dir[0], cos(ANG), 1e-12);
 	ck_assert(dir[1] == 0);
+	/* A tiny direction is a direction: its squares would underflow. */
+	o.dir[0] = 1e-200 * cos(ANG);
+	o.dir[2] = 1e-200 * sin(ANG);
+	ck_assert_int_eq(bp_gait_heel_strikes(hs, 16, &n, tab + 3, tab, NF, 9,
+	                                      FS, &o, dir), BP_OK);
+	ck_assert_uint_eq(n, NHS);
+	ck_assert_double_eq_tol(dir[2], sin(ANG), 1e-12);
 	/* A vertical direction has no horizontal part. */
 	o.dir[0] = o.dir[2] = 0;
 	ck_assert_int_eq(bp_gait_heel_strikes(hs, 16, &n, tab + 3, tab, NF, 9,
