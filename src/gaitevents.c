@@ -359,13 +359,27 @@ static void foot_points(const struct cmdline *c, int side, struct bp_strv *p,
 	}
 }
 
+/* How many of the m frames of a (stride 15) have point p finite, and
+ * the pelvis too (p the pelvis itself: 12). */
+static size_t seen_with_pelvis(const double *a, size_t m, size_t p)
+{
+	size_t i, n = 0;
+	for (i = 0; i < m; i++)
+		n += bp_vec_isfinite(a + 15 * i + p) &&
+		     bp_vec_isfinite(a + 15 * i + 12);
+	return n;
+}
+
 /*
  * Detect the events of the chosen sides into e.  The trial's points are
  * the feet (heel, toe per side, in side order) then the pelvis points.
- * dir receives the direction of progression.
+ * dir receives the direction of progression; unseen[side][0 heel, 1 toe]
+ * is 1 for a foot marker seen with the pelvis in fewer than two frames
+ * (no event of its kind found).
  */
 static void detect(const struct cmdline *c, const struct trial *tr,
-                   size_t npelvis, struct bp_events *e, double dir[3])
+                   size_t npelvis, struct bp_events *e, double dir[3],
+                   int unseen[3][2])
 {
 	const struct bp_table *t = &tr->t;
 	size_t m = t->nrows, i, k, j, nfoot = 0, cap = m / 2 + 1;
@@ -392,6 +406,16 @@ static void detect(const struct cmdline *c, const struct trial *tr,
 			q[12 + k] = s / (double)npelvis;
 		}
 	}
+	/* The pelvis first: seen, and moving unless --direction is given. */
+	if (seen_with_pelvis(a, m, 12) < 2)
+		bp_fatal_at(tr->file, tr->hl, "the pelvis is seen whole (all of "
+		            "its markers) in fewer than two frames: no events to find "
+		            "(choose its markers with --pelvis)");
+	if (!(c->dir[0] || c->dir[2]) &&
+	    bp_gait_direction(dir, NULL, a + 12, m, 15, tr->rate) != BP_OK)
+		bp_fatal_at(tr->file, tr->hl, "no direction of progression: the "
+		            "pelvis moves less than %g mm/s on average (a treadmill? "
+		            "give --direction)", BP_GAIT_MINSPEED);
 	bp_gait_opts_default(&o);
 	memcpy(o.dir, c->dir, sizeof o.dir);
 	o.minsep = c->minsep;
@@ -406,11 +430,10 @@ static void detect(const struct cmdline *c, const struct trial *tr,
 			        ev, cap, &n, a + 3 * (k + j), a + 12, m, 15, tr->rate, &o,
 			        dir);
 			bp_nomem_or_die(st);
+			/* The pelvis is seen and moves: the foot is not seen. */
+			unseen[side][j] = st == BP_EDEGEN;
 			if (st == BP_EDEGEN)
-				bp_fatal_at(tr->file, tr->hl, "no direction of progression: "
-				            "the pelvis moves less than %g mm/s on average "
-				            "(a treadmill? give --direction)",
-				            BP_GAIT_MINSPEED);
+				continue;
 			if (st != BP_OK)
 				bp_fatal_at(tr->file, tr->hl, "--min-interval %g s is less "
 				            "than one frame", c->minsep);
@@ -661,7 +684,8 @@ static const char *plural(size_t n)
  * said more. */
 static void events_meta(const struct cmdline *c, const struct bp_reader *r,
                         const struct trial *tr, const struct bp_events *e,
-                        const struct bp_events *ref, struct bp_meta *meta)
+                        const struct bp_events *ref, int unseen[3][2],
+                        struct bp_meta *meta)
 {
 	struct bp_strv nf = BP_STRV_INIT;
 	char key[64], item[128], why[400];
@@ -681,12 +705,15 @@ static void events_meta(const struct cmdline *c, const struct bp_reader *r,
 				continue;
 			}
 			snprintf(why, sizeof why, "table %zu: no %s %s found (%s %s "
-			         "never %s by --prominence within --min-interval)",
-			         bp_reader_table_index(r), side_slug[side],
+			         "%s)", bp_reader_table_index(r), side_slug[side],
 			         j == 0 ? "foot strike" : "foot off",
 			         j == 0 ? "the heel" : "the toe", c->foot[side][j],
-			         j == 0 ? "peaks ahead of the pelvis" :
-			                  "dips behind the pelvis");
+			         unseen[side][j] ? "is seen with the pelvis in fewer "
+			                           "than two frames" :
+			         j == 0 ? "never peaks ahead of the pelvis by "
+			                  "--prominence within --min-interval" :
+			                  "never dips behind the pelvis by --prominence "
+			                  "within --min-interval");
 			if (nref) {
 				snprintf(item, sizeof item, "%s.%s (the input's %zu kept)",
 				         side_slug[side], label, nref);
@@ -749,7 +776,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	double dir[3] = {NAN, NAN, NAN}, *cref = NULL, *cdiff = NULL;
 	double trial = (double)bp_reader_trial_or_die(r, 0);
 	size_t npelvis = 0;
-	int side;
+	int side, unseen[3][2] = {{0, 0}, {0, 0}, {0, 0}};
 	bp_events_init(&e);
 	bp_events_init(&ref);
 	if (bp_events_from_meta(&ref, bp_reader_meta(r), &err) != BP_OK)
@@ -768,7 +795,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	if (c->given.n)
 		given_events(c, &tr, &e);
 	else
-		detect(c, &tr, npelvis, &e, dir);
+		detect(c, &tr, npelvis, &e, dir, unseen);
 	bp_events_sort(&e);
 	bp_meta_init(&meta);
 	bp_meta_copy(&meta, bp_reader_meta(r));
@@ -780,7 +807,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 			bp_fatal_nomem();
 		compare(c, &tr, &ref, &e, &meta, cref, cdiff);
 	}
-	events_meta(c, r, &tr, &e, &ref, &meta);
+	events_meta(c, r, &tr, &e, &ref, unseen, &meta);
 	bp_meta_add(&meta, "provenance", prov);
 	if (c->list)
 		/* Read to the end of the table: it has been, by read_trial(). */

@@ -192,6 +192,9 @@ awk 'BEGIN { print "# bonepose markers 1"; print "# rate: 100"; printf "frame\tt
 # for them (no side), with a time that is NaN
 sed 's/^# rate: 100$/# rate: 50/' still.tsv > still50.tsv
 head -n 20 still.tsv > still-cut.tsv
+# the same with its right foot never seen, with its pelvis never seen
+awk -F '\t' -v OFS='\t' '/^#/ || /^frame/ { print; next } { for (i = 3; i <= 8; i++) $i = "NaN"; print }' still.tsv > still-nanr.tsv
+awk -F '\t' -v OFS='\t' '/^#/ || /^frame/ { print; next } { for (i = 15; i <= 20; i++) $i = "NaN"; print }' still.tsv > still-nanp.tsv
 awk 'BEGIN { print "# bonepose kinematics 1"; print "# events.right.foot-strike: 0.2 1.3 2.4"; print "# events.left.foot-strike: 0.75 1.85"
 	print "frame\ttime\tflexion"; for (i = 0; i < 300; i++) printf "%d\t%.2f\t%.6f\n", i, i / 100, 20 + 30 * sin(i / 17.5); print "# end 300" }' > kev.tsv
 sed 's/^# events.right.foot-strike: .*/# events.right.foot-strike: 0.5 0.500001/' kev.tsv > kev-close.tsv
