@@ -46,11 +46,13 @@ cycle() {
 
 # --- resampled in time: rows missing --------------------------------------
 # Rows 60 to 89 (0.6 to 0.89 s) missing in the first right cycle (0.2 to
-# 1.3 s).  By row index, 30 % of the cycle would be read at the wrong time
-# (tens of degrees off); in time, the points strictly between the rows
-# that bound the stretch (0.59 and 0.9 s) are NaN, and every other point
-# is the closed form: within 1e-5 deg more than 5 frames from the
-# stretch, within 0.01 deg next to it (the spline's natural ends).
+# 1.3 s).  Resampled by row index, 83 of its 101 points were more than
+# 1 deg off the closed form at their percent of the cycle, 21 deg at
+# 48 %; in time, every point is at its percent's time, the points
+# strictly between the rows that bound the stretch (0.59 and 0.9 s) are
+# NaN, and every other point is the closed form: within 1e-5 deg more
+# than 5 frames from the stretch, within 0.01 deg next to it (the
+# spline's natural ends).
 sine -v d0=60 -v d1=90 > drop.tsv
 gaitcycles drop.tsv > dc.tsv 2> err.txt
 cycle dc.tsv 1 > dc1.tsv
@@ -61,6 +63,7 @@ set -- $(err dc1.tsv 0.59 0.9)
 assert_close "$1" 0 1e-2 "rows missing: the points next to the stretch"
 assert_eq "$(head -n 1 err.txt)" "gaitcycles: drop.tsv:6: warning: trial 0, cycle 0 (right, 0.2 to 1.3 s): 28 of 101 values NaN: rows missing from 0.59 to 0.9 s (30 frames: --max-gap 30 bridges them)" "rows missing: the warning"
 assert_eq "$(col dc1.tsv time | awk 'NR == 37 || NR == 101')" "$(printf '0.596\n1.3')" "rows missing: the points at equal times"
+assert_close "$(col dc1.tsv time | awk '{ d = $1 - (0.2 + 0.011 * (NR - 1)); if (d < 0) d = -d; if (d > m) m = d } END { print m + 0 }')" 0 1e-9 "rows missing: every point at its percent's time"
 # The second right cycle has all its rows: all of it the closed form.
 set -- $(err <(cycle dc.tsv 2))
 assert_eq "$2" 0 "the next cycle: no NaN"
@@ -82,7 +85,8 @@ sine -v d0=60 -v d1=70 | gaitcycles -q -g 9 > b9.tsv
 set -- $(err <(cycle b9.tsv 1) 0.59 0.7)
 assert_eq "$2 $3" "10 0" "--max-gap 9: ten rows missing stay a gap"
 # Irregular times (each row up to 3 ms off its frame, no row missing):
-# the points are the closed form to 1e-5 deg (by row index: 0.5 deg).
+# the points are the closed form to 1e-5 deg (by row index, 1.5e-4 deg
+# off, and at uneven times).
 sine -v jit=0.003 | gaitcycles -q > j.tsv
 set -- $(err j.tsv)
 assert_eq "$2" 0 "irregular times: no NaN"
