@@ -16,14 +16,19 @@
 static void usage(void)
 {
 	printf(
-"Usage: c3dtobp [OPTION]... FILE\n"
-"Write the 3D points of the C3D file FILE (- for standard input) as a\n"
+"Usage: c3dtobp [OPTION]... [FILE]\n"
+"Write the 3D points of the C3D file FILE (or standard input) as a\n"
 "bonepose marker stream (millimetres; invalid points as NaN; analog data\n"
 "are skipped).  Model outputs stored as points (POINT:ANGLES, FORCES,\n"
 "MOMENTS, POWERS, ...) are left out.  The events of the file's EVENT\n"
-"group become metadata lines '# events.SIDE.LABEL: T1 T2 ...' (seconds\n"
-"on the stream's time axis).\n"
+"group and of its header's event block become metadata lines\n"
+"'# events.SIDE.KIND: T1 T2 ...' (seconds on the stream's time axis), the\n"
+"usual labels mapped to a side and a kind (RHS, Right Foot Strike, and\n"
+"Foot Strike of context Right: events.right.foot-strike).\n"
 "\n"
+"      --event-map=LIST  map event labels: LABEL=SIDE.KIND or LABEL=KIND\n"
+"                        (the context's side), ...; 'none' turns the\n"
+"                        built-in mapping off (see c3dtobp(1))\n"
 "      --model-outputs   keep the model outputs, in their own units and the\n"
 "                        file's axes (see c3dtobp(1))\n"
 BP_IMPORT_OPTIONS_HELP
@@ -31,53 +36,156 @@ BP_IMPORT_OPTIONS_HELP
 	exit(BP_EXIT_OK);
 }
 
+/* A label or context as messages and metadata show it: printable ASCII,
+ * anything else as '?'. */
+static void shown(char *dst, size_t n, const char *s)
+{
+	size_t k;
+	for (k = 0; s[k] && k + 1 < n; k++)
+		dst[k] = (unsigned char)s[k] >= 32 && (unsigned char)s[k] < 127
+		         ? s[k] : '?';
+	dst[k] = '\0';
+}
+
+/* The events being gathered: the list, and the labels that the mapping
+ * changed (for '# c3d.event-map:'). */
+struct gather {
+	const char *fname;
+	const struct bp_event_map *map;
+	struct bp_events e;
+	struct bp_strv mapped;    /* "LABEL -> side.kind", each once */
+	struct bp_strv conflicts; /* contexts and labels warned about */
+};
+
+/* Add one event of the file (context ctx, "" for none) at t s on the
+ * stream's time axis; with tol >= 0, not when the list holds one of that
+ * side and kind within tol s (*dup then 1). */
+static void add_event(struct gather *g, const char *ctx, const char *label,
+                      double t, double tol, int *dup)
+{
+	char side[BP_EVENT_SIDE_MAX], kind[BP_EVENT_LABEL_MAX];
+	char sc[128], sl[128], item[1024];
+	int how = bp_event_map_apply(g->map, ctx, label, side, kind), added = 1;
+	shown(sc, sizeof sc, ctx);
+	shown(sl, sizeof sl, label);
+	if (how < 0) {
+		/* (A C3D label has at most 255 bytes: it always fits.) */
+		bp_warn_at(g->fname, 0, "event '%s': its label or context is "
+		           "longer than an event's (255 characters): left out", sl);
+		return;
+	}
+	if (how == BP_EVENT_CONFLICT) {
+		snprintf(item, sizeof item, "%s:%s", sc, sl);
+		if (bp_strv_find(&g->conflicts, item) < 0) {
+			bp_nomem_or_die(bp_strv_push(&g->conflicts, item));
+			bp_warn_at(g->fname, 0, "event '%s' of context '%s': the "
+			           "label names the other side: kept as "
+			           "events.%s.%s (--event-map maps it)", sl, sc, side,
+			           kind);
+		}
+	} else if (how != BP_EVENT_KEPT) {
+		/* Listed when it is not what the context and label say as they
+		 * are (Right, Foot Strike: right.foot-strike). */
+		char ps[BP_EVENT_SIDE_MAX], pk[BP_EVENT_LABEL_MAX];
+		if (bp_event_slug(ps, sizeof ps, ctx) == 0)
+			strcpy(ps, "general");
+		bp_event_slug(pk, sizeof pk, label);
+		if (strcmp(ps, side) != 0 || strcmp(pk, kind) != 0) {
+			snprintf(item, sizeof item, "%s%s%s -> %s.%s", sc,
+			         sc[0] ? ":" : "", sl, side, kind);
+			bp_nomem_or_die(bp_strv_add_unique(&g->mapped, item));
+		}
+	}
+	if (tol >= 0) {
+		bp_nomem_or_die(bp_events_add_unique(&g->e, side, kind, t, tol,
+		                                     &added) == BP_ENOMEM
+		                ? BP_ENOMEM : BP_OK);
+		*dup = !added;
+	} else {
+		bp_nomem_or_die(bp_events_add(&g->e, side, kind, t) == BP_ENOMEM
+		                ? BP_ENOMEM : BP_OK);
+	}
+}
+
+/* A failure of the library's event reading, located as a warning (the
+ * message is "FILE: what"): the points are still good. */
+static void events_warn(const char *fname, const struct bp_error *err,
+                        const char *which)
+{
+	size_t n = strlen(fname);
+	const char *what = strncmp(err->msg, fname, n) == 0 &&
+	                   err->msg[n] == ':' ? err->msg + n + 2 : err->msg;
+	bp_warn_at(fname, 0, "%s (%s are left out)", what, which);
+}
+
 /*
- * The events of the EVENT group as '# events.SIDE.LABEL:' metadata, their
- * times moved onto the stream's time axis (frame k of the stream at
- * k / rate): the capture's frame f is at (f - 1) / rate in the file's
- * times, and the stream starts at the file's first frame.  A malformed
- * EVENT group is warned about and left out: the points are still good.
+ * The events of the EVENT group and of the header's event block as '#
+ * events.SIDE.KIND:' metadata, their labels mapped to sides and kinds
+ * (events.h: "RHS" becomes right.foot-strike) and their times moved onto
+ * the stream's time axis (frame k of the stream at k / rate): the
+ * capture's frame f is at (f - 1) / rate in the file's times, and the
+ * stream starts at the file's first frame.  An event of the header's
+ * block that the EVENT group holds too (the same side and kind within
+ * half a frame) is taken once.  A malformed EVENT group or event block is
+ * warned about and left out: the points are still good.
  */
 static void events_meta_or_die(struct bp_c3d *f, const char *fname,
+                               const struct bp_event_map *map,
                                struct bp_meta *meta)
 {
 	const struct bp_c3d_info *in = bp_c3d_info(f);
-	struct bp_c3d_event *ev;
-	struct bp_events e;
+	struct bp_c3d_event *ev = NULL, *hv = NULL;
 	struct bp_error err;
+	struct gather g;
 	double t0 = ((double)in->first_frame - 1) / in->rate;
-	size_t n, k;
-	int st = bp_c3d_events(f, &ev, &n, &err);
-	if (st == BP_ENOMEM)
-		bp_fatal_nomem();
-	if (st != BP_OK) {
-		/* The message is "FILE: what": located as a warning. */
-		size_t n = strlen(fname);
-		const char *what = strncmp(err.msg, fname, n) == 0 &&
-		                   err.msg[n] == ':' ? err.msg + n + 2 : err.msg;
-		bp_warn_at(fname, 0, "%s (the events are left out)", what);
-		return;
+	size_t n = 0, nh = 0, k, ndup = 0;
+	int st;
+	g.fname = fname;
+	g.map = map;
+	bp_events_init(&g.e);
+	bp_strv_init(&g.mapped);
+	bp_strv_init(&g.conflicts);
+	st = bp_c3d_events(f, &ev, &n, &err);
+	bp_nomem_or_die(st == BP_ENOMEM ? st : BP_OK);
+	if (st != BP_OK)
+		events_warn(fname, &err, "the EVENT group's events");
+	st = bp_c3d_header_events(f, &hv, &nh, &err);
+	bp_nomem_or_die(st == BP_ENOMEM ? st : BP_OK);
+	if (st != BP_OK)
+		events_warn(fname, &err, "the header's events");
+	for (k = 0; k < n; k++)
+		add_event(&g, ev[k].context, ev[k].label,
+		          bp_num_quantize(ev[k].time - t0), -1, NULL);
+	for (k = 0; k < nh; k++) {
+		int dup = 0;
+		add_event(&g, hv[k].context, hv[k].label,
+		          bp_num_quantize(hv[k].time - t0), n ? 0.5 / in->rate : -1,
+		          &dup);
+		ndup += (size_t)dup;
 	}
-	bp_events_init(&e);
-	for (k = 0; k < n; k++) {
-		const char *side = ev[k].context, *label = ev[k].label;
-		char tmp[8];
-		/* A context or a label of no letters or digits gets a name. */
-		if (bp_event_slug(tmp, sizeof tmp, side) == 0)
-			side = "general";
-		if (bp_event_slug(tmp, sizeof tmp, label) == 0)
-			label = "event";
-		bp_nomem_or_die(bp_events_add(&e, side, label,
-		                              bp_num_quantize(ev[k].time - t0)));
+	if (n && nh)
+		bp_meta_setf(meta, "c3d.events", "%zu (EVENT group %zu, the "
+		             "header's event block %zu, %zu of them in both, taken "
+		             "once; times less %.9g s, the first frame's, as on the "
+		             "time column)", n + nh - ndup, n, nh, ndup, t0);
+	else if (n || nh)
+		bp_meta_setf(meta, "c3d.events", "%zu (%s; times less %.9g s, the "
+		             "first frame's, as on the time column)", n + nh,
+		             n ? "EVENT group" : "the header's event block", t0);
+	if (g.mapped.n) {
+		char *v = bp_strv_join(&g.mapped, "; ");
+		if (!v)
+			bp_fatal_nomem();
+		bp_meta_add(meta, "c3d.event-map", v);
+		free(v);
 	}
-	if (n) {
-		bp_meta_setf(meta, "c3d.events", "%zu (EVENT group; times less "
-		             "%.9g s, the first frame's, as on the time column)",
-		             n, t0);
-		bp_nomem_or_die(bp_events_to_meta(&e, meta));
-	}
-	bp_events_free(&e);
+	if (g.e.n)
+		bp_nomem_or_die(bp_events_to_meta(&g.e, meta));
+	bp_events_free(&g.e);
+	bp_strv_free(&g.mapped);
+	bp_strv_free(&g.conflicts);
 	free(ev);
+	free(hv);
 }
 
 static const char *proc_name(int p)
@@ -186,6 +294,7 @@ int main(int argc, char **argv)
 	struct bp_import c;
 	struct bp_c3d *f;
 	const struct bp_c3d_info *in;
+	struct bp_event_map map;
 	unsigned char *kind;
 	struct bp_meta meta;
 	struct bp_error err;
@@ -193,14 +302,26 @@ int main(int argc, char **argv)
 	const char *fname;
 	double *xyz;
 	unsigned long k;
+	size_t i;
 
 	bp_cli_init(argv[0]);
-	bp_import_args_or_exit(&c, argc, argv, usage, 1, "C3D", BP_IMPORT_C3D);
+	bp_import_args_or_exit(&c, argc, argv, usage, 0, "C3D", BP_IMPORT_C3D);
+	bp_event_map_init(&map);
+	for (i = 0; i < c.event_map.n; i++) {
+		int st = bp_event_map_parse(&map, c.event_map.v[i], &err);
+		bp_nomem_or_die(st == BP_ENOMEM ? st : BP_OK);
+		if (st != BP_OK)
+			bp_fatal_usage("%s", err.msg);
+	}
 	prov = bp_cli_provenance_or_die(argc, argv);
-	fname = strcmp(c.input, "-") ? c.input : "<stdin>";
-	if (bp_c3d_open(&f, c.input, &err) != BP_OK)
+	fname = c.input && strcmp(c.input, "-") ? c.input : "<stdin>";
+	/* A file cut inside its frames is opened: its complete frames are
+	 * written, then the failure (bonepose(7), FAULTS). */
+	if (bp_c3d_openf(&f, c.input, BP_C3D_PARTIAL, &err) != BP_OK)
 		bp_fatal_error(&err);
 	in = bp_c3d_info(f);
+	for (i = 0; i < in->nwarnings; i++)
+		bp_warn_at(fname, 0, "%s", in->warnings[i]);
 	bp_meta_init(&meta);
 	bp_import_meta_or_die(&c, &meta, fname, in->rate);
 	kind = model_outputs(f, &c, &meta);
@@ -218,7 +339,7 @@ int main(int argc, char **argv)
 	bp_meta_setf(&meta, "c3d.first-frame", "%lu", in->first_frame);
 	bp_meta_setf(&meta, "c3d.frames", "%lu (from %s)", in->nframes,
 	             in->frames_source);
-	events_meta_or_die(f, fname, &meta);
+	events_meta_or_die(f, fname, &map, &meta);
 	bp_meta_add(&meta, "provenance", prov);
 
 	for (k = 0; k < in->nframes; k++) {
@@ -230,6 +351,7 @@ int main(int argc, char **argv)
 
 	free(xyz);
 	bp_meta_free(&meta);
+	bp_event_map_free(&map);
 	bp_import_free(&c);
 	bp_c3d_close(f);
 	free(prov);

@@ -70,15 +70,29 @@ int main(int argc, char **argv)
 		bp_meta_setf(&meta, "trc.first-frame", "%.17g", frame);
 	bp_meta_add(&meta, "provenance", prov);
 
+	/* Fewer rows than NumFrames is a file cut short (a copy or an export
+	 * that stopped): the rows are kept, the stream is marked incomplete;
+	 * a last line without its end of line is then no complete row either
+	 * (its last number may be cut).  More rows lose nothing: a warning. */
 	while (st == BP_OK) {
+		if (bp_trc_unterminated(t) && nrows + 1 < h->nframes)
+			break;
 		bp_import_row_or_die(&c, (double)nrows, time, xyz);
 		nrows++;
 		st = bp_trc_read_row(t, &frame, &time, xyz);
 		if (st != BP_OK && st != BP_EOF)
 			bp_import_flush_and_die(&c, &meta, bp_trc_error(t));
 	}
+	if (nrows < h->nframes) {
+		char msg[BP_ERROR_MAX];
+		snprintf(msg, sizeof msg, "%s:%ld: the file ends after %ld "
+		         "complete data rows, but NumFrames says %ld: cut short "
+		         "(or, if the rows are all there, NumFrames on line 3 is "
+		         "wrong)", fname, bp_trc_line(t), nrows, h->nframes);
+		bp_import_flush_and_die(&c, &meta, msg);
+	}
 	bp_import_write_or_die(&c, &meta);
-	if (nrows != h->nframes)
+	if (nrows > h->nframes)
 		bp_warn_at(fname, bp_trc_line(t), "%ld data rows, but NumFrames "
 		           "says %ld", nrows, h->nframes);
 

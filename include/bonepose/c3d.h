@@ -52,6 +52,11 @@ struct bp_c3d_info {
 	size_t analog_per_frame;  /* analog samples per 3D frame (skipped) */
 	long data_offset;         /* byte offset of the first frame record */
 	size_t frame_bytes;       /* bytes per frame record */
+	/* What the file gets wrong that the reader read past, one message
+	 * each ("byte offset 0: ...", no file name): a program says them as
+	 * warnings. */
+	const char *const *warnings;
+	size_t nwarnings;
 };
 
 struct bp_c3d;
@@ -61,6 +66,14 @@ struct bp_c3d;
  * is NULL and err says what is wrong ("FILE: what"), naming the byte
  * offset or the parameter. */
 int bp_c3d_open(struct bp_c3d **c, const char *path, struct bp_error *err);
+/* bp_c3d_open() with flags: BP_C3D_PARTIAL opens a file cut inside its
+ * frames (one that bp_c3d_open() refuses, BP_ETRUNC) that holds at least
+ * one whole frame: the frames wholly in the file read as usual, and
+ * reading the first that is not fails with BP_ETRUNC and the message
+ * bp_c3d_open() would have given. */
+#define BP_C3D_PARTIAL 1u
+int bp_c3d_openf(struct bp_c3d **c, const char *path, unsigned flags,
+                 struct bp_error *err);
 void bp_c3d_close(struct bp_c3d *c);
 const struct bp_c3d_info *bp_c3d_info(const struct bp_c3d *c);
 
@@ -87,11 +100,15 @@ long bp_c3d_param_row(const struct bp_c3d *c, const char *group,
                       const char *name, size_t row, char *buf,
                       size_t bufsize);
 /* One event of the EVENT group (as Vicon Nexus, Qualisys and others
- * write it). */
+ * write it) or of the header's event block.  A row of a character
+ * parameter has at most 255 bytes: labels are kept whole. */
 struct bp_c3d_event {
-	char context[64];  /* EVENT:CONTEXTS, trimmed ("Right", "Left",
-	                      "General"); "General" if the file has none */
-	char label[64];    /* EVENT:LABELS, trimmed ("Foot Strike") */
+	char context[256]; /* EVENT:CONTEXTS, trimmed ("Right", "Left",
+	                      "General"); "General" if the file has none;
+	                      "" for the header's events, which have none */
+	char label[256];   /* EVENT:LABELS, trimmed ("Foot Strike"); the
+	                      header's 4 characters (2 in files without the
+	                      key 12345 at its word 150), trimmed ("RHS") */
 	double time;       /* s from the start of the capture (its frame 1 at
 	                      0): EVENT:TIMES, 60 minutes + seconds, rounded
 	                      to the 7 significant digits of the stored
@@ -114,6 +131,20 @@ struct bp_c3d_event {
  */
 int bp_c3d_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
                   size_t *n, struct bp_error *err);
+
+/*
+ * The events of the header's event block (words 150 to 234 of the C3D
+ * specification, counting from 1: the key 12345 at word 150 when labels
+ * have 4 characters, the number of events at word 151, at most 18, their
+ * times at words 153-188 as reals of the file's processor format, their
+ * display flags at 189-197, not read, and their labels at 199-234), in
+ * file order, as bp_c3d_events() gives them; times from the start of the
+ * capture as there.  BP_OK (*n 0 when the block holds none); BP_EPARSE
+ * with err "FILE: byte offset N: what" for a count above 18 or a time
+ * that is not finite; BP_ENOMEM.
+ */
+int bp_c3d_header_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
+                         size_t *n, struct bp_error *err);
 
 /* Decode a 4-byte VAX F-floating number as stored in a DEC C3D file
  * (exactly; the reserved operand, sign with exponent 0, gives NaN). */

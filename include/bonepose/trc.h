@@ -61,6 +61,9 @@ int bp_trc_read_row(struct bp_trc_reader *t, double *frame, double *time,
 const char *bp_trc_error(const struct bp_trc_reader *t);
 /* Line number (from 1) of the line read last. */
 long bp_trc_line(const struct bp_trc_reader *t);
+/* 1 when the line read last had no end of line (the file's last line: a
+ * row read from it has every field, but its last number may be cut). */
+int bp_trc_unterminated(const struct bp_trc_reader *t);
 
 /* ---- writer ---------------------------------------------------------- */
 

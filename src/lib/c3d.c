@@ -46,14 +46,25 @@ struct group {
 struct bp_c3d {
 	FILE *f;
 	long long fsize;
+	long long base;      /* byte offset of the header (0, or after the
+	                        zero bytes some writers put first) */
+	unsigned flags;      /* of bp_c3d_openf() */
 	unsigned char *ps;   /* the parameter section */
 	size_t pssize;
-	long psoff;          /* its byte offset in the file */
+	size_t psused;       /* bytes of it that its records use */
+	long long psoff;     /* its byte offset in the file */
+	unsigned long complete; /* frames wholly in the file */
+	char *trunc;         /* with BP_C3D_PARTIAL, the message of a file
+	                        cut inside its frames, for the first frame
+	                        that is not there */
+	struct bp_strv warn; /* what the file gets wrong that was read
+	                        past */
 	struct param *par;
 	size_t npar;
 	struct group *grp;
 	size_t ngrp;
 	unsigned char *rec;  /* one frame's point data */
+	unsigned char hdr[BLOCK]; /* the header block */
 	struct bp_c3d_info info;
 	char *name;          /* the file's name in messages */
 	struct bp_error err; /* the last failure of bp_c3d_read_frame() */
@@ -180,8 +191,10 @@ static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
 		size_t alen = (size_t)(nlen < 0 ? -nlen : nlen), q;
 		int off;
 		long long at = c->psoff + (long long)p;
-		if (nlen == 0 || id == 0)
+		if (nlen == 0 || id == 0) {
+			c->psused = p + 2 > c->psused ? p + 2 : c->psused;
 			break;
+		}
 		if (p + 2 + alen + 2 > c->pssize) {
 			say(msg, msgsize, "byte offset %lld: parameter record runs "
 			    "past the end of the parameter section", at);
@@ -201,6 +214,8 @@ static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
 			copy_name(c->grp[c->ngrp].name, b + p + 2, alen);
 			c->grp[c->ngrp].id = -id;
 			c->ngrp++;
+			if (q + 2 > c->psused)
+				c->psused = q + 2;
 		} else {
 			struct param *pr;
 			size_t d, n = 1, k;
@@ -256,6 +271,8 @@ static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
 				    pr->name, d);
 				return BP_EPARSE;
 			}
+			if (pr->data + d > c->psused)
+				c->psused = pr->data + d;
 			c->npar++;
 		}
 		if (off == 0)
@@ -483,65 +500,416 @@ static int units_mm(const char *u, double *mm)
 	return 0;
 }
 
-static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
+/* Note something the file gets wrong that the reader reads past (the
+ * program says it as a warning).  BP_OK or BP_ENOMEM. */
+static int note(struct bp_c3d *c, const char *fmt, ...) BP_PRINTF(2, 3);
+static int note(struct bp_c3d *c, const char *fmt, ...)
 {
-	unsigned char h[BLOCK], ph[4];
-	struct bp_c3d_info *in = &c->info;
-	int proc, st, nblocks;
-	long datablock;
-	double v, pf = -1;
-	long n;
-	const struct param *p;
-	long long need;
+	char buf[BP_ERROR_MAX];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	return bp_strv_push(&c->warn, buf);
+}
 
+#define NOTE_OR_FAIL(args)                          \
+	do {                                        \
+		if (note args != BP_OK) {           \
+			say(msg, msgsize, "out of memory"); \
+			return BP_ENOMEM;           \
+		}                                   \
+	} while (0)
+
+/*
+ * The header block, at the file's start or, in files that some writers
+ * begin with a run of zero bytes (ezc3d reads them), after those: c->base
+ * is then its offset, and every offset of the file counts from it.  *key
+ * is 1 when the header's key byte is right (0x50).
+ */
+static int read_header(struct bp_c3d *c, int *key, char *msg, size_t msgsize)
+{
+	unsigned char *h = c->hdr;
+	int st;
 	if ((st = read_at(c, 0, h, (size_t)BLOCK, "the header block", msg,
 	                  msgsize)) != BP_OK)
 		return st;
-	if (h[1] != 0x50) {
-		say(msg, msgsize, "byte offset 1: not a C3D file (key byte is "
-		    "0x%02x, expected 0x50)", h[1]);
+	*key = h[1] == 0x50;
+	if (h[0] == 0 && h[1] == 0) {
+		/* Find the first byte that is not zero, a block at a time. */
+		unsigned char b[BLOCK];
+		long long off = 0, z = -1;
+		while (z < 0 && off < c->fsize) {
+			size_t n = c->fsize - off < BLOCK ? (size_t)(c->fsize - off)
+			                                  : (size_t)BLOCK, i;
+			if ((st = read_at(c, off, b, n, "the header block", msg,
+			                  msgsize)) != BP_OK)
+				return st;
+			for (i = 0; i < n && z < 0; i++)
+				if (b[i])
+					z = off + (long long)i;
+			off += (long long)n;
+		}
+		if (z > 0 && z + BLOCK <= c->fsize &&
+		    read_at(c, z, h, (size_t)BLOCK, "the header block", msg,
+		            msgsize) == BP_OK && h[1] == 0x50) {
+			c->base = z;
+			*key = 1;
+			NOTE_OR_FAIL((c, "byte offset 0: the file starts with %lld "
+			              "zero bytes, then a C3D header: read as a C3D "
+			              "file from byte offset %lld", z, z));
+		} else if ((st = read_at(c, 0, h, (size_t)BLOCK,
+		                         "the header block", msg, msgsize)) != BP_OK) {
+			return st;
+		}
+	}
+	return BP_OK;
+}
+
+/* Whether the 4 bytes at block blk (from 1) after the base are a
+ * parameter section's header: its processor byte.  84, 85, 86 (Intel,
+ * DEC, MIPS): *proc that processor; 1, 2, 3 (the same without the 83
+ * that the specification adds, which BTK reads): *proc too and *bare 1. */
+static int param_header_at(struct bp_c3d *c, long blk, int *proc, int *bare)
+{
+	unsigned char ph[4];
+	long long off = c->base + (long long)(blk - 1) * BLOCK;
+	if (blk < 2 || off + 4 > c->fsize ||
+	    read_at(c, off, ph, 4, "", NULL, 0) != BP_OK)
+		return 0;
+	*bare = ph[3] >= 1 && ph[3] <= 3;
+	*proc = *bare ? ph[3] : (int)ph[3] - 83;
+	return *proc >= BP_C3D_INTEL && *proc <= BP_C3D_MIPS;
+}
+
+/*
+ * The parameter section: where byte 0 says, or, when that block holds no
+ * parameter section (a pointer of 0, or one that is wrong), block 2, the
+ * block after the header, where every writer puts it.  Its first two
+ * bytes are ignored, as the specification says (they are meaningful only
+ * as a file's first word); its block count is the least it is: a section
+ * whose records run on past it is read to its last record.
+ */
+static int read_params(struct bp_c3d *c, int key, char *msg, size_t msgsize)
+{
+	const unsigned char *h = c->hdr;
+	long blk = h[0], datablk;
+	int proc = 0, bare = 0, st;
+	size_t stated, limit;
+	long long at0 = c->base;
+	if (!param_header_at(c, blk, &proc, &bare)) {
+		if (!key) {
+			say(msg, msgsize, "byte offset %lld: not a C3D file (key byte "
+			    "is 0x%02x, expected 0x50)", at0 + 1, h[1]);
+			return BP_EPARSE;
+		}
+		if (blk == 2 || !param_header_at(c, 2, &proc, &bare)) {
+			unsigned char b = 0;
+			long long off = at0 + (long long)(blk - 1) * BLOCK + 3;
+			if (blk < 2) {
+				say(msg, msgsize, "byte offset %lld: parameter section "
+				    "block %ld is impossible (at least 2), and block 2 "
+				    "holds no parameter section", at0, blk);
+				return BP_EPARSE;
+			}
+			if ((st = read_at(c, off, &b, 1, "the parameter section "
+			                  "header", msg, msgsize)) != BP_OK)
+				return st;
+			say(msg, msgsize, "byte offset %lld: processor type %d unknown "
+			    "(84 Intel, 85 DEC, 86 MIPS)", off, b);
+			return BP_EPARSE;
+		}
+		NOTE_OR_FAIL((c, "byte offset %lld: the parameter section is said "
+		              "to start at block %ld, %s; block 2 holds one: read "
+		              "from there", at0, blk, blk < 2 ? "which is impossible"
+		              : "which holds none"));
+		blk = 2;
+	} else if (bare && !key) {
+		/* A bad key byte and a bare processor byte: no C3D file. */
+		say(msg, msgsize, "byte offset %lld: not a C3D file (key byte is "
+		    "0x%02x, expected 0x50)", at0 + 1, h[1]);
 		return BP_EPARSE;
 	}
-	if (h[0] < 2) {
-		say(msg, msgsize, "byte offset 0: parameter section block %d "
-		    "is impossible (at least 2)", h[0]);
-		return BP_EPARSE;
+	c->psoff = at0 + (long long)(blk - 1) * BLOCK;
+	c->info.processor = proc;
+	if (bare)
+		NOTE_OR_FAIL((c, "byte offset %lld: processor type %d, read as %d "
+		              "(%s)", c->psoff + 3, proc, proc + 83,
+		              proc == BP_C3D_INTEL ? "Intel" :
+		              proc == BP_C3D_DEC ? "DEC" : "MIPS"));
+	{
+		unsigned char n;
+		if ((st = read_at(c, c->psoff + 2, &n, 1, "the parameter section "
+		                  "header", msg, msgsize)) != BP_OK)
+			return st;
+		stated = n;
 	}
-	c->psoff = (long)(h[0] - 1) * BLOCK;
-	if ((st = read_at(c, c->psoff, ph, 4, "the parameter section header",
-	                  msg, msgsize)) != BP_OK)
-		return st;
-	proc = (int)ph[3] - 83;
-	if (proc < BP_C3D_INTEL || proc > BP_C3D_MIPS) {
-		say(msg, msgsize, "byte offset %ld: processor type %d unknown "
-		    "(84 Intel, 85 DEC, 86 MIPS)", c->psoff + 3, ph[3]);
-		return BP_EPARSE;
-	}
-	in->processor = proc;
-	nblocks = ph[2];
-	if (nblocks < 1) {
-		say(msg, msgsize, "byte offset %ld: the parameter section has "
-		    "%d blocks", c->psoff + 2, nblocks);
-		return BP_EPARSE;
-	}
-	c->pssize = (size_t)nblocks * (size_t)BLOCK;
-	/* A section that claims more blocks than the file has is read as far
-	 * as the file goes; the records are bounds-checked anyway. */
-	if ((long long)c->psoff + (long long)c->pssize > c->fsize)
-		c->pssize = (size_t)(c->fsize - c->psoff);
-	c->ps = malloc(c->pssize);
+	/* The section as it says it is; if its records run on past that
+	 * (or it says it has no blocks), again up to the data (when the
+	 * header says where they start) or 255 blocks, the most a section
+	 * can say it has. */
+	datablk = (long)u16(proc, h + 16);
+	limit = (size_t)(datablk > blk ? datablk - blk : MAX_PARAM_BLOCKS) * BLOCK;
+	if (stated * BLOCK > limit)
+		limit = stated * BLOCK;
+	if ((long long)limit > c->fsize - c->psoff)
+		limit = (size_t)(c->fsize - c->psoff);
+	c->ps = malloc(limit ? limit : 1);
 	if (!c->ps) {
 		say(msg, msgsize, "out of memory");
 		return BP_ENOMEM;
 	}
-	if ((st = read_at(c, c->psoff, c->ps, c->pssize, "the parameter section",
+	if ((st = read_at(c, c->psoff, c->ps, limit, "the parameter section",
 	                  msg, msgsize)) != BP_OK)
 		return st;
-	if ((st = parse_params(c, msg, msgsize)) != BP_OK)
+	c->pssize = stated * BLOCK < limit ? stated * BLOCK : limit;
+	st = c->pssize ? parse_params(c, msg, msgsize) : BP_EPARSE;
+	if (st == BP_EPARSE && limit > c->pssize) {
+		/* On a second failure, the first one is told. */
+		char first[BP_ERROR_MAX];
+		if (c->pssize)
+			snprintf(first, sizeof first, "%s", msg);
+		else
+			snprintf(first, sizeof first, "byte offset %lld: the "
+			         "parameter section has 0 blocks", c->psoff + 2);
+		c->ngrp = c->npar = 0;
+		c->psused = 0;
+		c->pssize = limit;
+		st = parse_params(c, msg, msgsize);
+		if (st == BP_EPARSE)
+			say(msg, msgsize, "%s", first);
+		if (st != BP_OK)
+			return st;
+		NOTE_OR_FAIL((c, "byte offset %lld: the parameter section says it "
+		              "has %zu block%s, but its records run on to block %zu: "
+		              "read to its last record", c->psoff + 2, stated,
+		              stated == 1 ? "" : "s",
+		              (c->psused + BLOCK - 1) / BLOCK));
+	} else if (st != BP_OK) {
 		return st;
+	}
+	if (!key) {
+		/* The key byte alone is wrong: the file must otherwise be one
+		 * (a processor byte, records, and a POINT group). */
+		size_t i;
+		for (i = 0; i < c->ngrp && !name_eq(c->grp[i].name, "POINT"); i++)
+			;
+		if (i == c->ngrp) {
+			say(msg, msgsize, "byte offset %lld: not a C3D file (key byte "
+			    "is 0x%02x, expected 0x50)", at0 + 1, h[1]);
+			return BP_EPARSE;
+		}
+		NOTE_OR_FAIL((c, "byte offset %lld: the key byte is 0x%02x, not "
+		              "0x50, but the rest is a C3D file: read", at0 + 1,
+		              h[1]));
+	}
+	{
+		/* Parameters of a group the file does not have are ignored. */
+		size_t i, j, orphans = 0;
+		for (i = 0; i < c->npar; i++) {
+			for (j = 0; j < c->ngrp && c->grp[j].id != c->par[i].group; j++)
+				;
+			orphans += j == c->ngrp;
+		}
+		if (orphans)
+			NOTE_OR_FAIL((c, "%zu parameter%s of no group in the file (a "
+			              "group number no group has): ignored", orphans,
+			              orphans == 1 ? "" : "s"));
+	}
+	return BP_OK;
+}
 
-	in->npoints = u16(proc, h + 2);
-	in->analog_per_frame = u16(proc, h + 4);
+/* The number of points and of analog words per frame: the header's words
+ * 2 and 3, or POINT:USED and ANALOG:USED x (ANALOG:RATE / POINT:RATE)
+ * where they disagree and only those fit the file's size exactly (the
+ * data ending in its last block). */
+static int counts(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	struct bp_c3d_info *in = &c->info;
+	int proc = in->processor;
+	size_t hp = u16(proc, c->hdr + 2), ha = u16(proc, c->hdr + 4);
+	size_t pp = hp, pa = ha, ws = in->is_float ? 4 : 2, k;
+	double v, ar;
+	long long room = c->fsize - in->data_offset;
+	if (bp_c3d_param_number(c, "POINT", "USED", &v) >= 1 && v >= 0 &&
+	    v <= 65535)
+		pp = (size_t)v;
+	if (bp_c3d_param_number(c, "ANALOG", "USED", &v) >= 1 && v >= 0 &&
+	    v <= 65535 &&
+	    bp_c3d_param_number(c, "ANALOG", "RATE", &ar) >= 1 &&
+	    isfinite(ar) && ar > 0 && fabs(ar / in->rate - floor(ar / in->rate + 0.5)) < 1e-6)
+		pa = (size_t)v * (size_t)floor(ar / in->rate + 0.5);
+	in->npoints = hp;
+	in->analog_per_frame = ha;
+	if (pp == hp && pa == ha)
+		return BP_OK;
+	for (k = 0; k < 4; k++) {
+		size_t np = k & 1 ? pp : hp, na = k & 2 ? pa : ha;
+		double need = (double)in->nframes * (double)((np * 4 + na) * ws);
+		if (in->nframes > 0 && need <= (double)room &&
+		    (double)room - need < BLOCK) {
+			in->npoints = np;
+			in->analog_per_frame = na;
+			NOTE_OR_FAIL((c, "the header says %zu points and %zu analog "
+			              "words a frame, the parameters (POINT:USED, "
+			              "ANALOG:USED and the rates) %zu and %zu: %zu and "
+			              "%zu fit the file's size, and are read", hp, ha,
+			              pp, pa, np, na));
+			return BP_OK;
+		}
+	}
+	NOTE_OR_FAIL((c, "the header says %zu points and %zu analog words a "
+	              "frame, the parameters (POINT:USED, ANALOG:USED and the "
+	              "rates) %zu and %zu: the header's are read", hp, ha, pp,
+	              pa));
+	return BP_OK;
+}
+
+/*
+ * The number of frames: POINT:FRAMES (unsigned 16 bits) when below 65535;
+ * else TRIAL:ACTUAL_START_FIELD/END_FIELD (two words each, the convention
+ * for more frames), else POINT:LONG_FRAMES, else POINT:FRAMES, else the
+ * header.  TRIAL's count is taken over POINT:FRAMES also when it is more
+ * than 65535 and POINT:FRAMES is that count cut to 16 bits.
+ */
+static int frames(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	struct bp_c3d_info *in = &c->info;
+	int proc = in->processor;
+	const struct param *p, *s, *e;
+	double v, pf = -1;
+	unsigned long ta = 0, tz = 0;
+	int trial = 0;
+	unsigned last = u16(proc, c->hdr + 8);
+	in->first_frame = u16(proc, c->hdr + 6);
+	in->nframes = last >= in->first_frame ? last - in->first_frame + 1 : 0;
+	in->frames_source = "the header";
+	p = find_param(c, "POINT", "FRAMES");
+	if (p && p->nelem >= 1 && p->type > 0)
+		pf = p->type == 2 ? (double)u16(proc, c->ps + p->data) :
+		     pnum(c, p, 0);
+	s = find_param(c, "TRIAL", "ACTUAL_START_FIELD");
+	e = find_param(c, "TRIAL", "ACTUAL_END_FIELD");
+	if (s && e && s->type == 2 && e->type == 2 && s->nelem >= 2 &&
+	    e->nelem >= 2) {
+		ta = u16(proc, c->ps + s->data) +
+		     65536ul * u16(proc, c->ps + s->data + 2);
+		tz = u16(proc, c->ps + e->data) +
+		     65536ul * u16(proc, c->ps + e->data + 2);
+		trial = 1;
+	}
+	if (pf >= 0 && pf < 65535 && !(trial && tz >= ta && tz - ta + 1 > 65535 &&
+	                                (double)((tz - ta + 1) % 65536) == pf)) {
+		in->nframes = (unsigned long)pf;
+		in->frames_source = "POINT:FRAMES";
+	} else if (trial) {
+		if (tz < ta) {
+			say(msg, msgsize, "TRIAL:ACTUAL_END_FIELD %lu is before "
+			    "TRIAL:ACTUAL_START_FIELD %lu", tz, ta);
+			return BP_EPARSE;
+		}
+		if (pf >= 0 && pf < 65535)
+			NOTE_OR_FAIL((c, "POINT:FRAMES says %g frames, "
+			              "TRIAL:ACTUAL_START_FIELD/END_FIELD %lu: "
+			              "POINT:FRAMES is that count cut to 16 bits, the "
+			              "TRIAL count is read", pf, tz - ta + 1));
+		in->nframes = tz - ta + 1;
+		in->first_frame = ta;
+		in->frames_source = "TRIAL:ACTUAL_START_FIELD/END_FIELD";
+	} else if (bp_c3d_param_number(c, "POINT", "LONG_FRAMES", &v) >= 1) {
+		if (!(v >= 0 && v < 4294967296.0)) {
+			say(msg, msgsize, "POINT:LONG_FRAMES is %g", v);
+			return BP_EPARSE;
+		}
+		in->nframes = (unsigned long)v;
+		in->frames_source = "POINT:LONG_FRAMES";
+	} else if (pf >= 0) {
+		if (!(pf < 4294967296.0)) {
+			say(msg, msgsize, "POINT:FRAMES is %g", pf);
+			return BP_EPARSE;
+		}
+		in->nframes = (unsigned long)pf;
+		in->frames_source = "POINT:FRAMES";
+	}
+	return BP_OK;
+}
+
+/*
+ * A frame count of 16 bits (the header's, or POINT:FRAMES) that the file
+ * shows to be cut: at its limit (POINT:FRAMES or the header's last frame
+ * 65535) with nothing that says more, a header whose last frame is before
+ * its first, or a count that the frames the file holds exceed by a
+ * multiple of 65536.  The frames the file holds are then read (less
+ * trailing frames of zero bytes within its last block: the block's
+ * padding).
+ */
+static int frames_from_size(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	struct bp_c3d_info *in = &c->info;
+	unsigned long n;
+	long long room = c->fsize - in->data_offset, end;
+	int hdr = strcmp(in->frames_source, "the header") == 0;
+	int pfr = strcmp(in->frames_source, "POINT:FRAMES") == 0;
+	unsigned first = u16(in->processor, c->hdr + 6);
+	unsigned last = u16(in->processor, c->hdr + 8);
+	int capped = (pfr && in->nframes == 65535) || (hdr && last == 65535);
+	int backwards = hdr && last < first;
+	if ((!hdr && !pfr) || in->frame_bytes == 0 || room <= 0)
+		return BP_OK;
+	n = (unsigned long)(room / (long long)in->frame_bytes);
+	if (n <= in->nframes)
+		return BP_OK;
+	end = in->data_offset + (long long)n * (long long)in->frame_bytes;
+	while (n > in->nframes && end - (long long)in->frame_bytes >=
+	                                  c->fsize - BLOCK) {
+		/* A frame within the last block whose bytes are all zero. */
+		unsigned char b[64];
+		long long off = end - (long long)in->frame_bytes;
+		int zero = 1, st;
+		while (zero && off < end) {
+			size_t k = end - off < (long long)sizeof b ? (size_t)(end - off)
+			                                          : sizeof b, i;
+			if ((st = read_at(c, off, b, k, "the last frame", msg,
+			                  msgsize)) != BP_OK)
+				return st;
+			for (i = 0; i < k; i++)
+				zero &= b[i] == 0;
+			off += (long long)k;
+		}
+		if (!zero)
+			break;
+		n--;
+		end -= (long long)in->frame_bytes;
+	}
+	if (n <= in->nframes ||
+	    !(capped || backwards || (n - in->nframes) % 65536 == 0))
+		return BP_OK;
+	NOTE_OR_FAIL((c, "%s %lu frames (%s), but the file holds %lu: read as "
+	              "%lu frames", hdr ? "the header's frame numbers give" :
+	              "POINT:FRAMES says", in->nframes,
+	              capped ? "the most 16 bits hold, and nothing says more" :
+	              backwards ? "its last frame is before its first" :
+	              "the file's count cut to 16 bits", n, n));
+	in->nframes = n;
+	in->frames_source = "the file's size";
+	return BP_OK;
+}
+
+static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	const unsigned char *h = c->hdr;
+	struct bp_c3d_info *in = &c->info;
+	int proc, st, key;
+	long datablock;
+	double v;
+	long long need;
+
+	if ((st = read_header(c, &key, msg, msgsize)) != BP_OK)
+		return st;
+	if ((st = read_params(c, key, msg, msgsize)) != BP_OK)
+		return st;
+	proc = in->processor;
+
 	in->scale = f32(proc, h + 12);
 	if (bp_c3d_param_number(c, "POINT", "SCALE", &v) >= 1)
 		in->scale = v;
@@ -573,95 +941,80 @@ static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
 		return BP_EPARSE;
 	}
 
-	/* Frames. */
-	in->first_frame = u16(proc, h + 6);
+	if ((st = frames(c, msg, msgsize)) != BP_OK)
+		return st;
+
+	/* The data: the header's word 9, or POINT:DATA_START when that is 0
+	 * or points into the parameter section (some writers set only the
+	 * parameter). */
+	datablock = (long)u16(proc, h + 16);
 	{
-		unsigned last = u16(proc, h + 8);
-		in->nframes = last >= in->first_frame ?
-		              last - in->first_frame + 1 : 0;
-		in->frames_source = "the header";
-	}
-	p = find_param(c, "POINT", "FRAMES");
-	if (p && p->nelem >= 1 && p->type > 0) {
-		pf = p->type == 2 ? (double)u16(proc, c->ps + p->data) :
-		     pnum(c, p, 0);
-	}
-	if (pf >= 0 && pf < 65535) {
-		in->nframes = (unsigned long)pf;
-		in->frames_source = "POINT:FRAMES";
-	} else {
-		const struct param *s = find_param(c, "TRIAL", "ACTUAL_START_FIELD");
-		const struct param *e = find_param(c, "TRIAL", "ACTUAL_END_FIELD");
-		if (s && e && s->type == 2 && e->type == 2 && s->nelem >= 2 &&
-		    e->nelem >= 2) {
-			unsigned long a = u16(proc, c->ps + s->data) +
-			                  65536ul * u16(proc, c->ps + s->data + 2);
-			unsigned long z = u16(proc, c->ps + e->data) +
-			                  65536ul * u16(proc, c->ps + e->data + 2);
-			if (z < a) {
-				say(msg, msgsize, "TRIAL:ACTUAL_END_FIELD %lu is "
-				    "before TRIAL:ACTUAL_START_FIELD %lu", z, a);
-				return BP_EPARSE;
-			}
-			in->nframes = z - a + 1;
-			in->first_frame = a;
-			in->frames_source = "TRIAL:ACTUAL_START_FIELD/END_FIELD";
-		} else if ((n = bp_c3d_param_number(c, "POINT", "LONG_FRAMES",
-		                                    &v)) >= 1) {
-			if (!(v >= 0 && v < 4294967296.0)) {
-				say(msg, msgsize, "POINT:LONG_FRAMES is %g", v);
-				return BP_EPARSE;
-			}
-			in->nframes = (unsigned long)v;
-			in->frames_source = "POINT:LONG_FRAMES";
-		} else if (pf >= 0) {
-			if (!(pf < 4294967296.0)) {
-				say(msg, msgsize, "POINT:FRAMES is %g", pf);
-				return BP_EPARSE;
-			}
-			in->nframes = (unsigned long)pf;
-			in->frames_source = "POINT:FRAMES";
+		long pblk = (long)((c->psoff - c->base) / BLOCK) + 1;
+		long end = pblk + (long)((c->psused + BLOCK - 1) / BLOCK);
+		long pds = -1;
+		if (bp_c3d_param_number(c, "POINT", "DATA_START", &v) >= 1 &&
+		    isfinite(v))
+			pds = (long)(v < 0 ? v + 65536 : v);
+		if (datablock < end && pds >= end) {
+			NOTE_OR_FAIL((c, "byte offset %lld: the header's data start "
+			              "block is %ld, %s: POINT:DATA_START's %ld is read",
+			              c->base + 16, datablock, datablock == 0 ?
+			              "not set" : "inside the parameter section", pds));
+			datablock = pds;
 		}
 	}
-
-	datablock = (long)u16(proc, h + 16);
-	if (datablock == 0 &&
-	    bp_c3d_param_number(c, "POINT", "DATA_START", &v) >= 1)
-		datablock = (long)(v < 0 ? v + 65536 : v);
 	if (datablock < 2) {
-		say(msg, msgsize, "byte offset 16: data start block %ld is "
-		    "impossible", datablock);
+		say(msg, msgsize, "byte offset %lld: data start block %ld is "
+		    "impossible", c->base + 16, datablock);
 		return BP_EPARSE;
 	}
-	in->data_offset = (datablock - 1) * BLOCK;
+	in->data_offset = (long)(c->base + (datablock - 1) * BLOCK);
+	if ((st = counts(c, msg, msgsize)) != BP_OK)
+		return st;
 	{
 		size_t ws = in->is_float ? 4 : 2;
 		in->frame_bytes = (in->npoints * 4 + in->analog_per_frame) * ws;
 	}
+	if ((st = frames_from_size(c, msg, msgsize)) != BP_OK)
+		return st;
 	/* The frame count may come from a 32-bit field or a float: the
 	 * product can exceed any integer type (fuzz_c3d).  Every frame's
 	 * record, points and analog samples, must be in the file, also when
 	 * there are no points: a 1 KB file claiming 4e9 frames of analog data
 	 * is truncated, not 4e9 frames to write. */
+	c->complete = in->nframes;
 	if ((double)in->nframes * (double)in->frame_bytes >
 	    (double)(LLONG_MAX / 2)) {
 		say(msg, msgsize, "byte offset %lld: truncated: %lu frames of %zu "
 		    "bytes (frame count from %s) need more bytes than any file "
 		    "holds, the file has %lld", c->fsize, in->nframes,
 		    in->frame_bytes, in->frames_source, c->fsize);
-		return BP_ETRUNC;
+		need = LLONG_MAX;
+	} else {
+		need = in->nframes > 0 ? (long long)in->data_offset +
+		                                 (long long)in->nframes *
+		                                         (long long)in->frame_bytes
+		                       : 0;
+		if (need > c->fsize)
+			say(msg, msgsize, "byte offset %lld: truncated: %lu frames of "
+			    "%zu bytes from byte offset %ld (frame count from %s) "
+			    "need %lld bytes, the file has %lld", c->fsize,
+			    in->nframes, in->frame_bytes, in->data_offset,
+			    in->frames_source, need, c->fsize);
 	}
-	need = in->nframes > 0 ? (long long)in->data_offset +
-	                                 (long long)in->nframes *
-	                                         (long long)in->frame_bytes
-	                       : 0;
 	if (need > c->fsize) {
-		say(msg, msgsize, "byte offset %lld: truncated: %lu frames of %zu "
-		    "bytes from byte offset %ld (frame count from %s) need %lld "
-		    "bytes, the file has %lld", c->fsize, in->nframes,
-		    in->frame_bytes, in->data_offset, in->frames_source, need,
-		    c->fsize);
-		return BP_ETRUNC;
+		c->complete = c->fsize > in->data_offset && in->frame_bytes ?
+		              (unsigned long)((c->fsize - in->data_offset) /
+		                              (long long)in->frame_bytes) : 0;
+		if (c->complete > in->nframes)
+			c->complete = in->nframes;
+		if (!(c->flags & BP_C3D_PARTIAL) || c->complete == 0)
+			return BP_ETRUNC;
+		/* Kept for the first frame that is not in the file. */
+		if (!(c->trunc = strdup(msg))) {
+			say(msg, msgsize, "out of memory");
+			return BP_ENOMEM;
+		}
 	}
 	if ((st = add_labels(c, msg, msgsize)) != BP_OK)
 		return st;
@@ -670,6 +1023,8 @@ static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
 		say(msg, msgsize, "out of memory");
 		return BP_ENOMEM;
 	}
+	in->warnings = (const char *const *)c->warn.v;
+	in->nwarnings = c->warn.n;
 	return BP_OK;
 }
 
@@ -697,8 +1052,8 @@ static int spool(struct bp_c3d *c, char *msg, size_t msgsize)
 	return BP_OK;
 }
 
-static int c3d_open(struct bp_c3d **cp, const char *path, char *msg,
-                    size_t msgsize)
+static int c3d_open(struct bp_c3d **cp, const char *path, unsigned flags,
+                    char *msg, size_t msgsize)
 {
 	struct bp_c3d *c;
 	int st;
@@ -708,6 +1063,8 @@ static int c3d_open(struct bp_c3d **cp, const char *path, char *msg,
 		say(msg, msgsize, "out of memory");
 		return BP_ENOMEM;
 	}
+	c->flags = flags;
+	bp_strv_init(&c->warn);
 	if (!path || strcmp(path, "-") == 0) {
 		int fd = dup(STDIN_FILENO);
 		c->f = fd >= 0 ? fdopen(fd, "rb") : NULL;
@@ -756,9 +1113,15 @@ static int c3d_open(struct bp_c3d **cp, const char *path, char *msg,
 
 int bp_c3d_open(struct bp_c3d **cp, const char *path, struct bp_error *err)
 {
+	return bp_c3d_openf(cp, path, 0, err);
+}
+
+int bp_c3d_openf(struct bp_c3d **cp, const char *path, unsigned flags,
+                 struct bp_error *err)
+{
 	const char *shown = path && strcmp(path, "-") != 0 ? path : "<stdin>";
 	char msg[BP_ERROR_MAX];
-	int st = c3d_open(cp, path, msg, sizeof msg);
+	int st = c3d_open(cp, path, flags, msg, sizeof msg);
 	if (st != BP_OK)
 		return bp_error_at(err, st, shown, 0, "%s", msg);
 	bp_error_clear(&(*cp)->err);
@@ -788,6 +1151,8 @@ void bp_c3d_close(struct bp_c3d *c)
 	free(c->grp);
 	free(c->rec);
 	free(c->name);
+	free(c->trunc);
+	bp_strv_free(&c->warn);
 	free(c);
 }
 
@@ -809,6 +1174,11 @@ static int read_frame(struct bp_c3d *c, unsigned long k, double *xyz,
 		say(msg, msgsize, "frame %lu: the file has %lu frames", k,
 		    in->nframes);
 		return BP_EINVAL;
+	}
+	if (k >= c->complete) {
+		/* A file cut inside its frames, opened with BP_C3D_PARTIAL. */
+		say(msg, msgsize, "%s", c->trunc ? c->trunc : "truncated");
+		return BP_ETRUNC;
 	}
 	if (n == 0)
 		return BP_OK;
@@ -854,6 +1224,17 @@ static void event_row(const struct bp_c3d *c, const struct param *p, size_t i,
 	buf[0] = '\0';
 	if (w && i < p->nelem / w)
 		prow(c, p, i, buf, bufsize);
+}
+
+/* The times are stored as 32-bit reals: 1.6605 is stored as 1.66050005;
+ * the 7 significant digits a float holds give back the time as written. */
+static double float_digits(double t)
+{
+	char b[32];
+	double v = t;
+	snprintf(b, sizeof b, "%.7g", t);
+	bp_num_parse(b, strlen(b), &v);
+	return v;
 }
 
 int bp_c3d_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
@@ -917,19 +1298,65 @@ int bp_c3d_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
 			return bp_error_at(err, BP_EPARSE, c->name, 0, "EVENT:TIMES: "
 			                   "event %zu has no finite time", k + 1);
 		}
-		/* The times are stored as 32-bit reals: 1.6605 is stored as
-		 * 1.66050005; the 7 significant digits a float holds give
-		 * back the time as written. */
-		{
-			char b[32];
-			snprintf(b, sizeof b, "%.7g", t);
-			bp_num_parse(b, strlen(b), &v[k].time);
-		}
+		v[k].time = float_digits(t);
 		event_row(c, labels, k, v[k].label, sizeof v[k].label);
 		if (ctx)
 			event_row(c, ctx, k, v[k].context, sizeof v[k].context);
 		if (!v[k].context[0])
 			strcpy(v[k].context, "General");
+	}
+	*ev = v;
+	*n = ne;
+	return BP_OK;
+}
+
+/* The header's event block (bytes from the header's start; words 150 to
+ * 234 of the specification, counting from 1). */
+#define HEV_KEY 298       /* 12345: labels of 4 characters, else 2 */
+#define HEV_COUNT 300     /* number of events, at most 18 */
+#define HEV_TIMES 304     /* 18 reals, s */
+#define HEV_LABELS 396    /* 18 labels */
+#define HEV_MAX 18
+
+int bp_c3d_header_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
+                         size_t *n, struct bp_error *err)
+{
+	const unsigned char *h = c->hdr;
+	int proc = c->info.processor;
+	unsigned ne = u16(proc, h + HEV_COUNT), k;
+	size_t w = u16(proc, h + HEV_KEY) == 12345 ? 4 : 2;
+	long long at = c->base + HEV_COUNT;
+	struct bp_c3d_event *v;
+	*ev = NULL;
+	*n = 0;
+	if (ne == 0)
+		return BP_OK;
+	if (ne > HEV_MAX)
+		return bp_error_at(err, BP_EPARSE, c->name, 0, "byte offset %lld: "
+		                   "the header's event block says %u events (at "
+		                   "most %d)", at, ne, HEV_MAX);
+	v = calloc(ne, sizeof *v);
+	if (!v)
+		return bp_error_at(err, BP_ENOMEM, c->name, 0, "out of memory");
+	for (k = 0; k < ne; k++) {
+		double t = f32(proc, h + HEV_TIMES + 4 * k);
+		size_t i, len = 0;
+		if (!isfinite(t)) {
+			free(v);
+			return bp_error_at(err, BP_EPARSE, c->name, 0, "byte offset "
+			                   "%lld: the header's event %u has no finite "
+			                   "time", c->base + HEV_TIMES + 4 * k, k + 1);
+		}
+		v[k].time = float_digits(t);
+		for (i = 0; i < w; i++) {
+			unsigned char b = h[HEV_LABELS + w * k + i];
+			v[k].label[len++] = b >= 32 && b < 127 ? (char)b : ' ';
+		}
+		while (len > 0 && v[k].label[len - 1] == ' ')
+			len--;
+		v[k].label[len] = '\0';
+		/* No context: the label says the side, if anything does. */
+		v[k].context[0] = '\0';
 	}
 	*ev = v;
 	*n = ne;

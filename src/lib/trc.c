@@ -429,6 +429,11 @@ long bp_trc_line(const struct bp_trc_reader *t)
 	return t->lineno;
 }
 
+int bp_trc_unterminated(const struct bp_trc_reader *t)
+{
+	return t->nonl;
+}
+
 static int read_row(struct bp_trc_reader *t, double *frame, double *time,
                     double *xyz, char *msg, size_t msgsize)
 {

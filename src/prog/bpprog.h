@@ -289,6 +289,8 @@ struct bp_import {
 	const char *input;        /* the operand, or NULL */
 	int keep_zeros;           /* --keep-zeros: an exact 0 0 0 is a value */
 	int model_outputs;        /* --model-outputs (BP_IMPORT_C3D only) */
+	struct bp_strv event_map; /* the --event-map values, in order
+	                             (BP_IMPORT_C3D only) */
 	/* the points written, after bp_import_select_or_die() */
 	size_t npick;             /* how many */
 	size_t *pick;             /* their index among the file's labels */
@@ -302,6 +304,7 @@ struct bp_import {
 	FILE *spool;              /* binary rows of 2 + 3 npick doubles */
 	unsigned long nrows;      /* rows spooled */
 	unsigned long nzeros;     /* 0 0 0 triplets read as missing */
+	unsigned long *zeros;     /* of them, per point written (npick) */
 	double *row;              /* one row's values */
 };
 
@@ -338,8 +341,8 @@ struct bp_import {
  * Parse the importer options of argv (getopt_long; "-h" calls usage,
  * which must exit).  need_file: an operand is required; what names the
  * file kind in the message ("no C3D FILE given").  flags: BP_IMPORT_C3D
- * also accepts --model-outputs.  The file (or standard input) is noted as
- * the input (bp_input_note_or_die()).
+ * also accepts --model-outputs and --event-map.  The file (or standard
+ * input) is noted as the input (bp_input_note_or_die()).
  */
 void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
                             void (*usage)(void), int need_file,
@@ -368,13 +371,15 @@ void bp_import_row_or_die(struct bp_import *c, double frame, double time,
                           const double *xyz);
 
 /* Write the stream: the metadata m (with a 'zero-triplets' line when any
- * triplet became NaN, and a warning saying how many), the header and
- * every row kept, to c->output. */
+ * triplet became NaN, and a warning saying how many and naming the
+ * points), the header and every row kept, to c->output. */
 void bp_import_write_or_die(struct bp_import *c, struct bp_meta *m);
 /* A file that fails part way (a bad or cut row): the complete rows read
- * before it are written as bp_import_write_or_die() writes them (every
- * program keeps the complete rows of a failed run), then "PROG: msg" and
- * exit(BP_EXIT_FAILURE). */
+ * before it are written as bp_import_write_or_die() writes them, but not
+ * the table's end: the stream then ends with the line that marks it
+ * incomplete (bp_writer_abandon(); bonepose(7), FAULTS), "PROG: msg" is
+ * printed and the program exits with BP_EXIT_FAILURE.  Before any row,
+ * nothing is written. */
 BP_NORETURN void bp_import_flush_and_die(struct bp_import *c,
                                          struct bp_meta *m, const char *msg);
 

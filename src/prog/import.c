@@ -11,8 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The long option of --model-outputs, which has no short form. */
+/* The long options of c3dtobp that have no short form. */
 #define OPT_MODEL_OUTPUTS 256
+#define OPT_EVENT_MAP 257
 /* The new names of --rename or --alias must be column names of a stream
  * (bonepose-stream(5)): not empty, no TAB or line break. */
 static void check_to_or_die(const char *opt, const struct bp_rename *r)
@@ -48,6 +49,7 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 	static const struct option c3dopts[] = {
 		{"alias", required_argument, NULL, 'A'},
 		{"axes", required_argument, NULL, 'a'},
+		{"event-map", required_argument, NULL, OPT_EVENT_MAP},
 		{"keep-zeros", no_argument, NULL, 'z'},
 		{"landmarks", required_argument, NULL, 'l'},
 		{"model-outputs", no_argument, NULL, OPT_MODEL_OUTPUTS},
@@ -57,6 +59,7 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 		{NULL, 0, NULL, 0}};
 	int ch, st;
 	memset(c, 0, sizeof *c);
+	bp_strv_init(&c->event_map);
 	bp_axes_identity(&c->axes);
 	c->axes_spec = "X,Y,Z";
 	c->raw_scale = 1;
@@ -66,6 +69,9 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 		switch (ch) {
 		case OPT_MODEL_OUTPUTS:
 			c->model_outputs = 1;
+			break;
+		case OPT_EVENT_MAP:
+			bp_nomem_or_die(bp_strv_push(&c->event_map, optarg));
 			break;
 		case 'z':
 			c->keep_zeros = 1;
@@ -312,6 +318,8 @@ void bp_import_row_or_die(struct bp_import *c, double frame, double time,
 	size_t i, j, n = 2 + 3 * c->npick;
 	if (!c->row && !(c->row = malloc(n * sizeof *c->row)))
 		bp_fatal_nomem();
+	if (!c->zeros && !(c->zeros = calloc(c->npick + 1, sizeof *c->zeros)))
+		bp_fatal_nomem();
 	if (!c->spool && !(c->spool = tmpfile()))
 		bp_fatal("cannot create a temporary file: %s", strerror(errno));
 	c->row[0] = frame;
@@ -329,6 +337,7 @@ void bp_import_row_or_die(struct bp_import *c, double frame, double time,
 			 * of the laboratory is not a measurement */
 			out[0] = out[1] = out[2] = NAN;
 			c->nzeros++;
+			c->zeros[i]++;
 		} else {
 			bp_axes_to_bp(&c->axes, p, out);
 		}
@@ -341,20 +350,72 @@ void bp_import_row_or_die(struct bp_import *c, double frame, double time,
 	c->nrows++;
 }
 
-void bp_import_write_or_die(struct bp_import *c, struct bp_meta *m)
+/* Sorting helper of zeros_note(): more triplets first, then stream
+ * order. */
+static const unsigned long *zero_counts;
+static int cmp_zeros(const void *a, const void *b)
+{
+	size_t i = *(const size_t *)a, j = *(const size_t *)b;
+	if (zero_counts[i] != zero_counts[j])
+		return zero_counts[i] < zero_counts[j] ? 1 : -1;
+	return (i > j) - (i < j);
+}
+
+/* The points whose triplets of exactly 0 0 0 were read as missing, in the
+ * metadata (how many) and a warning that names them, the most first (how
+ * many frames each; the first BP_WARN_CAP named, the others counted). */
+static void zeros_note(const struct bp_import *c, struct bp_meta *m)
+{
+	size_t *ord, i, np = 0, len = 0, cap = 64;
+	char *names;
+	if (!c->nzeros)
+		return;
+	bp_meta_setf(m, "zero-triplets", "%lu read as missing (exactly 0 0 0; "
+	             "--keep-zeros keeps them)", c->nzeros);
+	ord = malloc((c->npick + 1) * sizeof *ord);
+	names = malloc(cap);
+	if (!ord || !names)
+		bp_fatal_nomem();
+	names[0] = '\0';
+	for (i = 0; i < c->npick; i++)
+		if (c->zeros[i])
+			ord[np++] = i;
+	zero_counts = c->zeros;
+	qsort(ord, np, sizeof *ord, cmp_zeros);
+	for (i = 0; i < np && i < BP_WARN_CAP; i++) {
+		const char *nm = c->pnames[ord[i]];
+		size_t need = len + strlen(nm) + 48;
+		if (need > cap) {
+			char *nn = realloc(names, cap = 2 * need);
+			if (!nn)
+				bp_fatal_nomem();
+			names = nn;
+		}
+		len += (size_t)snprintf(names + len, cap - len, "%s%s %lu frame%s",
+		                        i ? ", " : "", nm, c->zeros[ord[i]],
+		                        c->zeros[ord[i]] == 1 ? "" : "s");
+	}
+	if (np > BP_WARN_CAP)
+		snprintf(names + len, cap - len, " and %zu more point%s",
+		         np - BP_WARN_CAP, np - BP_WARN_CAP == 1 ? "" : "s");
+	bp_warn_at(c->input && strcmp(c->input, "-") ? c->input : "<stdin>", 0,
+	           "%lu coordinate triplet%s of exactly 0 0 0 read as missing "
+	           "(NaN), of %zu point%s: %s; --keep-zeros keeps them",
+	           c->nzeros, c->nzeros == 1 ? "" : "s", np, np == 1 ? "" : "s",
+	           names);
+	free(names);
+	free(ord);
+}
+
+/* The metadata, header and every row kept, through a writer opened on
+ * c->output; the table's end is left to the caller. */
+static struct bp_writer *write_rows_or_die(struct bp_import *c,
+                                           struct bp_meta *m)
 {
 	struct bp_writer *w;
 	size_t n = 2 + 3 * c->npick;
 	unsigned long k;
-	if (c->nzeros) {
-		bp_meta_setf(m, "zero-triplets", "%lu read as missing (exactly "
-		             "0 0 0; --keep-zeros keeps them)", c->nzeros);
-		bp_warn_at(c->input && strcmp(c->input, "-") ? c->input
-		                                              : "<stdin>", 0,
-		           "%lu coordinate triplet%s of exactly 0 0 0 read as "
-		           "missing (NaN); --keep-zeros keeps them", c->nzeros,
-		           c->nzeros == 1 ? "" : "s");
-	}
+	zeros_note(c, m);
 	if (c->spool && (fflush(c->spool) != 0 || fseek(c->spool, 0, SEEK_SET)))
 		bp_fatal("cannot read a temporary file back: %s",
 		         strerror(errno));
@@ -371,6 +432,12 @@ void bp_import_write_or_die(struct bp_import *c, struct bp_meta *m)
 			bp_writer_num(w, c->row[j]);
 		bp_writer_endrow(w);
 	}
+	return w;
+}
+
+void bp_import_write_or_die(struct bp_import *c, struct bp_meta *m)
+{
+	struct bp_writer *w = write_rows_or_die(c, m);
 	bp_writer_end(w);
 	bp_writer_close_or_die(w);
 }
@@ -378,7 +445,12 @@ void bp_import_write_or_die(struct bp_import *c, struct bp_meta *m)
 void bp_import_flush_and_die(struct bp_import *c, struct bp_meta *m,
                              const char *msg)
 {
-	bp_import_write_or_die(c, m);
+	/* The rows before the failure, without the table's end: the writer
+	 * is left open, and the exit abandons it (bpprog.h), ending the
+	 * stream with the line that marks it incomplete.  No row read: no
+	 * output at all, as a program that fails before writing. */
+	if (c->nrows > 0)
+		write_rows_or_die(c, m);
 	bp_fatal("%s", msg);
 }
 
@@ -388,10 +460,12 @@ void bp_import_free(struct bp_import *c)
 	if (c->spool)
 		fclose(c->spool);
 	free(c->row);
+	free(c->zeros);
 	free(c->praw);
 	free(c->pnames);
 	free(c->pick);
 	bp_rename_free(&c->ren);
 	bp_rename_free(&c->alias);
+	bp_strv_free(&c->event_map);
 	memset(c, 0, sizeof *c);
 }

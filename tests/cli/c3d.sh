@@ -131,7 +131,16 @@ assert_eq "$(grep -v "^#" sel.tsv | head -n 1 | tr "\t" "\n" | grep "\.x$" | tr 
 grep -q '^# landmarks: FH$' sel.tsv || fail "landmarks metadata"; ok
 expect_err 1 "c3dtobp: " c3dtobp -p NOPE "$T3"
 expect_err 1 "c3dtobp: nosuch.c3d: No such file" c3dtobp nosuch.c3d
-expect_err 2 "c3dtobp: no C3D FILE given" c3dtobp
+# No FILE operand: standard input, a pipe included (issue 20, item 20):
+# the same bytes but the source and provenance lines, for a file of
+# every processor type.
+for v in Sample01-Eb015vr.c3d Sample02-sgi_int.c3d walk.c3d; do
+	cat "$D/$v" | c3dtobp > pipe.tsv
+	c3dtobp "$D/$v" | sed "s|^# source: .*|# source: <stdin>|; s|^\(# provenance: c3dtobp [^ ]*\) .*|\1|" > file.tsv
+	cmp -s pipe.tsv file.tsv || fail "$v through a pipe: $(diff pipe.tsv file.tsv | head -5)"; ok
+	grep -qx '# source: <stdin>' pipe.tsv || fail "$v: source of a pipe"; ok
+done
+expect_err_in 1 "c3dtobp: <stdin>: byte offset 0: the header block needs 512 bytes but the file has only 0" /dev/null c3dtobp
 
 # Robustness: truncated and bit-flipped copies of one file.  Every run must
 # end with 0 or 1 (a message "c3dtobp: FILE: ..."), never a crash.

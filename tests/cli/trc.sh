@@ -89,9 +89,20 @@ sed '3s/mm/furlong/' a.trc > u.trc
 expect_err 1 "trctobp: u.trc:3: Units 'furlong' unknown" trctobp u.trc
 printf 'hello\n' > no.trc
 expect_err 1 "trctobp: no.trc:1: not a TRC file" trctobp no.trc
+# A file cut at the end of a line (its last row lost): the 49 rows are
+# kept, the stream is marked incomplete, and the next program refuses it
+# (issue 20, item 7); more rows than NumFrames lose nothing: a warning.
 sed '$d' a.trc > cut.trc
-trctobp cut.trc > /dev/null 2> cut.err
-grep -q 'warning: 49 data rows, but NumFrames says 50' cut.err || fail "NumFrames warning"; ok
+expect_err 1 "trctobp: cut.trc:55: the file ends after 49 complete data rows, but NumFrames says 50: cut short" trctobp cut.trc
+trctobp cut.trc > cut.tsv 2> /dev/null || true
+assert_eq "$(grep -c '^[0-9]' cut.tsv)" 49 "cut TRC: the complete rows kept"
+assert_eq "$(grep -c '^# end' cut.tsv || true)" 0 "cut TRC: no end line"
+assert_eq "$(tail -n 1 cut.tsv)" "# bonepose: the program writing this stream failed; the stream is incomplete" "cut TRC: the failure line"
+expect_err 1 "bptotrc: cut.tsv:" bptotrc cut.tsv
+sed '3s/\t50\t/\t48\t/' a.trc > many.trc
+trctobp many.trc > many.tsv 2> many.err
+grep -q 'warning: 50 data rows, but NumFrames says 48' many.err || fail "NumFrames warning: $(cat many.err)"; ok
+assert_eq "$(grep '^# end' many.tsv)" "# end 50" "more rows than NumFrames: all read"
 printf '# bonepose kinematics 1\nframe\ttime\tflexion\n0\t0\t1\n# end 1\n' > kin.tsv
 expect_err 1 "bptotrc: kin.tsv:1: expected a 'markers' stream" bptotrc kin.tsv
 expect_err 2 "bptotrc: invalid --units 'ft'" bptotrc -u ft in.tsv

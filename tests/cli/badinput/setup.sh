@@ -105,6 +105,15 @@ perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" c3d-allangles.c3d KA 3 '' '' KA
 sed 's/^2\t0.01\t1\t2\t3\t4\t5\t6$/2\t0.01\t1\t2\t3\t0\t0\t0/' t.trc > t-zero.trc
 head -c -6 t.trc > t-cutrow.trc
 head -c -1 t.trc > t-nonl.trc
+# twelve markers exported as 0 0 0: M1 to M12 in frame 1, M11 and M12 in
+# frame 2, M12 in frame 3 (issue 20, item 22: the warning names them)
+awk 'BEGIN { OFS = "\t"
+	printf "PathFileType\t4\t(X/Y/Z)\tz.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t3\t12\tmm\t100\t1\t3\nFrame#\tTime"
+	for (i = 1; i <= 12; i++) printf "\tM%d\t\t", i; printf "\n\t"
+	for (i = 1; i <= 12; i++) printf "\tX%d\tY%d\tZ%d", i, i, i; printf "\n\n"
+	for (f = 1; f <= 3; f++) { printf "%d\t%g", f, (f - 1) / 100
+		for (i = 1; i <= 12; i++) printf (f == 1 || (f == 2 && i >= 11) || i == 12) ? "\t0\t0\t0" : "\t1\t2\t3"
+		printf "\n" } }' > t-zeros12.trc
 # ok.c3d with FH exported as 0 0 0 in frame 0 (its z, at byte 1032, zeroed)
 cp ok.c3d c3d-zero.c3d
 perl -e 'open my $f, "+<", "c3d-zero.c3d" or die; binmode $f; seek $f, 1032, 0; print $f pack("f<", 0)'
