@@ -76,6 +76,32 @@ grep -q '^# c3d.processor: mips$' Sample02-sgi_real.c3d.tsv || fail "MIPS seen";
 assert_eq "$(cmpall Sample02-pc_real.c3d.tsv Sample02-dec_real.c3d.tsv)" "0 0" "DEC = Intel floats"
 assert_eq "$(cmpall Sample02-pc_real.c3d.tsv Sample02-sgi_real.c3d.tsv)" "0 0" "MIPS = Intel floats"
 
+# The header's event block (issue 20, item 19): Sample01 holds RIC, RHS,
+# RTO at 2.72, 5.4, 7.32 s, Sample02 RHS, STRT, RMS, LHS, RTO, LMS, STOP,
+# LTO, EOF at 0.38 ... 1.76 s (read from the bytes at words 150-234), as
+# reals of each file's processor format: every variant gives the same
+# events (Sample02-dec_int's block says 8 events: it has no EOF).
+evs() { grep -E '^# (events|c3d\.event)' "$1"; }
+printf '%s\n' '# c3d.events: 3 (the header'"'"'s event block; times less 0 s, the first frame'"'"'s, as on the time column)' \
+	'# c3d.event-map: RIC -> right.foot-strike; RHS -> right.foot-strike; RTO -> right.foot-off' \
+	'# events.right.foot-off: 7.32' '# events.right.foot-strike: 2.72 5.4' > s1.ev
+for v in Sample01-Eb015pi Sample01-Eb015pr Sample01-Eb015vi Sample01-Eb015vr; do
+	evs "$v.c3d.tsv" | cmp -s - s1.ev || fail "$v: events $(evs "$v.c3d.tsv")"; ok
+done
+printf '%s\n' '# c3d.events: 9 (the header'"'"'s event block; times less 0 s, the first frame'"'"'s, as on the time column)' \
+	'# c3d.event-map: RHS -> right.foot-strike; LHS -> left.foot-strike; RTO -> right.foot-off; LTO -> left.foot-off' \
+	'# events.general.eof: 1.76' '# events.general.lms: 1.16' '# events.general.rms: 0.72' \
+	'# events.general.stop: 1.2' '# events.general.strt: 0.68' '# events.left.foot-off: 1.4' \
+	'# events.left.foot-strike: 0.84' '# events.right.foot-off: 0.92' '# events.right.foot-strike: 0.38' > s2.ev
+for v in Sample02-pc_int Sample02-pc_real Sample02-dec_real Sample02-sgi_int Sample02-sgi_real; do
+	evs "$v.c3d.tsv" | cmp -s - s2.ev || fail "$v: events $(evs "$v.c3d.tsv")"; ok
+done
+sed '/eof/d; s/^# c3d.events: 9/# c3d.events: 8/' s2.ev > s2dec.ev
+evs Sample02-dec_int.c3d.tsv | cmp -s - s2dec.ev || fail "Sample02-dec_int: events $(evs Sample02-dec_int.c3d.tsv)"; ok
+# gaitcycles cuts the right cycle of Sample01 at its header's foot strikes
+assert_eq "$(gaitcycles -q -s right Sample01-Eb015vr.c3d.tsv | grep '^# cycle.start\|^# cycle.end' | paste -s -d ' ')" \
+	"# cycle.start: 2.72 s (frame 136.0000) # cycle.end: 5.4 s (frame 270.0000)" "Sample01: a right cycle from the header's events"
+
 # Metres to mm and missing markers: the tennis recording (POINT:UNITS m).
 T3=$D/kinematics_tennis_serve_nan.c3d
 c3dtobp "$T3" > tennis.tsv
@@ -141,6 +167,80 @@ for v in Sample01-Eb015vr.c3d Sample02-sgi_int.c3d walk.c3d; do
 	grep -qx '# source: <stdin>' pipe.tsv || fail "$v: source of a pipe"; ok
 done
 expect_err_in 1 "c3dtobp: <stdin>: byte offset 0: the header block needs 512 bytes but the file has only 0" /dev/null c3dtobp
+
+# What the de facto readers (ezc3d, BTK) and the vendors' tools read past
+# (issue 20, item 21): each quirk patched into a copy of a sample, read
+# with its stated warning and the same markers as the clean file.
+patch_c3d() { # OUT SRC OFFSET BYTE...: a copy of SRC with bytes replaced
+	out=$1 src=$2; shift 2
+	cp "$src" "$out"
+	perl -e 'open my $f, "+<", shift or die; binmode $f; seek $f, shift, 0; print $f pack("C*", @ARGV)' "$out" "$@"
+}
+quirk() { # NAME FILE WARNING (the whole first line after 'c3dtobp: FILE: warning: ')
+	c3dtobp "$2" > q.tsv 2> q.err || fail "$1: exit status $? ($(cat q.err))"
+	assert_eq "$(head -n 1 q.err)" "c3dtobp: $2: warning: $3" "$1: the warning"
+	grep -v '^#' q.tsv | cmp -s - clean.tsv || fail "$1: the markers differ from the clean file's"; ok
+}
+S1=$D/Sample01-Eb015pi.c3d
+c3dtobp "$S1" 2> clean.err | grep -v '^#' > clean.tsv
+assert_eq "$(cat clean.err)" "" "the clean sample has no warning"
+{ head -c 7 /dev/zero; cat "$S1"; } > q-zeros.c3d
+quirk "zero bytes before the header" q-zeros.c3d "byte offset 0: the file starts with 7 zero bytes, then a C3D header: read as a C3D file from byte offset 7"
+patch_c3d q-ptr0.c3d "$S1" 0 0
+quirk "parameter pointer 0" q-ptr0.c3d "byte offset 0: the parameter section is said to start at block 0, which is impossible; block 2 holds one: read from there"
+patch_c3d q-ptr5.c3d "$S1" 0 5
+quirk "parameter pointer wrong" q-ptr5.c3d "byte offset 0: the parameter section is said to start at block 5, which holds none; block 2 holds one: read from there"
+patch_c3d q-hkey.c3d "$S1" 1 81
+quirk "header key byte 0x51" q-hkey.c3d "byte offset 1: the key byte is 0x51, not 0x50, but the rest is a C3D file: read"
+patch_c3d q-bare.c3d "$S1" 515 1
+quirk "processor type 1" q-bare.c3d "byte offset 515: processor type 1, read as 84 (Intel)"
+patch_c3d q-nblk1.c3d "$S1" 514 1
+quirk "parameter blocks 1 of 9" q-nblk1.c3d "byte offset 514: the parameter section says it has 1 block, but its records run on to block 9: read to its last record"
+patch_c3d q-nblk0.c3d "$S1" 514 0
+quirk "parameter blocks 0" q-nblk0.c3d "byte offset 514: the parameter section says it has 0 blocks, but its records run on to block 9: read to its last record"
+patch_c3d q-used.c3d "$S1" 2 25 0
+quirk "header point count off" q-used.c3d "the header says 25 points and 64 analog words a frame, the parameters (POINT:USED, ANALOG:USED and the rates) 26 and 64: 26 and 64 fit the file's size, and are read"
+patch_c3d q-dstart.c3d "$S1" 16 0 0
+quirk "DATA_START in POINT only" q-dstart.c3d "byte offset 16: the header's data start block is 0, not set: POINT:DATA_START's 11 is read"
+# SUBJECT:WEIGHT's record at byte 4026 names group 5 in its second byte:
+# group 9 is none of the file's.
+patch_c3d q-orphan.c3d "$S1" 4027 9
+quirk "a parameter of no group" q-orphan.c3d "1 parameter of no group in the file (a group number no group has): ignored"
+# The parameter section's first two bytes (its "key" 0x50 and pointer)
+# mean nothing after a header, as the specification says: ignored, no
+# warning.
+patch_c3d q-pkey.c3d "$S1" 512 0 0
+c3dtobp q-pkey.c3d > q.tsv 2> q.err
+assert_eq "$(cat q.err)" "" "parameter section key bytes: no warning"
+grep -v '^#' q.tsv | cmp -s - clean.tsv || fail "parameter section key bytes: markers differ"; ok
+# A key byte that is wrong in a file that is no C3D file stays refused.
+printf '\002\121' > q-nokey.c3d; head -c 2000 /dev/urandom >> q-nokey.c3d
+expect_err 1 "c3dtobp: q-nokey.c3d: byte offset 1: not a C3D file (key byte is 0x51, expected 0x50)" c3dtobp q-nokey.c3d
+# More than 65535 frames (70000 of one point, independent truth: frame k
+# holds (k, 0, 1000 + k) mm): POINT:FRAMES at its 16-bit limit and nothing
+# else, or cut to 16 bits beside TRIAL's two-word fields, or cut to 16
+# bits alone; POINT:LONG_FRAMES is the convention and needs no warning.
+M=$BP_SRC/tests/cli/badinput/mkc3d.pl
+long_ok() { # NAME FILE: 70000 frames, the last one right
+	c3dtobp "$2" > q.tsv 2> q.err || fail "$1: $(cat q.err)"
+	assert_eq "$(grep '^# end' q.tsv)" "# end 70000" "$1: frames"
+	assert_eq "$(grep -v '^#' q.tsv | tail -n 1)" "69999	699.99	69999	0	70999" "$1: the last frame"
+}
+perl "$M" q-cap.c3d FH 70000 cap
+long_ok "POINT:FRAMES 65535" q-cap.c3d
+assert_eq "$(cat q.err)" "c3dtobp: q-cap.c3d: warning: POINT:FRAMES says 65535 frames (the most 16 bits hold, and nothing says more), but the file holds 70000: read as 70000 frames" "POINT:FRAMES 65535: warning"
+perl "$M" q-trial.c3d FH 70000 trial
+long_ok "POINT:FRAMES cut, TRIAL fields" q-trial.c3d
+assert_eq "$(cat q.err)" "c3dtobp: q-trial.c3d: warning: POINT:FRAMES says 4464 frames, TRIAL:ACTUAL_START_FIELD/END_FIELD 70000: POINT:FRAMES is that count cut to 16 bits, the TRIAL count is read" "TRIAL fields: warning"
+perl "$M" q-wrap.c3d FH 70000
+long_ok "POINT:FRAMES cut to 16 bits" q-wrap.c3d
+assert_eq "$(cat q.err)" "c3dtobp: q-wrap.c3d: warning: POINT:FRAMES says 4464 frames (the file's count cut to 16 bits), but the file holds 70000: read as 70000 frames" "cut POINT:FRAMES: warning"
+perl "$M" q-long.c3d FH 70000 70000
+long_ok "POINT:LONG_FRAMES" q-long.c3d
+assert_eq "$(cat q.err)" "" "POINT:LONG_FRAMES: no warning"
+# The zero bytes that pad the last block are no frames.
+{ cat q-cap.c3d; head -c 200 /dev/zero; } > q-pad.c3d
+long_ok "POINT:FRAMES 65535, the last block padded" q-pad.c3d
 
 # Robustness: truncated and bit-flipped copies of one file.  Every run must
 # end with 0 or 1 (a message "c3dtobp: FILE: ..."), never a crash.

@@ -546,6 +546,86 @@ START_TEST(test_sample_encodings)
 }
 END_TEST
 
+/* The header's event block of every variant: the same labels and times
+ * (read here from the Intel file's bytes at 298-467: the key 12345, the
+ * count, the floats, the 4-character labels), whatever the processor
+ * format of the floats.  Sample02-dec_int's block says 8 events, the
+ * others' 9 (an EOF). */
+START_TEST(test_sample_header_events)
+{
+	static const char *const names[] = {
+		"Sample01-Eb015pi.c3d", "Sample01-Eb015pr.c3d",
+		"Sample01-Eb015vi.c3d", "Sample01-Eb015vr.c3d",
+		"Sample02-pc_int.c3d", "Sample02-pc_real.c3d",
+		"Sample02-dec_int.c3d", "Sample02-dec_real.c3d",
+		"Sample02-sgi_int.c3d", "Sample02-sgi_real.c3d"};
+	static const char *const lab1[] = {"RIC", "RHS", "RTO"};
+	static const double t1[] = {2.72, 5.4, 7.32};
+	static const char *const lab2[] = {"RHS", "STRT", "RMS", "LHS", "RTO",
+	                                   "LMS", "STOP", "LTO", "EOF"};
+	static const double t2[] = {0.38, 0.68, 0.72, 0.84, 0.92, 1.16, 1.2,
+	                            1.4, 1.76};
+	char path[4096];
+	size_t i, k, n;
+	for (i = 0; i < sizeof names / sizeof names[0]; i++) {
+		struct bp_c3d *c = open_sample(names[i], path, sizeof path);
+		struct bp_c3d_event *ev;
+		struct bp_error err;
+		int two = names[i][7] == '2';
+		size_t want = !two ? 3 : strstr(names[i], "dec_int") ? 8 : 9;
+		ck_assert_int_eq(bp_c3d_header_events(c, &ev, &n, &err), BP_OK);
+		ck_assert_msg(n == want, "%s: %zu events", names[i], n);
+		for (k = 0; k < n; k++) {
+			ck_assert_str_eq(ev[k].label, two ? lab2[k] : lab1[k]);
+			ck_assert_str_eq(ev[k].context, "");
+			ck_assert_double_eq(ev[k].time, two ? t2[k] : t1[k]);
+		}
+		/* No EVENT group in these files. */
+		free(ev);
+		ck_assert_int_eq(bp_c3d_events(c, &ev, &n, &err), BP_OK);
+		ck_assert_uint_eq(n, 0);
+		bp_c3d_close(c);
+	}
+	/* The raw bytes of the Intel file agree: key, count. */
+	snprintf(path, sizeof path, "%s/Sample01-Eb015pi.c3d", BP_TESTDATADIR);
+	ck_assert_uint_eq(raw_word(path, 298, 0), 12345);
+	ck_assert_uint_eq(raw_word(path, 300, 0), 3);
+	snprintf(path, sizeof path, "%s/Sample02-sgi_int.c3d", BP_TESTDATADIR);
+	ck_assert_uint_eq(raw_word(path, 298, 1), 12345);
+	ck_assert_uint_eq(raw_word(path, 300, 1), 9);
+}
+END_TEST
+
+/* A file cut inside its frames opened with BP_C3D_PARTIAL: its whole
+ * frames read, the next is the truncation bp_c3d_open() reports. */
+START_TEST(test_partial)
+{
+	const char *path = write_c3d(BP_C3D_INTEL, 1, 3, 10, 2, "mm", 1);
+	struct bp_c3d *c;
+	struct bp_error err;
+	char want[BP_ERROR_MAX];
+	double xyz[9];
+	unsigned long k;
+	ck_assert_int_eq(truncate(path, 1024 + 5 * 56 + 20), 0);
+	ck_assert_int_eq(bp_c3d_open(&c, path, &err), BP_ETRUNC);
+	snprintf(want, sizeof want, "%s", err.msg);
+	ck_assert_int_eq(bp_c3d_openf(&c, path, BP_C3D_PARTIAL, &err), BP_OK);
+	ck_assert_uint_eq(bp_c3d_info(c)->nframes, 10);
+	for (k = 0; k < 5; k++) {
+		ck_assert_int_eq(bp_c3d_read_frame(c, k, xyz), BP_OK);
+		ck_assert_double_eq_tol(xyz[0], truth(0, k, 0), 1e-4);
+	}
+	ck_assert_int_eq(bp_c3d_read_frame(c, 5, xyz), BP_ETRUNC);
+	ck_assert_str_eq(bp_c3d_error(c), want);
+	bp_c3d_close(c);
+	/* Not one whole frame: refused at once. */
+	ck_assert_int_eq(truncate(path, 1024 + 20), 0);
+	ck_assert_int_eq(bp_c3d_openf(&c, path, BP_C3D_PARTIAL, &err), BP_ETRUNC);
+	ck_assert_ptr_null(c);
+	unlink(path);
+}
+END_TEST
+
 int main(void)
 {
 	Suite *s = suite_create("c3d");
@@ -561,6 +641,8 @@ int main(void)
 	tcase_add_test(tc, test_param_row);
 	tcase_add_test(tc, test_sample_headers);
 	tcase_add_test(tc, test_sample_encodings);
+	tcase_add_test(tc, test_sample_header_events);
+	tcase_add_test(tc, test_partial);
 	suite_add_tcase(s, tc);
 	return tu_run(s);
 }

@@ -41,6 +41,180 @@ START_TEST(test_slug)
 }
 END_TEST
 
+/* Long labels: kept whole up to an event's room, refused beyond it, never
+ * cut (issue 20, item 16: two labels that agreed on their first 63
+ * characters became one). */
+START_TEST(test_long_labels)
+{
+	char a[300], b[300], m[700];
+	struct bp_events e, f;
+	struct bp_meta meta;
+	struct bp_error err;
+	int added;
+	memset(a, 'a', 255);
+	a[255] = '\0';
+	ck_assert_uint_eq(bp_event_slug_len(a), 255);
+	ck_assert_uint_eq(bp_event_slug_len("  Foot  Strike "), 11);
+	ck_assert_uint_eq(bp_event_slug_len(" .: "), 0);
+	ck_assert_uint_eq(bp_event_slug_len(NULL), 0);
+	bp_events_init(&e);
+	bp_events_init(&f);
+	/* 64 characters that agree on their first 63: two kinds. */
+	memcpy(b, a, 63);
+	strcpy(b + 63, "1");
+	ck_assert_int_eq(bp_events_add(&e, "general", b, 1), BP_OK);
+	b[63] = '2';
+	ck_assert_int_eq(bp_events_add(&e, "general", b, 2), BP_OK);
+	ck_assert_uint_eq(bp_events_times(&e, "general", b, NULL, 0), 1);
+	ck_assert_str_ne(e.v[0].label, e.v[1].label);
+	ck_assert_int_eq(bp_events_add(&e, "general", a, 3), BP_OK);
+	ck_assert_uint_eq(strlen(e.v[2].label), 255);
+	strcat(a, "b");
+	ck_assert_int_eq(bp_events_add(&e, "general", a, 4), BP_ERANGE);
+	ck_assert_int_eq(bp_events_add(&e, a, "x", 4), BP_ERANGE);
+	ck_assert_uint_eq(e.n, 3);
+	/* Through the metadata and back, whole. */
+	bp_meta_init(&meta);
+	ck_assert_int_eq(bp_events_to_meta(&e, &meta), BP_OK);
+	ck_assert_int_eq(bp_events_from_meta(&f, &meta, &err), BP_OK);
+	ck_assert_uint_eq(f.n, 3);
+	ck_assert_uint_eq(bp_events_times(&f, "general", b, NULL, 0), 1);
+	/* A key too long is refused, not cut. */
+	snprintf(m, sizeof m, "events.general.%s", a);
+	bp_meta_clear(&meta);
+	bp_meta_add(&meta, m, "1");
+	ck_assert_int_eq(bp_events_from_meta(&f, &meta, &err), BP_ERANGE);
+	ck_assert_msg(strstr(err.msg, "its label has more than 255 characters"),
+	              "%s", err.msg);
+	/* Taken once: the same side and kind within the tolerance. */
+	ck_assert_int_eq(bp_events_add_unique(&e, "Right", "Foot Strike", 1.0,
+	                                      0.005, &added), BP_OK);
+	ck_assert_int_eq(added, 1);
+	ck_assert_int_eq(bp_events_add_unique(&e, "right", "foot-strike", 1.004,
+	                                      0.005, &added), BP_OK);
+	ck_assert_int_eq(added, 0);
+	ck_assert_int_eq(bp_events_add_unique(&e, "right", "foot-strike", 1.006,
+	                                      0.005, &added), BP_OK);
+	ck_assert_int_eq(added, 1);
+	ck_assert_int_eq(bp_events_add_unique(&e, "left", "foot-strike", 1.0,
+	                                      0.005, &added), BP_OK);
+	ck_assert_int_eq(added, 1);
+	ck_assert_uint_eq(e.n, 6);
+	bp_meta_free(&meta);
+	bp_events_free(&e);
+	bp_events_free(&f);
+}
+END_TEST
+
+/* The laboratories' labels as sides and kinds (issue 20, item 18). */
+START_TEST(test_event_map)
+{
+	static const struct {
+		const char *ctx, *label, *side, *kind;
+		int how;
+	} cases[] = {
+		/* Vicon: a context and a label, as before */
+		{"Right", "Foot Strike", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"Left", "Foot Off", "left", "foot-off", BP_EVENT_BUILTIN},
+		{"General", "Foot Strike", "general", "foot-strike", BP_EVENT_BUILTIN},
+		{"General", "Event", "general", "event", BP_EVENT_KEPT},
+		/* the side in the label: Qualisys, the header's block */
+		{"", "RHS", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "LHS", "left", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "RTO", "right", "foot-off", BP_EVENT_BUILTIN},
+		{"General", "LTO", "left", "foot-off", BP_EVENT_BUILTIN},
+		{"", "RFS", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "lfs", "left", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "RHC", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "LHC", "left", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "RIC", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "LFO", "left", "foot-off", BP_EVENT_BUILTIN},
+		{"", "Right Foot Strike", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "Left Foot Off", "left", "foot-off", BP_EVENT_BUILTIN},
+		{"", "RIGHT_HEEL_STRIKE", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "left-toe-off", "left", "foot-off", BP_EVENT_BUILTIN},
+		{"", "RightFootContact", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "Foot Strike Left", "left", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "HS_R", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"", "TO l", "left", "foot-off", BP_EVENT_BUILTIN},
+		{"Right", "Initial Contact", "right", "foot-strike", BP_EVENT_BUILTIN},
+		{"Left", "HS", "left", "foot-strike", BP_EVENT_BUILTIN},
+		{"Right", "RHS", "right", "foot-strike", BP_EVENT_BUILTIN},
+		/* no side anywhere: general */
+		{"", "Heel Strike", "general", "foot-strike", BP_EVENT_BUILTIN},
+		/* a side against its context: kept */
+		{"Left", "RHS", "left", "rhs", BP_EVENT_CONFLICT},
+		{"Right", "Left Foot Off", "right", "left-foot-off", BP_EVENT_CONFLICT},
+		/* not gait events, or not these: kept */
+		{"", "STRT", "general", "strt", BP_EVENT_KEPT},
+		{"", "RMS", "general", "rms", BP_EVENT_KEPT},
+		{"", "EOF", "general", "eof", BP_EVENT_KEPT},
+		{"", "HSR", "general", "hsr", BP_EVENT_KEPT},
+		{"", "Rstrike", "general", "rstrike", BP_EVENT_KEPT},
+		{"Subject 1", "Event", "subject-1", "event", BP_EVENT_KEPT},
+		{"", ".:", "general", "event", BP_EVENT_KEPT},
+	};
+	struct bp_event_map m;
+	struct bp_error err;
+	char side[BP_EVENT_SIDE_MAX], kind[BP_EVENT_LABEL_MAX], big[400];
+	size_t i;
+	bp_event_map_init(&m);
+	for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		int how = bp_event_map_apply(&m, cases[i].ctx, cases[i].label,
+		                             side, kind);
+		ck_assert_msg(how == cases[i].how && strcmp(side, cases[i].side) == 0 &&
+		              strcmp(kind, cases[i].kind) == 0,
+		              "'%s' '%s': %d %s.%s, expected %d %s.%s", cases[i].ctx,
+		              cases[i].label, how, side, kind, cases[i].how,
+		              cases[i].side, cases[i].kind);
+	}
+	/* The user's rules first; a later one for a label replaces an
+	 * earlier; KIND alone keeps the context's side. */
+	ck_assert_int_eq(bp_event_map_parse(&m, "RHS=left.foot-off,"
+	                                    "Right Heel Contact=Heel Contact,"
+	                                    "STRT=general.start,rhs=right.x", &err),
+	                 BP_OK);
+	ck_assert_uint_eq(m.n, 3);
+	ck_assert_int_eq(bp_event_map_apply(&m, "", "R_HS", side, kind),
+	                 BP_EVENT_USER);
+	ck_assert_str_eq(side, "right");
+	ck_assert_str_eq(kind, "x");
+	ck_assert_int_eq(bp_event_map_apply(&m, "Left", "right heel contact",
+	                                    side, kind), BP_EVENT_USER);
+	ck_assert_str_eq(side, "left");
+	ck_assert_str_eq(kind, "heel-contact");
+	ck_assert_int_eq(bp_event_map_apply(&m, "", "Right Heel Contact", side,
+	                                    kind), BP_EVENT_USER);
+	ck_assert_str_eq(side, "general");
+	ck_assert_int_eq(bp_event_map_apply(&m, "", "LTO", side, kind),
+	                 BP_EVENT_BUILTIN);
+	/* none: the built-in rules off. */
+	ck_assert_int_eq(bp_event_map_parse(&m, "none", &err), BP_OK);
+	ck_assert_int_eq(bp_event_map_apply(&m, "", "LTO", side, kind),
+	                 BP_EVENT_KEPT);
+	ck_assert_str_eq(kind, "lto");
+	ck_assert_int_eq(bp_event_map_apply(&m, "", "STRT", side, kind),
+	                 BP_EVENT_USER);
+	ck_assert_str_eq(kind, "start");
+	/* Malformed items. */
+	ck_assert_int_eq(bp_event_map_parse(&m, "RHS", &err), BP_EINVAL);
+	ck_assert_str_eq(err.msg, "--event-map: 'RHS' is not LABEL=SIDE.KIND, "
+	                          "LABEL=KIND or none");
+	ck_assert_int_eq(bp_event_map_parse(&m, "a=b,", &err), BP_EINVAL);
+	ck_assert_int_eq(bp_event_map_parse(&m, ".-=b", &err), BP_EINVAL);
+	ck_assert_int_eq(bp_event_map_parse(&m, "a=.b", &err), BP_EINVAL);
+	ck_assert_int_eq(bp_event_map_parse(&m, "a=b.", &err), BP_EINVAL);
+	/* Too long for an event: -1, nothing cut. */
+	memset(big, 'x', 300);
+	big[300] = '\0';
+	ck_assert_int_eq(bp_event_map_apply(&m, "", big, side, kind), -1);
+	ck_assert_int_eq(bp_event_map_apply(&m, big, "RHS", side, kind), -1);
+	bp_event_map_free(&m);
+	ck_assert_uint_eq(m.n, 0);
+	ck_assert_int_eq(m.builtin, 1);
+}
+END_TEST
+
 START_TEST(test_meta_roundtrip)
 {
 	struct bp_events e, f;
@@ -231,6 +405,8 @@ int main(void)
 	Suite *s = suite_create("events");
 	TCase *tc = tcase_create("core");
 	tcase_add_test(tc, test_slug);
+	tcase_add_test(tc, test_long_labels);
+	tcase_add_test(tc, test_event_map);
 	tcase_add_test(tc, test_meta_roundtrip);
 	tcase_add_test(tc, test_c3d_walk);
 	tcase_add_test(tc, test_table);

@@ -60,6 +60,20 @@ perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ok.c3d FH,LE,ME 3
 head -c 1100 ok.c3d > c3d-cut.c3d
 head -c 300 ok.c3d > c3d-short.c3d
 printf 'P\120' > c3d-tiny.c3d
+# Events as laboratories label them (issue 20, items 16, 18, 19): two
+# labels of 64 characters that agree on their first 63; labels that carry
+# the side, without a context (Qualisys); one that names the other side
+# than its context; the header's event block, alone and beside an EVENT
+# group holding the same foot strike; a block that says 19 events.
+a63=$(printf 'a%.0s' $(seq 63))
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ev-long.c3d FH 5 '' '' '' '' ":${a63}1:0.01;:${a63}2:0.02;:${a63}1:0.03"
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ev-lab.c3d HEEL,TOE 100 '' '' '' '' ':RHS:0.1;:LHS:0.35;:RTO:0.7;:LTO:0.2;:RHS:0.6;:STRT:0;:rfs:0.65;:Left Foot Off:0.71;Left:Foot Strike:0.36;:HS_R:0.66;:Right Heel Contact:0.67;:LHC:0.37;:RIC:0.68;Right:TO:0.72;:RMS:0.4'
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ev-cyc.c3d HEEL 300 '' '' '' '' ':RHS:0.1;:LTO:0.2;:LHS:0.65;:RTO:0.75;:RHS:1.2'
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ev-side.c3d HEEL 10 '' '' '' '' 'Left:RHS:0.01;Left:LHS:0.02'
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ev-hdr.c3d HEEL 100 '' '' '' '' '' '' 'RHS:0.1;RTO:0.7;LHS:0.35;RHS:0.6;EOF:0.99'
+perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ev-both.c3d HEEL 100 '' '' '' '' 'Right:Foot Strike:0.1;Right:Foot Off:0.7' '' 'RHS:0.1;RHS:0.6;RTO:0.7'
+cp ev-hdr.c3d ev-hdr19.c3d
+perl -e 'open my $f, "+<", "ev-hdr19.c3d" or die; binmode $f; seek $f, 300, 0; print $f pack("s<", 19)'
 # a dynamic trial whose thigh markers are collinear in frame 3 only, and a
 # static ten times the size of the cluster (PCTa cannot match its moments)
 awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF; i++) n[i] = $i; h = 1; print; next }
