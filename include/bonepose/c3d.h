@@ -14,16 +14,28 @@
  *   - takes labels from POINT:LABELS and its continuations LABELS2,
  *     LABELS3, ... (files of more than 255 points), the rate from
  *     POINT:RATE, the units from POINT:UNITS (converted to mm);
- *   - takes the frame count from TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD
- *     (the 32-bit convention for more than 65535 frames), else
- *     POINT:LONG_FRAMES, else POINT:FRAMES (unsigned 16-bit), else the
- *     header;
+ *   - takes the frame count from POINT:FRAMES (unsigned 16-bit) below
+ *     65535, else TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD (the 32-bit
+ *     convention for more than 65535 frames), else POINT:LONG_FRAMES,
+ *     else POINT:FRAMES, else the header;
  *   - gives invalid points (a negative residual word) as NaN and skips the
  *     analog data;
+ *   - reads the events of the EVENT group and of the header's event block;
  *   - holds the parameter section and one frame record (memory is
  *     constant in the number of frames: frames are read by seeking);
  *   - checks every offset against the file: a malformed or truncated file
- *     is an error naming the byte offset or the parameter.
+ *     is an error naming the byte offset or the parameter;
+ *   - reads past what the de facto readers (ezc3d, BTK, the vendors'
+ *     tools) read past, saying each in info->warnings: zero bytes before
+ *     the header, a parameter section pointer of 0 or wrong (block 2 is
+ *     tried), a wrong header key byte in a file that is otherwise C3D, a
+ *     processor type 1-3 for 84-86, a parameter block count of 0 or too
+ *     small, header point and analog counts that disagree with the
+ *     parameters (the pair that fits the file's size is read), a data
+ *     start of 0 with POINT:DATA_START, parameters of no group, and frame
+ *     counts cut to 16 bits in files of more than 65535 frames.  The first
+ *     two bytes of the parameter section are ignored, as the specification
+ *     says.
  */
 #ifndef BONEPOSE_C3D_H
 #define BONEPOSE_C3D_H

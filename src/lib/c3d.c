@@ -536,20 +536,28 @@ static int read_header(struct bp_c3d *c, int *key, char *msg, size_t msgsize)
 		return st;
 	*key = h[1] == 0x50;
 	if (h[0] == 0 && h[1] == 0) {
-		/* Find the first byte that is not zero, a block at a time. */
-		unsigned char b[BLOCK];
+		/* Find the first byte that is not zero, 64 KB at a time. */
+		enum { CHUNK = 65536 };
+		unsigned char *b = malloc(CHUNK);
 		long long off = 0, z = -1;
+		if (!b) {
+			say(msg, msgsize, "out of memory");
+			return BP_ENOMEM;
+		}
 		while (z < 0 && off < c->fsize) {
-			size_t n = c->fsize - off < BLOCK ? (size_t)(c->fsize - off)
-			                                  : (size_t)BLOCK, i;
+			size_t n = c->fsize - off < CHUNK ? (size_t)(c->fsize - off)
+			                                  : (size_t)CHUNK, i;
 			if ((st = read_at(c, off, b, n, "the header block", msg,
-			                  msgsize)) != BP_OK)
+			                  msgsize)) != BP_OK) {
+				free(b);
 				return st;
+			}
 			for (i = 0; i < n && z < 0; i++)
 				if (b[i])
 					z = off + (long long)i;
 			off += (long long)n;
 		}
+		free(b);
 		if (z > 0 && z + BLOCK <= c->fsize &&
 		    read_at(c, z, h, (size_t)BLOCK, "the header block", msg,
 		            msgsize) == BP_OK && h[1] == 0x50) {

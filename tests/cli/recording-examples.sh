@@ -36,6 +36,11 @@ cp "$W" walk.c3d
 run c3dtobp "c3dtobp --model-outputs --axes Y,Z,X -p '?ASI,?PSI,?HEE,?TOE,?KneeAngles' walk.c3d > walk.tsv"
 run c3dtobp "grep '^# events' walk.tsv" > ev.txt
 assert_eq "$(wc -l < ev.txt)" 4 "four event lines"
+cp "$BP_SRC/tests/data/Sample01-Eb015pi.c3d" .
+run c3dtobp "c3dtobp Sample01-Eb015pi.c3d | grep '^# events'" > ev.txt
+assert_eq "$(paste -s -d ' ' ev.txt)" "# events.right.foot-off: 7.32 # events.right.foot-strike: 2.72 5.4" "the header's events"
+run c3dtobp "c3dtobp --event-map RIC=right.initial-contact Sample01-Eb015pi.c3d | grep '^# events'" > ev.txt
+assert_eq "$(paste -s -d ' ' ev.txt)" "# events.right.foot-off: 7.32 # events.right.foot-strike: 5.4 # events.right.initial-contact: 2.72" "--event-map"
 run gapfill 'gapfill walk.tsv > filled.tsv' 2> /dev/null
 run gapfill 'gapfill -m rigid -c LASI,RASI,LPSI,RPSI -f spline -g 0.2s walk.tsv > filled.tsv' 2> /dev/null
 grep -q '^# gapfill.max-gap: 20 frames (0.2 s at 100 Hz)$' filled.tsv || fail "0.2 s"; ok

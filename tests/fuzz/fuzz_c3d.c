@@ -1,10 +1,13 @@
 /*
  * fuzz_c3d.c - libFuzzer harness for the C3D reader: the input is a whole
  * C3D file (written to a memfd and opened by its /proc/self/fd path, as a
- * real file is); the header, the parameter look-ups and every frame are
- * read, and the events of the EVENT group.  A failure must come with a
- * message; every value read (an event's time included) must be
- * finite or NaN (never Inf).  Any crash, leak, hang or UB report is a bug.
+ * real file is, with BP_C3D_PARTIAL as c3dtobp opens it); the header,
+ * the parameter look-ups and every frame are read, the warnings, and the
+ * events of the EVENT group and of the header's event block, each mapped
+ * to a side and kind as c3dtobp maps them.  A failure must come with a
+ * message; every value read (an event's time included) must be finite or
+ * NaN (never Inf); a mapped side and kind are never empty.  Any crash,
+ * leak, hang or UB report is a bug.
  * Seeds (tests/fuzz/corpus/c3d/) were written by write_c3d() of
  * tests/unit/check_c3d.c: the three processor formats, integer and float.
  */
@@ -12,6 +15,7 @@
 #include "bonepose/bonepose.h"
 #include "fuzz_memfile.h"
 #include "bonepose/c3d.h"
+#include "bonepose/events.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -34,7 +38,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	size_t i;
 	path = fuzz_memfile("fuzz_c3d", data, size);
 	bp_error_clear(&err);
-	if (bp_c3d_open(&c, path, &err) != BP_OK) {
+	if (bp_c3d_openf(&c, path, BP_C3D_PARTIAL, &err) != BP_OK) {
 		if (c != NULL || !err.msg[0])
 			abort();
 		return 0;
@@ -51,16 +55,33 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		if (strlen(buf) >= sizeof buf)
 			abort();
 	(void)bp_c3d_param_row(c, "POINT", "ANGLES", 0, buf, 1);
+	for (i = 0; i < in->nwarnings; i++)
+		if (!in->warnings[i] || !in->warnings[i][0])
+			abort();
 	{
 		struct bp_c3d_event *ev;
-		size_t ne;
-		int st = bp_c3d_events(c, &ev, &ne, &err);
-		if (st != BP_OK && (ev != NULL || ne != 0 || !err.msg[0]))
-			abort();
-		for (i = 0; i < ne; i++)
-			if (!isfinite(ev[i].time) || !ev[i].context[0])
+		struct bp_event_map map;
+		size_t ne, pass;
+		bp_event_map_init(&map);
+		for (pass = 0; pass < 2; pass++) {
+			int st = pass ? bp_c3d_header_events(c, &ev, &ne, &err)
+			              : bp_c3d_events(c, &ev, &ne, &err);
+			if (st != BP_OK && (ev != NULL || ne != 0 || !err.msg[0]))
 				abort();
-		free(ev);
+			if (pass && ne > 18)
+				abort();
+			for (i = 0; i < ne; i++) {
+				char side[BP_EVENT_SIDE_MAX], kind[BP_EVENT_LABEL_MAX];
+				if (!isfinite(ev[i].time) || (!pass && !ev[i].context[0]))
+					abort();
+				if (bp_event_map_apply(&map, ev[i].context, ev[i].label,
+				                       side, kind) < 0 ||
+				    !side[0] || !kind[0])
+					abort();
+			}
+			free(ev);
+		}
+		bp_event_map_free(&map);
 	}
 	xyz = malloc((3 * in->npoints + 1) * sizeof *xyz);
 	if (xyz == NULL)

@@ -63,6 +63,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 				abort();
 		if (h->unit_mm > 0 && isfinite(frame) && fabs(frame) < 1e15)
 			(void)bp_trc_write_row(devnull, h, (long)frame, time, xyz);
+		if (bp_trc_unterminated(t)) {
+			/* A row without an end of line is the file's last. */
+			st = bp_trc_read_row(t, &frame, &time, xyz);
+			if (st != BP_EOF)
+				abort();
+			break;
+		}
 	}
 	(void)bp_trc_line(t);
 	free(xyz);
