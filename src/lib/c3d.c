@@ -742,10 +742,14 @@ static int counts(struct bp_c3d *c, char *msg, size_t msgsize)
 	if (bp_c3d_param_number(c, "POINT", "USED", &v) >= 1 && v >= 0 &&
 	    v <= 65535)
 		pp = (size_t)v;
+	/* (A ratio of rates that is a whole number of samples, and a
+	 * count a header word could hold.) */
 	if (bp_c3d_param_number(c, "ANALOG", "USED", &v) >= 1 && v >= 0 &&
 	    v <= 65535 &&
 	    bp_c3d_param_number(c, "ANALOG", "RATE", &ar) >= 1 &&
-	    isfinite(ar) && ar > 0 && fabs(ar / in->rate - floor(ar / in->rate + 0.5)) < 1e-6)
+	    isfinite(ar) && ar > 0 && ar / in->rate <= 65535 &&
+	    fabs(ar / in->rate - floor(ar / in->rate + 0.5)) < 1e-6 &&
+	    v * floor(ar / in->rate + 0.5) <= 65535)
 		pa = (size_t)v * (size_t)floor(ar / in->rate + 0.5);
 	in->npoints = hp;
 	in->analog_per_frame = ha;
