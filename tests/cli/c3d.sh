@@ -184,6 +184,10 @@ quirk() { # NAME FILE WARNING (the whole first line after 'c3dtobp: FILE: warnin
 S1=$D/Sample01-Eb015pi.c3d
 c3dtobp "$S1" 2> clean.err | grep -v '^#' > clean.tsv
 assert_eq "$(cat clean.err)" "" "the clean sample has no warning"
+# (nor has any recording of tests/data: the checks warn of faults only)
+for f in "$D"/*.c3d; do
+	c3dtobp "$f" 2>&1 > /dev/null | grep -q . && fail "$f: $(c3dtobp "$f" 2>&1 > /dev/null | head -n 1)"; ok
+done
 { head -c 7 /dev/zero; cat "$S1"; } > q-zeros.c3d
 quirk "zero bytes before the header" q-zeros.c3d "byte offset 0: the file starts with 7 zero bytes, then a C3D header: read as a C3D file from byte offset 7"
 patch_c3d q-ptr0.c3d "$S1" 0 0

@@ -127,32 +127,39 @@ assert_eq "$got" 1 "trctobp on a bad row at frame 5000"
 assert_eq "$(grep -c '^[0-9]' kept.tsv)" 5000 "trctobp: complete rows kept"
 # The importers' partial output is no complete table (issue 20, item 7):
 # no end line, the failure line last, and the next program refuses it
-# (piped on, or read later).  A TRC file with a bad row, cut inside a row
-# or cut at a line's end; a C3D file cut inside its frames.
+# (read from the file, or piped on).  A TRC file with a bad row, cut
+# inside a row or cut at a line's end; a C3D file cut inside its frames.
 importer_cut() {   # importer_cut NAME CMD ROWS: CMD > kept.tsv fails, keeps ROWS
 	got=$(status_of "$2 > kept.tsv")
+	cp err.txt kept.err
 	assert_eq "$got" 1 "$1: exit status"
 	assert_eq "$(grep -c '^[0-9]' kept.tsv)" "$3" "$1: complete rows kept"
 	assert_eq "$(grep -c '^# end' kept.tsv || true)" 0 "$1: no end line"
 	assert_eq "$(tail -n 1 kept.tsv)" "# bonepose: the program writing this stream failed; the stream is incomplete" "$1: the failure line"
 	cut_short 1 addnoise "addnoise -S 1 < kept.tsv"
-	cut_short 1 gapfill "$2 2> /dev/null | gapfill"
+	cut_short 1 gapfill "cat kept.tsv | gapfill"
 }
 importer_cut "trctobp, bad row" "trctobp bad5000.trc" 5000
-head -n 3006 bad5000.trc | head -c -7 > cutrow.trc
-importer_cut "trctobp, cut inside a row" "trctobp cutrow.trc" 2999
-head -n 3006 bad5000.trc > cutline.trc
-importer_cut "trctobp, cut at a line's end" "trctobp cutline.trc" 3000
-# walk.c3d: frames of 21376 bytes from byte 56320 (header words 9, 2, 3):
-# cut 500 bytes into frame 100, its first 100 frames are kept, as they are.
-W=$BP_SRC/tests/data/walk.c3d
-head -c $((56320 + 100 * 21376 + 500)) "$W" > cut.c3d
+# the first 50 of the 5500 rows NumFrames announces, then the same cut 7
+# bytes into row 50; row 30 made bad
+bptotrc f5500.tsv | head -n 56 > cutline.trc
+importer_cut "trctobp, cut at a line's end" "trctobp cutline.trc" 50
+grep -q '^trctobp: cutline.trc:56: the file ends after 50 complete data rows, but NumFrames says 5500: cut short' kept.err ||
+	fail "cut TRC: $(cat kept.err)"; ok
+head -c -7 cutline.trc > cutrow.trc
+importer_cut "trctobp, cut inside a row" "trctobp cutrow.trc" 49
+awk -F '\t' -v OFS='\t' 'NR == 36 { $4 = "1e999" } { print }' cutline.trc > badrow.trc
+importer_cut "trctobp, bad row 30" "trctobp badrow.trc" 29
+# Sample01-Eb015pi: frames of 336 bytes from byte 5120 (header words 9, 2,
+# 3): cut 100 bytes into frame 100, its first 100 frames are kept, as the
+# whole file gives them.
+S=$BP_SRC/tests/data/Sample01-Eb015pi.c3d
+head -c $((5120 + 100 * 336 + 100)) "$S" > cut.c3d
 importer_cut "c3dtobp, cut in its frames" "c3dtobp cut.c3d" 100
-c3dtobp "$W" | grep '^[0-9]' | head -n 100 > whole100.tsv
+c3dtobp "$S" | grep '^[0-9]' | head -n 100 > whole100.tsv
 grep '^[0-9]' kept.tsv | cmp -s - whole100.tsv || fail "c3dtobp: the kept rows differ from the whole file's"; ok
-status_of "c3dtobp cut.c3d > /dev/null" > /dev/null
-grep -q "^c3dtobp: cut.c3d: byte offset $((56320 + 100 * 21376 + 500)): truncated: 221 frames of 21376 bytes" err.txt ||
-	fail "c3dtobp cut: $(cat err.txt)"; ok
+grep -q "^c3dtobp: cut.c3d: byte offset $((5120 + 100 * 336 + 100)): truncated: 450 frames of 336 bytes" kept.err ||
+	fail "c3dtobp cut: $(cat kept.err)"; ok
 # --trials on a stream of two tables (issue 17, item 15): refused before
 # the first trial is written, at the second table's first line
 cat m.tsv m.tsv > two.tsv
