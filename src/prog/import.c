@@ -350,7 +350,7 @@ void bp_import_row_or_die(struct bp_import *c, double frame, double time,
 	c->nrows++;
 }
 
-/* Sorting helper of zeros_note(): more triplets first, then stream
+/* Sorting helper of zeros_note_or_die(): more triplets first, then stream
  * order. */
 static const unsigned long *zero_counts;
 static int cmp_zeros(const void *a, const void *b)
@@ -364,7 +364,7 @@ static int cmp_zeros(const void *a, const void *b)
 /* The points whose triplets of exactly 0 0 0 were read as missing, in the
  * metadata (how many) and a warning that names them, the most first (how
  * many frames each; the first BP_WARN_CAP named, the others counted). */
-static void zeros_note(const struct bp_import *c, struct bp_meta *m)
+static void zeros_note_or_die(const struct bp_import *c, struct bp_meta *m)
 {
 	size_t *ord, i, np = 0, len = 0, cap = 64;
 	char *names;
@@ -415,7 +415,7 @@ static struct bp_writer *write_rows_or_die(struct bp_import *c,
 	struct bp_writer *w;
 	size_t n = 2 + 3 * c->npick;
 	unsigned long k;
-	zeros_note(c, m);
+	zeros_note_or_die(c, m);
 	if (c->spool && (fflush(c->spool) != 0 || fseek(c->spool, 0, SEEK_SET)))
 		bp_fatal("cannot read a temporary file back: %s",
 		         strerror(errno));
