@@ -89,6 +89,8 @@ struct cmdline {
 	long pcta_min;
 	int pcta_warm;   /* --pcta-start previous */
 	double max_residual;  /* mm; 0: no limit */
+	const char *pcta_opt;  /* the last of --pcta-min, --pcta-start given */
+	int linalg_given;      /* --linalg */
 };
 
 enum { O_PCTA_START = 256, O_MAX_RESIDUAL };
@@ -141,10 +143,12 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			static const char *const names[] = {"native", "lapack", NULL};
 			bp_linalg_select((enum bp_linalg)bp_opt_choice_or_die(
 			        "--linalg", optarg, names));
+			c->linalg_given = 1;
 			break;
 		}
 		case 'M':
 			c->pcta_min = bp_opt_long_or_die("--pcta-min", optarg, 3, 1000000);
+			c->pcta_opt = "--pcta-min";
 			break;
 		case 'm':
 			c->method = (enum bp_est_method)bp_opt_choice_or_die("--method", optarg,
@@ -154,6 +158,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			static const char *const names[] = {"unit", "previous",
 			                                    NULL};
 			c->pcta_warm = bp_opt_choice_or_die("--pcta-start", optarg, names);
+			c->pcta_opt = "--pcta-start";
 			break;
 		}
 		case 'p':
@@ -188,8 +193,15 @@ static void check_args(const struct cmdline *c)
 		               "configuration)");
 	if (c->weights && c->method != BP_EST_SVD)
 		bp_fatal_usage("--weights applies to --method=svd only");
+	if (c->weights) /* checked now, before any input is read */
+		bp_opt_weights_check_or_die("--weights", c->weights);
 	if (c->roles && c->method != BP_EST_GEOMETRIC)
 		bp_fatal_usage("--roles applies to --method=geometric only");
+	if (c->pcta_opt && c->method != BP_EST_PCTA)
+		bp_fatal_usage("%s applies to --method=pcta only", c->pcta_opt);
+	if (c->linalg_given && c->method == BP_EST_GEOMETRIC)
+		bp_fatal_usage("--linalg applies to --method=svd, pctu and pcta "
+		               "(geometric decomposes no matrix)");
 	if (c->method == BP_EST_GEOMETRIC && c->roles && c->cluster)
 		bp_fatal_usage("--method=geometric: give --roles or --cluster, "
 		               "not both");
@@ -242,22 +254,37 @@ static const char *meta_either(const struct bp_reader *r,
  * of a '# cluster.NAME:' list of the metadata.  Without --cluster, the
  * segment's own '# cluster.SEG:' list when the metadata has one (jointfit
  * writes '# cluster.pelvis:'), else the conventional names: the pelvis's
- * LASI,RASI,LPSI,RPSI, the paper's thigh cluster for any other segment. */
+ * LASI,RASI,LPSI,RPSI, the paper's thigh cluster for any other segment.
+ * from (len bytes) says where the list came from, for messages. */
 static void cluster_items(const struct cmdline *c, const struct bp_reader *r,
-                          const struct bp_static *s, struct bp_strv *items)
+                          const struct bp_static *s, struct bp_strv *items,
+                          char *from, size_t len)
 {
 	const char *list = c->cluster;
 	char own[256];
 	snprintf(own, sizeof own, "cluster.%s", c->segment);
-	if (c->method == BP_EST_GEOMETRIC && !list)
-		list = c->roles ? c->roles : NULL;
-	if (!list && meta_either(r, s, own))
+	if (list)
+		snprintf(from, len, "--cluster %s", list);
+	if (c->method == BP_EST_GEOMETRIC && !list && c->roles) {
+		list = c->roles;
+		snprintf(from, len, "--roles %s", list);
+	}
+	if (!list && meta_either(r, s, own)) {
 		list = c->segment;
+		snprintf(from, len, "the metadata's '# %s:'", own);
+	}
 	if (!list && c->method == BP_EST_GEOMETRIC)
 		list = "ATH1,ATH2,LTH3,PTH1";
 	if (!list)
 		list = strcmp(c->segment, "pelvis") == 0 ? "LASI,RASI,LPSI,RPSI"
 		                                          : "ATH*,LTH*,PTH*";
+	if (list != c->cluster && list != c->roles && list != c->segment)
+		snprintf(from, len, "the default %s of %s%s, the metadata having "
+		         "no '# %s:'; give --cluster%s", list,
+		         c->method == BP_EST_GEOMETRIC ? "--method=geometric"
+		                                       : "segment ",
+		         c->method == BP_EST_GEOMETRIC ? "" : c->segment, own,
+		         c->method == BP_EST_GEOMETRIC ? " or --roles" : "");
 	if (bp_strv_split_list(items, list) != BP_OK)
 		bp_fatal_usage("--cluster: invalid list '%s'", list);
 	if (items->n == 1 && !bp_is_glob(items->v[0])) {
@@ -283,7 +310,8 @@ static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
 	const char *file = bp_reader_name(r);
 	long line = bp_reader_line(r);
 	size_t i, j;
-	cluster_items(c, r, s, &items);
+	char from[512];
+	cluster_items(c, r, s, &items, from, sizeof from);
 	bp_reader_points_or_die(r, &pts);
 	for (i = 0; i < items.n; i++) {
 		const char *it = items.v[i];
@@ -303,7 +331,7 @@ static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
 		} else {
 			if (bp_strv_find(&pts, it) < 0)
 				bp_fatal_at(file, line, "cluster marker '%s' is "
-				            "not in the stream", it);
+				            "not in the stream (from %s)", it, from);
 			bp_nomem_or_die(bp_strv_add_unique(&t->cl, it));
 		}
 	}
@@ -311,11 +339,11 @@ static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
 	bp_strv_free(&pts);
 	if (c->method == BP_EST_GEOMETRIC && t->cl.n != 4)
 		bp_fatal_at(file, line, "--method=geometric needs exactly 4 "
-		            "markers (roles of ATH1, ATH2, LTH3, PTH1), got %zu",
-		            t->cl.n);
+		            "markers (roles of ATH1, ATH2, LTH3, PTH1), got %zu "
+		            "(from %s)", t->cl.n, from);
 	if (t->cl.n < 3)
-		bp_fatal_at(file, line, "the cluster has %zu markers: at least 3 "
-		            "are needed", t->cl.n);
+		bp_fatal_at(file, line, "the cluster has %zu markers, at least 3 "
+		            "are needed (from %s)", t->cl.n, from);
 	if (c->method == BP_EST_PCTA && t->cl.n < (size_t)c->pcta_min)
 		bp_fatal_at(file, line, "--method=pcta needs at least %ld cluster "
 		            "markers, got %zu: the paper found the PCTa "
@@ -503,6 +531,15 @@ struct outputs {
 	const char *prov;
 };
 
+/* The metadata key "poseest.SEG.NAME" of the segment's record (the
+ * segment's name has no '.', blank or ','); the buffer of one call. */
+static const char *seg_key(const struct cmdline *c, const char *name)
+{
+	static char key[512];
+	snprintf(key, sizeof key, "poseest.%s.%s", c->segment, name);
+	return key;
+}
+
 /* The pose stream's header: frame, time, then SEG.ox ... SEG.r33. */
 static void begin_pose(const struct cmdline *c, const struct table *t,
                        struct bp_meta *meta, struct bp_writer *pw)
@@ -518,7 +555,7 @@ static void begin_pose(const struct cmdline *c, const struct table *t,
 		bp_nomem_or_die(bp_strv_push(&pn, "time"));
 	for (k = 0; k < 12; k++)
 		add_column(&pn, c->segment, ".", suffix[k]);
-	bp_meta_setf(meta, "poseest.frame", "technical frame of %s (%s)",
+	bp_meta_setf(meta, seg_key(c, "frame"), "technical frame of %s (%s)",
 	             c->segment,
 	             c->method == BP_EST_SVD
 	                     ? "the static laboratory frame carried by the fit"
@@ -536,11 +573,13 @@ static void begin_outputs(const struct cmdline *c, struct bp_reader *r,
 	struct bp_meta meta;
 	bp_meta_init(&meta);
 	bp_meta_copy(&meta, bp_reader_meta(r));
-	bp_meta_set(&meta, "poseest.method", method_names[c->method]);
-	bp_meta_set(&meta, "poseest.segment", c->segment);
-	bp_nomem_or_die(bp_meta_set_words(&meta, "poseest.cluster", &t->cl));
-	bp_nomem_or_die(bp_meta_set_words(&meta, "poseest.landmarks", &t->lm));
-	bp_meta_set(&meta, "poseest.static", s->path);
+	/* One record per segment: a second pass (the tibia after the femur)
+	 * keeps the first's. */
+	bp_meta_set(&meta, seg_key(c, "method"), method_names[c->method]);
+	bp_nomem_or_die(bp_meta_set_words(&meta, seg_key(c, "cluster"), &t->cl));
+	bp_nomem_or_die(bp_meta_set_words(&meta, seg_key(c, "landmarks"),
+	                                  &t->lm));
+	bp_meta_set(&meta, seg_key(c, "static"), s->path);
 	bp_meta_add(&meta, "provenance", o->prov);
 	bp_writer_begin(o->w, bp_reader_kind(r), &meta, t->out.n,
 	                (const char *const *)t->out.v);

@@ -160,12 +160,6 @@ if command -v gnuplot > /dev/null; then
 	# standard input closed: a temporary file then takes descriptor 0
 	bpplot -o k-closed.svg k3.tsv <&-
 	cmp -s k-closed.svg k-file.svg || fail "bpplot with standard input closed"; ok
-	# (need_full and FULL are lib.sh's where it has them; until then, the
-	# same probe in short: a write to the full device fails)
-	type need_full > /dev/null 2>&1 || {
-		FULL=/dev/full
-		need_full() { ! { printf x > "$FULL"; } 2> /dev/null && return 0; printf 'SKIP: %s\n' "$1" >&2; return 1; }
-	}
 	if need_full "bpplot on a full disk"; then
 		ln -s "$FULL" full.png
 		expect_err 1 "bpplot: write error: No space left on device" bpplot -o full.png k3.tsv

@@ -10,7 +10,8 @@
 #  - 'prog | head -1' ends the upstream program silently, killed by SIGPIPE
 #    (status 141), also when SIGPIPE was ignored by the parent;
 #  - a full disk (/dev/full, standard output or -o) is an error for every
-#    program;
+#    program (skipped, with a message, where /dev/full is not the full
+#    device: lib.sh, need_full);
 #  - an interrupted Monte Carlo run: errstats writes the complete trials of
 #    a broken stream and exits 1; resuming with --first-trial and merging
 #    gives the same bytes as the uninterrupted run.
@@ -125,6 +126,41 @@ done
 got=$(status_of "trctobp bad5000.trc > kept.tsv")
 assert_eq "$got" 1 "trctobp on a bad row at frame 5000"
 assert_eq "$(grep -c '^[0-9]' kept.tsv)" 5000 "trctobp: complete rows kept"
+# The importers' partial output is no complete table (issue 20, item 7):
+# no end line, the failure line last, and the next program refuses it
+# (read from the file, or piped on).  A TRC file with a bad row, cut
+# inside a row or cut at a line's end; a C3D file cut inside its frames.
+importer_cut() {   # importer_cut NAME CMD ROWS: CMD > kept.tsv fails, keeps ROWS
+	got=$(status_of "$2 > kept.tsv")
+	cp err.txt kept.err
+	assert_eq "$got" 1 "$1: exit status"
+	assert_eq "$(grep -c '^[0-9]' kept.tsv)" "$3" "$1: complete rows kept"
+	assert_eq "$(grep -c '^# end' kept.tsv || true)" 0 "$1: no end line"
+	assert_eq "$(tail -n 1 kept.tsv)" "# bonepose: the program writing this stream failed; the stream is incomplete" "$1: the failure line"
+	cut_short 1 addnoise "addnoise -S 1 < kept.tsv"
+	cut_short 1 gapfill "cat kept.tsv | gapfill"
+}
+importer_cut "trctobp, bad row" "trctobp bad5000.trc" 5000
+# the first 50 of the 5500 rows NumFrames announces, then the same cut 7
+# bytes into row 50; row 30 made bad
+bptotrc f5500.tsv | head -n 56 > cutline.trc
+importer_cut "trctobp, cut at a line's end" "trctobp cutline.trc" 50
+grep -q '^trctobp: cutline.trc:56: the file ends after 50 complete data rows, but NumFrames says 5500: cut short' kept.err ||
+	fail "cut TRC: $(cat kept.err)"; ok
+head -c -7 cutline.trc > cutrow.trc
+importer_cut "trctobp, cut inside a row" "trctobp cutrow.trc" 49
+awk -F '\t' -v OFS='\t' 'NR == 36 { $4 = "1e999" } { print }' cutline.trc > badrow.trc
+importer_cut "trctobp, bad row 30" "trctobp badrow.trc" 29
+# Sample01-Eb015pi: frames of 336 bytes from byte 5120 (header words 9, 2,
+# 3): cut 100 bytes into frame 100, its first 100 frames are kept, as the
+# whole file gives them.
+S=$BP_SRC/tests/data/Sample01-Eb015pi.c3d
+head -c $((5120 + 100 * 336 + 100)) "$S" > cut.c3d
+importer_cut "c3dtobp, cut in its frames" "c3dtobp cut.c3d" 100
+c3dtobp "$S" | grep '^[0-9]' | head -n 100 > whole100.tsv
+grep '^[0-9]' kept.tsv | cmp -s - whole100.tsv || fail "c3dtobp: the kept rows differ from the whole file's"; ok
+grep -q "^c3dtobp: cut.c3d: byte offset $((5120 + 100 * 336 + 100)): truncated: 450 frames of 336 bytes" kept.err ||
+	fail "c3dtobp cut: $(cat kept.err)"; ok
 # --trials on a stream of two tables (issue 17, item 15): refused before
 # the first trial is written, at the second table's first line
 cat m.tsv m.tsv > two.tsv
@@ -255,12 +291,13 @@ assert_eq "$got" 141 "fblgen | head: killed by SIGPIPE although the parent ignor
 printf 'PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t1\t1\tmm\t100\t1\t1\nFrame#\tTime\tFH\nX1\tY1\tZ1\n\n1\t0\t1\t2\t3\n' > t.trc
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ok.c3d FH,LE,ME 3
 errstats -r k.tsv k.tsv > st1.tsv
+if need_full "a full disk for every program: standard output, -o, --pose, --version, --help"; then
 for cmd in "fblgen" "fblgen --static" "addnoise -S 1 m.tsv" "stagen -S 1 m.tsv" \
 	"poseest --static s.tsv m.tsv" "gskin m.tsv" "errstats -r k.tsv k.tsv" \
 	"errstats -r k.tsv -t k.tsv" "errstats --merge st1.tsv" "bptotrc m.tsv" \
 	"bptomot k.tsv" "trctobp t.trc" "c3dtobp ok.c3d"; do
 	prog=${cmd%% *}
-	for out in "> /dev/full" "-o /dev/full"; do
+	for out in "> $FULL" "-o $FULL"; do
 		got=$(status_of "$cmd $out")
 		assert_eq "$got" 1 "'$cmd $out' exit status"
 		grep -q "^$prog: .*No space left on device" err.txt || fail "'$cmd $out': $(cat err.txt)"
@@ -269,16 +306,17 @@ for cmd in "fblgen" "fblgen --static" "addnoise -S 1 m.tsv" "stagen -S 1 m.tsv" 
 		assert_eq "$(wc -l < err.txt)" 1 "'$cmd $out': lines on stderr"
 	done
 done
-got=$(status_of "gskin -p /dev/full m.tsv > /dev/null")
-assert_eq "$got" 1 "gskin --pose /dev/full"
-got=$(status_of "poseest --static s.tsv -p /dev/full m.tsv > /dev/null")
-assert_eq "$got" 1 "poseest --pose /dev/full"
+got=$(status_of "gskin -p $FULL m.tsv > /dev/null")
+assert_eq "$got" 1 "gskin --pose $FULL"
+got=$(status_of "poseest --static s.tsv -p $FULL m.tsv > /dev/null")
+assert_eq "$got" 1 "poseest --pose $FULL"
 for p in fblgen addnoise stagen poseest gskin errstats bptotrc bptomot trctobp c3dtobp; do
-	got=$(status_of "$p --version > /dev/full")
-	assert_eq "$got" 1 "$p --version > /dev/full"
-	got=$(status_of "$p --help > /dev/full")
-	assert_eq "$got" 1 "$p --help > /dev/full"
+	got=$(status_of "$p --version > $FULL")
+	assert_eq "$got" 1 "$p --version > $FULL"
+	got=$(status_of "$p --help > $FULL")
+	assert_eq "$got" 1 "$p --help > $FULL"
 done
+fi
 
 # --- an interrupted Monte Carlo run loses no complete trial ---------------
 addnoise -S 7 --trials 6 m.tsv > n6.tsv
@@ -302,12 +340,6 @@ assert_eq "$(grep -v '^#' merged.tsv)" "$(grep -v '^#' full.tsv)" "resumed and m
 assert_eq "$(tail -n 1 part.tsv)" "# end 4" "part.tsv is a complete table"
 
 # --- bpplot's figure and script, bptidy's blocks (issue 20) -------------
-# need_full and FULL are lib.sh's where it has them; until then, the same
-# probe in short (a write to the full device fails).
-type need_full > /dev/null 2>&1 || {
-	FULL=/dev/full
-	need_full() { ! { printf x > "$FULL"; } 2> /dev/null && return 0; printf 'SKIP: %s\n' "$1" >&2; return 1; }
-}
 # A full disk is an error.  A stand-in for gnuplot writes a whole SVG of
 # 200 kB (more than any buffer) to bpplot, so that this runs without
 # gnuplot too; the full device is also named through a symbolic link,

@@ -23,8 +23,10 @@ assert_eq "$(col trials.tsv trial | sort -u | tr '\n' ' ')" "0 1 2 " "three tria
 run bptidy 'fblgen | addnoise -S 1 -n 3 | gskin | bptidy -b > blocks.tsv'
 run bpplot "fblgen | bpplot -y 'ATH1.x+ATH1.y+ATH1.z' --script fig.gp -o fig.png"
 grep -q "^set output 'fig.png'$" fig.gp || fail "script"; ok
+gp="gnuplot -e \"set datafile separator '\\t'; set term dumb; plot 'blocks.tsv' index 1 using 'time':'flexion' with lines\""
+in_page bptidy "$gp"
 if [ $have_gp = 1 ]; then
-	run bptidy "gnuplot -e \"set datafile separator '\\t'; set term dumb; plot 'blocks.tsv' index 1 using 'time':'flexion' with lines\"" > dumb.txt
+	run bptidy "$gp" > dumb.txt
 	grep -q "index 1" dumb.txt || fail "gnuplot index"; ok
 	run bpplot 'fblgen | gskin | bpplot -o nominal.png'
 	run bpplot 'fblgen | addnoise -S 1 -n 5 | poseest -q -s static.tsv | gskin | bpplot -y flexion,abduction -o trials.svg'
@@ -38,6 +40,11 @@ cp "$W" walk.c3d
 run c3dtobp "c3dtobp --model-outputs --axes Y,Z,X -p '?ASI,?PSI,?HEE,?TOE,?KneeAngles' walk.c3d > walk.tsv"
 run c3dtobp "grep '^# events' walk.tsv" > ev.txt
 assert_eq "$(wc -l < ev.txt)" 4 "four event lines"
+cp "$BP_SRC/tests/data/Sample01-Eb015pi.c3d" .
+run c3dtobp "c3dtobp Sample01-Eb015pi.c3d | grep '^# events'" > ev.txt
+assert_eq "$(paste -s -d ' ' ev.txt)" "# events.right.foot-off: 7.32 # events.right.foot-strike: 2.72 5.4" "the header's events"
+run c3dtobp "c3dtobp --event-map RIC=right.initial-contact Sample01-Eb015pi.c3d | grep '^# events'" > ev.txt
+assert_eq "$(paste -s -d ' ' ev.txt)" "# events.right.foot-off: 7.32 # events.right.foot-strike: 5.4 # events.right.initial-contact: 2.72" "--event-map"
 run gapfill 'gapfill walk.tsv > filled.tsv' 2> /dev/null
 run gapfill 'gapfill -m rigid -c LASI,RASI,LPSI,RPSI -f spline -g 0.2s walk.tsv > filled.tsv' 2> /dev/null
 grep -q '^# gapfill.max-gap: 20 frames (0.2 s at 100 Hz)$' filled.tsv || fail "0.2 s"; ok
@@ -58,4 +65,7 @@ if [ $have_gp = 1 ]; then
 	run bpplot 'bpplot -m -e -L right,left -y flexion -o knee.png right.tsv left.tsv'
 	[ -s knee.png ] || fail "knee.png"; ok
 fi
+mkdir n51 && cp events.tsv n51/ && cd n51
+run gaitcycles 'gaitcycles -n 51 -g 5 events.tsv > right.tsv' 2> /dev/null
+assert_eq "$(grep -c '^# end 51$' right.tsv) $(col right.tsv percent | sed -n 2p)" "1 2" "51 points, 2 % apart"
 done_ok
