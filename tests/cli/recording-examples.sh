@@ -22,7 +22,7 @@ run bptidy 'fblgen | addnoise -S 1 -n 3 | gskin | bptidy > trials.tsv'
 assert_eq "$(col trials.tsv trial | sort -u | tr '\n' ' ')" "0 1 2 " "three trials"
 run bptidy 'fblgen | addnoise -S 1 -n 3 | gskin | bptidy -b > blocks.tsv'
 run bpplot "fblgen | bpplot -y 'ATH1.x+ATH1.y+ATH1.z' --script fig.gp -o fig.png"
-grep -q '^set output "fig.png"$' fig.gp || fail "script"; ok
+grep -q "^set output 'fig.png'$" fig.gp || fail "script"; ok
 gp="gnuplot -e \"set datafile separator '\\t'; set term dumb; plot 'blocks.tsv' index 1 using 'time':'flexion' with lines\""
 in_page bptidy "$gp"
 if [ $have_gp = 1 ]; then
@@ -31,6 +31,8 @@ if [ $have_gp = 1 ]; then
 	run bpplot 'fblgen | gskin | bpplot -o nominal.png'
 	run bpplot 'fblgen | addnoise -S 1 -n 5 | poseest -q -s static.tsv | gskin | bpplot -y flexion,abduction -o trials.svg'
 	grep -q '<svg' trials.svg || fail "trials.svg"; ok
+	run bpplot 'fblgen | gskin | bpplot -T svg -o - > nominal.svg'
+	tail -n 2 nominal.svg | grep -qx '</svg>' || fail "nominal.svg on standard output"; ok
 fi
 
 [ -f "$W" ] || skip "no walk.c3d (tests/data or ../shared/data/c3d): the walking examples are skipped"

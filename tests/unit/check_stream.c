@@ -604,6 +604,24 @@ START_TEST(test_writer_truncates_late)
 }
 END_TEST
 
+/* The text columns of the stream format (bonepose-stream(5)): these and
+ * no others, and only in their own kind of table. */
+START_TEST(test_text_columns)
+{
+	static const struct { const char *kind, *name; int text; } c[] = {
+		{"stats", "label", 1}, {"artifacts-table", "marker", 1},
+		{"subject", "point", 1}, {"subject", "segment", 1},
+		{"subject", "role", 1}, {"stats", "trials", 0},
+		{"stats", "marker", 0}, {"kinematics", "label", 0},
+		{"markers", "point", 0}, {"subject", "x", 0},
+		{"nope", "label", 0}, {"", "", 0}};
+	size_t i;
+	for (i = 0; i < sizeof c / sizeof c[0]; i++)
+		ck_assert_msg(bp_stream_text_column(c[i].kind, c[i].name) ==
+		              c[i].text, "%s %s", c[i].kind, c[i].name);
+}
+END_TEST
+
 START_TEST(test_meta)
 {
 	struct bp_meta m, c;
@@ -806,6 +824,7 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_abandon);
 	tcase_add_test(tc, test_writer_refuses);
 	tcase_add_test(tc, test_writer_truncates_late);
+	tcase_add_test(tc, test_text_columns);
 	tcase_add_test(tc, test_meta);
 	tcase_add_test(tc, test_meta_lines);
 	tcase_add_test(tc, test_stats);
