@@ -98,6 +98,10 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			c->columns = optarg;
 			break;
 		case 'e':
+			if (bp_event_slug_len(optarg) >= sizeof label)
+				bp_fatal_usage("--event: '%.100s': a label of %zu "
+				               "characters at most", optarg,
+				               sizeof label - 1);
 			if (bp_event_slug(label, sizeof label, optarg) == 0)
 				bp_fatal_usage("--event: invalid label '%s'", optarg);
 			c->event = label;
@@ -150,28 +154,6 @@ struct trial {
 	long hl;
 };
 
-static int cmp_double(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-	return (x > y) - (x < y);
-}
-
-/* The median of the time steps between consecutive rows: the sampling
- * period that a longer step (rows missing) is measured against. */
-static double median_step(const struct bp_table *t)
-{
-	size_t i, n = t->nrows - 1;
-	double *d = malloc(n * sizeof *d), m;
-	if (!d)
-		bp_fatal_nomem();
-	for (i = 0; i < n; i++)
-		d[i] = t->v[(i + 1) * t->ncols] - t->v[i * t->ncols];
-	qsort(d, n, sizeof *d, cmp_double);
-	m = n % 2 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
-	free(d);
-	return m;
-}
-
 /* The columns resampled (--columns, else all but frame and time) into
  * keep, and the table of time, frame and those columns read whole. */
 static size_t read_trial(const struct cmdline *c, struct bp_reader *r,
@@ -205,19 +187,14 @@ static size_t read_trial(const struct cmdline *c, struct bp_reader *r,
 	bp_nomem_or_die(st);
 	if (st != BP_OK)
 		bp_reader_die(r);
-	/* The rows follow the header line without a line between. */
-	for (i = 0; i < tr->t.nrows; i++) {
-		double ti = tr->t.v[i * tr->t.ncols];
-		if (!isfinite(ti))
-			bp_fatal_at(tr->file, tr->hl + 1 + (long)i, "the time is NaN: "
-			            "cycles are cut in time");
-		if (i > 0 && !(ti > tr->t.v[(i - 1) * tr->t.ncols]))
-			bp_fatal_at(tr->file, tr->hl + 1 + (long)i, "the time column "
-			            "does not increase: cycles are cut in time");
-	}
+	bp_time_increasing_or_die(r, tr->t.v, tr->t.nrows, tr->t.ncols,
+	                          "cycles are cut in time");
 	for (i = 0; i < nc; i++)
 		bp_reader_skip(r, i, 0);
-	tr->step = tr->t.nrows >= 2 ? median_step(&tr->t) : NAN;
+	/* The sampling period that a longer step (rows missing) is
+	 * measured against. */
+	bp_nomem_or_die(bp_table_time_step(tr->t.v, tr->t.nrows, tr->t.ncols,
+	                                   &tr->step));
 	return nkeep;
 }
 
@@ -309,6 +286,12 @@ static size_t trial_cycles(const struct cmdline *c, const struct bp_events *e,
 	for (i = 0; i < n; i++)
 		cy[i].number = (long)i;
 	return n;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
 }
 
 /* The median duration of the trial's cycles. */

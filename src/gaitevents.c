@@ -187,38 +187,23 @@ struct trial {
 /*
  * The table on the frames of its rate: events are found frame by frame,
  * so rows missing (a step of k frames, k a whole number) become k - 1
- * rows of NaN markers, at their frames' times, and a step that is not a
- * whole number of frames within a quarter (a '# rate:' that the time
- * column belies) is an error at its row.  A warning counts the frames
- * missing: no event is found next to them.
+ * rows of NaN markers, at their frames' times, and a time column that
+ * the rate does not fit (bp_time_check_or_die()) is an error.  A warning
+ * counts the frames missing: no event is found next to them.
  */
-static void regrid(struct trial *tr, size_t index)
+static void regrid(const struct bp_reader *r, struct trial *tr, size_t index)
 {
 	struct bp_table *t = &tr->t;
 	size_t n = t->nrows, nc = t->ncols, i, j, m = 1, first = 0;
 	double *v, *k = malloc(n * sizeof *k);
 	if (!k)
 		bp_fatal_nomem();
-	k[0] = 0;
-	for (i = 1; i < n; i++) {
-		double a = t->v[(i - 1) * nc], b = t->v[i * nc];
-		double q = (b - a) * tr->rate, f = floor(q + 0.5);
-		if (!(f >= 1 && fabs(q - f) <= 0.25 && f <= 1e6)) {
-			free(k);
-			bp_fatal_at(tr->file, tr->hl + 1 + (long)i, "the time steps by "
-			            "%.9g s from the row before, and the rate of %.9g Hz "
-			            "makes frames of %.9g s (%s): events are found frame "
-			            "by frame", b - a, tr->rate, 1 / tr->rate,
-			            isnan(q) ? "a time that is NaN" :
-			            q < 0.75 ? "the rate wrong, or times that do not "
-			                       "increase" :
-			                       "not a whole number of frames: the rate "
-			                       "wrong?");
-		}
-		if (f > 1 && !first)
+	bp_time_increasing_or_die(r, t->v, n, nc, "events are found frame by "
+	                          "frame");
+	bp_time_check_or_die(r, t->v, n, nc, tr->rate, NULL, k);
+	for (i = 1; i < n && !first; i++)
+		if (k[i] > k[i - 1] + 1)
 			first = i;
-		k[i] = k[i - 1] + f;
-	}
 	if (k[n - 1] + 1 == (double)n) {
 		free(k);
 		return;
@@ -309,7 +294,7 @@ static void read_trial(struct bp_reader *r, const struct bp_strv *pts,
 	if (bp_table_rate(bp_reader_meta(r), tr->t.v, tr->t.nrows, tr->t.ncols,
 	                  &tr->rate, &err) != BP_OK)
 		bp_fatal_at(tr->file, tr->hl, "%s", err.msg);
-	regrid(tr, bp_reader_table_index(r));
+	regrid(r, tr, bp_reader_table_index(r));
 }
 
 /* ---- detection ---------------------------------------------------------- */

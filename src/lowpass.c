@@ -146,33 +146,6 @@ static size_t columns(const struct cmdline *c, const struct bp_reader *r,
 	return n;
 }
 
-/* The filter assumes uniform samples at the rate: the time column must
- * step by 1 / rate (bp_table_check_time()), whatever gave the rate. */
-static void check_time(const struct cmdline *c, const struct bp_reader *r,
-                       const double *time, size_t n, size_t stride,
-                       double rate)
-{
-	const char *file = bp_reader_name(r);
-	const char *meta = bp_meta_get(bp_reader_meta(r), "rate");
-	struct bp_error err;
-	size_t row;
-	int st = bp_table_check_time(time, n, stride, rate, &row, &err);
-	if (st == BP_OK)
-		return;
-	bp_nomem_or_die(st);
-	if (row < n)
-		bp_fatal_at(file, bp_reader_header_line(r) + 1 + (long)row, "%s",
-		            err.msg);
-	if (!isnan(c->rate))
-		bp_fatal_at(file, bp_reader_header_line(r), "--rate %g Hz %s",
-		            c->rate, err.msg);
-	if (meta)
-		bp_fatal_at(file, bp_reader_meta_line(r, "rate"), "'# rate: %s' %s",
-		            meta, err.msg);
-	bp_fatal_at(file, bp_reader_header_line(r), "the rate %g Hz %s", rate,
-	            err.msg);
-}
-
 /* The first pass: the columns into t (time last, if the table has one),
  * the other columns skipped; the rate. */
 static double read_columns(const struct cmdline *c, struct bp_reader *r,
@@ -206,8 +179,10 @@ static double read_columns(const struct cmdline *c, struct bp_reader *r,
 	                  t->nrows, t->ncols, &rate, &err) != BP_OK)
 		bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r),
 		            "%s: give --rate", err.msg);
+	/* The filter assumes uniform samples at the rate, whatever gave it. */
 	if (tc >= 0)
-		check_time(c, r, t->v + n, t->nrows, t->ncols, rate);
+		bp_time_check_or_die(r, t->v + n, t->nrows, t->ncols, rate,
+		                     isnan(c->rate) ? NULL : "--rate", NULL);
 	free(rc);
 	return rate;
 }

@@ -94,4 +94,29 @@ int bp_table_rate(const struct bp_meta *m, const double *time, size_t n,
 int bp_table_check_time(const double *time, size_t n, size_t stride,
                         double rate, size_t *row, struct bp_error *err);
 
+/*
+ * The same check for a table that may lack rows (a recording with
+ * dropped frames): each finite time must lie within BP_TABLE_TIME_TOL of
+ * a sample of the rate's grid, a whole number of samples (one or more)
+ * after the previous finite row's, and those steps must add up, within
+ * the tolerance, to its time from the first finite row.  k (n values, or
+ * NULL) receives each row's sample on the grid, 0 for the first finite
+ * row, NaN for a row whose time is not finite.  The failures and their
+ * messages are bp_table_check_time()'s, but that a step of several
+ * samples is no fault, and a step that is not a whole number of samples
+ * says "time T s is K samples (at R Hz) after the previous row's, not a
+ * whole number: not sampled at a constant rate" (less than a sample:
+ * "... after the previous row's: rows repeated or out of order").
+ */
+int bp_table_time_grid(const double *time, size_t n, size_t stride,
+                       double rate, double *k, size_t *row,
+                       struct bp_error *err);
+
+/* The median step (s) between consecutive rows of finite time, per row
+ * between them (a sampling period that ignores a dropped stretch), into
+ * *step; NaN with fewer than two finite times.  BP_OK, or BP_ENOMEM (the
+ * median takes a copy of the steps). */
+int bp_table_time_step(const double *time, size_t n, size_t stride,
+                       double *step);
+
 #endif

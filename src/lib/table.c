@@ -170,25 +170,26 @@ static int cmp_double(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-int bp_table_check_time(const double *time, size_t n, size_t stride,
-                        double rate, size_t *row, struct bp_error *err)
+/* The first row from f with a finite time, or n. */
+static size_t first_finite(const double *time, size_t n, size_t stride,
+                           size_t f)
 {
-	size_t i, f = n, p, nst = 0;
-	double *st, med;
-	*row = n;
-	if (!isfinite(rate) || rate <= 0 || (!time && n > 0) || stride == 0)
-		return bp_error_set(err, BP_EINVAL, "no rate to check the time "
-		                    "column against");
-	for (i = 0; i < n; i++)
-		if (isfinite(time[i * stride])) {
-			f = i;
-			break;
-		}
+	while (f < n && !isfinite(time[f * stride]))
+		f++;
+	return f;
+}
+
+int bp_table_time_step(const double *time, size_t n, size_t stride,
+                       double *step)
+{
+	size_t i, f = first_finite(time, n, stride, 0), p, nst = 0;
+	double *st;
+	*step = NAN;
 	if (f == n)
 		return BP_OK;
 	st = malloc(n * sizeof *st);
 	if (!st)
-		return bp_error_set(err, BP_ENOMEM, "out of memory");
+		return BP_ENOMEM;
 	for (i = f + 1, p = f; i < n; i++) {
 		double t = time[i * stride];
 		if (!isfinite(t))
@@ -196,42 +197,102 @@ int bp_table_check_time(const double *time, size_t n, size_t stride,
 		st[nst++] = (t - time[p * stride]) / (double)(i - p);
 		p = i;
 	}
-	if (nst == 0) {
-		free(st);
+	if (nst > 0) {
+		qsort(st, nst, sizeof *st, cmp_double);
+		*step = nst % 2 ? st[nst / 2]
+		                : 0.5 * (st[nst / 2 - 1] + st[nst / 2]);
+	}
+	free(st);
+	return BP_OK;
+}
+
+/* The message for row i at time t, off its place on the grid: the step
+ * from the previous finite row p (kp samples where want were expected:
+ * i - p, or with gaps the nearest whole number) gives it away, else the
+ * steps add up to another rate (k samples from the first row f, not K). */
+static int off_grid(struct bp_error *err, double t, double rate, int gaps,
+                    double kp, double want, double k, double K, double span)
+{
+	if (!(fabs(kp - want) <= BP_TABLE_TIME_TOL) && !gaps)
+		return bp_error_set(err, BP_EDEGEN, "time %.9g s is %.6g samples "
+		                    "(at %.9g Hz) after the previous row's, not "
+		                    "%.0f: rows %s, or not sampled at a constant "
+		                    "rate", t, kp, rate, want,
+		                    kp > want ? "missing"
+		                              : "repeated or out of order");
+	if (gaps && !(kp >= 1 - BP_TABLE_TIME_TOL))
+		return bp_error_set(err, BP_EDEGEN, "time %.9g s is %.6g samples "
+		                    "(at %.9g Hz) after the previous row's: rows "
+		                    "repeated or out of order", t, kp, rate);
+	if (!(fabs(kp - want) <= BP_TABLE_TIME_TOL))
+		return bp_error_set(err, BP_EDEGEN, "time %.9g s is %.6g samples "
+		                    "(at %.9g Hz) after the previous row's, not a "
+		                    "whole number: not sampled at a constant rate",
+		                    t, kp, rate);
+	return bp_error_set(err, BP_EDEGEN, "time %.9g s is %.6g samples (at "
+	                    "%.9g Hz) after the first row's, not %.0f: the time "
+	                    "column's rate is %.9g Hz", t, k, rate, K, K / span);
+}
+
+/* bp_table_check_time() (gaps 0) and bp_table_time_grid() (gaps 1, the
+ * samples in kout when not NULL). */
+static int time_grid(const double *time, size_t n, size_t stride,
+                     double rate, int gaps, double *kout, size_t *row,
+                     struct bp_error *err)
+{
+	size_t i, f, p;
+	double med, Kp = 0;
+	int st;
+	*row = n;
+	if (!isfinite(rate) || rate <= 0 || (!time && n > 0) || stride == 0)
+		return bp_error_set(err, BP_EINVAL, "no rate to check the time "
+		                    "column against");
+	for (i = 0; kout && i < n; i++)
+		kout[i] = NAN;
+	if ((f = first_finite(time, n, stride, 0)) == n)
+		return BP_OK;
+	if ((st = bp_table_time_step(time, n, stride, &med)) != BP_OK)
+		return bp_error_set(err, st, "out of memory");
+	if (isnan(med)) {
+		if (kout)
+			kout[f] = 0;
 		return BP_OK;
 	}
-	qsort(st, nst, sizeof *st, cmp_double);
-	med = nst % 2 ? st[nst / 2] : 0.5 * (st[nst / 2 - 1] + st[nst / 2]);
-	free(st);
 	if (!(fabs(med * rate - 1) <= BP_TABLE_TIME_TOL))
 		return bp_error_set(err, BP_EDEGEN, "disagrees with the time "
 		                    "column, whose median step is %.9g s (%.9g Hz)",
 		                    med, 1 / med);
+	if (kout)
+		kout[f] = 0;
 	for (i = f + 1, p = f; i < n; i++) {
-		double t = time[i * stride], k, kp;
+		double t = time[i * stride], k, kp, want;
 		if (!isfinite(t))
 			continue;
 		k = (t - time[f * stride]) * rate;
-		if (fabs(k - (double)(i - f)) > BP_TABLE_TIME_TOL) {
+		kp = (t - time[p * stride]) * rate;
+		want = gaps ? floor(kp + 0.5) : (double)(i - p);
+		if (!(fabs(k - (Kp + want)) <= BP_TABLE_TIME_TOL) || want < 1) {
 			*row = i;
-			kp = (t - time[p * stride]) * rate;
-			if (fabs(kp - (double)(i - p)) > BP_TABLE_TIME_TOL)
-				return bp_error_set(err, BP_EDEGEN, "time %.9g s is "
-				                    "%.6g samples (at %.9g Hz) after the "
-				                    "previous row's, not %zu: rows %s, or "
-				                    "not sampled at a constant rate", t,
-				                    kp, rate, i - p,
-				                    kp > (double)(i - p)
-				                            ? "missing"
-				                            : "repeated or out of order");
-			return bp_error_set(err, BP_EDEGEN, "time %.9g s is %.6g "
-			                    "samples (at %.9g Hz) after the first "
-			                    "row's, not %zu: the time column's rate "
-			                    "is %.9g Hz", t, k, rate, i - f,
-			                    (double)(i - f) /
-			                            (t - time[f * stride]));
+			return off_grid(err, t, rate, gaps, kp, want, k, Kp + want,
+			                t - time[f * stride]);
 		}
+		Kp += want;
+		if (kout)
+			kout[i] = Kp;
 		p = i;
 	}
 	return BP_OK;
+}
+
+int bp_table_check_time(const double *time, size_t n, size_t stride,
+                        double rate, size_t *row, struct bp_error *err)
+{
+	return time_grid(time, n, stride, rate, 0, NULL, row, err);
+}
+
+int bp_table_time_grid(const double *time, size_t n, size_t stride,
+                       double rate, double *k, size_t *row,
+                       struct bp_error *err)
+{
+	return time_grid(time, n, stride, rate, 1, k, row, err);
 }

@@ -284,6 +284,25 @@ size_t bp_select_points_or_die(const struct bp_reader *r, const char *list,
 size_t bp_select_columns_or_die(const struct bp_reader *r, const char *list,
                                 const char *opt, size_t *cols);
 
+/* ---- the time column of a table held whole (timecol.c) -------------- */
+
+/* Every time of a table read whole (time[0], time[stride], ..., n rows
+ * that follow r's header line) finite and increasing, else the fatal
+ * error at its row "the time is NaN: WHY" or "the time column does not
+ * increase: WHY" (why: "cycles are cut in time"). */
+void bp_time_increasing_or_die(const struct bp_reader *r, const double *time,
+                               size_t n, size_t stride, const char *why);
+/* The time column against the rate that the table is taken at:
+ * bp_table_check_time() (table.h), or with k bp_table_time_grid() (rows
+ * may be missing; k, n values, receives each row's sample).  A failure
+ * is fatal at its row, or, when the rate is at fault, at what gave the
+ * rate: the option opt ("--rate 50 Hz disagrees ..."; opt NULL: none),
+ * else the '# rate:' line ("'# rate: 50' disagrees ..."), else the
+ * header ("the rate 50 Hz disagrees ..."). */
+void bp_time_check_or_die(const struct bp_reader *r, const double *time,
+                          size_t n, size_t stride, double rate,
+                          const char *opt, double *k);
+
 /* ---- events named in messages (eventmsg.c) -------------------------- */
 
 struct bp_events;

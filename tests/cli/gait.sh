@@ -107,8 +107,8 @@ awk -F '\t' '/^#/ || /^frame/ { print; next } !($1 >= 100 && $1 < 110)' walk.tsv
 gaitevents -l wd.tsv > wdl.tsv 2> err.txt
 assert_eq "$(head -n 1 err.txt)" "gaitevents: wd.tsv:3: warning: table 0: 10 frames missing from the time column at 100 Hz (the first after 0.99 s): no event is found next to them" "rows missing: the warning"
 assert_eq "$(diff <(gaitevents -q -l walk.tsv | grep -v '^#') <(grep -v '^#' wdl.tsv) | grep '^[<>]' | tr '\t' ' ')" "< 0 right.foot-off 99.5658965 0.995658965" "rows missing: the events, one lost"
-expect_err 1 "gaitevents: <stdin>:5: the time steps by 0.01 s from the row before, and the rate of 50 Hz makes frames of 0.02 s (the rate wrong, or times that do not increase)" bash -c "sed 's/^# rate: 100/# rate: 50/' walk.tsv | gaitevents"
-expect_err 1 "gaitevents: <stdin>:54: the time steps by 0.015 s from the row before, and the rate of 100 Hz makes frames of 0.01 s (not a whole number of frames: the rate wrong?)" bash -c "awk -F '\t' -v OFS='\t' '!/^#/ && \$1 == 50 { \$2 = 0.505 } { print }' walk.tsv | gaitevents"
+expect_err 1 "gaitevents: <stdin>:2: '# rate: 50' disagrees with the time column, whose median step is 0.01 s (100 Hz)" bash -c "sed 's/^# rate: 100/# rate: 50/' walk.tsv | gaitevents"
+expect_err 1 "gaitevents: <stdin>:54: time 0.505 s is 1.5 samples (at 100 Hz) after the previous row's, not a whole number: not sampled at a constant rate" bash -c "awk -F '\t' -v OFS='\t' '!/^#/ && \$1 == 50 { \$2 = 0.505 } { print }' walk.tsv | gaitevents"
 # Given events need no rate: a time column of any steps.
 sed '/^# rate:/d' wd.tsv | gaitevents -q -e right.foot-strike=0.5 | grep -q '^# events.right.foot-strike: 0.5$' || fail "given events, irregular times"; ok
 

@@ -392,6 +392,72 @@ START_TEST(test_time_check)
 }
 END_TEST
 
+/* The grid of a table with rows missing (gaitevents): each row's sample,
+ * gaps of whole samples allowed, the rest refused as the uniform check
+ * refuses it; and the median step, blind to a dropped stretch. */
+START_TEST(test_time_grid)
+{
+	enum { M = 400 };
+	double u[M], k[M], step;
+	struct bp_error err;
+	size_t i, row;
+	/* Rows 100 to 109 dropped, times to 3 decimals, a NaN time. */
+	for (i = 0; i < M; i++)
+		u[i] = round((double)(i < 100 ? i : i + 10) / 120 * 1000) / 1000 + 7;
+	u[3] = NAN;
+	ck_assert_int_eq(bp_table_time_grid(u, M, 1, 120, k, &row, &err), BP_OK);
+	ck_assert_uint_eq(row, M);
+	ck_assert(isnan(k[3]));
+	for (i = 0; i < M; i++)
+		if (i != 3)
+			ck_assert_double_eq(k[i], (double)(i < 100 ? i : i + 10));
+	ck_assert_int_eq(bp_table_time_step(u, M, 1, &step), BP_OK);
+	ck_assert_double_eq_tol(step, 1.0 / 120, 1e-3 / 2);
+	/* The uniform check refuses the gap the grid takes. */
+	ck_assert_int_eq(bp_table_check_time(u, M, 1, 120, &row, &err),
+	                 BP_EDEGEN);
+	ck_assert_uint_eq(row, 100);
+	/* A step of a sample and a half. */
+	for (i = 0; i < M; i++)
+		u[i] = (double)i / 100;
+	u[50] = 0.505;
+	ck_assert_int_eq(bp_table_time_grid(u, M, 1, 100, k, &row, &err),
+	                 BP_EDEGEN);
+	ck_assert_uint_eq(row, 50);
+	ck_assert_str_eq(err.msg, "time 0.505 s is 1.5 samples (at 100 Hz) after "
+	                 "the previous row's, not a whole number: not sampled "
+	                 "at a constant rate");
+	/* A row repeated; a rate that the median belies; a drift. */
+	u[50] = u[49];
+	ck_assert_int_eq(bp_table_time_grid(u, M, 1, 100, NULL, &row, &err),
+	                 BP_EDEGEN);
+	ck_assert_uint_eq(row, 50);
+	ck_assert_str_eq(err.msg, "time 0.49 s is 0 samples (at 100 Hz) after the "
+	                 "previous row's: rows repeated or out of order");
+	u[50] = 0.5;
+	ck_assert_int_eq(bp_table_time_grid(u, M, 1, 50, k, &row, &err),
+	                 BP_EDEGEN);
+	ck_assert_uint_eq(row, M);
+	ck_assert_str_eq(err.msg, "disagrees with the time column, whose "
+	                 "median step is 0.01 s (100 Hz)");
+	for (i = 0; i < M; i++)
+		u[i] = (double)i / 101;
+	ck_assert_int_eq(bp_table_time_grid(u, M, 1, 100, k, &row, &err),
+	                 BP_EDEGEN);
+	ck_assert_uint_eq(row, 26);
+	ck_assert_str_eq(err.msg, "time 0.257425743 s is 25.7426 samples (at "
+	                 "100 Hz) after the first row's, not 26: the time "
+	                 "column's rate is 101 Hz");
+	/* One finite time: its sample is 0, there is no step. */
+	for (i = 0; i < M; i++)
+		u[i] = i == 9 ? 1 : NAN;
+	ck_assert_int_eq(bp_table_time_grid(u, M, 1, 100, k, &row, &err), BP_OK);
+	ck_assert_double_eq(k[9], 0);
+	ck_assert_int_eq(bp_table_time_step(u, M, 1, &step), BP_OK);
+	ck_assert(isnan(step));
+}
+END_TEST
+
 /* Measured on long sines: amplitude ratio as designed at fc, 2 fc and
  * 5 fc, zero phase, and both ends right for a slow sine. */
 START_TEST(test_sines)
@@ -754,6 +820,7 @@ static Suite *filter_suite(void)
 	tcase_add_test(tc, test_scipy);
 	tcase_add_test(tc, test_cutoff_range);
 	tcase_add_test(tc, test_time_check);
+	tcase_add_test(tc, test_time_grid);
 	tcase_add_test(tc, test_huge_samples);
 	tcase_add_test(tc, test_sines);
 	tcase_add_test(tc, test_ends);
