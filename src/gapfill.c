@@ -38,9 +38,9 @@ static void usage(void)
 "                        carried by the rest of its cluster) [spline]\n"
 "  -p, --points=LIST     points to fill: comma-separated names or globs\n"
 "                        [every point not named in '# landmarks:']\n"
-"  -c, --cluster=LIST    rigid: a cluster, as names or the name of a\n"
-"                        '# cluster.NAME:' or '# segment.SEG:' list; may be\n"
-"                        repeated [every such list of the metadata]\n"
+"  -c, --cluster=LIST    rigid: a cluster, as names and globs or the name\n"
+"                        of a '# cluster.NAME:' or '# segment.SEG:' list;\n"
+"                        may be repeated [every such list of the metadata]\n"
 "  -f, --fallback=NAME   rigid: linear, spline or none, for the gaps the\n"
 "                        rigid fill cannot fill whole and the points of no\n"
 "                        cluster [none]\n"
@@ -175,20 +175,9 @@ static void clusters_free(struct clusters *cl)
 	cl->v = NULL;
 }
 
-/* The '# cluster.NAME:' or '# segment.NAME:' list named name, or NULL. */
-static const char *meta_list(const struct bp_meta *m, const char *name)
-{
-	char key[256];
-	const char *v;
-	snprintf(key, sizeof key, "cluster.%s", name);
-	if ((v = bp_meta_get(m, key)) != NULL)
-		return v;
-	snprintf(key, sizeof key, "segment.%s", name);
-	return bp_meta_get(m, key);
-}
-
-/* The clusters: --cluster options, else every cluster and segment list of
- * the metadata, in order. */
+/* The clusters: each --cluster (bp_cluster_or_die()), else every
+ * cluster and segment list of the metadata, in order, its points of the
+ * stream. */
 static void get_clusters(const struct cmdline *c, const struct bp_reader *r,
                          struct clusters *cl)
 {
@@ -196,19 +185,13 @@ static void get_clusters(const struct cmdline *c, const struct bp_reader *r,
 	size_t i;
 	for (i = 0; i < c->clusters.n; i++) {
 		struct bp_strv names = BP_STRV_INIT;
-		const char *v;
-		if (bp_strv_split_list(&names, c->clusters.v[i]) != BP_OK)
-			bp_fatal_usage("--cluster: invalid list '%s'",
-			               c->clusters.v[i]);
-		if (names.n == 1 && (v = meta_list(m, names.v[0])) != NULL) {
-			bp_strv_free(&names);
-			bp_nomem_or_die(bp_strv_split_words(&names, v));
-		} else if (names.n == 1) {
+		if (bp_cluster_or_die(r, NULL, c->clusters.v[i], "--cluster",
+		                      "cluster", NULL, &names) < 4)
 			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
-			            "--cluster %s: no '# cluster.%s:' or '# segment.%s:' "
-			            "list in the metadata (a cluster of names needs "
-			            "at least 4)", names.v[0], names.v[0], names.v[0]);
-		}
+			            "--cluster %s: %zu point%s of the stream: a rigid "
+			            "fill needs a cluster of at least 4",
+			            c->clusters.v[i], names.n,
+			            names.n == 1 ? "" : "s");
 		clusters_add(cl, &names);
 	}
 	if (c->clusters.n)

@@ -242,101 +242,42 @@ struct table {
 	double max_rms;       /* the residual limit, mm (0: none) */
 };
 
-/* A metadata value from the stream table, or else from the static. */
-static const char *meta_either(const struct bp_reader *r,
-                               const struct bp_static *s, const char *key)
+/* The cluster (bp_cluster_or_die()): --cluster, or the geometric
+ * method's --roles; without them the segment's own '# cluster.SEG:' list
+ * when the metadata has one (jointfit writes '# cluster.pelvis:'), else
+ * the conventional names: the pelvis's LASI,RASI,LPSI,RPSI, the paper's
+ * thigh cluster for any other segment. */
+static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
+                            const struct bp_static *s, struct table *t)
 {
-	const char *v = bp_meta_get(bp_reader_meta(r), key);
-	return v ? v : bp_meta_get(&s->meta, key);
-}
-
-/* The items of --cluster (or its default): names, globs, or the one name
- * of a '# cluster.NAME:' list of the metadata.  Without --cluster, the
- * segment's own '# cluster.SEG:' list when the metadata has one (jointfit
- * writes '# cluster.pelvis:'), else the conventional names: the pelvis's
- * LASI,RASI,LPSI,RPSI, the paper's thigh cluster for any other segment.
- * from (len bytes) says where the list came from, for messages. */
-static void cluster_items(const struct cmdline *c, const struct bp_reader *r,
-                          const struct bp_static *s, struct bp_strv *items,
-                          char *from, size_t len)
-{
-	const char *list = c->cluster;
-	char own[256];
+	const char *file = bp_reader_name(r);
+	const char *list = c->cluster, *opt = "--cluster", *dflt = NULL;
+	long line = bp_reader_line(r);
+	char own[256], from[512];
 	snprintf(own, sizeof own, "cluster.%s", c->segment);
-	if (list)
-		snprintf(from, len, "--cluster %s", list);
 	if (c->method == BP_EST_GEOMETRIC && !list && c->roles) {
 		list = c->roles;
-		snprintf(from, len, "--roles %s", list);
+		opt = "--roles";
 	}
-	if (!list && meta_either(r, s, own)) {
-		list = c->segment;
-		snprintf(from, len, "the metadata's '# %s:'", own);
-	}
-	if (!list && c->method == BP_EST_GEOMETRIC)
-		list = "ATH1,ATH2,LTH3,PTH1";
-	if (!list)
-		list = strcmp(c->segment, "pelvis") == 0 ? "LASI,RASI,LPSI,RPSI"
-		                                          : "ATH*,LTH*,PTH*";
-	if (list != c->cluster && list != c->roles && list != c->segment)
-		snprintf(from, len, "the default %s of %s%s, the metadata having "
-		         "no '# %s:'; give --cluster%s", list,
+	if (list) {
+		snprintf(from, sizeof from, "%s %s", opt, list);
+	} else if (bp_meta_get(bp_reader_meta(r), own) ||
+	           bp_meta_get(&s->meta, own)) {
+		list = dflt = c->segment;
+		snprintf(from, sizeof from, "the metadata's '# %s:'", own);
+	} else {
+		list = dflt = c->method == BP_EST_GEOMETRIC ? "ATH1,ATH2,LTH3,PTH1"
+		              : strcmp(c->segment, "pelvis") == 0
+		                      ? "LASI,RASI,LPSI,RPSI"
+		                      : "ATH*,LTH*,PTH*";
+		snprintf(from, sizeof from, "the default %s of %s%s, the metadata "
+		         "having no '# %s:'; give --cluster%s", list,
 		         c->method == BP_EST_GEOMETRIC ? "--method=geometric"
 		                                       : "segment ",
 		         c->method == BP_EST_GEOMETRIC ? "" : c->segment, own,
 		         c->method == BP_EST_GEOMETRIC ? " or --roles" : "");
-	if (bp_strv_split_list(items, list) != BP_OK)
-		bp_fatal_usage("--cluster: invalid list '%s'", list);
-	if (items->n == 1 && !bp_is_glob(items->v[0])) {
-		char key[256];
-		const char *v;
-		snprintf(key, sizeof key, "cluster.%s", items->v[0]);
-		if ((v = meta_either(r, s, key)) != NULL) {
-			bp_strv_free(items);
-			bp_nomem_or_die(bp_strv_split_words(items, v));
-			if (items->n == 0)
-				bp_fatal_at(bp_reader_name(r),
-				            bp_reader_meta_line(r, key),
-				            "metadata '%s' names no markers", key);
-		}
 	}
-}
-
-/* The cluster's marker names, from the items and the stream's points. */
-static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
-                            const struct bp_static *s, struct table *t)
-{
-	struct bp_strv items = BP_STRV_INIT, pts = BP_STRV_INIT;
-	const char *file = bp_reader_name(r);
-	long line = bp_reader_line(r);
-	size_t i, j;
-	char from[512];
-	cluster_items(c, r, s, &items, from, sizeof from);
-	bp_reader_points_or_die(r, &pts);
-	for (i = 0; i < items.n; i++) {
-		const char *it = items.v[i];
-		if (bp_is_glob(it)) {
-			struct bp_select sel;
-			size_t before = t->cl.n;
-			if (bp_select_parse(&sel, it) != BP_OK)
-				bp_fatal_usage("--cluster: invalid pattern '%s'", it);
-			for (j = 0; j < pts.n; j++)
-				if (bp_select_match(&sel, pts.v[j]))
-					bp_nomem_or_die(bp_strv_add_unique(
-					        &t->cl, pts.v[j]));
-			bp_select_free(&sel);
-			if (t->cl.n == before && c->cluster)
-				bp_fatal_at(file, line, "cluster pattern '%s' "
-				            "matches no point of the stream", it);
-		} else {
-			if (bp_strv_find(&pts, it) < 0)
-				bp_fatal_at(file, line, "cluster marker '%s' is "
-				            "not in the stream (from %s)", it, from);
-			bp_nomem_or_die(bp_strv_add_unique(&t->cl, it));
-		}
-	}
-	bp_strv_free(&items);
-	bp_strv_free(&pts);
+	bp_cluster_or_die(r, s, list, opt, "cluster", dflt ? from : NULL, &t->cl);
 	if (c->method == BP_EST_GEOMETRIC && t->cl.n != 4)
 		bp_fatal_at(file, line, "--method=geometric needs exactly 4 "
 		            "markers (roles of ATH1, ATH2, LTH3, PTH1), got %zu "
@@ -385,42 +326,22 @@ static void cluster_data(const struct cmdline *c, struct bp_reader *r,
 	free(wv);
 }
 
-/* The landmarks to estimate: --landmarks, else the '# segment.SEG:' points
- * that '# landmarks:' names (the segment's usual ones if neither says). */
+/* The landmarks to estimate (bp_landmarks_or_die()): --landmarks, else
+ * the '# segment.SEG:' points that '# landmarks:' names, the segment's
+ * usual ones if the metadata has no such list. */
 static void resolve_landmarks(const struct cmdline *c, struct bp_reader *r,
                               const struct bp_static *s, struct table *t)
 {
-	struct bp_strv seg = BP_STRV_INIT, lml = BP_STRV_INIT;
-	char key[256];
-	const char *v;
-	size_t i;
-	if (c->landmarks) {
-		if (bp_strv_split_list(&seg, c->landmarks) != BP_OK)
-			bp_fatal_usage("--landmarks: invalid list '%s'",
-			               c->landmarks);
-	} else {
-		snprintf(key, sizeof key, "segment.%s", c->segment);
-		v = meta_either(r, s, key);
-		bp_nomem_or_die(bp_strv_split_words(
-		        &lml, meta_either(r, s, "landmarks")));
-		if (!v && strcmp(c->segment, "femur") == 0)
-			v = "FH LE ME";
-		else if (!v && strcmp(c->segment, "tibia") == 0)
-			v = "MC LC MM LM";
-		else if (!v && strcmp(c->segment, "pelvis") == 0)
-			v = "RHJC LHJC";
-		bp_nomem_or_die(bp_strv_split_words(&seg, v));
-	}
-	for (i = 0; i < seg.n; i++)
-		if (lml.n == 0 || bp_strv_find(&lml, seg.v[i]) >= 0)
-			bp_nomem_or_die(bp_strv_add_unique(&t->lm, seg.v[i]));
-	bp_strv_free(&seg);
-	bp_strv_free(&lml);
-	if (t->lm.n == 0)
+	const char *def = strcmp(c->segment, "femur") == 0   ? "FH LE ME"
+	                  : strcmp(c->segment, "tibia") == 0  ? "MC LC MM LM"
+	                  : strcmp(c->segment, "pelvis") == 0 ? "RHJC LHJC"
+	                                                      : NULL;
+	if (bp_landmarks_or_die(r, s, c->segment, c->landmarks, "--landmarks",
+	                        def, &t->lm) == 0)
 		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
 		            "no landmarks of segment '%s' found in the metadata "
-		            "('# %s:' and '# landmarks:'): give --landmarks",
-		            c->segment, key);
+		            "('# segment.%s:' and '# landmarks:'): give --landmarks",
+		            c->segment, c->segment);
 }
 
 /* The estimator of the table, calibrated on the static, and the landmarks

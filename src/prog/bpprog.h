@@ -442,6 +442,43 @@ const double *bp_static_point_or_die(const struct bp_static *s,
                                      const char *name, const char *what);
 void bp_static_free(struct bp_static *s);
 
+/* ---- clusters and landmarks (cluster.c) ----------------------------- */
+
+/*
+ * The one reading of a cluster and of a segment's landmarks
+ * (bonepose(7), CLUSTERS AND LANDMARKS).  Metadata is looked up in r's
+ * current table, else in the static s (NULL: none).
+ *
+ * bp_cluster_or_die() appends to out the markers that list names and
+ * returns out->n: comma-separated point names and glob patterns, matched
+ * against the points of r's table in its header's order (a point once),
+ * or one plain name of a metadata list, '# cluster.NAME:' else
+ * '# segment.NAME:', whose words are then the list.  opt names the
+ * option in usage errors ("--cluster: invalid list"), what the markers
+ * in the others ("WHAT marker 'X' is not in the stream (from FROM)").
+ * from NULL: the list is the user's (opt's), and from is "OPT LIST"; a
+ * pattern that matches no point is then an error too ("WHAT pattern 'P'
+ * matches no point of the stream").  from given: a program's default,
+ * whose patterns may match nothing.  A name that is no point is always
+ * fatal, located at the table's header.
+ */
+size_t bp_cluster_or_die(const struct bp_reader *r, const struct bp_static *s,
+                         const char *list, const char *opt, const char *what,
+                         const char *from, struct bp_strv *out);
+/*
+ * bp_landmarks_or_die() appends to out the landmarks of segment SEG and
+ * returns out->n: list (opt's) when not NULL, its names as given (a
+ * landmark need not be a point of the stream) and its patterns matched
+ * against the static's points; else the points of '# segment.SEG:' (def,
+ * the segment's usual landmarks, when the metadata has no such line;
+ * may be NULL) that '# landmarks:' names, or all of them when the
+ * metadata names no landmarks.
+ */
+size_t bp_landmarks_or_die(const struct bp_reader *r, const struct bp_static *s,
+                           const char *segment, const char *list,
+                           const char *opt, const char *def,
+                           struct bp_strv *out);
+
 /* ---- shipped data and model files (data.c) --------------------------- */
 
 /* The path of a shipped data file, malloc'd, as bp_datafile_find()
