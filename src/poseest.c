@@ -20,9 +20,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const method_names[] = {"geometric", "svd", "pctu",
-                                           "pcta", NULL};
-
 /*
  * The default residual limit, mm.  A marker exported as 0 0 0 (a gap) or
  * swapped with another pulls the fit by hundreds of mm (about 420 mm RMS
@@ -83,6 +80,8 @@ static void usage(void)
 
 struct cmdline {
 	enum bp_est_method method;
+	const struct bp_est_method_info *mi;  /* the method's row */
+	struct bp_est_opts eo;  /* the estimator's options, but the weights */
 	const char *static_path, *cluster, *landmarks, *segment, *weights;
 	const char *roles, *pose_path, *output, *input;
 	int residual;
@@ -91,11 +90,12 @@ struct cmdline {
 	double max_residual;  /* mm; 0: no limit */
 	const char *pcta_opt;  /* the last of --pcta-min, --pcta-start given */
 	int linalg_given;      /* --linalg */
+	enum bp_linalg linalg; /* --linalg */
 };
 
 enum { O_PCTA_START = 256, O_MAX_RESIDUAL };
 
-static void check_args(const struct cmdline *c);
+static void check_args(struct cmdline *c);
 
 static void parse_args(struct cmdline *c, int argc, char **argv)
 {
@@ -141,8 +141,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{
 			/* In the order of enum bp_linalg. */
 			static const char *const names[] = {"native", "lapack", NULL};
-			bp_linalg_select((enum bp_linalg)bp_opt_choice_or_die(
-			        "--linalg", optarg, names));
+			c->linalg = (enum bp_linalg)bp_opt_choice_or_die(
+			        "--linalg", optarg, names);
 			c->linalg_given = 1;
 			break;
 		}
@@ -151,8 +151,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			c->pcta_opt = "--pcta-min";
 			break;
 		case 'm':
-			c->method = (enum bp_est_method)bp_opt_choice_or_die("--method", optarg,
-			                                       method_names);
+			c->method = (enum bp_est_method)bp_opt_choice_or_die(
+			        "--method", optarg, bp_est_method_names());
 			break;
 		case O_PCTA_START: {
 			static const char *const names[] = {"unit", "previous",
@@ -184,43 +184,98 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	check_args(c);
 }
 
-/* What the options say together: the static given, options of a method
- * only with it, roles naming four markers, a segment name. */
-static void check_args(const struct cmdline *c)
+/* The items of a comma list as prose, "A, B and C" (and: the last
+ * separator, " and " or ", "), into buf. */
+static const char *prose(char *buf, size_t len, const char *list,
+                         const char *and)
 {
+	const char *last = strrchr(list, ',');
+	size_t o = 0, i;
+	for (i = 0; list[i] && o + 8 < len; i++) {
+		if (list[i] != ',') {
+			buf[o++] = list[i];
+			continue;
+		}
+		o += (size_t)snprintf(buf + o, len - o, "%s",
+		                      list + i == last ? and : ", ");
+	}
+	buf[o < len ? o : len - 1] = '\0';
+	return buf;
+}
+
+/* An option of some methods only: "OPT applies to --method=A, B and C
+ * only" unless the method has the capability (a flag of
+ * bp_est_method_info, or ROLES: a method of fixed roles). */
+#define ROLES (1u << 16)
+static unsigned capabilities(enum bp_est_method m)
+{
+	const struct bp_est_method_info *mi = bp_est_method_info(m);
+	return mi->flags | (mi->roles ? ROLES : 0);
+}
+
+static void applies_or_die(const char *opt, enum bp_est_method m, unsigned cap)
+{
+	const char *const *names = bp_est_method_names();
+	char list[256] = "", buf[256];
+	size_t k, o = 0;
+	if (capabilities(m) & cap)
+		return;
+	for (k = 0; names[k]; k++)
+		if (capabilities((enum bp_est_method)k) & cap)
+			o += (size_t)snprintf(list + o, sizeof list - o, "%s%s",
+			                      o ? "," : "", names[k]);
+	bp_fatal_usage("%s applies to --method=%s only", opt,
+	               prose(buf, sizeof buf, list, " and "));
+}
+
+/* What the options say together: the static given, options of a method
+ * only with it, roles naming four markers, a segment name; and the
+ * estimator's options. */
+static void check_args(struct cmdline *c)
+{
+	c->mi = bp_est_method_info(c->method);
 	if (!c->static_path)
 		bp_fatal_usage("--static=FILE is required (the reference "
 		               "configuration)");
-	if (c->weights && c->method != BP_EST_SVD)
-		bp_fatal_usage("--weights applies to --method=svd only");
+	if (c->weights)
+		applies_or_die("--weights", c->method, BP_EST_WEIGHTED);
 	if (c->weights) /* checked now, before any input is read */
 		bp_opt_weights_check_or_die("--weights", c->weights);
-	if (c->roles && c->method != BP_EST_GEOMETRIC)
-		bp_fatal_usage("--roles applies to --method=geometric only");
-	if (c->pcta_opt && c->method != BP_EST_PCTA)
-		bp_fatal_usage("%s applies to --method=pcta only", c->pcta_opt);
-	if (c->linalg_given && c->method == BP_EST_GEOMETRIC)
-		bp_fatal_usage("--linalg applies to --method=svd, pctu and pcta "
-		               "(geometric decomposes no matrix)");
-	if (c->method == BP_EST_GEOMETRIC && c->roles && c->cluster)
-		bp_fatal_usage("--method=geometric: give --roles or --cluster, "
-		               "not both");
+	if (c->roles)
+		applies_or_die("--roles", c->method, ROLES);
+	if (c->pcta_opt)
+		applies_or_die(c->pcta_opt, c->method, BP_EST_MASSES);
+	if (c->linalg_given)
+		applies_or_die("--linalg", c->method, BP_EST_LINALG);
+	if (c->mi->roles && c->roles && c->cluster)
+		bp_fatal_usage("--method=%s: give --roles or --cluster, not both",
+		               c->mi->name);
 	if (c->roles) {
-		/* four roles, four markers: a name twice is no cluster */
+		/* one marker a role: a name twice is no cluster */
 		struct bp_strv rv = BP_STRV_INIT;
 		const char *d;
+		char buf[256];
 		int st = bp_strv_split_list(&rv, c->roles);
 		bp_nomem_or_die(st == BP_ENOMEM ? st : BP_OK);
 		d = bp_names_dup((const char *const *)rv.v, rv.n, &st);
 		bp_nomem_or_die(st);
 		if (d)
-			bp_fatal_usage("--roles names '%s' twice: the roles of "
-			               "ATH1, ATH2, LTH3 and PTH1 need four "
-			               "markers", d);
+			bp_fatal_usage("--roles names '%s' twice: the roles of %s "
+			               "need %zu markers", d,
+			               prose(buf, sizeof buf, c->mi->roles, " and "),
+			               c->mi->nmarkers);
 		bp_strv_free(&rv);
 	}
 	if (!*c->segment || strpbrk(c->segment, " \t.,"))
 		bp_fatal_usage("--segment: invalid name '%s'", c->segment);
+	bp_est_opts_default(&c->eo);
+	c->eo.method = c->method;
+	c->eo.pcta_min = (size_t)c->pcta_min;
+	c->eo.pcta.warm = c->pcta_warm;
+	c->eo.diagnostics = c->residual;
+	if (c->max_residual > 0)
+		c->eo.max_rms = c->max_residual;
+	c->eo.linalg = c->linalg;
 }
 
 /* ---- per table: the cluster, the landmarks, the columns ------------- */
@@ -253,9 +308,9 @@ static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
 	const char *file = bp_reader_name(r);
 	const char *list = c->cluster, *opt = "--cluster", *dflt = NULL;
 	long line = bp_reader_line(r);
-	char own[256], from[512];
+	char own[256], from[512], buf[256];
 	snprintf(own, sizeof own, "cluster.%s", c->segment);
-	if (c->method == BP_EST_GEOMETRIC && !list && c->roles) {
+	if (c->mi->roles && !list && c->roles) {
 		list = c->roles;
 		opt = "--roles";
 	}
@@ -266,31 +321,31 @@ static void resolve_cluster(const struct cmdline *c, struct bp_reader *r,
 		list = dflt = c->segment;
 		snprintf(from, sizeof from, "the metadata's '# %s:'", own);
 	} else {
-		list = dflt = c->method == BP_EST_GEOMETRIC ? "ATH1,ATH2,LTH3,PTH1"
+		list = dflt = c->mi->roles ? c->mi->roles
 		              : strcmp(c->segment, "pelvis") == 0
 		                      ? "LASI,RASI,LPSI,RPSI"
 		                      : "ATH*,LTH*,PTH*";
 		snprintf(from, sizeof from, "the default %s of %s%s, the metadata "
 		         "having no '# %s:'; give --cluster%s", list,
-		         c->method == BP_EST_GEOMETRIC ? "--method=geometric"
-		                                       : "segment ",
-		         c->method == BP_EST_GEOMETRIC ? "" : c->segment, own,
-		         c->method == BP_EST_GEOMETRIC ? " or --roles" : "");
+		         c->mi->roles ? "--method=" : "segment ",
+		         c->mi->roles ? c->mi->name : c->segment, own,
+		         c->mi->roles ? " or --roles" : "");
 	}
 	bp_cluster_or_die(r, s, list, opt, "cluster", dflt ? from : NULL, &t->cl);
-	if (c->method == BP_EST_GEOMETRIC && t->cl.n != 4)
-		bp_fatal_at(file, line, "--method=geometric needs exactly 4 "
-		            "markers (roles of ATH1, ATH2, LTH3, PTH1), got %zu "
-		            "(from %s)", t->cl.n, from);
+	if (c->mi->nmarkers && t->cl.n != c->mi->nmarkers)
+		bp_fatal_at(file, line, "--method=%s needs exactly %zu markers "
+		            "(roles of %s), got %zu (from %s)", c->mi->name,
+		            c->mi->nmarkers, prose(buf, sizeof buf, c->mi->roles,
+		                                   ", "), t->cl.n, from);
 	if (t->cl.n < 3)
 		bp_fatal_at(file, line, "the cluster has %zu markers, at least 3 "
 		            "are needed (from %s)", t->cl.n, from);
-	if (c->method == BP_EST_PCTA && t->cl.n < (size_t)c->pcta_min)
-		bp_fatal_at(file, line, "--method=pcta needs at least %ld cluster "
-		            "markers, got %zu: the paper found the PCTa "
-		            "minimisation unsuccessful with four (Cereatti et al. "
-		            "2006); use pctu or svd, or --pcta-min", c->pcta_min,
-		            t->cl.n);
+	if (t->cl.n < bp_est_min_markers(&c->eo))
+		bp_fatal_at(file, line, "--method=%s needs at least %zu cluster "
+		            "markers, got %zu%s%s%s", c->mi->name,
+		            bp_est_min_markers(&c->eo), t->cl.n,
+		            c->mi->few ? ": " : "", c->mi->few ? c->mi->few : "",
+		            c->mi->flags & BP_EST_MASSES ? ", or --pcta-min" : "");
 }
 
 /* The cluster's columns, static positions and --weights. */
@@ -349,17 +404,10 @@ static void resolve_landmarks(const struct cmdline *c, struct bp_reader *r,
 static void calibrate(const struct cmdline *c, const struct bp_static *s,
                       struct table *t)
 {
-	struct bp_est_opts o;
+	struct bp_est_opts o = c->eo;
 	struct bp_error err;
 	size_t i;
-	bp_est_opts_default(&o);
-	o.method = c->method;
 	o.weights = t->w;
-	o.pcta_min = (size_t)c->pcta_min;
-	o.pcta.warm = c->pcta_warm;
-	o.diagnostics = c->residual;
-	if (c->max_residual > 0)
-		o.max_rms = c->max_residual;
 	t->max_rms = c->max_residual;
 	if (bp_est_create(&t->est, &o, t->x, t->cl.n, &err) != BP_OK)
 		bp_fatal_at(s->path, 0, "%s", err.msg);
@@ -393,10 +441,8 @@ static void add_column(struct bp_strv *out, const char *a, const char *b,
 static void plan_columns(const struct cmdline *c, struct bp_reader *r,
                          struct table *t)
 {
-	static const char *const res_names[] = {
-		".rms",  ".nused", ".eig1",       ".eig2",
-		".eig3", ".close", ".pcta_resid", ".pcta_evals"};
 	const char *file = bp_reader_name(r);
+	char seg[300];
 	size_t i, k;
 	t->nin = bp_reader_ncols(r);
 	for (i = 0; i < t->nin; i++)
@@ -417,11 +463,10 @@ static void plan_columns(const struct cmdline *c, struct bp_reader *r,
 			t->lmout[i][k] = (long)t->out.n - 1;
 		}
 	}
-	t->nres = !c->residual ? 0
-	          : c->method == BP_EST_SVD || c->method == BP_EST_GEOMETRIC ? 2
-	          : c->method == BP_EST_PCTU ? 6 : 8;
+	t->nres = c->residual ? c->mi->ndiag : 0;
+	snprintf(seg, sizeof seg, "%s.", c->segment);
 	for (i = 0; i < t->nres; i++) {
-		add_column(&t->out, "poseest.", c->segment, res_names[i]);
+		add_column(&t->out, "poseest.", seg, bp_est_diag_names[i]);
 		if (bp_reader_find(r, t->out.v[t->out.n - 1]) >= 0)
 			bp_fatal_at(file, bp_reader_line(r),
 			            "the input has a column '%s' already "
@@ -477,12 +522,7 @@ static void begin_pose(const struct cmdline *c, const struct table *t,
 	for (k = 0; k < 12; k++)
 		add_column(&pn, c->segment, ".", suffix[k]);
 	bp_meta_setf(meta, seg_key(c, "frame"), "technical frame of %s (%s)",
-	             c->segment,
-	             c->method == BP_EST_SVD
-	                     ? "the static laboratory frame carried by the fit"
-	             : c->method == BP_EST_GEOMETRIC
-	                     ? "the four-marker geometric frame"
-	                     : "principal axes of inertia");
+	             c->segment, c->mi->frame);
 	bp_writer_begin(pw, "pose", meta, pn.n, (const char *const *)pn.v);
 	bp_strv_free(&pn);
 }
@@ -496,7 +536,7 @@ static void begin_outputs(const struct cmdline *c, struct bp_reader *r,
 	bp_meta_copy(&meta, bp_reader_meta(r));
 	/* One record per segment: a second pass (the tibia after the femur)
 	 * keeps the first's. */
-	bp_meta_set(&meta, seg_key(c, "method"), method_names[c->method]);
+	bp_meta_set(&meta, seg_key(c, "method"), c->mi->name);
 	bp_nomem_or_die(bp_meta_set_words(&meta, seg_key(c, "cluster"), &t->cl));
 	bp_nomem_or_die(bp_meta_set_words(&meta, seg_key(c, "landmarks"),
 	                                  &t->lm));
@@ -549,8 +589,8 @@ static void warn_frame(struct warns *w, const struct table *t,
 	const char *file = bp_reader_name(r);
 	long line = bp_reader_line(r);
 	struct bp_warn_cap *c = &w->kind[st];
-	int pct = bp_est_method(t->est) == BP_EST_PCTU ||
-	          bp_est_method(t->est) == BP_EST_PCTA;
+	const struct bp_est_method_info *mi =
+	        bp_est_method_info(bp_est_method(t->est));
 	switch (st) {
 	case BP_EST_OK:
 		break;
@@ -561,8 +601,10 @@ static void warn_frame(struct warns *w, const struct table *t,
 		break;
 	case BP_EST_MISSING:
 		bp_warn_capped_at(c, file, line, "frame %ld: marker '%s' "
-		                  "missing%s", frame, t->cl.v[d->marker],
-		                  pct ? " (PCT needs the whole cluster)" : "");
+		                  "missing%s%s%s", frame, t->cl.v[d->marker],
+		                  mi->missing ? " (" : "",
+		                  mi->missing ? mi->missing : "",
+		                  mi->missing ? ")" : "");
 		break;
 	case BP_EST_TOO_FEW:
 		bp_warn_capped_at(c, file, line, "frame %ld: %zu usable markers, "
@@ -576,18 +618,8 @@ static void warn_frame(struct warns *w, const struct table *t,
 		                  d->pcta_resid);
 		break;
 	case BP_EST_DEGENERATE:
-		if (bp_est_method(t->est) == BP_EST_GEOMETRIC)
-			bp_warn_capped_at(c, file, line, "frame %ld: the markers "
-			                  "define no geometric frame (collinear)",
-			                  frame);
-		else if (pct)
-			bp_warn_capped_at(c, file, line, "frame %ld: the markers "
-			                  "define no principal axes (coincident, "
-			                  "collinear, or two equal principal "
-			                  "moments)", frame);
-		else
-			bp_warn_capped_at(c, file, line, "frame %ld: the usable "
-			                  "markers are (nearly) collinear", frame);
+		bp_warn_capped_at(c, file, line, "frame %ld: %s", frame,
+		                  mi->degenerate);
 		break;
 	case BP_EST_RESIDUAL:
 		bp_warn_capped_at(c, file, line, "frame %ld: %s (%.3g mm, "
@@ -605,7 +637,6 @@ static void fill_row(const struct table *t, const double *v,
                      const struct bp_pose *P, enum bp_est_status st,
                      const struct bp_est_diag *d, double *out)
 {
-	double res[8];
 	size_t i, k;
 	for (i = 0; i < t->nin; i++)
 		out[i] = v[i];
@@ -615,17 +646,8 @@ static void fill_row(const struct table *t, const double *v,
 		for (k = 0; k < 3; k++)
 			out[t->lmout[i][k]] = L[k];
 	}
-	if (!t->nres)
-		return;
-	res[0] = d->rms;
-	res[1] = (double)d->nfinite;
-	for (k = 0; k < 3; k++)
-		res[2 + k] = d->eig[k];
-	res[5] = st == BP_EST_OK ? (double)d->close : NAN;
-	res[6] = d->pcta_resid;
-	res[7] = d->pcta_evals >= 0 ? (double)d->pcta_evals : NAN;
-	for (i = 0; i < t->nres; i++)
-		out[t->out.n - t->nres + i] = res[i];
+	if (t->nres)
+		bp_est_diag_values(t->est, st, d, out + t->out.n - t->nres);
 }
 
 static void write_pose(const struct table *t, const double *v,

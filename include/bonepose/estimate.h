@@ -34,6 +34,7 @@
 
 #include "bonepose/error.h"
 #include "bonepose/geom.h"
+#include "bonepose/linalg.h"
 #include "bonepose/pose.h"
 
 enum bp_est_method {
@@ -48,6 +49,40 @@ enum bp_est_method {
 const char *bp_est_method_name(enum bp_est_method m);
 /* The method named name: BP_OK, or BP_EINVAL for an unknown name. */
 int bp_est_method_parse(const char *name, enum bp_est_method *m);
+/* The methods' names in the order of enum bp_est_method, NULL-terminated
+ * (for an option's choices). */
+const char *const *bp_est_method_names(void);
+
+/* bp_est_method_info.flags: what a method takes and needs. */
+#define BP_EST_WEIGHTED 1u  /* marker weights (bp_est_opts.weights) */
+#define BP_EST_LINALG 2u    /* a 3x3 decomposition (bp_est_opts.linalg) */
+#define BP_EST_MASSES 4u    /* the mass adjustment: bp_est_opts.pcta and
+                               pcta_min, its fewest markers */
+#define BP_EST_WHOLE 8u     /* every marker in every frame */
+
+/*
+ * What a program needs to know of a method, so that its options, columns
+ * and messages follow the method without naming it.
+ */
+struct bp_est_method_info {
+	const char *name;       /* "svd" */
+	unsigned flags;         /* BP_EST_WEIGHTED, ... */
+	size_t nmarkers;        /* exactly this many markers (0: any) */
+	const char *roles;      /* nmarkers != 0: the markers' roles, in the
+	                           paper's names ("ATH1,ATH2,LTH3,PTH1") */
+	const char *frame;      /* what the technical frame is ("principal
+	                           axes of inertia") */
+	const char *degenerate; /* a BP_EST_DEGENERATE frame, in words ("the
+	                           usable markers are (nearly) collinear") */
+	const char *missing;    /* why a BP_EST_MISSING frame is one (NULL:
+	                           no more to say) */
+	const char *few;        /* a cluster below bp_est_min_markers():
+	                           why, and what to do (NULL: no more) */
+	size_t ndiag;           /* its diagnostic values
+	                           (bp_est_diag_values()) */
+};
+/* The method's row of the table; NULL for an unknown method. */
+const struct bp_est_method_info *bp_est_method_info(enum bp_est_method m);
 
 /* Why a frame could not be estimated (its pose is then NaN). */
 enum bp_est_status {
@@ -112,10 +147,22 @@ struct bp_est_opts {
 	int diagnostics;          /* 1: compute diag.rms (and PCT's diag.eig)
 	                             for every frame; 0: only when the residual
 	                             limit needs it (a few per cent faster) [1] */
+	enum bp_linalg linalg;    /* the 3x3 SVD and eigen-decompositions
+	                             (linalg.h) [BP_LINALG_NATIVE] */
 };
 /* SVD, no weights, pcta_min BP_EST_PCTA_MIN, bp_pcta_opts_default(), no
- * residual limit, diagnostics on. */
+ * residual limit, diagnostics on, the native decompositions. */
 void bp_est_opts_default(struct bp_est_opts *o);
+
+/* The fewest markers the method of o accepts: 3, the exact count of a
+ * method of roles, or pcta_min for one with BP_EST_MASSES. */
+size_t bp_est_min_markers(const struct bp_est_opts *o);
+
+/* The names of the diagnostic values, in their order: "rms", "nused",
+ * "eig1", "eig2", "eig3", "close", "pcta_resid", "pcta_evals"; a method
+ * has the first bp_est_method_info.ndiag of them. */
+#define BP_EST_NDIAG 8
+extern const char *const bp_est_diag_names[BP_EST_NDIAG];
 
 struct bp_est;
 
@@ -157,6 +204,14 @@ enum bp_est_status bp_est_frame(struct bp_est *e, const double *y,
  * whose technical frame is P, as a landmark calibrated in the static. */
 void bp_est_local(const struct bp_est *e, const double p[3],
                   double local[3]);
+
+/* The frame's diagnostic values, as named by bp_est_diag_names, into
+ * out (bp_est_method_info.ndiag of them): the RMS residual, the markers
+ * with finite coordinates, PCT's moments and closeness flag (NaN unless
+ * the frame was solved), PCTa's residual and evaluations (NaN when the
+ * adjustment did not run). */
+void bp_est_diag_values(const struct bp_est *e, enum bp_est_status st,
+                        const struct bp_est_diag *d, double *out);
 
 /* Forget the previous frame (a new trial begins): the next frame is
  * estimated as a first one. */

@@ -4,11 +4,11 @@
  * hand-written (cyclic Jacobi, one-sided Jacobi) and each also through
  * LAPACK (dsyev, dgesvd), the reference.  Matrices are row-major double[9].
  *
- * The estimators use the backend that bp_linalg_select() chose for the
- * process (poseest --linalg): BP_LINALG_NATIVE by default, several times
- * faster than LAPACK for 3x3 and tested against it (tests/unit/
- * check_linalg.c) on random, coplanar, near-collinear and near-isotropic
- * sets.
+ * An estimator takes the backend of its options (estimate.h,
+ * bp_est_opts.linalg; poseest --linalg): BP_LINALG_NATIVE by default,
+ * several times faster than LAPACK for 3x3 and tested against it
+ * (tests/unit/check_linalg.c) on random, coplanar, near-collinear and
+ * near-isotropic sets.
  */
 #ifndef BONEPOSE_LINALG_H
 #define BONEPOSE_LINALG_H
@@ -18,10 +18,6 @@ enum bp_linalg {
 	BP_LINALG_LAPACK = 1  /* LAPACK dsyev and dgesvd */
 };
 
-/* Choose the backend of bp_sym3_eig() and bp_svd3() for the process. */
-void bp_linalg_select(enum bp_linalg which);
-enum bp_linalg bp_linalg_selected(void);
-
 /*
  * Eigen-decomposition of the symmetric A (only its upper triangle is
  * read): eigenvalues w in increasing order, eigenvectors the columns of
@@ -29,7 +25,8 @@ enum bp_linalg bp_linalg_selected(void);
  * BP_ENOCONV if the method did not converge (never seen with finite
  * input), BP_EINVAL for a non-finite A.
  */
-int bp_sym3_eig(const double A[9], double w[3], double V[9]);
+int bp_sym3_eig_by(enum bp_linalg la, const double A[9], double w[3],
+                   double V[9]);
 int bp_sym3_eig_jacobi(const double A[9], double w[3], double V[9]);
 int bp_sym3_eig_lapack(const double A[9], double w[3], double V[9]);
 
@@ -38,9 +35,10 @@ int bp_sym3_eig_lapack(const double A[9], double w[3], double V[9]);
  * orthogonal (either may have determinant -1, as LAPACK's).  The columns
  * of U for zero singular values (rank-deficient A, such as the
  * cross-covariance of coplanar points) complete an orthonormal basis.
- * Returns BP_OK, BP_ENOCONV or BP_EINVAL as bp_sym3_eig().
+ * Returns BP_OK, BP_ENOCONV or BP_EINVAL as bp_sym3_eig_by().
  */
-int bp_svd3(const double A[9], double U[9], double s[3], double V[9]);
+int bp_svd3_by(enum bp_linalg la, const double A[9], double U[9], double s[3],
+               double V[9]);
 int bp_svd3_jacobi(const double A[9], double U[9], double s[3], double V[9]);
 int bp_svd3_lapack(const double A[9], double U[9], double s[3], double V[9]);
 

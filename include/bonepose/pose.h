@@ -6,8 +6,8 @@
  *   - bp_pose_geometric(): the paper's four-marker frame (conventions.md);
  *   - bp_pose_svd(): weighted least-squares rigid fit of a reference
  *     configuration (Soderkvist & Wedin 1993; Challis 1995; Cappozzo et al.
- *     1997), 3x3 SVD (linalg.h: Jacobi or LAPACK dgesvd) with the
- *     reflection correction;
+ *     1997), 3x3 SVD (linalg.h: Jacobi; an estimator object may take
+ *     LAPACK dgesvd, estimate.h) with the reflection correction;
  *   - bp_pct_frame(): point cluster technique, principal axes of the
  *     cluster's inertia tensor (Andriacchi et al. 1998), with unit or given
  *     masses (PCTu), and axis order and sign kept continuous;
@@ -110,7 +110,7 @@ struct bp_pct_info {
 /*
  * The PCT technical frame of n points with masses m (NULL: unit): origin
  * at the mass centre, axes the principal axes of inertia (linalg.h:
- * Jacobi or LAPACK dsyev).
+ * Jacobi; an estimator object may take LAPACK dsyev).
  * Without prev (NULL), the axes are in increasing eigenvalue order and
  * each of x, y has the sign that makes the third moment sum m (r . e)^3
  * positive (a body-fixed rule), z = x X y.  With prev (the frame of the

@@ -5,6 +5,7 @@
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/estimate.h"
+#include "pose_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -24,14 +25,84 @@ struct bp_est {
 	struct bp_pose prev;   /* PCT: the last frame solved, or NaN */
 };
 
-static const char *const method_names[] = {"geometric", "svd", "pctu",
-                                           "pcta"};
+/* One row per method: what a program needs to know of it, what its
+ * calibration failure adds to the message, and its calibration and fit. */
+struct method {
+	struct bp_est_method_info info;
+	const char *nocal;   /* why the static can define no frame, besides
+	                        "coincident, collinear or too few markers" */
+	int (*calibrate)(struct bp_est *e);
+	enum bp_est_status (*fit)(struct bp_est *e, const double *y,
+	                          struct bp_pose *P, struct bp_est_diag *d,
+	                          long miss);
+};
 
-#define NMETHODS (sizeof method_names / sizeof *method_names)
+static int cal_geometric(struct bp_est *e);
+static int cal_svd(struct bp_est *e);
+static int cal_pct(struct bp_est *e);
+static enum bp_est_status fit_geometric(struct bp_est *e, const double *y,
+                                        struct bp_pose *P,
+                                        struct bp_est_diag *d, long miss);
+static enum bp_est_status fit_svd(struct bp_est *e, const double *y,
+                                  struct bp_pose *P, struct bp_est_diag *d,
+                                  long miss);
+static enum bp_est_status fit_pct(struct bp_est *e, const double *y,
+                                  struct bp_pose *P, struct bp_est_diag *d,
+                                  long miss);
+
+#define PCT_DEGENERATE "the markers define no principal axes (coincident, " \
+                       "collinear, or two equal principal moments)"
+#define PCT_NOCAL ", or two equal principal moments"
+
+/* In the order of enum bp_est_method. */
+static const struct method methods[] = {
+	{{"geometric", BP_EST_WHOLE, 4, "ATH1,ATH2,LTH3,PTH1",
+	  "the four-marker geometric frame",
+	  "the markers define no geometric frame (collinear)", NULL, NULL, 2},
+	 ", or a sign rule that decides nothing", cal_geometric, fit_geometric},
+	{{"svd", BP_EST_WEIGHTED | BP_EST_LINALG, 0, NULL,
+	  "the static laboratory frame carried by the fit",
+	  "the usable markers are (nearly) collinear", NULL, NULL, 2},
+	 "", cal_svd, fit_svd},
+	{{"pctu", BP_EST_LINALG | BP_EST_WHOLE, 0, NULL,
+	  "principal axes of inertia", PCT_DEGENERATE,
+	  "PCT needs the whole cluster", NULL, 6},
+	 PCT_NOCAL, cal_pct, fit_pct},
+	{{"pcta", BP_EST_LINALG | BP_EST_WHOLE | BP_EST_MASSES, 0, NULL,
+	  "principal axes of inertia", PCT_DEGENERATE,
+	  "PCT needs the whole cluster",
+	  "the paper found the PCTa minimisation unsuccessful with four "
+	  "(Cereatti et al. 2006); use pctu or svd", 8},
+	 PCT_NOCAL, cal_pct, fit_pct},
+};
+
+#define NMETHODS (sizeof methods / sizeof *methods)
+
+static const char *const method_names[NMETHODS + 1] = {"geometric", "svd",
+                                                       "pctu", "pcta", NULL};
+
+const char *const bp_est_diag_names[BP_EST_NDIAG] = {
+	"rms", "nused", "eig1", "eig2", "eig3", "close", "pcta_resid",
+	"pcta_evals"};
+
+static const struct method *method_of(enum bp_est_method m)
+{
+	return (unsigned)m < NMETHODS ? &methods[m] : NULL;
+}
+
+const struct bp_est_method_info *bp_est_method_info(enum bp_est_method m)
+{
+	return method_of(m) ? &method_of(m)->info : NULL;
+}
 
 const char *bp_est_method_name(enum bp_est_method m)
 {
 	return bp_name_at(method_names, NMETHODS, (long)m);
+}
+
+const char *const *bp_est_method_names(void)
+{
+	return method_names;
 }
 
 int bp_est_method_parse(const char *name, enum bp_est_method *m)
@@ -41,6 +112,16 @@ int bp_est_method_parse(const char *name, enum bp_est_method *m)
 		return BP_EINVAL;
 	*m = (enum bp_est_method)i;
 	return BP_OK;
+}
+
+size_t bp_est_min_markers(const struct bp_est_opts *o)
+{
+	const struct method *me = method_of(o->method);
+	if (!me)
+		return 3;
+	if (me->info.nmarkers)
+		return me->info.nmarkers;
+	return me->info.flags & BP_EST_MASSES && o->pcta_min > 3 ? o->pcta_min : 3;
 }
 
 const char *bp_est_status_str(enum bp_est_status s)
@@ -66,6 +147,7 @@ void bp_est_opts_default(struct bp_est_opts *o)
 	bp_pcta_opts_default(&o->pcta);
 	o->max_rms = HUGE_VAL;
 	o->diagnostics = 1;
+	o->linalg = BP_LINALG_NATIVE;
 }
 
 void bp_est_free(struct bp_est *e)
@@ -79,42 +161,37 @@ void bp_est_free(struct bp_est *e)
 	free(e);
 }
 
-/* The static technical frame of the method and what else it fixes. */
+/* The static technical frame of each method and what else it fixes. */
+static int cal_geometric(struct bp_est *e)
+{
+	e->side = 0;
+	return bp_pose_geometric(&e->T0, e->x, e->x + 3, e->x + 6, e->x + 9,
+	                         &e->side);
+}
+
+static int cal_svd(struct bp_est *e)
+{
+	/* The reference is the technical frame: the laboratory's. */
+	struct bp_pose P;
+	bp_pose_identity(&e->T0);
+	return bpi_pose_svd(&P, e->x, e->x, e->w, e->n, e->o.linalg, NULL);
+}
+
+static int cal_pct(struct bp_est *e)
+{
+	e->lambda0 = bp_pct_lambda(e->x, NULL, e->n);
+	return bpi_pct_frame(&e->T0, e->x, NULL, e->n, NULL, e->o.linalg, NULL);
+}
+
 static int calibrate(struct bp_est *e, struct bp_error *err)
 {
-	const char *name = bp_est_method_name(e->o.method);
-	int st = BP_OK;
-	switch (e->o.method) {
-	case BP_EST_GEOMETRIC:
-		e->side = 0;
-		st = bp_pose_geometric(&e->T0, e->x, e->x + 3, e->x + 6,
-		                       e->x + 9, &e->side);
-		break;
-	case BP_EST_SVD: {
-		/* The reference is the technical frame: the laboratory's. */
-		struct bp_pose P;
-		bp_pose_identity(&e->T0);
-		st = bp_pose_svd(&P, e->x, e->x, e->w, e->n, NULL);
-		break;
-	}
-	case BP_EST_PCTU:
-	case BP_EST_PCTA:
-		st = bp_pct_frame(&e->T0, e->x, NULL, e->n, NULL, NULL);
-		e->lambda0 = bp_pct_lambda(e->x, NULL, e->n);
-		break;
-	}
+	const struct method *me = method_of(e->o.method);
+	int st = me->calibrate(e);
 	if (st != BP_OK)
 		return bp_error_set(err, st == BP_EINVAL ? BP_EINVAL : BP_EDEGEN,
 		                    "the static cluster defines no %s frame (%s: "
 		                    "coincident, collinear or too few markers%s)",
-		                    name, bp_strstatus(st),
-		                    e->o.method == BP_EST_PCTU ||
-		                                    e->o.method == BP_EST_PCTA
-		                            ? ", or two equal principal moments"
-		                    : e->o.method == BP_EST_GEOMETRIC
-		                            ? ", or a sign rule that decides "
-		                              "nothing"
-		                            : "");
+		                    me->info.name, bp_strstatus(st), me->nocal);
 	return BP_OK;
 }
 
@@ -122,23 +199,26 @@ static int calibrate(struct bp_est *e, struct bp_error *err)
 static int check_input(const struct bp_est_opts *o, const double *x,
                        size_t n, struct bp_error *err)
 {
+	const struct method *me = method_of(o->method);
 	size_t i;
-	if (!bp_est_method_name(o->method))
+	if (!me)
 		return bp_error_set(err, BP_EINVAL, "unknown estimation method");
-	if (o->method == BP_EST_GEOMETRIC && n != 4)
-		return bp_error_set(err, BP_EINVAL, "the geometric method needs "
-		                    "exactly 4 markers, got %zu", n);
+	if (me->info.nmarkers && n != me->info.nmarkers)
+		return bp_error_set(err, BP_EINVAL, "the %s method needs "
+		                    "exactly %zu markers, got %zu", me->info.name,
+		                    me->info.nmarkers, n);
 	if (n < 3)
 		return bp_error_set(err, BP_EINVAL, "the cluster has %zu markers: "
 		                    "at least 3 are needed", n);
-	if (o->method == BP_EST_PCTA && n < o->pcta_min)
-		return bp_error_set(err, BP_EINVAL, "pcta needs at least %zu "
-		                    "cluster markers, got %zu", o->pcta_min, n);
+	if (n < bp_est_min_markers(o))
+		return bp_error_set(err, BP_EINVAL, "%s needs at least %zu "
+		                    "cluster markers, got %zu", me->info.name,
+		                    bp_est_min_markers(o), n);
 	for (i = 0; i < n; i++) {
 		if (!bp_vec_isfinite(x + 3 * i))
 			return bp_error_set(err, BP_EINVAL, "static marker %zu has "
 			                    "no finite position", i + 1);
-		if (o->weights && o->method == BP_EST_SVD &&
+		if (o->weights && me->info.flags & BP_EST_WEIGHTED &&
 		    !(o->weights[i] >= 0 && isfinite(o->weights[i])))
 			return bp_error_set(err, BP_EINVAL, "weight %zu is not a "
 			                    "finite number >= 0", i + 1);
@@ -167,8 +247,10 @@ int bp_est_create(struct bp_est **ep, const struct bp_est_opts *o,
 	e->n = n;
 	memcpy(e->x, x, 3 * n * sizeof *x);
 	for (i = 0; i < n; i++)
-		e->w[i] = o->weights && o->method == BP_EST_SVD ? o->weights[i]
-		                                                : 1.0;
+		e->w[i] = o->weights && method_of(o->method)->info.flags &
+		                                BP_EST_WEIGHTED
+		                  ? o->weights[i]
+		                  : 1.0;
 	e->o.weights = e->w;
 	if ((st = calibrate(e, err)) != BP_OK) {
 		bp_est_free(e);
@@ -288,7 +370,7 @@ static enum bp_est_status pct(struct bp_est *e, const double *y,
 	const double *mm = NULL;
 	double I[9], c[3], IR[9], D[9];
 	int k;
-	if (e->o.method == BP_EST_PCTA) {
+	if (method_of(e->o.method)->info.flags & BP_EST_MASSES) {
 		struct bp_pcta_info ai;
 		struct bp_pcta_opts po = e->o.pcta;
 		if (!isfinite(e->m[0]))
@@ -306,8 +388,9 @@ static enum bp_est_status pct(struct bp_est *e, const double *y,
 		d->nlopt_status = ai.nlopt_status;
 		mm = e->m;
 	}
-	if (bp_pct_frame(P, y, mm, e->n,
-	                 isfinite(e->prev.R[0]) ? &e->prev : NULL, &pi) != BP_OK)
+	if (bpi_pct_frame(P, y, mm, e->n,
+	                  isfinite(e->prev.R[0]) ? &e->prev : NULL, e->o.linalg,
+	                  &pi) != BP_OK)
 		return BP_EST_DEGENERATE;
 	if (!isfinite(e->prev.R[0]))
 		pct_first_frame(e, P, y);
@@ -324,36 +407,57 @@ static enum bp_est_status pct(struct bp_est *e, const double *y,
 	return BP_EST_OK;
 }
 
-/* The method's fit of one frame, before the residual check. */
-static enum bp_est_status fit(struct bp_est *e, const double *y,
-                              struct bp_pose *P, struct bp_est_diag *d,
-                              long miss)
+/* Each method's fit of one frame, before the residual check (miss: the
+ * first marker missing, or -1). */
+static enum bp_est_status fit_geometric(struct bp_est *e, const double *y,
+                                        struct bp_pose *P,
+                                        struct bp_est_diag *d, long miss)
 {
-	switch (e->o.method) {
-	case BP_EST_GEOMETRIC:
-		if (miss >= 0)
-			return BP_EST_MISSING;
-		d->nused = 4;
-		return bp_pose_geometric(P, y, y + 3, y + 6, y + 9, &e->side) ==
-		                       BP_OK
-		               ? BP_EST_OK
-		               : BP_EST_DEGENERATE;
-	case BP_EST_SVD: {
-		struct bp_svd_info info;
-		int st = bp_pose_svd(P, e->x, y, e->w, e->n, &info);
-		d->nused = info.nused;
-		if (st == BP_OK)
-			return BP_EST_OK;
-		return info.nused < 3 ? BP_EST_TOO_FEW : BP_EST_DEGENERATE;
-	}
-	case BP_EST_PCTU:
-	case BP_EST_PCTA:
-		if (miss >= 0)
-			return BP_EST_MISSING;
-		d->nused = e->n;
-		return pct(e, y, P, d);
-	}
-	return BP_EST_DEGENERATE;
+	if (miss >= 0)
+		return BP_EST_MISSING;
+	d->nused = 4;
+	return bp_pose_geometric(P, y, y + 3, y + 6, y + 9, &e->side) == BP_OK
+	               ? BP_EST_OK
+	               : BP_EST_DEGENERATE;
+}
+
+static enum bp_est_status fit_svd(struct bp_est *e, const double *y,
+                                  struct bp_pose *P, struct bp_est_diag *d,
+                                  long miss)
+{
+	struct bp_svd_info info;
+	int st = bpi_pose_svd(P, e->x, y, e->w, e->n, e->o.linalg, &info);
+	(void)miss;
+	d->nused = info.nused;
+	if (st == BP_OK)
+		return BP_EST_OK;
+	return info.nused < 3 ? BP_EST_TOO_FEW : BP_EST_DEGENERATE;
+}
+
+static enum bp_est_status fit_pct(struct bp_est *e, const double *y,
+                                  struct bp_pose *P, struct bp_est_diag *d,
+                                  long miss)
+{
+	if (miss >= 0)
+		return BP_EST_MISSING;
+	d->nused = e->n;
+	return pct(e, y, P, d);
+}
+
+void bp_est_diag_values(const struct bp_est *e, enum bp_est_status st,
+                        const struct bp_est_diag *d, double *out)
+{
+	double v[BP_EST_NDIAG];
+	size_t k;
+	v[0] = d->rms;
+	v[1] = (double)d->nfinite;
+	for (k = 0; k < 3; k++)
+		v[2 + k] = d->eig[k];
+	v[5] = st == BP_EST_OK ? (double)d->close : NAN;
+	v[6] = d->pcta_resid;
+	v[7] = d->pcta_evals >= 0 ? (double)d->pcta_evals : NAN;
+	for (k = 0; k < method_of(e->o.method)->info.ndiag; k++)
+		out[k] = v[k];
 }
 
 static void diag_clear(struct bp_est_diag *d)
@@ -389,7 +493,7 @@ enum bp_est_status bp_est_frame(struct bp_est *e, const double *y,
 		d->marker = (size_t)big;
 		st = BP_EST_RANGE;
 	} else {
-		st = fit(e, y, P, d, miss);
+		st = method_of(e->o.method)->fit(e, y, P, d, miss);
 		if (st == BP_EST_MISSING)
 			d->marker = (size_t)miss;
 	}

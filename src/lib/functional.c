@@ -169,7 +169,7 @@ int bp_functional_rom(struct bp_rom *rom, const double *Q, size_t n)
 	free(w);
 	for (i = 0; i < 9; i++)
 		S[i] /= (double)used;
-	st = bp_sym3_eig(S, lam, V);
+	st = bp_sym3_eig_jacobi(S, lam, V);
 	if (st != BP_OK)
 		return st;
 	/* Decreasing order; 2 sqrt 2 SD is the peak-to-peak angle of a
@@ -237,7 +237,7 @@ static int solve_spd3(double x[3], const double A[9], const double b[3],
                       double eig[3])
 {
 	double V[9], y[3];
-	int i, st = bp_sym3_eig(A, eig, V);
+	int i, st = bp_sym3_eig_jacobi(A, eig, V);
 	if (st != BP_OK)
 		return st;
 	if (!(eig[2] > 0) || !(eig[0] > SINGULAR * eig[2]))

@@ -29,22 +29,18 @@ extern void dsyev_(const char *jobz, const char *uplo, const int *n, double *a,
 
 #define MAX_SWEEPS 60
 
-static enum bp_linalg backend = BP_LINALG_NATIVE;
-
-void bp_linalg_select(enum bp_linalg which) { backend = which; }
-
-enum bp_linalg bp_linalg_selected(void) { return backend; }
-
-int bp_sym3_eig(const double A[9], double w[3], double V[9])
+int bp_sym3_eig_by(enum bp_linalg la, const double A[9], double w[3],
+                   double V[9])
 {
-	return backend == BP_LINALG_LAPACK ? bp_sym3_eig_lapack(A, w, V)
-	                                   : bp_sym3_eig_jacobi(A, w, V);
+	return la == BP_LINALG_LAPACK ? bp_sym3_eig_lapack(A, w, V)
+	                              : bp_sym3_eig_jacobi(A, w, V);
 }
 
-int bp_svd3(const double A[9], double U[9], double s[3], double V[9])
+int bp_svd3_by(enum bp_linalg la, const double A[9], double U[9], double s[3],
+               double V[9])
 {
-	return backend == BP_LINALG_LAPACK ? bp_svd3_lapack(A, U, s, V)
-	                                   : bp_svd3_jacobi(A, U, s, V);
+	return la == BP_LINALG_LAPACK ? bp_svd3_lapack(A, U, s, V)
+	                              : bp_svd3_jacobi(A, U, s, V);
 }
 
 static int all_finite(const double A[9])

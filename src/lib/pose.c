@@ -8,6 +8,7 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/linalg.h"
 #include "bonepose/pose.h"
+#include "pose_internal.h"
 
 #include <math.h>
 #include <nlopt.h>
@@ -21,7 +22,7 @@ static int finite3(const double *p)
 
 /* Is the weighted scatter S (row-major 3x3, positive semidefinite) that
  * of (near-)collinear or coincident points? */
-static int scatter_degenerate(const double S[9])
+static int scatter_degenerate(const double S[9], enum bp_linalg la)
 {
 	double w[3], tr, e2;
 	/* A quick accept without the eigenvalues w1 >= w2 >= w3 >= 0:
@@ -35,7 +36,7 @@ static int scatter_degenerate(const double S[9])
 	if (tr > 0 && isfinite(tr) && isfinite(e2) &&
 	    e2 >= 300 * BP_POSE_COLLINEAR * BP_POSE_COLLINEAR * tr * tr)
 		return 0;
-	if (bp_sym3_eig(S, w, NULL) != BP_OK)
+	if (bp_sym3_eig_by(la, S, w, NULL) != BP_OK)
 		return 1;
 	/* w ascending: w[2] the largest; compare singular values sqrt(w). */
 	if (!(w[2] > 0))
@@ -109,6 +110,13 @@ int bp_pose_geometric(struct bp_pose *P, const double a[3], const double b[3],
 int bp_pose_svd(struct bp_pose *P, const double *x, const double *y,
                 const double *w, size_t n, struct bp_svd_info *info)
 {
+	return bpi_pose_svd(P, x, y, w, n, BP_LINALG_NATIVE, info);
+}
+
+int bpi_pose_svd(struct bp_pose *P, const double *x, const double *y,
+                 const double *w, size_t n, enum bp_linalg la,
+                 struct bp_svd_info *info)
+{
 	double xm[3] = {0, 0, 0}, ym[3] = {0, 0, 0}, sw = 0;
 	double C[9] = {0}, Sx[9] = {0}, Sy[9] = {0};
 	double s[3], Um[9], Vm[9], R[9], ssq = 0;
@@ -166,9 +174,9 @@ int bp_pose_svd(struct bp_pose *P, const double *x, const double *y,
 				Sy[3 * i + j] += wq * dy[i] * dy[j];
 			}
 	}
-	if (scatter_degenerate(Sx) || scatter_degenerate(Sy))
+	if (scatter_degenerate(Sx, la) || scatter_degenerate(Sy, la))
 		return BP_EDEGEN;
-	if (bp_svd3(C, Um, s, Vm) != BP_OK)
+	if (bp_svd3_by(la, C, Um, s, Vm) != BP_OK)
 		return BP_ENOCONV;
 	for (i = 0; i < 3; i++)
 		info->s[i] = s[i];
@@ -276,6 +284,13 @@ int bp_pct_frame(struct bp_pose *P, const double *p, const double *m,
                  size_t n, const struct bp_pose *prev,
                  struct bp_pct_info *info)
 {
+	return bpi_pct_frame(P, p, m, n, prev, BP_LINALG_NATIVE, info);
+}
+
+int bpi_pct_frame(struct bp_pose *P, const double *p, const double *m,
+                  size_t n, const struct bp_pose *prev, enum bp_linalg la,
+                  struct bp_pct_info *info)
+{
 	double I[9], c[3], lam[3], V[9], S[9], tr, ax[3][3], out[3][3], ol[3];
 	int st, i, j, perm[3] = {0, 1, 2};
 	struct bp_pct_info dummy;
@@ -294,9 +309,9 @@ int bp_pct_frame(struct bp_pose *P, const double *p, const double *m,
 	S[0] += tr;
 	S[4] += tr;
 	S[8] += tr;
-	if (scatter_degenerate(S))
+	if (scatter_degenerate(S, la))
 		return BP_EDEGEN;
-	if (bp_sym3_eig(I, lam, V) != BP_OK)
+	if (bp_sym3_eig_by(la, I, lam, V) != BP_OK)
 		return BP_ENOCONV;
 	/* Two equal principal moments (a symmetric cluster): the axes in
 	 * their plane are any pair, chosen by rounding, not by the data. */

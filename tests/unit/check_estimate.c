@@ -8,6 +8,7 @@
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/estimate.h"
+#include "pose_internal.h"
 #include "testutil.h"
 
 #include <check.h>
@@ -338,6 +339,89 @@ START_TEST(test_create_refusals)
 }
 END_TEST
 
+/* The linear-algebra backend is an option of the object: with
+ * BP_LINALG_LAPACK its SVD and PCT frames are the LAPACK decompositions'
+ * to the bit, and an estimator of each backend lives beside the other. */
+START_TEST(test_linalg_option)
+{
+	double x[3 * 12], y[3 * 12];
+	struct bp_est_opts o;
+	struct bp_est *en, *el, *pl;
+	struct bp_error err;
+	int trial;
+	thigh(x, 12);
+	bp_est_opts_default(&o);
+	ck_assert_int_eq(o.linalg, BP_LINALG_NATIVE);
+	ck_assert_int_eq(bp_est_create(&en, &o, x, 12, &err), BP_OK);
+	o.linalg = BP_LINALG_LAPACK;
+	ck_assert_int_eq(bp_est_create(&el, &o, x, 12, &err), BP_OK);
+	o.method = BP_EST_PCTU;
+	ck_assert_int_eq(bp_est_create(&pl, &o, x, 12, &err), BP_OK);
+	for (trial = 0; trial < 20; trial++) {
+		struct bp_pose T, Pn, Pl, Q, R;
+		struct bp_pct_info pi;
+		random_motion(&T);
+		tu_move(rng, y, &T, x, 12, 1.0);
+		ck_assert_int_eq(bp_est_frame(en, y, &Pn, NULL), BP_EST_OK);
+		ck_assert_int_eq(bp_est_frame(el, y, &Pl, NULL), BP_EST_OK);
+		ck_assert_int_eq(bp_pose_svd(&Q, x, y, NULL, 12, NULL), BP_OK);
+		ck_assert(memcmp(&Pn, &Q, sizeof Q) == 0);
+		ck_assert_int_eq(bpi_pose_svd(&Q, x, y, NULL, 12, BP_LINALG_LAPACK,
+		                              NULL), BP_OK);
+		ck_assert(memcmp(&Pl, &Q, sizeof Q) == 0);
+		/* PCT, after its first frame (no relabelling): the frame
+		 * following the previous one. */
+		bp_est_reset(pl);
+		ck_assert_int_eq(bp_est_frame(pl, y, &R, NULL), BP_EST_OK);
+		tu_move(rng, y, &T, x, 12, 1.0);
+		ck_assert_int_eq(bpi_pct_frame(&Q, y, NULL, 12, &R,
+		                               BP_LINALG_LAPACK, &pi), BP_OK);
+		ck_assert_int_eq(bp_est_frame(pl, y, &R, NULL), BP_EST_OK);
+		ck_assert(memcmp(&R, &Q, sizeof Q) == 0);
+	}
+	bp_est_free(en);
+	bp_est_free(el);
+	bp_est_free(pl);
+}
+END_TEST
+
+/* The method table: its rows in the order of the enum, what each takes,
+ * the fewest markers, the diagnostic values. */
+START_TEST(test_method_table)
+{
+	const char *const *names = bp_est_method_names();
+	struct bp_est_opts o;
+	size_t k;
+	for (k = 0; names[k]; k++) {
+		const struct bp_est_method_info *mi =
+		        bp_est_method_info((enum bp_est_method)k);
+		ck_assert_str_eq(mi->name, names[k]);
+		ck_assert_str_eq(bp_est_method_name((enum bp_est_method)k),
+		                 names[k]);
+		ck_assert(mi->ndiag >= 2 && mi->ndiag <= BP_EST_NDIAG);
+		ck_assert(mi->frame && mi->degenerate);
+	}
+	ck_assert_uint_eq(k, 4);
+	ck_assert_ptr_null(bp_est_method_info((enum bp_est_method)4));
+	ck_assert_uint_eq(bp_est_method_info(BP_EST_GEOMETRIC)->nmarkers, 4);
+	ck_assert_str_eq(bp_est_method_info(BP_EST_GEOMETRIC)->roles,
+	                 "ATH1,ATH2,LTH3,PTH1");
+	ck_assert(bp_est_method_info(BP_EST_SVD)->flags & BP_EST_WEIGHTED);
+	ck_assert(!(bp_est_method_info(BP_EST_PCTU)->flags & BP_EST_WEIGHTED));
+	ck_assert(!(bp_est_method_info(BP_EST_GEOMETRIC)->flags & BP_EST_LINALG));
+	ck_assert_uint_eq(bp_est_method_info(BP_EST_PCTA)->ndiag, 8);
+	ck_assert_str_eq(bp_est_diag_names[6], "pcta_resid");
+	bp_est_opts_default(&o);
+	ck_assert_uint_eq(bp_est_min_markers(&o), 3);
+	o.pcta_min = 7;
+	ck_assert_uint_eq(bp_est_min_markers(&o), 3);
+	o.method = BP_EST_PCTA;
+	ck_assert_uint_eq(bp_est_min_markers(&o), 7);
+	o.method = BP_EST_GEOMETRIC;
+	ck_assert_uint_eq(bp_est_min_markers(&o), 4);
+}
+END_TEST
+
 START_TEST(test_names)
 {
 	enum bp_est_method m;
@@ -361,6 +445,8 @@ int main(void)
 	tcase_add_test(tc, test_statuses);
 	tcase_add_test(tc, test_residual_and_pcta);
 	tcase_add_test(tc, test_create_refusals);
+	tcase_add_test(tc, test_linalg_option);
+	tcase_add_test(tc, test_method_table);
 	tcase_add_test(tc, test_names);
 	suite_add_tcase(s, tc);
 	return tu_run(s);

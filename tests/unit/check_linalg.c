@@ -9,6 +9,7 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/linalg.h"
 #include "bonepose/pose.h"
+#include "pose_internal.h"
 #include "testutil.h"
 
 #include <check.h>
@@ -27,7 +28,6 @@ static void setup(void) { rng = bp_rng_new(20261215); }
 static void teardown(void)
 {
 	bp_rng_free(rng);
-	bp_linalg_select(BP_LINALG_NATIVE);
 }
 
 static double fro(const double A[9])
@@ -205,11 +205,8 @@ START_TEST(test_svd_vs_dgesvd)
 			er = fmax(er, svd_resid(C, U, s, V));
 			eo = fmax(eo, fmax(orth_err(U), orth_err(V)));
 			/* The poses of both backends. */
-			bp_linalg_select(BP_LINALG_NATIVE);
 			stn = bp_pose_svd(&Pn, x, y, NULL, n, &in);
-			bp_linalg_select(BP_LINALG_LAPACK);
-			stl = bp_pose_svd(&Pl, x, y, NULL, n, &il);
-			bp_linalg_select(BP_LINALG_NATIVE);
+			stl = bpi_pose_svd(&Pl, x, y, NULL, n, BP_LINALG_LAPACK, &il);
 			ck_assert_int_eq(stn, stl);
 			if (stn != BP_OK)
 				continue;
@@ -262,7 +259,7 @@ START_TEST(test_svd_special)
 	ck_assert_int_eq(bp_svd3_jacobi(bad, U, s, V), BP_EINVAL);
 	ck_assert_int_eq(bp_svd3_lapack(bad, U, s, V), BP_EINVAL);
 	bad[4] = INFINITY;
-	ck_assert_int_eq(bp_svd3(bad, U, s, V), BP_EINVAL);
+	ck_assert_int_eq(bp_svd3_by(BP_LINALG_NATIVE, bad, U, s, V), BP_EINVAL);
 }
 END_TEST
 
@@ -370,7 +367,7 @@ START_TEST(test_eig_special)
 	memcpy(bad, Id, sizeof bad);
 	bad[8] = NAN;
 	ck_assert_int_eq(bp_sym3_eig_jacobi(bad, w, V), BP_EINVAL);
-	ck_assert_int_eq(bp_sym3_eig(bad, w, NULL), BP_EINVAL);
+	ck_assert_int_eq(bp_sym3_eig_by(BP_LINALG_LAPACK, bad, w, NULL), BP_EINVAL);
 }
 END_TEST
 
@@ -388,11 +385,9 @@ START_TEST(test_pct_backends)
 			size_t n = make_set(x, (enum kind)k);
 			int stn, stl;
 			move(y, x, n, 0.3);
-			bp_linalg_select(BP_LINALG_NATIVE);
 			stn = bp_pct_frame(&Pn, y, NULL, n, NULL, &in);
-			bp_linalg_select(BP_LINALG_LAPACK);
-			stl = bp_pct_frame(&Pl, y, NULL, n, NULL, &il);
-			bp_linalg_select(BP_LINALG_NATIVE);
+			stl = bpi_pct_frame(&Pl, y, NULL, n, NULL, BP_LINALG_LAPACK,
+			                    &il);
 			ck_assert_int_eq(stn, stl);
 			if (stn != BP_OK)
 				continue;
@@ -416,13 +411,30 @@ START_TEST(test_pct_backends)
 }
 END_TEST
 
+/* The backend is an argument, no state: each call of bp_sym3_eig_by()
+ * and bp_svd3_by() is the decomposition it names, to the bit. */
 START_TEST(test_select)
 {
-	ck_assert_int_eq(bp_linalg_selected(), BP_LINALG_NATIVE);
-	bp_linalg_select(BP_LINALG_LAPACK);
-	ck_assert_int_eq(bp_linalg_selected(), BP_LINALG_LAPACK);
-	bp_linalg_select(BP_LINALG_NATIVE);
-	ck_assert_int_eq(bp_linalg_selected(), BP_LINALG_NATIVE);
+	static const double A[9] = {4, 1, 0.5, 1, 3, 0.25, 0.5, 0.25, 2};
+	double w[2][3], V[2][9], U[2][9], s[2][3], W[2][9];
+	ck_assert_int_eq(bp_sym3_eig_by(BP_LINALG_LAPACK, A, w[0], V[0]), BP_OK);
+	ck_assert_int_eq(bp_sym3_eig_lapack(A, w[1], V[1]), BP_OK);
+	ck_assert(memcmp(w[0], w[1], sizeof w[0]) == 0 &&
+	          memcmp(V[0], V[1], sizeof V[0]) == 0);
+	ck_assert_int_eq(bp_sym3_eig_by(BP_LINALG_NATIVE, A, w[0], V[0]), BP_OK);
+	ck_assert_int_eq(bp_sym3_eig_jacobi(A, w[1], V[1]), BP_OK);
+	ck_assert(memcmp(w[0], w[1], sizeof w[0]) == 0 &&
+	          memcmp(V[0], V[1], sizeof V[0]) == 0);
+	ck_assert_int_eq(bp_svd3_by(BP_LINALG_LAPACK, A, U[0], s[0], W[0]), BP_OK);
+	ck_assert_int_eq(bp_svd3_lapack(A, U[1], s[1], W[1]), BP_OK);
+	ck_assert(memcmp(U[0], U[1], sizeof U[0]) == 0 &&
+	          memcmp(s[0], s[1], sizeof s[0]) == 0 &&
+	          memcmp(W[0], W[1], sizeof W[0]) == 0);
+	ck_assert_int_eq(bp_svd3_by(BP_LINALG_NATIVE, A, U[0], s[0], W[0]), BP_OK);
+	ck_assert_int_eq(bp_svd3_jacobi(A, U[1], s[1], W[1]), BP_OK);
+	ck_assert(memcmp(U[0], U[1], sizeof U[0]) == 0 &&
+	          memcmp(s[0], s[1], sizeof s[0]) == 0 &&
+	          memcmp(W[0], W[1], sizeof W[0]) == 0);
 }
 END_TEST
 

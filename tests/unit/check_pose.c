@@ -8,6 +8,7 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/linalg.h"
 #include "bonepose/pose.h"
+#include "pose_internal.h"
 #include "testutil.h"
 
 #include <check.h>
@@ -348,11 +349,10 @@ START_TEST(test_svd_reflection)
 		for (k = 0; k < 2000; k++) {
 			random_pose(&M, PI);
 			tu_move(rng, y, &M, xp, 4, 1.0);
-			bp_linalg_select(BP_LINALG_LAPACK);
-			ck_assert_int_eq(bp_pose_svd(&L, xp, y, NULL, 4, &info),
+			ck_assert_int_eq(bpi_pose_svd(&L, xp, y, NULL, 4,
+			                              BP_LINALG_LAPACK, &info),
 			                 BP_OK);
 			nrefl_plane += info.reflection;
-			bp_linalg_select(BP_LINALG_NATIVE);
 			ck_assert_int_eq(bp_pose_svd(&P, xp, y, NULL, 4, &info),
 			                 BP_OK);
 			ck_assert(fabs(bp_mat_det(P.R) - 1) < 1e-12);
