@@ -38,6 +38,19 @@ endforeach()
 # through from the environment of ctest.
 file(GLOB BP_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 list(FILTER BP_CLI_TESTS EXCLUDE REGEX "/lib\\.sh$")
+# The bad-input catalogue runs as BP_BADINPUT_SHARDS tests of every
+# N-th case (cli.badinput.K), so that they share the cores and each stays
+# well inside the time limit under valgrind (make check-valgrind).
+list(FILTER BP_CLI_TESTS EXCLUDE REGEX "/badinput\\.sh$")
+set(BP_BADINPUT_SHARDS 4)
+math(EXPR bp_last_shard "${BP_BADINPUT_SHARDS} - 1")
+foreach(k RANGE ${bp_last_shard})
+  add_test(NAME cli.badinput.${k} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/badinput.sh)
+  set_tests_properties(cli.badinput.${k} PROPERTIES
+    ENVIRONMENT "BP_BADINPUT_SHARD=${k}/${BP_BADINPUT_SHARDS};BP_BIN=${BP_BUILD_BINDIR};BP_BUILD=${PROJECT_BINARY_DIR};BP_SRC=${PROJECT_SOURCE_DIR};LC_ALL=C"
+    SKIP_RETURN_CODE 77
+    TIMEOUT 600)
+endforeach()
 foreach(script ${BP_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script})

@@ -6,11 +6,21 @@
 . "$BP_SRC/tests/cli/badinput/setup.sh"
 # BP_BADINPUT_CASES (for tests/cli/fulldevice.sh): another catalogue.
 cases=${BP_BADINPUT_CASES:-$BP_SRC/tests/cli/badinput/cases.tsv}
-n=0 want=0 nfull=0
+# BP_BADINPUT_SHARD=K/N (tests/CMakeLists.txt): only the cases whose
+# index is K modulo N, and the bad-option checks in shard 0 alone, so
+# that ctest runs the catalogue as N tests side by side (under valgrind
+# a single one would take most of its time limit).
+shard=${BP_BADINPUT_SHARD:-0/1}
+sk=${shard%/*} sn=${shard#*/}
+case $sk$sn in *[!0-9]*|'') fail "BP_BADINPUT_SHARD='$shard' is not K/N" ;; esac
+[ "$sn" -ge 1 ] && [ "$sk" -lt "$sn" ] || fail "BP_BADINPUT_SHARD='$shard' is not K/N with K < N"
+n=0 want=0 nfull=0 idx=-1
 # (Fields split by hand: with IFS=TAB, read would merge the two TABs around
 # an empty PREFIX, and such cases ran as nothing.)
 while IFS= read -r line; do
 	case $line in '#'*|'') continue ;; esac
+	idx=$((idx + 1))
+	[ $((idx % sn)) = "$sk" ] || continue
 	status=${line%%$'\t'*}
 	rest=${line#*$'\t'}
 	prefix=${rest%%$'\t'*}
@@ -38,9 +48,11 @@ while IFS= read -r line; do
 	! grep -q 'Sanitizer' err.txt || fail "'$cmd': $(grep -m 1 -A 4 'Sanitizer' err.txt)"
 	ok; n=$((n + 1))
 done < "$cases"
-[ $((n + nfull)) -eq $want ] && { [ $n -ge 40 ] || [ -n "${BP_BADINPUT_CASES:-}" ]; } ||
+[ $((n + nfull)) -eq $want ] && { [ $((n * sn)) -ge 40 ] || [ -n "${BP_BADINPUT_CASES:-}" ]; } ||
 	fail "only $n of $want cases ran ($nfull skipped)"
+[ "$sn" = 1 ] || printf 'badinput.sh: shard %s of the catalogue\n' "$shard"
 printf 'badinput.sh: %d cases passed, %d skipped for want of a full device\n' "$n" "$nfull"
+[ "$sk" = 0 ] || done_ok
 # A bad option is told once (getopt's message), then where to look: not
 # getopt's message and a second one of the program's own.
 for p in addnoise bptomot bptotrc c3dtobp errstats fblgen gskin poseest stagen trctobp; do
