@@ -337,18 +337,16 @@ static void evsum_add(struct evsum *e, const char *key, double v)
 static void table_events(const struct bp_meta *m, struct evsum *e)
 {
 	const char *side = bp_meta_get(m, "cycle.side");
-	size_t i;
-	for (i = 0; i < m->n; i++) {
-		const char *l = m->lines[i] + 1, *colon, *rest;
+	size_t i, len;
+	for (i = 0; i < bp_meta_count(m); i++) {
+		const char *value, *l = bp_meta_key(m, i, &len, &value), *rest;
 		char *key;
 		struct bp_strv w = BP_STRV_INIT;
-		size_t j, len;
-		while (*l == ' ')
-			l++;
-		if (strncmp(l, "cycle.events.", 13) != 0 || !(colon = strchr(l, ':')))
+		size_t j;
+		if (!l || len < 13 || strncmp(l, "cycle.events.", 13) != 0)
 			continue;
 		l += 13;
-		len = (size_t)(colon - l);
+		len -= 13;
 		/* (room for "opposite " in front: the key is never cut short,
 		 * so that two labels that differ only late stay apart) */
 		if (!(key = malloc(len + 10)))
@@ -366,7 +364,7 @@ static void table_events(const struct bp_meta *m, struct evsum *e)
 			if (!same)
 				memcpy(key, "opposite ", 9);
 		}
-		bp_nomem_or_die(bp_strv_split_words(&w, colon + 1));
+		bp_nomem_or_die(bp_strv_split_words(&w, value));
 		for (j = 0; j < w.n; j++) {
 			double v;
 			if (bp_num_parse(w.v[j], strlen(w.v[j]), &v) == BP_OK &&

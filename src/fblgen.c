@@ -436,9 +436,9 @@ static void write_meta(const struct cmdline *c, const struct model *m,
 	bp_strv_free(&lm);
 	bp_strv_free(&segf);
 	bp_strv_free(&segt);
-	for (i = 0; i < m->subj.meta.n; i++)
-		if (strncmp(m->subj.meta.lines[i], "# cluster.", 10) == 0)
-			bp_meta_add_line(meta, m->subj.meta.lines[i]);
+	for (i = 0; i < bp_meta_count(&m->subj.meta); i++)
+		if (strncmp(bp_meta_line(&m->subj.meta, i), "# cluster.", 10) == 0)
+			bp_meta_add_line(meta, bp_meta_line(&m->subj.meta, i));
 	if (c->attachments)
 		bp_meta_add(meta, "ligaments", "ACL ACLF ACLT, PCL PCLF PCLT");
 	bp_meta_add(meta, "rate", num(b[0], c->rate));

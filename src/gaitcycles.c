@@ -332,22 +332,6 @@ static int cmp_time(const void *a, const void *b)
 	return (x->time > y->time) - (x->time < y->time);
 }
 
-/* Remove every metadata line whose key starts with prefix. */
-static void remove_prefixed(struct bp_meta *m, const char *prefix)
-{
-	size_t i, j = 0, n = strlen(prefix);
-	for (i = 0; i < m->n; i++) {
-		const char *l = m->lines[i] + 1;
-		while (*l == ' ')
-			l++;
-		if (strncmp(l, prefix, n) == 0)
-			free(m->lines[i]);
-		else
-			m->lines[j++] = m->lines[i];
-	}
-	m->n = j;
-}
-
 /* The events within [t0, t1] into m: '# events.SIDE.LABEL:' on the
  * trial's time axis (the cycle's two events included), and every other
  * one as '# cycle.events.SIDE.LABEL:' in % of the cycle. */
@@ -587,8 +571,8 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	/* The trial's own event lines, and the per-event comparison of
 	 * gaitevents, would repeat in every cycle: each carries its own. */
 	bp_events_remove_meta(&cu.base);
-	remove_prefixed(&cu.base, "gaitevents.compare.");
-	remove_prefixed(&cu.base, "cycle.");
+	bp_meta_remove_prefix(&cu.base, "gaitevents.compare.");
+	bp_meta_remove_prefix(&cu.base, "cycle.");
 	bp_warn_cap_init(&cu.wshort, "cycles left out as too short",
 	                 BP_WARN_CAP);
 	bp_warn_cap_init(&cu.wlong, "cycles of an unusual duration",

@@ -182,7 +182,7 @@ static void get_clusters(const struct cmdline *c, const struct bp_reader *r,
                          struct clusters *cl)
 {
 	const struct bp_meta *m = bp_reader_meta(r);
-	size_t i;
+	size_t i, klen;
 	for (i = 0; i < c->clusters.n; i++) {
 		struct bp_strv names = BP_STRV_INIT;
 		if (bp_cluster_or_die(r, NULL, c->clusters.v[i], "--cluster",
@@ -196,16 +196,13 @@ static void get_clusters(const struct cmdline *c, const struct bp_reader *r,
 	}
 	if (c->clusters.n)
 		return;
-	for (i = 0; i < m->n; i++) {
-		const char *l = m->lines[i] + 1, *colon;
+	for (i = 0; i < bp_meta_count(m); i++) {
+		const char *v, *key = bp_meta_key(m, i, &klen, &v);
 		struct bp_strv names = BP_STRV_INIT;
-		while (*l == ' ')
-			l++;
-		if (strncmp(l, "cluster.", 8) != 0 && strncmp(l, "segment.", 8) != 0)
+		if (!key || klen < 8 || (strncmp(key, "cluster.", 8) != 0 &&
+		                         strncmp(key, "segment.", 8) != 0))
 			continue;
-		if (!(colon = strchr(l, ':')))
-			continue;
-		bp_nomem_or_die(bp_strv_split_words(&names, colon + 1));
+		bp_nomem_or_die(bp_strv_split_words(&names, v));
 		clusters_add(cl, &names);
 	}
 }

@@ -29,6 +29,11 @@ foreach(src ${BP_UNIT_TESTS})
     BP_TESTDATADIR="${PROJECT_SOURCE_DIR}/tests/data"
     BP_BUILD_DATADIR="${BP_BUILD_DATADIR}")
   add_test(NAME unit.${name} COMMAND ${name})
+  # check_meta fails allocations of the library's objects on purpose.
+  if(name STREQUAL "check_meta")
+    target_link_options(${name} PRIVATE
+      "LINKER:--wrap=malloc,--wrap=realloc,--wrap=strdup")
+  endif()
   set_tests_properties(unit.${name} PROPERTIES
     ENVIRONMENT "BP_SRC=${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -163,36 +163,19 @@ size_t bp_events_times(const struct bp_events *e, const char *side,
 	return k;
 }
 
-/* If line is "# events.KEY: VALUE", the start of KEY (after the prefix)
- * and *value; otherwise NULL. */
-static const char *event_line(const char *line, const char **value,
-                              size_t *keylen)
-{
-	const char *p = line + 1, *colon;
-	while (*p == ' ')
-		p++;
-	if (strncmp(p, BP_EVENTS_PREFIX, strlen(BP_EVENTS_PREFIX)) != 0)
-		return NULL;
-	colon = strchr(p, ':');
-	if (!colon)
-		return NULL;
-	*keylen = (size_t)(colon - p);
-	*value = colon + 1;
-	return p;
-}
-
 int bp_events_from_meta(struct bp_events *e, const struct bp_meta *m,
                         struct bp_error *err)
 {
 	size_t i;
-	for (i = 0; i < m->n; i++) {
+	for (i = 0; i < bp_meta_count(m); i++) {
 		const char *value, *key;
 		size_t klen;
 		char kbuf[BP_EVENT_SIDE_MAX + BP_EVENT_LABEL_MAX + 16];
 		char side[BP_EVENT_SIDE_MAX], label[BP_EVENT_LABEL_MAX];
 		const char *s, *dot;
-		key = event_line(m->lines[i], &value, &klen);
-		if (!key)
+		key = bp_meta_key(m, i, &klen, &value);
+		if (!key || klen < strlen(BP_EVENTS_PREFIX) ||
+		    strncmp(key, BP_EVENTS_PREFIX, strlen(BP_EVENTS_PREFIX)) != 0)
 			continue;
 		if (klen >= sizeof kbuf) {
 			/* Never cut: a side or label too long for an event. */
@@ -249,19 +232,7 @@ int bp_events_from_meta(struct bp_events *e, const struct bp_meta *m,
 
 size_t bp_events_remove_meta(struct bp_meta *m)
 {
-	size_t i, j = 0, removed = 0;
-	for (i = 0; i < m->n; i++) {
-		const char *value;
-		size_t klen;
-		if (event_line(m->lines[i], &value, &klen)) {
-			free(m->lines[i]);
-			removed++;
-		} else {
-			m->lines[j++] = m->lines[i];
-		}
-	}
-	m->n = j;
-	return removed;
+	return bp_meta_remove_prefix(m, BP_EVENTS_PREFIX);
 }
 
 int bp_events_to_meta(const struct bp_events *e, struct bp_meta *m)

@@ -274,8 +274,14 @@ static int check_header(struct bp_writer *w, const char *kind,
 		     "table has 1 to %d", kind, ncols, BP_STREAM_MAX_COLS);
 		return w->err.status;
 	}
-	for (i = 0; meta && i < meta->n; i++) {
-		const char *l = meta->lines[i];
+	if (meta && bp_meta_status(meta) != BP_OK) {
+		/* a change of the metadata ran out of memory: a line is
+		 * missing */
+		fail(w, BP_ENOMEM, "out of memory");
+		return w->err.status;
+	}
+	for (i = 0; meta && i < bp_meta_count(meta); i++) {
+		const char *l = bp_meta_line(meta, i);
 		size_t n = strlen(l);
 		if (l[0] != '#' || strpbrk(l, "\n\r") ||
 		    strncmp(l, "# bonepose ", 11) == 0 ||
@@ -334,8 +340,8 @@ int bp_writer_begin(struct bp_writer *w, const char *kind,
 	             BP_STREAM_VERSION);
 	wput(w, line, (size_t)k);
 	if (meta)
-		for (i = 0; i < meta->n; i++) {
-			wput(w, meta->lines[i], strlen(meta->lines[i]));
+		for (i = 0; i < bp_meta_count(meta); i++) {
+			wput(w, bp_meta_line(meta, i), strlen(bp_meta_line(meta, i)));
 			wput(w, "\n", 1);
 		}
 	for (i = 0; i < ncols; i++) {

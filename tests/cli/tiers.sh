@@ -56,7 +56,16 @@ $(cat "$T/misnamed")"; ok
 # 4. The installed headers do not declare the program tier's functions.
 bad=$(grep -nE '\b(bp_fatal|bp_warn|bp_cli_|bp_opt_|bp_import_)[a-z_]*\(' include/bonepose/*.h || true)
 [ -z "$bad" ] || fail "program-tier declarations in installed headers: $bad"; ok
-# 5. One output path (bonepose(7), FAULTS; issue 20): no program opens,
+# 5. The fields of struct bp_meta are private to meta.c (meta.h): the
+# others read the lines through bp_meta_count(), bp_meta_line() and
+# bp_meta_key() (check_stream.c alone sets them, to hand the writer lines
+# that bp_meta_add_line() would refuse).
+bad=$(for f in src/*.c src/lib/*.c src/prog/*.c tests/unit/*.c tests/fuzz/*.c tests/bench/*.c tools/*.c; do
+	case $f in src/lib/meta.c|tests/unit/check_stream.c) continue ;; esac
+	strip "$f" | grep -nE '(\.|->)(n_|cap_|line_|status_)' | sed "s|^|$f:|"
+done)
+[ -z "$bad" ] || fail "struct bp_meta's private fields used: $bad"; ok
+# 6. One output path (bonepose(7), FAULTS; issue 20): no program opens,
 # creates, truncates, removes or renames a file, or runs a shell, itself.
 # Its outputs go through src/prog/files.c (bp_output_open_or_die(),
 # bp_writer_open_or_die() in die.c, the one caller of the core's

@@ -240,10 +240,10 @@ START_TEST(test_meta_roundtrip)
 	ck_assert_int_eq(bp_events_to_meta(&e, &m), BP_OK);
 	/* The existing line is replaced in place; the others follow in
 	 * sorted order. */
-	ck_assert_str_eq(m.lines[1], "# events.right.foot-strike: 0.1405 1.22");
-	ck_assert_str_eq(m.lines[2], "# events.general.event: -0.5");
-	ck_assert_str_eq(m.lines[3], "# events.left.foot-off: 0.29");
-	ck_assert_uint_eq(m.n, 4);
+	ck_assert_str_eq(bp_meta_line(&m, 1), "# events.right.foot-strike: 0.1405 1.22");
+	ck_assert_str_eq(bp_meta_line(&m, 2), "# events.general.event: -0.5");
+	ck_assert_str_eq(bp_meta_line(&m, 3), "# events.left.foot-off: 0.29");
+	ck_assert_uint_eq(bp_meta_count(&m), 4);
 	ck_assert_int_eq(bp_events_from_meta(&f, &m, &err), BP_OK);
 	ck_assert_uint_eq(f.n, 4);
 	bp_events_sort(&e);
@@ -257,7 +257,7 @@ START_TEST(test_meta_roundtrip)
 		}
 	}
 	ck_assert_uint_eq(bp_events_remove_meta(&m), 3);
-	ck_assert_uint_eq(m.n, 1);
+	ck_assert_uint_eq(bp_meta_count(&m), 1);
 	/* Malformed lines. */
 	bp_meta_add(&m, "events.right", "1");
 	ck_assert_int_eq(bp_events_from_meta(&f, &m, &err), BP_EPARSE);

@@ -96,7 +96,7 @@ START_TEST(test_read_basic)
 	ck_assert_str_eq(bp_reader_kind(r), "markers");
 	ck_assert_uint_eq(bp_reader_ncols(r), 6);
 	ck_assert_str_eq(bp_meta_get(bp_reader_meta(r), "landmarks"), "FH LE");
-	ck_assert_int_eq(bp_reader_meta(r)->n, 2);
+	ck_assert_int_eq(bp_meta_count(bp_reader_meta(r)), 2);
 	ck_assert_int_eq(bp_reader_find(r, "A.y"), 3);
 	ck_assert_int_eq(bp_reader_find(r, "B.y"), -1);
 	ck_assert_int_eq(bp_reader_find_point(r, "A", idx), BP_OK);
@@ -252,7 +252,7 @@ START_TEST(test_round_trip)
 		ck_assert_uint_eq(bp_reader_table_index(r), (size_t)t);
 		ck_assert_str_eq(bp_meta_get(bp_reader_meta(r), "trial"),
 		                 t ? "1" : "0");
-		ck_assert_str_eq(bp_reader_meta(r)->lines[1], "# plain comment");
+		ck_assert_str_eq(bp_meta_line(bp_reader_meta(r), 1), "# plain comment");
 		bp_reader_set_text(r, 3);
 		for (pass = 0; pass < 2; pass++) {
 			if (pass)
@@ -500,10 +500,11 @@ START_TEST(test_writer_refuses)
 	bp_meta_init(&m);
 	for (i = 0; i < sizeof badmeta / sizeof badmeta[0]; i++) {
 		bp_meta_clear(&m);
-		m.lines = realloc(m.lines, sizeof *m.lines);
-		m.cap = 1;
-		m.lines[0] = strdup(badmeta[i]);
-		m.n = 1;
+		/* (past bp_meta_add_line(), which refuses some of them) */
+		m.line_ = realloc(m.line_, sizeof *m.line_);
+		m.cap_ = 1;
+		m.line_[0] = strdup(badmeta[i]);
+		m.n_ = 1;
 		ck_assert_msg(begin_status("stats", &m, 3, ok) == BP_EINVAL,
 		              "metadata '%s' accepted", badmeta[i]);
 	}
@@ -639,11 +640,11 @@ START_TEST(test_meta)
 	ck_assert_str_eq(bp_meta_get(&m, "b"), "line break");
 	ck_assert_str_eq(bp_meta_get(&m, "provenance"), "x 1");
 	ck_assert_ptr_null(bp_meta_get(&m, "ab"));
-	ck_assert_str_eq(m.lines[0], "# a: one");
+	ck_assert_str_eq(bp_meta_line(&m, 0), "# a: one");
 	bp_meta_copy(&c, &m);
 	ck_assert_uint_eq(bp_meta_remove(&c, "provenance"), 2);
-	ck_assert_uint_eq(c.n, 2);
-	ck_assert_uint_eq(m.n, 4);
+	ck_assert_uint_eq(bp_meta_count(&c), 2);
+	ck_assert_uint_eq(bp_meta_count(&m), 4);
 	{
 		/* a formatted value longer than any buffer, whole: the list of
 		 * a long --columns option, say (it was cut at 1023 bytes) */
