@@ -3,36 +3,17 @@
  * per-frame Levenberg-Marquardt fit of the femur pose and the knee's
  * coordinates to both clusters through a knee model (knee.h), on normal
  * equations assembled from a few sums over the markers and solved by a
- * small Cholesky factorisation, and the calibration of the knee's
- * parameters over a trial with the frames' unknowns eliminated (Schur
- * complement) or refitted (nested).
+ * small Cholesky factorisation.  The calibration over a trial is
+ * chaincal.c's, on the internals that chain_internal.h shares.
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/chain.h"
 #include "bonepose/pose.h"
+#include "chain_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* Unknowns of one frame (6 + ndof) and with the calibration parameters. */
-#define NP_MAX (6 + BP_KNEE_MAXDOF)
-#define P_MAX (NP_MAX + BP_KNEE_MAXTHETA)
-
-/* Levenberg-Marquardt's damping: start, floor, and the ceiling beyond
- * which no step lowers the cost. */
-#define LM_LAMBDA0 1e-4
-#define LM_LAMBDA_MIN 1e-15
-#define LM_LAMBDA_MAX 1e10
-/* A step near a Gauss-Newton step that changes the cost by at most this
- * fraction of it (in either direction) ends the iterations: the cost is
- * then flat to rounding (residuals of about 1 mm computed from
- * coordinates of about 1000 mm carry a relative rounding error near
- * 1e-13, and so does the cost), and such a step moves the markers by
- * about 1e-6 of the RMS residual or less.  Without this test, a
- * tolerance xtol below the rounding would only be met after a series of
- * rejected steps. */
-#define LM_FLAT 1e-12
 
 void bp_chain_opts_default(struct bp_chain_opts *o)
 {
@@ -45,38 +26,8 @@ void bp_chain_opts_default(struct bp_chain_opts *o)
 	o->max_rms = INFINITY;
 }
 
-void bp_chain_calib_opts_default(struct bp_chain_calib_opts *o)
-{
-	o->method = BP_CALIB_JOINT;
-	o->max_iter = 100;
-	o->xtol = 1e-6;
-}
-
 /* ---- the residuals and the normal equations -------------------------- */
 
-/* One frame's data: local coordinates, effective weights (the shank's
- * times W_s), current positions, and which markers are used. */
-struct fitdata {
-	size_t nt, ns;
-	const double *x, *s, *wt, *ws, *y, *z;
-	const double *wt3;          /* NULL, or the thigh markers'
-	                               per-coordinate weights (nt x 3,
-	                               femur frame), used instead of wt */
-	const unsigned char *use;   /* nt + ns flags */
-};
-
-/* The normal equations J^T W J, J^T W e of the femur-frame residuals e,
- * over P = 6 + nq + nth unknowns (d, tau, q, theta), and what the step
- * bound needs. */
-struct neq {
-	double H[P_MAX * P_MAX];  /* row-major P x P, both triangles */
-	double g[P_MAX];
-	double cost;              /* sum w |e|^2, mm^2 */
-	double sw;                /* sum of the weights used */
-	size_t n;                 /* markers used */
-	double rmax;              /* largest |p| of a marker, femur frame */
-	double cmax[P_MAX];       /* q, theta: the largest |dp/dq_k| */
-};
 
 /* The arithmetic of the loops below is written out rather than called
  * from geom.h: the calls cost more than the arithmetic (measured: the
@@ -105,15 +56,6 @@ static void shank_point(const struct bp_pose *J,
 	}
 }
 
-/* The marker in the femur frame: R^T (y - t). */
-static void to_femur(double out[3], const struct bp_pose *F, const double y[3])
-{
-	const double *R = F->R;
-	double d0 = y[0] - F->o[0], d1 = y[1] - F->o[1], d2 = y[2] - F->o[2];
-	out[0] = R[0] * d0 + R[3] * d1 + R[6] * d2;
-	out[1] = R[1] * d0 + R[4] * d1 + R[7] * d2;
-	out[2] = R[2] * d0 + R[5] * d1 + R[8] * d2;
-}
 
 /*
  * Evaluate the fit at (F, q) with the knee k: the cost and (want_h) the
@@ -121,7 +63,7 @@ static void to_femur(double out[3], const struct bp_pose *F, const double y[3])
  * parameters too), and (dist) each marker's residual distance.  Returns
  * the status of bp_knee_eval().
  */
-static int evaluate(struct bp_knee *k, int nq, int nth,
+int bpi_chain_eval(struct bp_knee *k, int nq, int nth,
                     const struct fitdata *d, const struct bp_pose *F,
                     const double *q, struct neq *ne, int want_h, double *dist)
 {
@@ -163,7 +105,7 @@ static int evaluate(struct bp_knee *k, int nq, int nth,
 			const double *D = d->wt3 + 3 * i;
 			double De[3], r2;
 			int j;
-			to_femur(yt, F, d->y + 3 * i);
+			bpi_to_femur(yt, F, d->y + 3 * i);
 			for (j = 0; j < 3; j++) {
 				e[j] = d->x[3 * i + j] - yt[j];
 				De[j] = D[j] * e[j];
@@ -211,12 +153,12 @@ static int evaluate(struct bp_knee *k, int nq, int nth,
 			p[0] = d->x[3 * i];
 			p[1] = d->x[3 * i + 1];
 			p[2] = d->x[3 * i + 2];
-			to_femur(yt, F, d->y + 3 * i);
+			bpi_to_femur(yt, F, d->y + 3 * i);
 		} else {
 			size_t j = i - d->nt;
 			w = d->ws[j];
 			shank_point(&J, dv, want_h ? nx : 0, d->s + 3 * j, p, b3);
-			to_femur(yt, F, d->z + 3 * j);
+			bpi_to_femur(yt, F, d->z + 3 * j);
 		}
 		e[0] = p[0] - yt[0];
 		e[1] = p[1] - yt[1];
@@ -335,7 +277,7 @@ static int evaluate(struct bp_knee *k, int nq, int nth,
 
 /* Cholesky A = L L^T of the n x n symmetric A (row-major, lower triangle
  * of L written over A's).  0, or -1 at a pivot that is not positive. */
-static int cholesky(double *A, int n, int lda)
+int bpi_cholesky(double *A, int n, int lda)
 {
 	int i, j, k;
 	for (j = 0; j < n; j++) {
@@ -357,7 +299,7 @@ static int cholesky(double *A, int n, int lda)
 }
 
 /* Solve L L^T x = b in place (b becomes x). */
-static void chol_solve(const double *L, int n, int lda, double *b)
+void bpi_chol_solve(const double *L, int n, int lda, double *b)
 {
 	int i, k;
 	for (i = 0; i < n; i++) {
@@ -381,7 +323,7 @@ static void chol_solve(const double *L, int n, int lda, double *b)
  * when a diagonal entry is not positive (an unknown no residual depends
  * on).
  */
-static int solve_damped(const double *H, const double *g, int n, int lda,
+int bpi_solve_damped(const double *H, const double *g, int n, int lda,
                         double lambda, double *x)
 {
 	double A[P_MAX * P_MAX], sc[P_MAX];
@@ -398,9 +340,9 @@ static int solve_damped(const double *H, const double *g, int n, int lda,
 		A[i * n + i] = 1 + lambda;
 		x[i] = -g[i] * sc[i];
 	}
-	if (cholesky(A, n, n) != 0)
+	if (bpi_cholesky(A, n, n) != 0)
 		return 1;
-	chol_solve(A, n, n, x);
+	bpi_chol_solve(A, n, n, x);
 	for (i = 0; i < n; i++)
 		x[i] *= sc[i];
 	return 0;
@@ -410,7 +352,7 @@ static int solve_damped(const double *H, const double *g, int n, int lda,
  * its unknowns?  Cholesky of its unit-diagonal scaling: every pivot (the
  * sine of the angle between a column and the span of the earlier ones)
  * at least BP_CHAIN_RANK. */
-static int full_rank(const double *H, int n, int lda)
+int bpi_full_rank(const double *H, int n, int lda)
 {
 	double A[P_MAX * P_MAX], sc[P_MAX];
 	int i, j;
@@ -423,7 +365,7 @@ static int full_rank(const double *H, int n, int lda)
 	for (i = 0; i < n; i++)
 		for (j = 0; j <= i; j++)
 			A[i * n + j] = H[i * lda + j] * sc[i] * sc[j];
-	if (cholesky(A, n, n) != 0)
+	if (bpi_cholesky(A, n, n) != 0)
 		return 0;
 	for (i = 0; i < n; i++)
 		if (!(A[i * n + i] >= BP_CHAIN_RANK))
@@ -434,20 +376,20 @@ static int full_rank(const double *H, int n, int lda)
 /* Do the markers determine the n unknowns of normal equations ne: every
  * joint coordinate moves some marker by at least BP_CHAIN_SENS mm per
  * unit (a marker on a hinge's axis is not moved, to rounding: a column
- * of rounding errors would pass the scale-free test), and full_rank()? */
+ * of rounding errors would pass the scale-free test), and bpi_full_rank()? */
 static int determined(const struct neq *ne, int n)
 {
 	int k;
 	for (k = 6; k < n; k++)
 		if (!(ne->cmax[k] >= BP_CHAIN_SENS))
 			return 0;
-	return full_rank(ne->H, n, n);
+	return bpi_full_rank(ne->H, n, n);
 }
 
 /* ---- steps -------------------------------------------------------------- */
 
 /* F (exp([d]x), tau) and q + dq. */
-static void apply_step(struct bp_pose *F2, double *q2, const struct bp_pose *F,
+void bpi_chain_step(struct bp_pose *F2, double *q2, const struct bp_pose *F,
                        const double *q, const double *delta, int nq)
 {
 	double E[9], ax[3], a, Rt[3];
@@ -467,7 +409,7 @@ static void apply_step(struct bp_pose *F2, double *q2, const struct bp_pose *F,
 }
 
 /* The most a step moves a marker (linearised bound). */
-static double step_bound(const double *delta, int n, const struct neq *ne)
+double bpi_chain_step_bound(const double *delta, int n, const struct neq *ne)
 {
 	double b = bp_vec_norm(delta + 3) + bp_vec_norm(delta) * ne->rmax;
 	int k;
@@ -494,7 +436,7 @@ static void reorthonormalize(double R[9])
  * on return ne holds the normal equations of the last accepted point.
  * Returns BP_EST_OK, _NOCONV or _DEGENERATE; *iter the iterations.
  */
-static enum bp_est_status lm_frame(struct bp_knee *k, int nq,
+enum bp_est_status bpi_chain_lm(struct bp_knee *k, int nq,
                                      const struct fitdata *d,
                                      struct bp_pose *F, double *q,
                                      int max_iter, double xtol,
@@ -506,11 +448,11 @@ static enum bp_est_status lm_frame(struct bp_knee *k, int nq,
 	struct bp_pose F2;
 	int it = 0, flat;
 	*iter = 0;
-	if (evaluate(k, nq, 0, d, F, q, *ne, 1, NULL) != BP_OK ||
+	if (bpi_chain_eval(k, nq, 0, d, F, q, *ne, 1, NULL) != BP_OK ||
 	    !determined(*ne, n))
 		return BP_EST_DEGENERATE;
 	while (it < max_iter) {
-		int st = solve_damped((*ne)->H, (*ne)->g, n, n, lambda, delta);
+		int st = bpi_solve_damped((*ne)->H, (*ne)->g, n, n, lambda, delta);
 		it++;
 		if (st < 0) {
 			*iter = it;
@@ -522,15 +464,15 @@ static enum bp_est_status lm_frame(struct bp_knee *k, int nq,
 				break;
 			continue;
 		}
-		apply_step(&F2, q2, F, q, delta, nq);
-		if (step_bound(delta, n, *ne) <= xtol) {
+		bpi_chain_step(&F2, q2, F, q, delta, nq);
+		if (bpi_chain_step_bound(delta, n, *ne) <= xtol) {
 			*F = F2;
 			memcpy(q, q2, sizeof(double) * (size_t)nq);
 			*iter = it;
 			return determined(*ne, n) ? BP_EST_OK
 			                          : BP_EST_DEGENERATE;
 		}
-		st = evaluate(k, nq, 0, d, &F2, q2, *tmp, 1, NULL);
+		st = bpi_chain_eval(k, nq, 0, d, &F2, q2, *tmp, 1, NULL);
 		/* Near a Gauss-Newton step (lambda < 1: at least half of it in
 		 * every scaled direction), a flat cost is the minimum. */
 		flat = st == BP_OK && lambda < 1 &&
@@ -565,23 +507,6 @@ static enum bp_est_status lm_frame(struct bp_knee *k, int nq,
 
 /* ---- the estimator ------------------------------------------------------- */
 
-struct bp_chain {
-	struct bp_knee knee;
-	int nq;
-	size_t nt, ns;
-	double *x, *s;        /* local coordinates */
-	double *wt, *ws;      /* the caller's weights (for the SVD starts) */
-	double *wte, *wse;    /* effective weights: w_i, W_s w_j */
-	double *wt3;          /* per-coordinate: w_i wc_i (nt x 3) */
-	int aniso;            /* wt3 is used: some marker's three weights
-	                         differ */
-	unsigned char *use;
-	struct bp_chain_opts o;
-	int have_prev;
-	struct bp_pose F;     /* the previous solution */
-	double q[BP_KNEE_MAXDOF];
-	struct neq ne[2];
-};
 
 static int weights_ok(const double *w, size_t n)
 {
@@ -702,7 +627,7 @@ static size_t min_shank(enum bp_knee_model m)
 
 /* Mark the usable markers of one frame; BP_EST_RANGE if a coordinate is
  * beyond BP_EST_COORD_MAX (*bad, *coord say which). */
-static enum bp_est_status mark_used(const double *y, const double *z,
+enum bp_est_status bpi_chain_mark_used(const double *y, const double *z,
                                     size_t nt, size_t ns, const double *wt,
                                     const double *ws, unsigned char *use,
                                     size_t *nut, size_t *nus, size_t *nfin,
@@ -787,7 +712,7 @@ static void result_nan(struct bp_chain_result *res)
 		res->q[i] = NAN;
 }
 
-static void fitdata_of(const struct bp_chain *c, const double *y,
+void bpi_chain_fitdata(const struct bp_chain *c, const double *y,
                        const double *z, struct fitdata *d)
 {
 	d->nt = c->nt;
@@ -823,7 +748,7 @@ enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
 	if (dist)
 		for (i = 0; i < c->nt + c->ns; i++)
 			dist[i] = NAN;
-	st = mark_used(y, z, c->nt, c->ns, c->wt, c->ws, c->use, &nut, &nus,
+	st = bpi_chain_mark_used(y, z, c->nt, c->ns, c->wt, c->ws, c->use, &nut, &nus,
 	               &dg.nfinite, &dg.marker, &dg.coord);
 	dg.nused_thigh = nut;
 	dg.nused_shank = nus;
@@ -833,7 +758,7 @@ enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
 	     (m == BP_KNEE_FREE && nut < 3) ||
 	     3 * (nut + nus) < (size_t)(6 + nq)))
 		st = BP_EST_TOO_FEW;
-	fitdata_of(c, y, z, &d);
+	bpi_chain_fitdata(c, y, z, &d);
 	if (st == BP_EST_OK) {
 		if (!c->have_prev || m == BP_KNEE_FREE) {
 			bp_knee_reset(&c->knee);
@@ -845,7 +770,7 @@ enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
 		}
 	}
 	if (st == BP_EST_OK && (m != BP_KNEE_FREE || c->aniso)) {
-		st = lm_frame(&c->knee, nq, &d, &F, q, c->o.max_iter, c->o.xtol,
+		st = bpi_chain_lm(&c->knee, nq, &d, &F, q, c->o.max_iter, c->o.xtol,
 		              &ne, &tmp, &dg.iter);
 		if (st == BP_EST_DEGENERATE && dg.restart &&
 		    m == BP_KNEE_LINKAGE && dg.iter == 0) {
@@ -854,7 +779,7 @@ enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
 			int it2;
 			static_q(&c->knee, q);
 			bp_knee_reset(&c->knee);
-			st = lm_frame(&c->knee, nq, &d, &F, q, c->o.max_iter,
+			st = bpi_chain_lm(&c->knee, nq, &d, &F, q, c->o.max_iter,
 			              c->o.xtol, &ne, &tmp, &it2);
 			dg.iter += it2;
 		}
@@ -862,7 +787,7 @@ enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
 			reorthonormalize(F.R);
 	}
 	if (st == BP_EST_OK &&
-	    evaluate(&c->knee, nq, 0, &d, &F, q, ne, 0, dist) != BP_OK)
+	    bpi_chain_eval(&c->knee, nq, 0, &d, &F, q, ne, 0, dist) != BP_OK)
 		st = BP_EST_DEGENERATE;
 	if (st == BP_EST_OK) {
 		struct bp_pose J;
@@ -910,7 +835,7 @@ int bp_chain_residuals(struct bp_chain *c, const struct bp_pose *F,
 	size_t i, nt = c->nt, ns = c->ns, nut, nus, nfin, bad;
 	double coord;
 	int st;
-	mark_used(y, z, nt, ns, c->wt, c->ws, c->use, &nut, &nus, &nfin, &bad,
+	bpi_chain_mark_used(y, z, nt, ns, c->wt, c->ws, c->use, &nut, &nus, &nfin, &bad,
 	          &coord);
 	st = bp_knee_eval(&c->knee, q, &J, dv, NULL);
 	for (i = 0; i < nt + ns; i++) {
@@ -931,11 +856,11 @@ int bp_chain_residuals(struct bp_chain *c, const struct bp_pose *F,
 				s3[row] = sqrt(c->aniso ? c->wt3[3 * i + row]
 				                        : c->wte[i]);
 			bp_vec_copy(p, c->x + 3 * i);
-			to_femur(yt, F, y + 3 * i);
+			bpi_to_femur(yt, F, y + 3 * i);
 		} else {
 			s3[0] = s3[1] = s3[2] = sqrt(c->wse[i - nt]);
 			shank_point(&J, dv, nq, c->s + 3 * (i - nt), p, b3);
-			to_femur(yt, F, z + 3 * (i - nt));
+			bpi_to_femur(yt, F, z + 3 * (i - nt));
 		}
 		bp_vec_sub(e, p, yt);
 		for (row = 0; row < 3; row++)
@@ -974,493 +899,3 @@ int bp_chain_residuals(struct bp_chain *c, const struct bp_pose *F,
 	return st;
 }
 
-/* ---- calibration -------------------------------------------------------- */
-
-/*
- * Why the joint least squares with the frames eliminated (Schur
- * complement) by default: each outer iteration costs one evaluation and
- * one small factorisation per frame, like one iteration of the per-frame
- * fit, and Gauss-Newton on the whole problem converges in a few of them
- * (6 for a hinge started 7 deg and 10 mm off).  The nested variant
- * (BP_CALIB_NESTED: every frame refitted to convergence at each trial
- * theta, from the linear prediction of the reduced system, and the outer
- * step from the same reduced normal equations at the frames' optima)
- * takes fewer outer iterations (4-5) but 3 times the per-frame
- * iterations; both reach the same solution.  Measured (chainbench, CPU
- * time, start fits included): 2.8 vs 3.3 ms for 220 frames, 13.8 vs 18.7
- * ms for 1100.  Memory: per frame, the blocks A (p x p), B and A^-1 B
- * (p x m), g and A^-1 g (p), p = 6 + ndof, m parameters.
- */
-
-struct calib {
-	struct bp_chain *c;      /* the markers, weights and work space */
-	int nq, np, m;           /* per-frame unknowns np = 6 + nq, theta m */
-	size_t nf;               /* frames in the calibration */
-	size_t *idx;             /* their indices in the trial */
-	const double *Y, *Z;
-	struct bp_pose *F, *F2;  /* per-frame femur poses: current, trial */
-	double *q, *q2;          /* per-frame q (nf x nq) */
-	double *A, *B, *g;       /* per-frame blocks: np x np, np x m, np */
-	double *X, *yv;          /* Ad^-1 B (np x m), Ad^-1 g (np) */
-	double C[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], gth[BP_KNEE_MAXTHETA];
-	struct neq glob;         /* the step bound's maxima over all frames */
-	double sw;               /* the weights of all frames */
-	size_t nobs;             /* markers used in all frames */
-};
-
-/* Frame f's data (its markers marked). */
-static void calib_data(struct calib *cb, size_t f, struct fitdata *d)
-{
-	size_t nut, nus, nfin, bad, k = cb->idx[f];
-	double coord;
-	const double *y = cb->Y + 3 * cb->c->nt * k,
-	             *z = cb->Z + 3 * cb->c->ns * k;
-	mark_used(y, z, cb->c->nt, cb->c->ns, cb->c->wt, cb->c->ws, cb->c->use,
-	          &nut, &nus, &nfin, &bad, &coord);
-	fitdata_of(cb->c, y, z, d);
-}
-
-/* The trial's cost at the states (F, q) with the knee k; NaN if the knee
- * cannot be evaluated at a frame. */
-static double calib_cost(struct calib *cb, struct bp_knee *k,
-                         const struct bp_pose *F, const double *q)
-{
-	struct fitdata d;
-	double cost = 0;
-	size_t f;
-	for (f = 0; f < cb->nf; f++) {
-		calib_data(cb, f, &d);
-		if (evaluate(k, cb->nq, 0, &d, &F[f], q + f * (size_t)cb->nq,
-		             &cb->c->ne[0], 0, NULL) != BP_OK)
-			return NAN;
-		cost += cb->c->ne[0].cost;
-	}
-	return cost;
-}
-
-/* Every frame's blocks at the current states; the total cost. */
-static int calib_blocks(struct calib *cb, struct bp_knee *k, double *cost)
-{
-	const int np = cb->np, m = cb->m, P = np + m;
-	struct fitdata d;
-	struct neq *ne = &cb->c->ne[0];
-	size_t f;
-	int a, b;
-	*cost = 0;
-	cb->sw = 0;
-	cb->nobs = 0;
-	memset(cb->C, 0, sizeof cb->C);
-	memset(cb->gth, 0, sizeof cb->gth);
-	cb->glob.rmax = 0;
-	for (a = 0; a < P; a++)
-		cb->glob.cmax[a] = 0;
-	for (f = 0; f < cb->nf; f++) {
-		double *A = cb->A + f * (size_t)(np * np),
-		       *B = cb->B + f * (size_t)(np * m),
-		       *g = cb->g + f * (size_t)np;
-		calib_data(cb, f, &d);
-		if (evaluate(k, cb->nq, m, &d, &cb->F[f],
-		             cb->q + f * (size_t)cb->nq, ne, 1, NULL) != BP_OK)
-			return BP_EDEGEN;
-		*cost += ne->cost;
-		cb->sw += ne->sw;
-		cb->nobs += ne->n;
-		if (ne->rmax > cb->glob.rmax)
-			cb->glob.rmax = ne->rmax;
-		for (a = 6; a < P; a++)
-			if (ne->cmax[a] > cb->glob.cmax[a])
-				cb->glob.cmax[a] = ne->cmax[a];
-		for (a = 0; a < np; a++) {
-			for (b = 0; b < np; b++)
-				A[a * np + b] = ne->H[a * P + b];
-			for (b = 0; b < m; b++)
-				B[a * m + b] = ne->H[a * P + np + b];
-			g[a] = ne->g[a];
-		}
-		for (a = 0; a < m; a++) {
-			for (b = 0; b < m; b++)
-				cb->C[a * m + b] += ne->H[(np + a) * P + np + b];
-			cb->gth[a] += ne->g[np + a];
-		}
-	}
-	return BP_OK;
-}
-
-/*
- * The reduced system over theta: S = C - sum B^T Ad^-1 B and rhs =
- * -g_theta + sum B^T Ad^-1 g, with Ad = A + lf diag A per frame and C
- * damped by lt diag C; X and yv keep Ad^-1 B and Ad^-1 g for the
- * back-substitution.  0, or 1 if a damped block is not positive definite.
- */
-static int calib_schur(struct calib *cb, double lf, double lt, double *S,
-                       double *rhs)
-{
-	const int np = cb->np, m = cb->m;
-	double L[NP_MAX * NP_MAX], col[NP_MAX];
-	size_t f;
-	int a, b, r;
-	for (a = 0; a < m; a++) {
-		for (b = 0; b < m; b++)
-			S[a * m + b] = cb->C[a * m + b] * (a == b ? 1 + lt : 1);
-		rhs[a] = -cb->gth[a];
-	}
-	for (f = 0; f < cb->nf; f++) {
-		const double *A = cb->A + f * (size_t)(np * np),
-		             *B = cb->B + f * (size_t)(np * m),
-		             *g = cb->g + f * (size_t)np;
-		double *X = cb->X + f * (size_t)(np * m),
-		       *yv = cb->yv + f * (size_t)np;
-		memcpy(L, A, sizeof(double) * (size_t)(np * np));
-		for (a = 0; a < np; a++)
-			L[a * np + a] *= 1 + lf;
-		if (cholesky(L, np, np) != 0)
-			return 1;
-		for (b = 0; b < m; b++) {
-			for (r = 0; r < np; r++)
-				col[r] = B[r * m + b];
-			chol_solve(L, np, np, col);
-			for (r = 0; r < np; r++)
-				X[r * m + b] = col[r];
-		}
-		memcpy(yv, g, sizeof(double) * (size_t)np);
-		chol_solve(L, np, np, yv);
-		for (a = 0; a < m; a++) {
-			for (b = 0; b < m; b++) {
-				double s = 0;
-				for (r = 0; r < np; r++)
-					s += B[r * m + a] * X[r * m + b];
-				S[a * m + b] -= s;
-			}
-			for (r = 0; r < np; r++)
-				rhs[a] += B[r * m + a] * yv[r];
-		}
-	}
-	return 0;
-}
-
-/* Frame f's step: -(yv + X dth). */
-static void calib_backsub(const struct calib *cb, size_t f, const double *dth,
-                          double *delta)
-{
-	const int np = cb->np, m = cb->m;
-	const double *X = cb->X + f * (size_t)(np * m),
-	             *yv = cb->yv + f * (size_t)np;
-	int r, b;
-	for (r = 0; r < np; r++) {
-		double s = yv[r];
-		for (b = 0; b < m; b++)
-			s += X[r * m + b] * dth[b];
-		delta[r] = -s;
-	}
-}
-
-/* The bound of theta's part of a step. */
-static double theta_bound(const struct calib *cb, const double *dth)
-{
-	double b = 0;
-	int l;
-	for (l = 0; l < cb->m; l++)
-		b += fabs(dth[l]) * cb->glob.cmax[cb->np + l];
-	return b;
-}
-
-/* Does the reduced normal matrix S determine theta: every parameter
- * moves the markers, at an RMS of at least BP_CHAIN_SENS mm per
- * unit (rad or mm) that the frames' unknowns cannot take up, and no
- * combination is undetermined (full_rank())? */
-static int theta_determined(const struct calib *cb, const double *S)
-{
-	int l;
-	for (l = 0; l < cb->m; l++)
-		if (!(S[l * cb->m + l] >= BP_CHAIN_SENS *
-		                               BP_CHAIN_SENS * cb->sw))
-			return 0;
-	return full_rank(S, cb->m, cb->m);
-}
-
-/* Standard errors of theta at the current states: sigma sqrt((S^-1)_ll),
- * S the undamped reduced normal matrix, sigma^2 = cost / (3 n - unknowns)
- * the residual variance per unit weight. */
-static int calib_se(struct calib *cb, struct bp_knee *k, double *se)
-{
-	double S[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], rhs[BP_KNEE_MAXTHETA],
-	       e[BP_KNEE_MAXTHETA], cost, dof;
-	int l, i;
-	if (calib_blocks(cb, k, &cost) != BP_OK ||
-	    calib_schur(cb, 0, 0, S, rhs) != 0 || cholesky(S, cb->m, cb->m) != 0)
-		return BP_EDEGEN;
-	dof = 3.0 * (double)cb->nobs - (double)cb->nf * cb->np - cb->m;
-	for (l = 0; l < cb->m; l++) {
-		for (i = 0; i < cb->m; i++)
-			e[i] = i == l;
-		chol_solve(S, cb->m, cb->m, e);
-		se[l] = dof > 0 ? sqrt(cost / dof * e[l]) : NAN;
-	}
-	return BP_OK;
-}
-
-static void calib_swap(struct calib *cb)
-{
-	struct bp_pose *t = cb->F;
-	double *u = cb->q;
-	cb->F = cb->F2;
-	cb->F2 = t;
-	cb->q = cb->q2;
-	cb->q2 = u;
-}
-
-/* One method's iterations from the start fits; BP_OK, BP_ENOCONV,
- * BP_EDEGEN. */
-static int calib_run(struct calib *cb, struct bp_knee *k,
-                     const struct bp_chain_calib_opts *o, double *cost,
-                     int *iter, long *inner)
-{
-	const int np = cb->np, m = cb->m, nq = cb->nq;
-	double S[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], rhs[BP_KNEE_MAXTHETA],
-	       S0[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], rhs0[BP_KNEE_MAXTHETA],
-	       dth[BP_KNEE_MAXTHETA], delta[NP_MAX], lambda = LM_LAMBDA0;
-	struct bp_knee k2;
-	size_t f;
-	int it = 0, have_blocks = 0;
-	const int nested = o->method == BP_CALIB_NESTED;
-	*iter = 0;
-	while (it < o->max_iter) {
-		double c2, bound;
-		int st;
-		if (!have_blocks) {
-			if (calib_blocks(cb, k, cost) != BP_OK)
-				return BP_EDEGEN;
-			/* The undamped reduced system: does the trial
-			 * determine theta (at the start point), and the
-			 * nested method's system. */
-			if ((it == 0 || nested) &&
-			    calib_schur(cb, 0, 0, S0, rhs0) != 0)
-				return BP_EDEGEN;
-			if (it == 0 && !theta_determined(cb, S0))
-				return BP_EDEGEN;
-			for (st = 0; st < m; st++)
-				rhs0[st] = -rhs0[st];
-			have_blocks = 1;
-		}
-		it++;
-		*iter = it;
-		if (nested) {
-			/* The frames at their optima, theta damped.  The
-			 * back-substitution below uses X and yv of the
-			 * undamped frames (calib_schur(0, 0) last). */
-			st = solve_damped(S0, rhs0, m, m, lambda, dth);
-		} else {
-			if (calib_schur(cb, lambda, lambda, S, rhs) != 0) {
-				lambda *= 10;
-				if (lambda > LM_LAMBDA_MAX)
-					return BP_ENOCONV;
-				continue;
-			}
-			for (st = 0; st < m; st++)
-				rhs[st] = -rhs[st];
-			st = solve_damped(S, rhs, m, m, 0, dth);
-		}
-		if (st < 0)
-			return BP_EDEGEN;
-		k2 = *k;
-		if (st > 0 || bp_knee_theta_step(&k2, dth) != BP_OK) {
-			lambda *= 10;
-			if (lambda > LM_LAMBDA_MAX)
-				return BP_ENOCONV;
-			continue;
-		}
-		bound = 0;
-		for (f = 0; f < cb->nf; f++) {
-			double b;
-			calib_backsub(cb, f, dth, delta);
-			b = step_bound(delta, np, &cb->glob);
-			if (b > bound)
-				bound = b;
-			apply_step(&cb->F2[f], cb->q2 + f * (size_t)nq, &cb->F[f],
-			           cb->q + f * (size_t)nq, delta, nq);
-		}
-		if (nested) {
-			/* Refit every frame at the trial theta, from the
-			 * linear prediction. */
-			struct fitdata d;
-			struct neq *ne = &cb->c->ne[0], *tmp = &cb->c->ne[1];
-			bound = 0;
-			c2 = 0;
-			for (f = 0; f < cb->nf && !isnan(c2); f++) {
-				int fi;
-				calib_data(cb, f, &d);
-				if (lm_frame(&k2, nq, &d, &cb->F2[f],
-				             cb->q2 + f * (size_t)nq,
-				             cb->c->o.max_iter, cb->c->o.xtol, &ne,
-				             &tmp, &fi) != BP_EST_OK)
-					c2 = NAN;
-				*inner += fi;
-			}
-			if (!isnan(c2))
-				c2 = calib_cost(cb, &k2, cb->F2, cb->q2);
-		} else {
-			c2 = calib_cost(cb, &k2, cb->F2, cb->q2);
-		}
-		bound += theta_bound(cb, dth);
-		if (bound <= o->xtol && !isnan(c2)) {
-			*k = k2;
-			calib_swap(cb);
-			*cost = c2;
-			return BP_OK;
-		}
-		if (!isnan(c2) && c2 <= *cost) {
-			*k = k2;
-			calib_swap(cb);
-			*cost = c2;
-			lambda = fmax(lambda / 10, LM_LAMBDA_MIN);
-			have_blocks = 0;
-		} else {
-			lambda *= 10;
-			if (lambda > LM_LAMBDA_MAX)
-				return BP_ENOCONV;
-		}
-	}
-	return BP_ENOCONV;
-}
-
-int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
-                       const double *s, size_t ns, const double *Y,
-                       const double *Z, size_t nframes,
-                       const struct bp_chain_opts *copts,
-                       const struct bp_chain_calib_opts *o,
-                       struct bp_chain_calib_info *info, struct bp_error *err)
-{
-	struct bp_chain_calib_opts def;
-	struct bp_chain_calib_info dummy;
-	struct calib cb;
-	struct bp_knee k;
-	struct bp_pose *poses;
-	double c0[3], *mem;
-	size_t f, per;
-	int st;
-	if (!info)
-		info = &dummy;
-	memset(info, 0, sizeof *info);
-	info->cost0 = info->cost = info->rms0 = info->rms = NAN;
-	for (f = 0; f < BP_KNEE_MAXTHETA; f++)
-		info->se[f] = NAN;
-	if (!o) {
-		bp_chain_calib_opts_default(&def);
-		o = &def;
-	}
-	memset(&cb, 0, sizeof cb);
-	cb.m = bp_knee_ntheta(knee->par.model);
-	if (cb.m == 0)
-		return bp_error_set(err, BP_EINVAL,
-		                    "the %s model has no parameters to calibrate",
-		                    bp_knee_model_name(knee->par.model)
-		                        ? bp_knee_model_name(knee->par.model)
-		                        : "unknown");
-	if (o->max_iter < 1 || !(o->xtol > 0) ||
-	    (o->method != BP_CALIB_JOINT && o->method != BP_CALIB_NESTED))
-		return bp_error_set(err, BP_EINVAL,
-		                    "bad calibration method (%d), iteration limit "
-		                    "(%d) or tolerance (%g)", (int)o->method,
-		                    o->max_iter, o->xtol);
-	st = bp_chain_create(&cb.c, knee, x, nt, s, ns, copts, err);
-	if (st != BP_OK)
-		return st;
-	cb.nq = cb.c->nq;
-	cb.np = 6 + cb.nq;
-	cb.Y = Y;
-	cb.Z = Z;
-	per = (size_t)(cb.np * cb.np + 2 * cb.np * cb.m + 2 * cb.np +
-	               2 * cb.nq);
-	cb.idx = malloc((nframes + 1) * sizeof *cb.idx);
-	/* The swaps of current and trial states (calib_swap()) exchange
-	 * the halves of poses and of mem. */
-	cb.F = poses = malloc((2 * nframes + 1) * sizeof *cb.F);
-	mem = malloc((per * nframes + 1) * sizeof(double));
-	if (!cb.idx || !cb.F || !mem) {
-		st = bp_error_set(err, BP_ENOMEM, "out of memory");
-		goto out;
-	}
-	cb.F2 = cb.F + nframes;
-	cb.A = mem;
-	cb.B = cb.A + nframes * (size_t)(cb.np * cb.np);
-	cb.X = cb.B + nframes * (size_t)(cb.np * cb.m);
-	cb.g = cb.X + nframes * (size_t)(cb.np * cb.m);
-	cb.yv = cb.g + nframes * (size_t)cb.np;
-	cb.q = cb.yv + nframes * (size_t)cb.np;
-	cb.q2 = cb.q + nframes * (size_t)cb.nq;
-	/* The start: every frame fitted in order at the start parameters. */
-	info->cost0 = 0;
-	for (f = 0; f < nframes; f++) {
-		struct bp_chain_result res;
-		struct bp_chain_diag dg;
-		if (bp_chain_frame(cb.c, Y + 3 * nt * f, Z + 3 * ns * f, &res,
-		                   NULL, &dg) != BP_EST_OK) {
-			info->nfailed++;
-			info->inner += dg.iter;
-			continue;
-		}
-		info->inner += dg.iter;
-		info->cost0 += dg.cost;
-		cb.idx[cb.nf] = f;
-		cb.F[cb.nf] = res.femur;
-		memcpy(cb.q + cb.nf * (size_t)cb.nq, res.q,
-		       sizeof(double) * (size_t)cb.nq);
-		cb.nf++;
-	}
-	info->nframes = cb.nf;
-	if (cb.nf == 0) {
-		info->cost0 = NAN;
-		st = bp_error_set(err, BP_EDEGEN,
-		                  "no frame of the %zu could be fitted", nframes);
-		goto out;
-	}
-	k = cb.c->knee;
-	bp_vec_copy(c0, k.par.c);
-	st = calib_run(&cb, &k, o, &info->cost, &info->iter, &info->inner);
-	if (st == BP_ENOCONV && o->method == BP_CALIB_JOINT) {
-		/* A stiff trial (a shank weighted far above the thigh, which
-		 * ties the femur to the tibia through the joint): the joint
-		 * step leaves the frames off that constraint to second order
-		 * and is refused again and again.  The nested method refits
-		 * the frames at every trial theta: it goes on from the best
-		 * point found. */
-		struct bp_chain_calib_opts o2 = *o;
-		int it2 = 0;
-		o2.method = BP_CALIB_NESTED;
-		info->fallback = 1;
-		st = calib_run(&cb, &k, &o2, &info->cost, &it2, &info->inner);
-		info->iter += it2;
-	}
-	if (st == BP_EDEGEN)
-		bp_error_set(err, st,
-		             "the trial does not determine the %s's parameters "
-		             "(too little motion of the knee)",
-		             bp_knee_model_name(k.par.model));
-	else if (st == BP_ENOCONV)
-		bp_error_set(err, st,
-		             "the calibration did not converge in %d iterations",
-		             info->iter);
-	if (st == BP_OK || st == BP_ENOCONV) {
-		if (k.par.model == BP_KNEE_HINGE) {
-			/* The point of the axis nearest the start point. */
-			double dc[3];
-			bp_vec_sub(dc, c0, k.par.c);
-			bp_vec_axpy(k.par.c, k.par.c, bp_vec_dot(dc, k.par.u),
-			            k.par.u);
-		}
-		knee->par = k.par;
-		if (calib_se(&cb, &k, info->se) != BP_OK)
-			for (f = 0; f < BP_KNEE_MAXTHETA; f++)
-				info->se[f] = NAN;
-		info->rms0 = sqrt(info->cost0 / cb.sw);
-		info->rms = sqrt(info->cost / cb.sw);
-	} else {
-		info->cost = NAN;
-	}
-out:
-	free(cb.idx);
-	free(poses);
-	free(mem);
-	bp_chain_free(cb.c);
-	return st;
-}
