@@ -73,7 +73,19 @@ static void usage(void)
 "      --shank-noise-sd=MM  the shank markers' noise SD for --sta-weights\n"
 "                        [--noise-sd]\n"
 "  -W, --shank-weight=W  the shank cluster's weight as a whole [1]\n"
-"      --fbl-params=FILE  linkage: a one-row 'fblparams' table [Table 1]\n"
+"      --trial-weights=WHEN  weights estimated from the trial: each thigh\n"
+"                        marker's error variance along each femoral axis,\n"
+"                        the shank cluster's from its rigidity: auto (when\n"
+"                        the trial is read whole, is long enough and no\n"
+"                        weights are given), on or off [auto]\n"
+"      --sta-prior=FILE  an artifact table combined with the trial's own\n"
+"                        estimates (implies --trial-weights=on)\n"
+"      --trial-model=M   with the trial's weights, the thigh markers' artifact\n"
+"                        model: none, mean (their mean displacements) or\n"
+"                        angles (and linear in the knee and hip angles)\n"
+"                        [mean]\n"
+"      --fbl-params=FILE  linkage: a one-row 'fblparams' table [Table 1]\n");
+	printf(
 "      --subject=FILE    linkage: the attachment points ACLF PCLF ACLT PCLT\n"
 "                        [the shipped subject-male-1.8m.tsv]\n"
 "      --static-flexion=DEG  linkage: the model's flexion in the static\n"
@@ -84,6 +96,8 @@ static void usage(void)
 "      --calib-iter=N    calibrate: outer iterations [100]\n"
 "      --calib-xtol=MM   calibrate: convergence, as --xtol [1e-6]\n"
 "      --calib-method=M  calibrate: joint (Schur) or nested [joint]\n"
+"      --calib-frames=N  calibrate on at most N frames of a longer trial,\n"
+"                        every k-th (0: all) [2000]\n"
 "  -p, --pose=FILE       also write both segments' poses\n"
 "  -J, --coords=FILE     also write the joint's coordinates (deg, mm)\n"
 "  -R, --residuals=FILE  also write each frame's RMS and marker residuals\n"
@@ -110,6 +124,10 @@ struct cmdline {
 	double noise_sd, shank_sd, shank_weight, static_flexion, max_se_deg,
 	       max_se_mm;
 	int sta_iso, sta_mean;
+	int trial_w;           /* TW_AUTO, TW_ON, TW_OFF */
+	int trial_model;       /* enum bp_chain_model */
+	int given_w;           /* --sta-weights, --weights or --shank-weight */
+	const char *sta_prior;
 	struct bp_chain_opts copt;
 	struct bp_chain_calib_opts calib;
 	const char *pose_path, *coords_path, *resid_path, *output, *input;
@@ -119,7 +137,11 @@ struct cmdline {
 enum { O_START = 256, O_MAXSE, O_FEMUR, O_TIBIA, O_STA, O_NOISE, O_SNOISE,
        O_STAISO, O_STAMEAN, O_FBL,
        O_SUBJECT, O_FLEX0, O_MAXIT, O_XTOL, O_MAXRMS, O_CITER, O_CXTOL,
-       O_CMETHOD };
+       O_CMETHOD, O_TRIALW, O_PRIOR, O_CFRAMES, O_TMODEL };
+
+enum { TW_AUTO, TW_ON, TW_OFF };
+/* --trial-weights=auto: the fewest frames of a trial that gets them. */
+#define TRIAL_W_MIN_FRAMES 50
 
 static void defaults(struct cmdline *c)
 {
@@ -137,6 +159,8 @@ static void defaults(struct cmdline *c)
 	c->max_se_mm = 5;
 	bp_chain_opts_default(&c->copt);
 	bp_chain_calib_opts_default(&c->calib);
+	c->calib.max_frames = 2000;
+	c->trial_model = BP_CHAIN_MODEL_MEAN;
 }
 
 /* The solver's options; 1 if ch was one of them. */
@@ -166,6 +190,23 @@ static int solver_option(struct cmdline *c, int ch, const char *arg)
 		c->calib.method = (enum bp_chain_calib_method)bp_opt_choice_or_die(
 		        "--calib-method", arg, cm);
 		return 1;
+	case O_CFRAMES:
+		c->calib.max_frames = (size_t)bp_opt_long_or_die("--calib-frames",
+		                                                 arg, 0, 1000000000);
+		if (c->calib.max_frames > 0 && c->calib.max_frames < 10)
+			bp_fatal_usage("--calib-frames: '%s': 0, or at least 10",
+			               arg);
+		return 1;
+	case O_TMODEL: {
+		static const char *const tm[] = {"none", "mean", "angles", NULL};
+		c->trial_model = bp_opt_choice_or_die("--trial-model", arg, tm);
+		return 1;
+	}
+	case O_TRIALW: {
+		static const char *const tw[] = {"auto", "on", "off", NULL};
+		c->trial_w = bp_opt_choice_or_die("--trial-weights", arg, tw);
+		return 1;
+	}
 	case O_MAXSE: {
 		double v[3];
 		char buf[256];
@@ -208,8 +249,9 @@ static int model_option(struct cmdline *c, int ch, const char *arg)
 	case 'k': c->shank = arg; return 1;
 	case O_FEMUR: c->femur = arg; return 1;
 	case O_TIBIA: c->tibia = arg; return 1;
-	case 'w': c->weights = arg; return 1;
-	case O_STA: c->sta = arg; return 1;
+	case 'w': c->weights = arg; c->given_w = 1; return 1;
+	case O_STA: c->sta = arg; c->given_w = 1; return 1;
+	case O_PRIOR: c->sta_prior = arg; return 1;
 	case O_NOISE:
 		c->noise_sd = bp_opt_double_or_die("--noise-sd", arg, 1e-6, 1e6);
 		return 1;
@@ -222,6 +264,7 @@ static int model_option(struct cmdline *c, int ch, const char *arg)
 	case 'W':
 		c->shank_weight = bp_opt_double_or_die("--shank-weight", arg, 1e-12,
 		                                       1e12);
+		c->given_w = 1;
 		return 1;
 	case O_FBL: c->fbl_params = arg; return 1;
 	case O_SUBJECT: c->subject = arg; return 1;
@@ -271,6 +314,13 @@ static void check_args(struct cmdline *c, int source_given)
 	if ((c->sta_iso || c->sta_mean || !isnan(c->shank_sd)) && !c->sta)
 		bp_fatal_usage("--sta-isotropic, --sta-mean and --shank-noise-sd "
 		               "qualify --sta-weights, which is not given");
+	if (c->sta_prior && c->sta)
+		bp_fatal_usage("--sta-prior and --sta-weights: give one table");
+	if (c->sta_prior && c->trial_w == TW_OFF)
+		bp_fatal_usage("--sta-prior needs the trial's weights "
+		               "(--trial-weights=off)");
+	if (c->sta_prior)
+		c->trial_w = TW_ON;
 	if (isnan(c->shank_sd))
 		c->shank_sd = c->noise_sd;
 	c->copt.w_shank_cluster = c->shank_weight;
@@ -306,6 +356,10 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"calib-iter", required_argument, NULL, O_CITER},
 		{"calib-xtol", required_argument, NULL, O_CXTOL},
 		{"calib-method", required_argument, NULL, O_CMETHOD},
+		{"calib-frames", required_argument, NULL, O_CFRAMES},
+		{"trial-weights", required_argument, NULL, O_TRIALW},
+		{"sta-prior", required_argument, NULL, O_PRIOR},
+		{"trial-model", required_argument, NULL, O_TMODEL},
 		{"pose", required_argument, NULL, 'p'},
 		{"coords", required_argument, NULL, 'J'},
 		{"residuals", required_argument, NULL, 'R'},
@@ -397,9 +451,15 @@ struct table {
 	long framecol, timecol, trial;
 	struct bp_knee knee;
 	struct bp_chain *ch;
-	double *Y, *Z;         /* the trial's markers (buffered tables) */
 	double *rows;          /* the trial's input rows (buffered tables) */
 	size_t nrows;
+	int tw;                /* 1: weights from the trial */
+	double shank_w;        /* W_s, the shank cluster's weight */
+	double *prior;         /* --sta-prior: the thigh markers' variances
+	                          (nt x 3, NaN: not in the table) */
+	double *coef;          /* the trial's artifact model (nt x
+	                          BP_CHAIN_NDRV x 3), or NULL */
+	double ref[BP_CHAIN_NDRV];
 };
 
 /* A metadata value of the stream, or else of the static. */
@@ -522,6 +582,31 @@ static void landmarks(struct bp_reader *r, const struct ref *f,
 	seg_data(r, f, g, P, "landmark");
 }
 
+/* --sta-prior: each thigh marker's error variance along each femoral axis
+ * about its mean position (which the trial's weighting fits), noise^2 +
+ * SD^2, NaN for a marker the table does not have. */
+static void prior_table(const struct cmdline *c, struct table *t)
+{
+	struct bp_sta_table tab;
+	struct bp_error err;
+	size_t i;
+	int j;
+	if (bp_sta_table_load(&tab, c->sta_prior, &err) != BP_OK)
+		bp_fatal_error(&err);
+	t->prior = malloc((3 * t->th.names.n + 1) * sizeof *t->prior);
+	if (!t->prior)
+		bp_fatal_nomem();
+	for (i = 0; i < t->th.names.n; i++) {
+		long m = bp_sta_table_find(&tab, t->th.names.v[i]);
+		for (j = 0; j < 3; j++)
+			t->prior[3 * i + j] =
+			        m < 0 ? NAN
+			              : c->noise_sd * c->noise_sd +
+			                    tab.m[m].sd[j] * tab.m[m].sd[j];
+	}
+	bp_sta_table_free(&tab);
+}
+
 /*
  * Weights: --sta-weights, then --weights.  The inverse of each
  * coordinate's error variance about the marker's static position:
@@ -577,6 +662,8 @@ static void weights(const struct cmdline *c, struct bp_reader *r,
 			}
 		bp_sta_table_free(&tab);
 	}
+	if (c->sta_prior)
+		prior_table(c, t);
 	if (!c->weights)
 		return;
 	bp_opt_weights_or_die("--weights", c->weights, &wl, &wv);
@@ -614,8 +701,8 @@ static void table_free(struct table *t)
 	seg_free(&t->lt);
 	bp_strv_free(&t->out);
 	bp_chain_free(t->ch);
-	free(t->Y);
-	free(t->Z);
+	free(t->prior);
+	free(t->coef);
 	free(t->rows);
 }
 
@@ -668,6 +755,8 @@ struct kneeinfo {
 	int calibrated;        /* 1: bp_chain_calibrate() ran */
 	int kept_start;        /* 1: its result was refused */
 	struct bp_chain_calib_info cal;
+	int weighted;          /* 1: the trial's weights were found */
+	struct bp_chain_calib_info wcal;  /* and how (rounds, shank) */
 	double match;          /* linkage: the static's fit, mm */
 	double q0;             /* linkage: the static's flexion, rad */
 };
@@ -692,14 +781,60 @@ static void static_params(const struct cmdline *c, const struct ref *f,
 		bp_vec_scale(p->u, p->u, -1);
 }
 
+/* The markers of a row into y (thigh) and z (shank). */
+static void gather(const struct table *t, const double *v, double *y,
+                   double *z)
+{
+	size_t i, k;
+	for (i = 0; i < t->th.names.n; i++)
+		for (k = 0; k < 3; k++)
+			y[3 * i + k] = v[t->th.idx[i][k]];
+	for (i = 0; i < t->sh.names.n; i++)
+		for (k = 0; k < 3; k++)
+			z[3 * i + k] = v[t->sh.idx[i][k]];
+}
+
+/* The frames a calibration or the trial's weights fit: every stride-th
+ * of the table (--calib-frames). */
+static size_t calib_stride(const struct cmdline *c, const struct table *t)
+{
+	size_t m = c->calib.max_frames;
+	return m > 0 && t->nrows > m ? (t->nrows + m - 1) / m : 1;
+}
+
+/* The markers of every stride-th row of the table, from its rows: Y (n
+ * x nt x 3, to free), Z (n x ns x 3); returns n. */
+static size_t trial_markers(const struct table *t, size_t stride, double **Y,
+                            double **Z)
+{
+	size_t n = (t->nrows + stride - 1) / stride, nt = t->th.names.n,
+	       ns = t->sh.names.n, k;
+	*Y = malloc((3 * nt * n + 1) * sizeof **Y);
+	*Z = malloc((3 * ns * n + 1) * sizeof **Z);
+	if (!*Y || !*Z)
+		bp_fatal_nomem();
+	for (k = 0; k < n; k++)
+		gather(t, t->rows + k * stride * t->nin, *Y + 3 * nt * k,
+		       *Z + 3 * ns * k);
+	return n;
+}
+
+/* The functional parameters of the table's markers, every stride-th
+ * frame. */
 static void functional_params(const struct cmdline *c, struct bp_reader *r,
-                              const struct table *t, struct bp_knee_params *p)
+                              const struct table *t, size_t stride,
+                              struct bp_knee_params *p)
 {
 	struct bp_chain_functional_info info;
 	struct bp_error err;
-	if (bp_chain_functional(p, c->joint, t->th.loc, t->th.names.n, t->sh.loc,
-	                        t->sh.names.n, t->Y, t->Z, t->nrows, NULL, &info,
-	                        &err) != BP_OK)
+	double *Y, *Z;
+	size_t n = trial_markers(t, stride, &Y, &Z);
+	int st = bp_chain_functional(p, c->joint, t->th.loc, t->th.names.n,
+	                             t->sh.loc, t->sh.names.n, Y, Z, n, NULL,
+	                             &info, &err);
+	free(Y);
+	free(Z);
+	if (st != BP_OK)
 		bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "--axis=%s: %s",
 		            source_names[c->source], err.msg);
 	if (info.fallback)
@@ -720,22 +855,124 @@ static int se_ok(const struct cmdline *c, const struct bp_chain_calib_info *i)
 	            i->se[2] * i->se[2]) <= c->max_se_mm;
 }
 
+/* The calibration's options for the table: with the trial's weights
+ * when it gets them (their thigh weights into wc, the markers' moved
+ * local coordinates into wc + 3 nt, the artifact model into wc + 6 nt:
+ * a buffer of WC_SIZE(nt)). */
+#define WC_SIZE(nt) ((6 + 3 * BP_CHAIN_NDRV) * (nt) + 1)
+static struct bp_chain_calib_opts calib_opts(const struct cmdline *c,
+                                             const struct table *t, double *wc)
+{
+	struct bp_chain_calib_opts o = c->calib;
+	o.max_frames = 0;  /* trial_markers() took every stride-th */
+	if (t->tw) {
+		o.weighting = BP_CHAIN_W_TRIAL;
+		o.prior = t->prior;
+		o.wc_out = wc;
+		o.x_out = wc + 3 * t->th.names.n;
+		o.model = (enum bp_chain_model)c->trial_model;
+		o.coef_out = wc + 6 * t->th.names.n;
+	}
+	return o;
+}
+
+/* The trial's weights found (calibration info i, calib_opts()'s wc)
+ * become the table's: per femoral axis for the thigh markers (the
+ * --weights multipliers in them), W_s from the shank's rigidity, and the
+ * thigh markers' mean positions. */
+static void keep_weights(struct table *t, const double *wc,
+                         const struct bp_chain_calib_info *i, int model,
+                         struct kneeinfo *ki)
+{
+	size_t k, nt = t->th.names.n;
+	for (k = 0; k < nt; k++)
+		t->th.w[k] = 1;
+	memcpy(t->th.wc, wc, 3 * nt * sizeof *wc);
+	memcpy(t->th.loc, wc + 3 * nt, 3 * nt * sizeof *wc);
+	if (model == BP_CHAIN_MODEL_ANGLES && (i->sta_on[0] || i->sta_on[1])) {
+		free(t->coef);
+		t->coef = malloc(3 * BP_CHAIN_NDRV * nt * sizeof *t->coef);
+		if (!t->coef)
+			bp_fatal_nomem();
+		memcpy(t->coef, wc + 6 * nt, 3 * BP_CHAIN_NDRV * nt * sizeof *wc);
+		memcpy(t->ref, i->sta_ref, sizeof t->ref);
+	}
+	t->shank_w = 1 / i->shank_var;
+	ki->weighted = 1;
+	ki->wcal = *i;
+}
+
+/* The chain's options with the table's weights. */
+static struct bp_chain_opts chain_opts(const struct cmdline *c,
+                                       const struct table *t)
+{
+	struct bp_chain_opts o = c->copt;
+	o.w_thigh = t->th.w;
+	o.wc_thigh = t->th.wc;
+	o.w_shank = t->sh.w;
+	o.w_shank_cluster = t->shank_w;
+	o.sta_coef = t->coef;
+	memcpy(o.sta_ref, t->ref, sizeof o.sta_ref);
+	return o;
+}
+
+/* The trial's weights at the table's knee parameters (the frames fitted,
+ * the parameters kept), for the sources other than a calibration, and
+ * after a calibration that was refused. */
+static void trial_weights(const struct cmdline *c, struct bp_reader *r,
+                          struct table *t, struct kneeinfo *ki)
+{
+	struct bp_chain_opts o = chain_opts(c, t);
+	struct bp_chain_calib_opts co;
+	struct bp_chain_calib_info info;
+	struct bp_knee k = t->knee;
+	struct bp_error err;
+	double *wc = malloc(WC_SIZE(t->th.names.n) * sizeof *wc);
+	int st;
+	if (!wc)
+		bp_fatal_nomem();
+	double *Y, *Z;
+	size_t n = trial_markers(t, calib_stride(c, t), &Y, &Z);
+	co = calib_opts(c, t, wc);
+	co.fit_theta = 0;
+	st = bp_chain_calibrate(&k, t->th.loc, t->th.names.n, t->sh.loc,
+	                        t->sh.names.n, Y, Z, n, &o, &co, &info, &err);
+	free(Y);
+	free(Z);
+	if (st == BP_ENOMEM)
+		bp_fatal_nomem();
+	if (st == BP_OK || st == BP_ENOCONV)
+		keep_weights(t, wc, &info, c->trial_model, ki);
+	else
+		bp_warn_at(bp_reader_name(r), bp_reader_line(r), "the trial's "
+		           "weights: %s: the given weights are used", err.msg);
+	free(wc);
+}
+
 static void calibrate(const struct cmdline *c, struct bp_reader *r,
                       struct table *t, struct kneeinfo *ki)
 {
-	struct bp_chain_opts o = c->copt;
+	struct bp_chain_opts o = chain_opts(c, t);
+	struct bp_chain_calib_opts co;
 	struct bp_knee k = t->knee;
 	struct bp_error err;
 	const char *file = bp_reader_name(r);
 	long line = bp_reader_line(r);
+	double *wc = malloc(WC_SIZE(t->th.names.n) * sizeof *wc);
 	int st;
-	o.w_thigh = t->th.w;
-	o.wc_thigh = t->th.wc;
-	o.w_shank = t->sh.w;
+	if (!wc)
+		bp_fatal_nomem();
+	double *Y, *Z;
+	size_t n = trial_markers(t, calib_stride(c, t), &Y, &Z);
+	co = calib_opts(c, t, wc);
 	st = bp_chain_calibrate(&k, t->th.loc, t->th.names.n, t->sh.loc,
-	                        t->sh.names.n, t->Y, t->Z, t->nrows, &o, &c->calib,
-	                        &ki->cal, &err);
+	                        t->sh.names.n, Y, Z, n, &o, &co, &ki->cal, &err);
+	free(Y);
+	free(Z);
 	ki->calibrated = 1;
+	if (t->tw && (st == BP_OK || st == BP_ENOCONV) && se_ok(c, &ki->cal))
+		keep_weights(t, wc, &ki->cal, c->trial_model, ki);
+	free(wc);
 	if (st == BP_ENOMEM)
 		bp_fatal_nomem();
 	if (st == BP_ENOCONV)
@@ -826,13 +1063,17 @@ static void knee_setup(const struct cmdline *c, struct bp_reader *r,
 	                   : source_names[c->source];
 	if (c->joint == BP_KNEE_LINKAGE) {
 		linkage_knee(c, f, t, ki);
+		if (t->tw)
+			trial_weights(c, r, t, ki);
 		return;
 	}
 	bp_knee_params_default(&p, c->joint);
 	if (c->joint != BP_KNEE_FREE && from == SRC_STATIC)
 		static_params(c, f, &p);
 	else if (c->joint != BP_KNEE_FREE && from == SRC_FUNCTIONAL)
-		functional_params(c, r, t, &p);
+		functional_params(c, r, t,
+		                  c->source == SRC_CALIBRATE ? calib_stride(c, t) : 1,
+		                  &p);
 	else if (c->joint != BP_KNEE_FREE && from == SRC_FILE) {
 		if (tabno >= pf->n && pf->n > 1)
 			bp_fatal_at(c->params, 0, "%zu rows of parameters for more "
@@ -843,6 +1084,8 @@ static void knee_setup(const struct cmdline *c, struct bp_reader *r,
 		bp_fatal_at(c->static_path, 0, "%s", err.msg);
 	if (c->source == SRC_CALIBRATE)
 		calibrate(c, r, t, ki);
+	if (t->tw && !ki->weighted)
+		trial_weights(c, r, t, ki);
 }
 
 /* "x: 1.5, y: 2" of the parameters (and the calibration) for the
@@ -1098,18 +1341,6 @@ static void warn_frame(const struct cmdline *c, const struct table *t,
 	}
 }
 
-/* The markers of a row into y (thigh) and z (shank). */
-static void gather(const struct table *t, const double *v, double *y,
-                   double *z)
-{
-	size_t i, k;
-	for (i = 0; i < t->th.names.n; i++)
-		for (k = 0; k < 3; k++)
-			y[3 * i + k] = v[t->th.idx[i][k]];
-	for (i = 0; i < t->sh.names.n; i++)
-		for (k = 0; k < 3; k++)
-			z[3 * i + k] = v[t->sh.idx[i][k]];
-}
 
 static void write_leading(const struct table *t, const double *v,
                           struct bp_writer *w)
@@ -1195,24 +1426,21 @@ static void solve_frame(const struct cmdline *c, struct table *t,
 	write_extra(c, t, v, &res, st, &d, dist, o);
 }
 
-/* Read the whole table into t->rows, t->Y, t->Z (the parameters that the
- * trial defines need every frame first). */
+/* Read the whole table into t->rows (the parameters that the trial
+ * defines need every frame first): its input values, 8 bytes a column,
+ * the array grown by half. */
 static void buffer_rows(struct bp_reader *r, struct table *t)
 {
-	size_t cap = 0, nt = t->th.names.n, ns = t->sh.names.n;
+	size_t cap = 0;
 	while (bp_reader_row_or_die(r)) {
 		if (t->nrows == cap) {
-			cap = cap ? 2 * cap : 256;
+			cap = cap ? cap + cap / 2 : 256;
 			t->rows = realloc(t->rows, cap * t->nin * sizeof *t->rows);
-			t->Y = realloc(t->Y, cap * 3 * nt * sizeof *t->Y);
-			t->Z = realloc(t->Z, cap * 3 * ns * sizeof *t->Z);
-			if (!t->rows || !t->Y || !t->Z)
+			if (!t->rows)
 				bp_fatal_nomem();
 		}
 		memcpy(t->rows + t->nrows * t->nin, bp_reader_values(r),
 		       t->nin * sizeof *t->rows);
-		gather(t, t->rows + t->nrows * t->nin, t->Y + 3 * nt * t->nrows,
-		       t->Z + 3 * ns * t->nrows);
 		t->nrows++;
 	}
 	if (t->nrows == 0)
@@ -1266,8 +1494,10 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	struct bp_error err;
 	const char *sd = bp_meta_get(bp_reader_meta(r), "side");
 	const char *ss = bp_meta_get(&f->st.meta, "side");
-	int buffered = c->source == SRC_FUNCTIONAL || c->source == SRC_CALIBRATE;
+	int buffered = c->source == SRC_FUNCTIONAL || c->source == SRC_CALIBRATE ||
+	               c->trial_w == TW_ON;
 	memset(&t, 0, sizeof t);
+	t.shank_w = c->shank_weight;
 	bp_reader_expect_kind_or_die(r, "markers");
 	if (sd && ss && strcmp(sd, ss) != 0)
 		bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "the stream is "
@@ -1281,10 +1511,11 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	plan_columns(r, &t);
 	if (buffered)
 		buffer_rows(r, &t);
+	t.tw = c->trial_w == TW_ON ||
+	          (c->trial_w == TW_AUTO && buffered && !c->given_w &&
+	           t.nrows >= TRIAL_W_MIN_FRAMES);
 	knee_setup(c, r, f, pf, tabno, &t, &ki);
-	co.w_thigh = t.th.w;
-	co.wc_thigh = t.th.wc;
-	co.w_shank = t.sh.w;
+	co = chain_opts(c, &t);
 	if (bp_chain_create(&t.ch, &t.knee, t.th.loc, t.th.names.n, t.sh.loc,
 	                    t.sh.names.n, &co, &err) != BP_OK)
 		bp_fatal("%s", err.msg);

@@ -103,6 +103,13 @@ struct bp_chain_diag {
 	int restart;         /* 1 if started from single-segment fits */
 };
 
+/* The drivers of the thigh cluster's artifact model: the knee's first
+ * coordinate (the hinge's angle, the others' flexion) and the hip's
+ * flexion taken as the femur's sagittal angle in the laboratory,
+ * atan2(-Y_f.x, Y_f.y) (Y_f the femur frame's Y axis: the pelvis taken
+ * upright, as stagen(1) takes it), both in rad. */
+#define BP_CHAIN_NDRV 2
+
 struct bp_chain_opts {
 	const double *w_thigh;  /* one weight >= 0 per thigh marker (NULL:
 	                           all 1); copied */
@@ -122,6 +129,17 @@ struct bp_chain_opts {
 	                           by more than this [1e-6] */
 	double max_rms;         /* a frame whose RMS residual exceeds this
 	                           (mm) is BP_EST_RESIDUAL [Inf] */
+	const double *sta_coef; /* NULL, or the thigh markers' artifact
+	                           model: a marker's position in the femur
+	                           frame is x_i + sum_k b_ik (d_k - ref_k),
+	                           d the drivers (BP_CHAIN_NDRV), b_ik the
+	                           3 coefficients (mm/rad) at sta_coef[(i *
+	                           BP_CHAIN_NDRV + k) * 3]; copied.  A
+	                           frame's drivers come from the previous
+	                           frame's solution (the start fits after a
+	                           reset), and the frame is fitted again
+	                           from its solution with its own */
+	double sta_ref[BP_CHAIN_NDRV];  /* ref_k (rad) [0] */
 };
 /* The defaults in brackets above. */
 void bp_chain_opts_default(struct bp_chain_opts *o);
@@ -232,11 +250,63 @@ enum bp_chain_calib_method {
 	                        not converge */
 };
 
+/* Where a calibration's weights come from. */
+enum bp_chain_weighting {
+	BP_CHAIN_W_GIVEN = 0,  /* the caller's (bp_chain_opts) */
+	BP_CHAIN_W_TRIAL       /* estimated from the trial itself (below) */
+};
+
+/* The thigh cluster's artifact model of a trial's weighting: the markers'
+ * mean displacements, and their displacements linear in the drivers. */
+enum bp_chain_model {
+	BP_CHAIN_MODEL_NONE = 0,  /* the static's positions */
+	BP_CHAIN_MODEL_MEAN,      /* moved by their means over the trial */
+	BP_CHAIN_MODEL_ANGLES     /* and linear in the knee and hip angles */
+};
+
+/* What the between-cycle standard errors' blocks are. */
+enum bp_chain_blocks {
+	BP_CHAIN_BLOCKS_NONE = 0,  /* too few frames: no such standard error */
+	BP_CHAIN_BLOCKS_CYCLES,    /* cycles (given, or found in the knee's
+	                              first coordinate), at least 3 */
+	BP_CHAIN_BLOCKS_SEGMENTS   /* fewer cycles: equal runs of frames */
+};
+
 struct bp_chain_calib_opts {
 	enum bp_chain_calib_method method;  /* [BP_CALIB_JOINT] */
 	int max_iter;    /* outer iterations, at most [100] */
 	double xtol;     /* mm: converged when a step moves no marker of any
 	                    frame by more than this [1e-6] */
+	int fit_theta;   /* 1: fit the knee's parameters [1]; 0: keep them,
+	                    fit the frames only (with BP_CHAIN_W_TRIAL: the
+	                    trial's weights alone, for any model) */
+	enum bp_chain_weighting weighting;  /* [BP_CHAIN_W_GIVEN] */
+	int max_rounds;  /* BP_CHAIN_W_TRIAL: reweighting rounds, at most
+	                    [2] */
+	double wtol;     /* BP_CHAIN_W_TRIAL: done when no weight changes by
+	                    more than this fraction in a round [0.02] */
+	const double *prior;  /* BP_CHAIN_W_TRIAL: NULL, or a table's error
+	                    variances (mm^2) of each thigh marker along the
+	                    femur frame's X, Y, Z (nt x 3), combined with the
+	                    trial's (bp_chain_calibrate()) */
+	double *wc_out;  /* BP_CHAIN_W_TRIAL: NULL, or where the thigh
+	                    markers' weights found go (nt x 3, mm^-2, the
+	                    wc_thigh of bp_chain_opts, w_thigh all 1) */
+	enum bp_chain_model model;  /* BP_CHAIN_W_TRIAL: the artifact model
+	                    [BP_CHAIN_MODEL_MEAN] */
+	double *coef_out;  /* BP_CHAIN_MODEL_ANGLES: NULL, or where its
+	                    coefficients go (nt x BP_CHAIN_NDRV x 3, the
+	                    sta_coef of bp_chain_opts; sta_ref in info) */
+	double *x_out;   /* BP_CHAIN_W_TRIAL: NULL, or where the thigh
+	                    markers' local coordinates go, moved by their
+	                    mean displacements over the trial (nt x 3, femur
+	                    frame, the x of bp_chain_create()) */
+	const size_t *cycles;  /* NULL, or the first frames (trial indices,
+	                    increasing) of ncycles cycles: the blocks of the
+	                    standard errors */
+	size_t ncycles;
+	size_t max_frames;  /* fit at most this many frames, evenly spread
+	                    over the trial (every k-th); 0: all [0] */
 };
 void bp_chain_calib_opts_default(struct bp_chain_calib_opts *o);
 
@@ -255,13 +325,34 @@ struct bp_chain_calib_info {
 	                     included */
 	size_t nframes;   /* frames in the calibration */
 	size_t nfailed;   /* frames left out: their start fit failed */
-	double se[BP_KNEE_MAXTHETA];  /* approximate standard errors of the
-	                     fitted parameters in their local coordinates
-	                     (knee.h: rad for the hinge's direction, mm for
-	                     points), sigma sqrt((S^-1)_ll) with S the
-	                     reduced normal matrix and sigma^2 the residual
-	                     variance per unit weight; NaN beyond the
+	double se[BP_KNEE_MAXTHETA];  /* standard errors of the fitted
+	                     parameters in their local coordinates (knee.h:
+	                     rad for the hinge's direction, mm for points),
+	                     from the variation between the trial's blocks
+	                     (blocks): the delete-a-block jackknife; where
+	                     there are no blocks, se_noise; NaN beyond the
 	                     model's parameters or on failure */
+	double se_noise[BP_KNEE_MAXTHETA];  /* the noise's alone: sigma
+	                     sqrt((S^-1)_ll), S the reduced normal matrix and
+	                     sigma^2 the residual variance per unit weight,
+	                     as if the frames' residuals were independent */
+	enum bp_chain_blocks blocks;  /* what se's blocks are */
+	size_t nblocks;   /* how many */
+	size_t stride;    /* 1, or k: every k-th frame (max_frames) */
+	int rounds;       /* BP_CHAIN_W_TRIAL: reweighting rounds made */
+	double shrink;    /* BP_CHAIN_W_TRIAL with a prior: its weight in
+	                     the last round (1: the table's variances, scaled;
+	                     0: the trial's); NaN without one */
+	double sta_ref[BP_CHAIN_NDRV];  /* BP_CHAIN_MODEL_ANGLES: the drivers'
+	                     means over the trial (rad) */
+	int sta_on[BP_CHAIN_NDRV];  /* BP_CHAIN_MODEL_ANGLES: 1 for each
+	                     driver in the model: one that moves 10 deg
+	                     between its 5th and 95th percentiles, with at
+	                     least 4 thigh markers (its coefficients 0
+	                     otherwise) */
+	double shank_var; /* BP_CHAIN_W_TRIAL: the shank cluster's error
+	                     variance per coordinate (mm^2) from its own
+	                     rigid fits; W_s = 1 / shank_var */
 };
 
 

@@ -24,6 +24,8 @@ void bp_chain_opts_default(struct bp_chain_opts *o)
 	o->max_iter = 50;
 	o->xtol = 1e-6;
 	o->max_rms = INFINITY;
+	o->sta_coef = NULL;
+	o->sta_ref[0] = o->sta_ref[1] = 0;
 }
 
 /* ---- the residuals and the normal equations -------------------------- */
@@ -556,7 +558,16 @@ int bp_chain_create(struct bp_chain **cp, const struct bp_knee *knee,
 		return bp_error_set(err, BP_ENOMEM, "out of memory");
 	c->x = malloc((3 * n + 2 * n + 3 * nt + 1) * sizeof(double));
 	c->use = malloc(n + 1);
-	if (!c->x || !c->use) {
+	if (o->sta_coef) {
+		c->coef = malloc((3 * BP_CHAIN_NDRV * nt + 3 * nt + 1) *
+		                 sizeof(double));
+		if (c->coef) {
+			c->xs = c->coef + 3 * BP_CHAIN_NDRV * nt;
+			memcpy(c->coef, o->sta_coef,
+			       3 * BP_CHAIN_NDRV * nt * sizeof(double));
+		}
+	}
+	if (!c->x || !c->use || (o->sta_coef && !c->coef)) {
 		bp_chain_free(c);
 		return bp_error_set(err, BP_ENOMEM, "out of memory");
 	}
@@ -593,7 +604,7 @@ int bp_chain_create(struct bp_chain **cp, const struct bp_knee *knee,
 	c->nt = nt;
 	c->ns = ns;
 	c->o = *o;
-	c->o.w_thigh = c->o.w_shank = c->o.wc_thigh = NULL;
+	c->o.w_thigh = c->o.w_shank = c->o.wc_thigh = c->o.sta_coef = NULL;
 	c->have_prev = 0;
 	*cp = c;
 	return BP_OK;
@@ -605,6 +616,7 @@ void bp_chain_free(struct bp_chain *c)
 		return;
 	free(c->x);
 	free(c->use);
+	free(c->coef);
 	free(c);
 }
 
@@ -712,12 +724,33 @@ static void result_nan(struct bp_chain_result *res)
 		res->q[i] = NAN;
 }
 
+void bpi_chain_drivers(const struct bp_pose *F, const double *q, double *d)
+{
+	d[0] = q[0];
+	d[1] = atan2(-F->R[1], F->R[4]);
+}
+
+void bpi_chain_move(const double *x, size_t nt, const double *coef,
+                    const double *d, const double *ref, double *xs)
+{
+	size_t i;
+	int j, k;
+	for (i = 0; i < nt; i++)
+		for (j = 0; j < 3; j++) {
+			double v = x[3 * i + j];
+			for (k = 0; k < BP_CHAIN_NDRV; k++)
+				v += coef[(i * BP_CHAIN_NDRV + (size_t)k) * 3 + (size_t)j] *
+				     (d[k] - ref[k]);
+			xs[3 * i + j] = v;
+		}
+}
+
 void bpi_chain_fitdata(const struct bp_chain *c, const double *y,
                        const double *z, struct fitdata *d)
 {
 	d->nt = c->nt;
 	d->ns = c->ns;
-	d->x = c->x;
+	d->x = c->coef ? c->xs : c->x;
 	d->s = c->s;
 	d->wt = c->wte;
 	d->ws = c->wse;
@@ -769,7 +802,13 @@ enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
 			memcpy(q, c->q, sizeof q);
 		}
 	}
-	if (st == BP_EST_OK && (m != BP_KNEE_FREE || c->aniso)) {
+	if (st == BP_EST_OK && c->coef) {
+		/* The artifact model at the start's drivers. */
+		double dd[BP_CHAIN_NDRV];
+		bpi_chain_drivers(&F, q, dd);
+		bpi_chain_move(c->x, c->nt, c->coef, dd, c->o.sta_ref, c->xs);
+	}
+	if (st == BP_EST_OK && (m != BP_KNEE_FREE || c->aniso || c->coef)) {
 		st = bpi_chain_lm(&c->knee, nq, &d, &F, q, c->o.max_iter, c->o.xtol,
 		              &ne, &tmp, &dg.iter);
 		if (st == BP_EST_DEGENERATE && dg.restart &&
@@ -783,6 +822,16 @@ enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
 			              c->o.xtol, &ne, &tmp, &it2);
 			dg.iter += it2;
 		}
+		if (st == BP_EST_OK && c->coef) {
+			/* Again at the solution's own drivers. */
+			double dd[BP_CHAIN_NDRV];
+			int it2;
+			bpi_chain_drivers(&F, q, dd);
+			bpi_chain_move(c->x, c->nt, c->coef, dd, c->o.sta_ref, c->xs);
+			st = bpi_chain_lm(&c->knee, nq, &d, &F, q, c->o.max_iter,
+			                  c->o.xtol, &ne, &tmp, &it2);
+			dg.iter += it2;
+		}
 		if (st == BP_EST_OK)
 			reorthonormalize(F.R);
 	}
@@ -793,7 +842,7 @@ enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
 		struct bp_pose J;
 		dg.cost = ne->cost;
 		dg.rms = ne->sw > 0 ? sqrt(ne->cost / ne->sw) : NAN;
-		if (m == BP_KNEE_FREE && !c->aniso) {
+		if (m == BP_KNEE_FREE && !c->aniso && !c->coef) {
 			/* The two fits are the solution; the tibia is the
 			 * shank's own fit. */
 			res->tibia = T;

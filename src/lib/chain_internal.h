@@ -69,6 +69,8 @@ struct bp_chain {
 	int aniso;            /* wt3 is used: some marker's three weights
 	                         differ */
 	unsigned char *use;
+	double *coef;         /* NULL, or the artifact model (nt x NDRV x 3) */
+	double *xs;           /* the thigh markers moved by it (nt x 3) */
 	struct bp_chain_opts o;
 	int have_prev;
 	struct bp_pose F;     /* the previous solution */
@@ -120,6 +122,13 @@ enum bp_est_status bpi_chain_mark_used(const double *y, const double *z,
                                        const double *ws, unsigned char *use,
                                        size_t *nut, size_t *nus, size_t *nfin,
                                        size_t *bad, double *coord);
+/* The drivers of the artifact model at femur pose F and coordinates q
+ * (chain.h, BP_CHAIN_NDRV). */
+void bpi_chain_drivers(const struct bp_pose *F, const double *q, double *d);
+/* The thigh markers x (nt x 3) moved by the model coef at drivers d
+ * about ref into xs. */
+void bpi_chain_move(const double *x, size_t nt, const double *coef,
+                    const double *d, const double *ref, double *xs);
 /* The fit data of frame (y, z) with c's markers, weights and flags. */
 void bpi_chain_fitdata(const struct bp_chain *c, const double *y,
                        const double *z, struct fitdata *d);

@@ -65,9 +65,12 @@ for how in functional calibrate; do
 	assert_close "$(angle $how.tsv)" 0 0.5 "--axis $how: the axis"
 done
 # Saved and read back: the same estimates, to the 9 decimals of the
-# parameters' file (1e-9 of the axis, a few 1e-7 mm over 400 mm).
-chainest -q --joint hinge --axis calibrate -s static.tsv hnoisy.tsv > a.tsv
-chainest -q --joint hinge --params calibrate.tsv -s static.tsv hnoisy.tsv > b.tsv
+# parameters' file (1e-9 of the axis, a few 1e-7 mm over 400 mm), with
+# the same weights (the file holds the knee's parameters, not the weights
+# that a trial's own weighting finds).
+chainest -q --joint hinge --axis calibrate --trial-weights off --save-params c0.tsv \
+	-s static.tsv hnoisy.tsv > a.tsv
+chainest -q --joint hinge --params c0.tsv -s static.tsv hnoisy.tsv > b.tsv
 assert_close "$(maxabsdiff a.tsv b.tsv $LM)" 0 1e-6 "--params of --save-params"
 # A trial whose knee stays as in the static determines no axis: the calibration is
 # refused (the start kept) with a warning.

@@ -25,7 +25,16 @@ chain() { # NAME CHAINEST-OPTIONS...
 chain free --joint free
 assert_close "$(maxabsdiff svd.tsv free.tsv flexion abduction internal anterior proximal medial)" 0 1e-9 "free vs poseest"
 chain sphere --joint spherical --axis functional
-chain hinge --joint hinge --axis calibrate
+# The hinge calibrated over the walk: the wrong model for this knee, whose
+# parts of the trial disagree about the axis by degrees (its standard
+# errors from the variation between runs of frames, over 2 deg): the
+# default --max-se refuses it, with a warning, and keeps SARA's axis.
+chainest -q --static static.tsv --thigh "$TH" --shank "$SH" --joint hinge --axis calibrate \
+	walk.tsv 2>&1 > /dev/null | grep -q . && fail "-q: still a message"; ok
+chainest --static static.tsv --thigh "$TH" --shank "$SH" --joint hinge --axis calibrate \
+	walk.tsv 2>&1 > /dev/null | grep -q 'standard errors .* beyond --max-se' ||
+	fail "hinge: the calibration is not refused"; ok
+chain hinge --joint hinge --axis calibrate --max-se 5,10
 # RMS difference (deg) of a component from Plug-in Gait's (abduction is
 # its adduction with the sign turned).
 rmsd() { # FILE COMPONENT PIG-COLUMN SIGN

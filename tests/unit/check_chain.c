@@ -1223,6 +1223,298 @@ START_TEST(test_calibrate_bad)
 }
 END_TEST
 
+/* ---- the trial's weights and the between-cycle standard errors ------ */
+
+/* The noise SD of thigh marker i along femoral axis j in the tests of
+ * the trial's weights: 0.3 to 2.4 mm, a weight range of 64. */
+static double known_sd(int i, int j)
+{
+	static const double sd[6] = {0.3, 0.5, 0.8, 1.2, 1.7, 2.4};
+	return sd[(5 * i + 3 * j) % 6];
+}
+
+/* A trial of n frames of the truth: every thigh marker with noise
+ * N(0, known_sd(i, j)^2) along each femoral axis, every shank coordinate
+ * with N(0, ssd^2). */
+static void known_trial(struct bp_knee *truth, int n, double ssd,
+                        unsigned long seed, double **Y, double **Z)
+{
+	struct bp_rng *r = bp_rng_new(seed);
+	int f, i, j;
+	*Y = malloc(sizeof(double) * 3 * NT * (size_t)n);
+	*Z = malloc(sizeof(double) * 3 * NS * (size_t)n);
+	ck_assert(*Y && *Z);
+	for (f = 0; f < n; f++) {
+		struct bp_pose F, T;
+		double q[6], *y = *Y + 3 * NT * f, *z = *Z + 3 * NS * f;
+		frame(truth, f % NFR, r, 0, &F, &T, q, y, z);
+		for (i = 0; i < NT; i++) {
+			double e[3], le[3];
+			for (j = 0; j < 3; j++)
+				e[j] = bp_rng_gauss(r, known_sd(i, j));
+			bp_mat_vec(le, F.R, e);
+			bp_vec_add(y + 3 * i, y + 3 * i, le);
+		}
+		for (i = 0; i < 3 * NS; i++)
+			z[i] += bp_rng_gauss(r, ssd);
+	}
+	bp_rng_free(r);
+}
+
+/* Weights from the trial itself (BP_CHAIN_W_TRIAL) on a case whose
+ * variances are known: each thigh coordinate's noise SD along each
+ * femoral axis 0.3 to 2.4 mm, six gait cycles (660 frames), with a
+ * nearly rigid shank (0.05 mm) and with a noisy one (1.5 mm, where the
+ * precise thigh coordinates carry much of the fit).  Every weight found
+ * is 1 / sd^2 within 30 % and within 7 % on average over the 36 (a
+ * variance from 660 frames has a relative SD of 5.5 %, more where the
+ * coordinate's leverage is high: 2 SDs reach 25 %), and the shank's variance is its
+ * noise's within 15 %, calibrating the hinge or fitting the frames only.
+ * The residuals of a fit with other weights carry the other coordinates'
+ * errors into each (the hat matrix's off-diagonal terms): without their
+ * correction the 0.3 mm coordinates came out at 0.65 mm after the
+ * unweighted first fit (measured). */
+START_TEST(test_trial_weights)
+{
+	static const double ssd[2] = {0.05, 1.5};
+	struct bp_knee truth;
+	int cs, fit;
+	const int n = 6 * NFR;
+	truth_knee(&truth, BP_KNEE_HINGE);
+	for (cs = 0; cs < 2; cs++) {
+		double *Y, *Z;
+		known_trial(&truth, n, ssd[cs], 31 + (unsigned long)cs, &Y, &Z);
+		for (fit = 0; fit < 2; fit++) {
+			struct bp_knee k = truth;
+			struct bp_chain_calib_opts o;
+			struct bp_chain_calib_info info;
+			double wc[3 * NT], xo[3 * NT], worst = 0, mean = 0;
+			int i, j;
+			bp_chain_calib_opts_default(&o);
+			o.weighting = BP_CHAIN_W_TRIAL;
+			o.fit_theta = fit;
+			o.wc_out = wc;
+			o.x_out = xo;
+			ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS,
+			                                    Y, Z, (size_t)n, NULL, &o,
+			                                    &info, NULL),
+			                 BP_OK);
+			ck_assert_int_ge(info.rounds, 1);
+			for (i = 0; i < NT; i++)
+				for (j = 0; j < 3; j++) {
+					double sd = known_sd(i, j),
+					       rel = wc[3 * i + j] * sd * sd - 1;
+					if (fabs(rel) > fabs(worst))
+						worst = rel;
+					mean += fabs(rel) / (3 * NT);
+					ck_assert_msg(fabs(rel) <= 0.3, "shank %g, fit %d: "
+					              "marker %d axis %d: weight %g, "
+					              "1/sd^2 %g", ssd[cs], fit, i, j,
+					              wc[3 * i + j], 1 / (sd * sd));
+					/* The means: noise only, so the markers
+					 * hardly move (SD 2.4 / sqrt(660) = 0.09 mm). */
+					ck_assert_double_le(fabs(xo[3 * i + j] - tr.x[i][j]),
+					                    0.5);
+				}
+			ck_assert_double_le(mean, 0.07);
+			ck_assert_double_eq_tol(info.shank_var / (ssd[cs] * ssd[cs]),
+			                        1, 0.15);
+			if (getenv("BP_VERBOSE"))
+				printf("trial weights (shank %g mm, fit %d): worst "
+				       "weight %+.1f %%, mean |error| %.1f %%, shank "
+				       "var %.4g (%.4g), %d rounds\n", ssd[cs], fit,
+				       100 * worst, 100 * mean, info.shank_var,
+				       ssd[cs] * ssd[cs], info.rounds);
+		}
+		free(Y);
+		free(Z);
+	}
+}
+END_TEST
+
+/* The prior (a table of variances) combined with the trial's: the true
+ * table prevails (its weight near 1, the weights found within 15 % of
+ * the truth), a wrong one (the rows given to other markers) gives way
+ * to the trial (its weight near 0, the weights within 15 % again), and a
+ * true table scaled by 3 is still taken at its pattern. */
+START_TEST(test_trial_prior)
+{
+	struct bp_knee truth;
+	double *Y, *Z, prior[3 * NT], wc[3 * NT];
+	int cs, i, j;
+	const int n = 6 * NFR;
+	truth_knee(&truth, BP_KNEE_HINGE);
+	known_trial(&truth, n, 0.05, 41, &Y, &Z);
+	for (cs = 0; cs < 3; cs++) {
+		struct bp_knee k = truth;
+		struct bp_chain_calib_opts o;
+		struct bp_chain_calib_info info;
+		for (i = 0; i < NT; i++)
+			for (j = 0; j < 3; j++) {
+				int m = cs == 1 ? (i + 5) % NT : i;
+				double sd = known_sd(m, j);
+				prior[3 * i + j] = (cs == 2 ? 3 : 1) * sd * sd;
+			}
+		bp_chain_calib_opts_default(&o);
+		o.weighting = BP_CHAIN_W_TRIAL;
+		o.prior = prior;
+		o.wc_out = wc;
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS, Y,
+		                                    Z, (size_t)n, NULL, &o, &info,
+		                                    NULL),
+		                 BP_OK);
+		if (getenv("BP_VERBOSE"))
+			printf("prior %d: its weight %.3f\n", cs, info.shrink);
+		if (cs == 1)
+			ck_assert_double_lt(info.shrink, 0.1);
+		else
+			ck_assert_double_gt(info.shrink, 0.5);
+		for (i = 0; i < NT; i++)
+			for (j = 0; j < 3; j++) {
+				double sd = known_sd(i, j);
+				ck_assert_double_eq_tol(wc[3 * i + j] * sd * sd, 1, 0.15);
+			}
+	}
+	free(Y);
+	free(Z);
+}
+END_TEST
+
+/* The hinge's error from the truth in the calibration's local
+ * coordinates about the fitted axis (knee.h): the direction's components
+ * along (e1, e2) (rad) and the true line's offset from the fitted point
+ * along them (mm). */
+static void local_errors(const struct bp_knee_params *fit,
+                         const struct bp_knee_params *truth, double *err)
+{
+	double e1[3], e2[3], d[3], u[3], lam;
+	bp_knee_hinge_basis(fit->u, e1, e2);
+	bp_vec_copy(u, truth->u);
+	if (bp_vec_dot(u, fit->u) < 0)
+		bp_vec_scale(u, u, -1);
+	err[0] = bp_vec_dot(u, e1);
+	err[1] = bp_vec_dot(u, e2);
+	/* The true line's point nearest the fitted point. */
+	bp_vec_sub(d, fit->c, truth->c);
+	lam = bp_vec_dot(d, u);
+	bp_vec_axpy(d, truth->c, lam, u);
+	bp_vec_sub(d, d, fit->c);
+	err[2] = bp_vec_dot(d, e1);
+	err[3] = bp_vec_dot(d, e2);
+}
+
+/* The standard errors from the variation between cycles cover the truth
+ * at their nominal rate.  Eight gait cycles of a hinge knee, each with
+ * its own rigid offset of the thigh cluster from the femur (rotations
+ * N(0, 0.4 deg^2) and translations N(0, 0.8 mm^2) about every axis,
+ * fixed within the cycle), 0.3 mm of noise: each cycle's offset biases
+ * the calibrated axis its own way, so that the axis errs by far more
+ * than the noise alone would make it.  Over 150 seeds, the 95 % interval
+ * +-t(7) se (the jackknife over the 8 cycles has 7 degrees of freedom)
+ * holds the truth in 89 to 99 % of the 600 cases (4 parameters per
+ * seed; the binomial SD of 0.95 over 150 independent seeds is 1.8 %,
+ * and the parameters of a seed are not independent), where the noise's
+ * standard error alone holds it in fewer than 60 %. */
+START_TEST(test_cycle_se)
+{
+	const int nc = 8, n = 8 * NFR, nseeds = 150;
+	const double t7 = 2.3646;
+	struct bp_knee truth;
+	size_t cycles[8];
+	int s, c, l, cover = 0, cover_noise = 0, total = 0;
+	double *Y = malloc(sizeof(double) * 3 * NT * (size_t)n),
+	       *Z = malloc(sizeof(double) * 3 * NS * (size_t)n);
+	ck_assert(Y && Z);
+	truth_knee(&truth, BP_KNEE_HINGE);
+	for (c = 0; c < nc; c++)
+		cycles[c] = (size_t)(c * NFR);
+	for (s = 0; s < nseeds; s++) {
+		struct bp_rng *r = bp_rng_new(1000 + (unsigned long)s);
+		struct bp_knee k = truth;
+		struct bp_chain_calib_opts o;
+		struct bp_chain_calib_info info;
+		double w[3], t[3], err[4];
+		int f, i, j;
+		for (f = 0; f < n; f++) {
+			struct bp_pose F, T;
+			double q[6], *y = Y + 3 * NT * f, *z = Z + 3 * NS * f;
+			if (f % NFR == 0)
+				for (j = 0; j < 3; j++) {
+					w[j] = bp_rng_gauss(r, 0.4 * RAD);
+					t[j] = bp_rng_gauss(r, 0.8);
+				}
+			frame(&truth, f % NFR, r, 0, &F, &T, q, y, z);
+			for (i = 0; i < NT; i++) {
+				double off[3], lo[3];
+				bp_vec_cross(off, w, tr.x[i]);
+				bp_vec_add(off, off, t);
+				bp_mat_vec(lo, F.R, off);
+				for (j = 0; j < 3; j++)
+					y[3 * i + j] += lo[j] + bp_rng_gauss(r, 0.3);
+			}
+			for (i = 0; i < 3 * NS; i++)
+				z[i] += bp_rng_gauss(r, 0.3);
+		}
+		bp_rng_free(r);
+		bp_chain_calib_opts_default(&o);
+		o.cycles = cycles;
+		o.ncycles = (size_t)nc;
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS, Y,
+		                                    Z, (size_t)n, NULL, &o, &info,
+		                                    NULL),
+		                 BP_OK);
+		ck_assert_int_eq(info.blocks, BP_CHAIN_BLOCKS_CYCLES);
+		ck_assert_uint_eq(info.nblocks, (size_t)nc);
+		local_errors(&k.par, &truth.par, err);
+		for (l = 0; l < 4; l++) {
+			cover += fabs(err[l]) <= t7 * info.se[l];
+			cover_noise += fabs(err[l]) <= t7 * info.se_noise[l];
+			total++;
+		}
+	}
+	if (getenv("BP_VERBOSE"))
+		printf("cycle standard errors: coverage %.3f (the noise's: "
+		       "%.3f) over %d\n", (double)cover / total,
+		       (double)cover_noise / total, total);
+	ck_assert_double_ge((double)cover / total, 0.89);
+	ck_assert_double_le((double)cover / total, 0.99);
+	ck_assert_double_lt((double)cover_noise / total, 0.6);
+	free(Y);
+	free(Z);
+}
+END_TEST
+
+/* The cycles found in the knee's flexion: eight gait cycles give seven
+ * rises through the mid-range after the first, so seven blocks (the
+ * ends joined); one cycle gives runs of frames. */
+START_TEST(test_cycles_found)
+{
+	struct bp_knee truth;
+	double *Y, *Z;
+	int nc;
+	truth_knee(&truth, BP_KNEE_HINGE);
+	for (nc = 1; nc <= 8; nc += 7) {
+		struct bp_knee k = truth;
+		struct bp_chain_calib_info info;
+		trial(&truth, nc * NFR, 0.5, 51, &Y, &Z);
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS, Y,
+		                                    Z, (size_t)(nc * NFR), NULL, NULL,
+		                                    &info, NULL),
+		                 BP_OK);
+		if (nc == 8) {
+			ck_assert_int_eq(info.blocks, BP_CHAIN_BLOCKS_CYCLES);
+			ck_assert_uint_eq(info.nblocks, 7);
+		} else {
+			ck_assert_int_eq(info.blocks, BP_CHAIN_BLOCKS_SEGMENTS);
+			ck_assert_uint_eq(info.nblocks, 10);
+		}
+		ck_assert_double_ge(info.se[0], info.se_noise[0]);
+		free(Y);
+		free(Z);
+	}
+}
+END_TEST
+
 static Suite *chain_suite(void)
 {
 	Suite *s = suite_create("chain");
@@ -1243,6 +1535,10 @@ static Suite *chain_suite(void)
 	tcase_add_test(tc, test_calibrate_stiff);
 	tcase_add_test(tc, test_functional);
 	tcase_add_test(tc, test_calibrate_bad);
+	tcase_add_test(tc, test_trial_weights);
+	tcase_add_test(tc, test_trial_prior);
+	tcase_add_test(tc, test_cycle_se);
+	tcase_add_test(tc, test_cycles_found);
 	suite_add_tcase(s, tc);
 	return s;
 }
