@@ -80,6 +80,7 @@ static void usage(void)
 "                        weights are given), on or off [auto]\n"
 "      --sta-prior=FILE  an artifact table combined with the trial's own\n"
 "                        estimates (implies --trial-weights=on)\n"
+"      --trial-rounds=N  the trial's weights: reweighting rounds, at most [2]\n"
 "      --trial-model=M   with the trial's weights, the thigh markers' artifact\n"
 "                        model: none, mean (their mean displacements) or\n"
 "                        angles (and linear in the knee and hip angles)\n"
@@ -126,6 +127,7 @@ struct cmdline {
 	int sta_iso, sta_mean;
 	int trial_w;           /* TW_AUTO, TW_ON, TW_OFF */
 	int trial_model;       /* enum bp_chain_model */
+	int tw_given;          /* --trial-model or --trial-rounds given */
 	int given_w;           /* --sta-weights, --weights or --shank-weight */
 	const char *sta_prior;
 	struct bp_chain_opts copt;
@@ -137,7 +139,7 @@ struct cmdline {
 enum { O_START = 256, O_MAXSE, O_FEMUR, O_TIBIA, O_STA, O_NOISE, O_SNOISE,
        O_STAISO, O_STAMEAN, O_FBL,
        O_SUBJECT, O_FLEX0, O_MAXIT, O_XTOL, O_MAXRMS, O_CITER, O_CXTOL,
-       O_CMETHOD, O_TRIALW, O_PRIOR, O_CFRAMES, O_TMODEL };
+       O_CMETHOD, O_TRIALW, O_PRIOR, O_CFRAMES, O_TMODEL, O_TROUNDS };
 
 enum { TW_AUTO, TW_ON, TW_OFF };
 /* --trial-weights=auto: the fewest frames of a trial that gets them. */
@@ -197,9 +199,15 @@ static int solver_option(struct cmdline *c, int ch, const char *arg)
 			bp_fatal_usage("--calib-frames: '%s': 0, or at least 10",
 			               arg);
 		return 1;
+	case O_TROUNDS:
+		c->calib.max_rounds = (int)bp_opt_long_or_die("--trial-rounds", arg,
+		                                              0, 1000);
+		c->tw_given = 1;
+		return 1;
 	case O_TMODEL: {
 		static const char *const tm[] = {"none", "mean", "angles", NULL};
 		c->trial_model = bp_opt_choice_or_die("--trial-model", arg, tm);
+		c->tw_given = 1;
 		return 1;
 	}
 	case O_TRIALW: {
@@ -319,6 +327,10 @@ static void check_args(struct cmdline *c, int source_given)
 	if (c->sta_prior && c->trial_w == TW_OFF)
 		bp_fatal_usage("--sta-prior needs the trial's weights "
 		               "(--trial-weights=off)");
+	if (c->tw_given && c->trial_w == TW_OFF)
+		bp_fatal_usage("--trial-model and --trial-rounds qualify the "
+		               "trial's weights, which --trial-weights=off turns "
+		               "off");
 	if (c->sta_prior)
 		c->trial_w = TW_ON;
 	if (isnan(c->shank_sd))
@@ -360,6 +372,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"trial-weights", required_argument, NULL, O_TRIALW},
 		{"sta-prior", required_argument, NULL, O_PRIOR},
 		{"trial-model", required_argument, NULL, O_TMODEL},
+		{"trial-rounds", required_argument, NULL, O_TROUNDS},
 		{"pose", required_argument, NULL, 'p'},
 		{"coords", required_argument, NULL, 'J'},
 		{"residuals", required_argument, NULL, 'R'},
@@ -1119,6 +1132,40 @@ static void knee_text(const struct cmdline *c, const struct table *t,
 		         c->joint == BP_KNEE_HINGE ? "rad, rad, mm, mm" : "mm");
 }
 
+/* "from the trial: ..." of the trial's weights for the metadata: the
+ * rounds, the model, the prior's weight, the shank's SD, and each thigh
+ * marker's SDs along X, Y, Z (the inverse square roots of its weights,
+ * mm).  To free. */
+static char *weights_text(const struct cmdline *c, const struct table *t,
+                          const struct kneeinfo *ki)
+{
+	static const char *const models[] = {"none", "mean", "angles"};
+	size_t nt = t->th.names.n, len = 256 + 64 * nt, used, i;
+	char *b = malloc(len);
+	if (!b)
+		bp_fatal_nomem();
+	used = (size_t)snprintf(b, len, "from the trial: %d rounds, model %s%s, "
+	                        "shank SD %.3g mm", ki->wcal.rounds,
+	                        models[c->trial_model],
+	                        c->trial_model == BP_CHAIN_MODEL_ANGLES && !t->coef
+	                                ? " (refused: too little motion)"
+	                                : "",
+	                        sqrt(ki->wcal.shank_var));
+	if (t->prior && used < len)
+		used += (size_t)snprintf(b + used, len - used, ", the table's "
+		                         "weight %.3g", ki->wcal.shrink);
+	if (used < len)
+		used += (size_t)snprintf(b + used, len - used, "; thigh SDs (mm, "
+		                         "X Y Z):");
+	for (i = 0; i < nt && used < len; i++)
+		used += (size_t)snprintf(b + used, len - used, "%s %s %.3g %.3g "
+		                         "%.3g", i ? "," : "", t->th.names.v[i],
+		                         1 / sqrt(t->th.wc[3 * i]),
+		                         1 / sqrt(t->th.wc[3 * i + 1]),
+		                         1 / sqrt(t->th.wc[3 * i + 2]));
+	return b;
+}
+
 /* ---- the table's columns and outputs --------------------------------- */
 
 static void add_col(struct bp_strv *out, const char *a, const char *b)
@@ -1234,6 +1281,14 @@ static void begin_outputs(const struct cmdline *c, struct bp_reader *r,
 	if (c->verbose)
 		fprintf(stderr, "%s: %s: %s\n", bp_progname(), bp_reader_name(r),
 		        kt);
+	if (ki->weighted) {
+		char *wt = weights_text(c, t, ki);
+		bp_meta_set(&meta, "chainest.weights", wt);
+		if (c->verbose)
+			fprintf(stderr, "%s: %s: weights %s\n", bp_progname(),
+			        bp_reader_name(r), wt);
+		free(wt);
+	}
 	bp_nomem_or_die(bp_meta_set_words(&meta, "chainest.thigh", &t->th.names));
 	bp_nomem_or_die(bp_meta_set_words(&meta, "chainest.shank", &t->sh.names));
 	bp_meta_set(&meta, "chainest.static", c->static_path);
@@ -1259,7 +1314,9 @@ static void save_params(const struct cmdline *c, const struct table *t,
 		bp_meta_set(&meta, "frame", "femur anatomical frame, mm; se: the "
 		            "calibration's standard errors in its local "
 		            "coordinates (knee.h: rad for the hinge's direction, "
-		            "mm)");
+		            "mm), from the variation between the trial's cycles "
+		            "(runs of frames when it has fewer than 3: cycles "
+		            "0); se_noise: the noise's alone");
 		bp_meta_add(&meta, "provenance", o->prov);
 		bp_nomem_or_die(bp_strv_push(&n, "trial"));
 		for (k = 0; k < np; k++)
@@ -1272,6 +1329,12 @@ static void save_params(const struct cmdline *c, const struct table *t,
 		bp_nomem_or_die(bp_strv_push(&n, "rms0"));
 		bp_nomem_or_die(bp_strv_push(&n, "rms"));
 		bp_nomem_or_die(bp_strv_push(&n, "frames"));
+		for (k = 0; k < (size_t)nth; k++) {
+			char b[32];
+			snprintf(b, sizeof b, "se_noise%d", (int)k + 1);
+			bp_nomem_or_die(bp_strv_push(&n, b));
+		}
+		bp_nomem_or_die(bp_strv_push(&n, "cycles"));
 		bp_writer_begin(o->sw, "kneeparams", &meta, n.n,
 		                (const char *const *)n.v);
 		bp_strv_free(&n);
@@ -1287,6 +1350,15 @@ static void save_params(const struct cmdline *c, const struct table *t,
 	bp_writer_num(o->sw, ki->calibrated ? ki->cal.rms0 : NAN);
 	bp_writer_num(o->sw, ki->calibrated ? ki->cal.rms : NAN);
 	bp_writer_num(o->sw, ki->calibrated ? (double)ki->cal.nframes : NAN);
+	for (k = 0; k < (size_t)nth; k++)
+		bp_writer_num(o->sw, ki->calibrated && !ki->kept_start
+		                             ? ki->cal.se_noise[k]
+		                             : NAN);
+	bp_writer_num(o->sw, ki->calibrated && !ki->kept_start
+	                             ? (ki->cal.blocks == BP_CHAIN_BLOCKS_CYCLES
+	                                        ? (double)ki->cal.nblocks
+	                                        : 0)
+	                             : NAN);
 	bp_writer_endrow(o->sw);
 }
 

@@ -173,6 +173,55 @@ maxabsdiff waxis.tsv wiso.tsv $LM | awk '$1 > 0.01 { f = 1 } END { exit !f }' \
 	|| fail "weights per femoral axis should differ from one weight per marker"; ok
 expect_err 2 "chainest: --sta-isotropic, --sta-mean and --shank-noise-sd qualify --sta-weights" chainest --sta-mean -s static.tsv
 
+# ---- weights from the trial itself ----------------------------------------
+# The default on a calibration: the trial's weights, reported; none with
+# --trial-weights=off or explicit weights, whose outputs are those of the
+# option alone; --trial-weights=on reads a streamed source whole.  On
+# the paper's configuration (one realisation of marker-specific drivers,
+# 5 noise draws) the trial's weights, with the artifact model or
+# without, lower both pooled RMS errors of the calibrated hinge to less
+# than 0.6 of the unweighted default's before them (measured: 0.40 and
+# 0.38; 0.39 and 0.54 with the model).
+fblgen | stagen -q --seed 5007 --drivers marker --model mix |
+	addnoise -q --seed 105007 --trials 5 --points 'ATH*,LTH*,PTH*' > ttrial.tsv
+fblgen | gskin > tnominal.tsv
+pooled() { # KINEMATICS: mean over the trials of the pooled rotation and translation RMS
+	errstats -q --nominal tnominal.tsv "$1" | awk -F '\t' '/^#/ { next }
+	!h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+	$(c["trial"]) != "NaN" { r += sqrt(($(c["flexion.rms"])^2 + $(c["abduction.rms"])^2 + $(c["internal.rms"])^2) / 3)
+		t += sqrt(($(c["anterior.rms"])^2 + $(c["proximal.rms"])^2 + $(c["medial.rms"])^2) / 3); n++ }
+	END { printf "%.4f %.4f\n", r / n, t / n }'
+}
+for m in off mean angles; do
+	case $m in off) o="--trial-weights off" ;; *) o="--trial-model $m" ;; esac
+	chainest -q -s static.tsv --thigh thigh12 --axis calibrate $o ttrial.tsv > tw.$m.tsv
+	gskin -q tw.$m.tsv > twk.$m.tsv
+done
+grep -q '^# chainest.weights: from the trial: [0-9] rounds, model mean, shank SD' tw.mean.tsv ||
+	fail "the default: no '# chainest.weights:' line"; ok
+grep -q '^# chainest.weights:' tw.off.tsv && fail "--trial-weights off: a weights line"; ok
+e_off=$(pooled twk.off.tsv) e_mean=$(pooled twk.mean.tsv) e_ang=$(pooled twk.angles.tsv)
+awk -v a="$e_off" -v b="$e_mean" -v c="$e_ang" 'BEGIN { split(a, x, " "); split(b, y, " "); split(c, z, " ")
+	exit !(y[1] < 0.6 * x[1] && y[2] < 0.6 * x[2] && z[1] < 0.6 * x[1] && z[2] < 0.6 * x[2]) }' ||
+	fail "the trial's weights: RMS off $e_off, mean $e_mean, angles $e_ang (deg, mm)"; ok
+chainest -q -s static.tsv --thigh thigh12 --axis calibrate --sta-weights default ttrial.tsv > tx1.tsv
+chainest -q -s static.tsv --thigh thigh12 --axis calibrate --sta-weights default --trial-weights off ttrial.tsv > tx2.tsv
+cmp -s <(grep -v '^# provenance' tx1.tsv) <(grep -v '^# provenance' tx2.tsv) ||
+	fail "explicit weights: the trial's weights are not off"; ok
+chainest -q -s static.tsv --thigh thigh12 --trial-weights on ttrial.tsv > ton.tsv
+grep -q '^# chainest.weights: from the trial' ton.tsv || fail "--trial-weights on: no weights line"; ok
+# A wrong table as a prior gives way to the trial: its weight is small.
+awk -F '\t' -v OFS='\t' '/^#/ || $1 == "marker" { print; next }
+	{ t = $3; $3 = $5; $5 = $7; $7 = t; print }' "$tab" > cycled.tsv
+chainest -q -s static.tsv --thigh thigh12 --axis calibrate --sta-prior cycled.tsv ttrial.tsv > tp.tsv
+w=$(grep '^# chainest.weights:' tp.tsv | head -n 1 | sed "s/.*the table's weight \([^;]*\);.*/\1/")
+assert_close "$w" 0 0.2 "a cycled table's weight as a prior"
+# --calib-frames: a long trial is fitted on every k-th frame.
+fblgen --cycles 30 | addnoise -q --seed 8 --points '*' > long.tsv
+chainest -q -s static.tsv --axis calibrate --calib-frames 300 -S lp.tsv long.tsv > /dev/null
+assert_eq "$(col lp.tsv frames)" 300 "--calib-frames 300 of 3300 frames"
+assert_eq "$(col lp.tsv cycles)" 20 "the standard errors' blocks: 20 of the 30 cycles' groups"
+
 # ---- usage errors -------------------------------------------------------
 expect_err 2 "chainest: --static=FILE is required" chainest
 expect_err 2 "chainest: --joint: unknown" chainest --joint knee -s static.tsv

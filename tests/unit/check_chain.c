@@ -1515,6 +1515,174 @@ START_TEST(test_cycles_found)
 }
 END_TEST
 
+/* The artifact model (BP_CHAIN_MODEL_ANGLES): a thigh cluster whose
+ * every marker moves linearly with the knee's angle (a deformation: the
+ * field's rigid part taken out, 6 mm/rad SD per coordinate, 5 mm over
+ * the cycle's flexion) and with the hip's (as stagen(1)'s hip driver has
+ * it, the femur's sagittal angle in the laboratory; 15 mm/rad, 5 mm over
+ * the cycle), 4 cycles, 0.3 mm of noise.  Weighted and with the means
+ * alone, the calibrated axis takes up what the deformation pulls it (a
+ * deformation is not orthogonal to the axis' effect once the shank
+ * holds the tibia); with the model the axis is found within 0.3 deg and
+ * 0.5 mm, at least 3 times closer in direction, and the model's hip
+ * coefficients are the truth's (less the rotation about the hinge's
+ * line, which the hinge's angle takes up) within 10 % RMS.  With 3 thigh
+ * markers the model is not used (too little left beside the joint's own
+ * freedom). */
+START_TEST(test_trial_model)
+{
+	const int n = 4 * NFR;
+	struct bp_knee truth;
+	struct bp_rng *r = bp_rng_new(61);
+	double *Y = malloc(sizeof(double) * 3 * NT * (size_t)n),
+	       *Z = malloc(sizeof(double) * 3 * NS * (size_t)n), b[NT][3],
+	       bk[NT][3], hm = 0, qm = 0, err[2][2],
+	       coef[NT * BP_CHAIN_NDRV * 3];
+	int f, i, j, mo;
+	ck_assert(Y && Z);
+	truth_knee(&truth, BP_KNEE_HINGE);
+	for (i = 0; i < NT; i++)
+		for (j = 0; j < 3; j++) {
+			b[i][j] = bp_rng_gauss(r, 15);
+			bk[i][j] = bp_rng_gauss(r, 6);
+		}
+	{
+		/* The knee's field less its rigid part: least squares on
+		 * w x x_i + t (6 unknowns). */
+		double H[36] = {0}, g[6] = {0};
+		int a, c2;
+		for (i = 0; i < NT; i++) {
+			const double *p = tr.x[i];
+			double Jr[3][6] = {{0, p[2], -p[1], 1, 0, 0},
+			                   {-p[2], 0, p[0], 0, 1, 0},
+			                   {p[1], -p[0], 0, 0, 0, 1}};
+			for (j = 0; j < 3; j++)
+				for (a = 0; a < 6; a++) {
+					g[a] += Jr[j][a] * bk[i][j];
+					for (c2 = 0; c2 < 6; c2++)
+						H[6 * a + c2] += Jr[j][a] * Jr[j][c2];
+				}
+		}
+		/* Gaussian elimination (H is positive definite). */
+		for (a = 0; a < 6; a++)
+			for (c2 = a + 1; c2 < 6; c2++) {
+				double fct = H[6 * c2 + a] / H[6 * a + a];
+				int e;
+				for (e = a; e < 6; e++)
+					H[6 * c2 + e] -= fct * H[6 * a + e];
+				g[c2] -= fct * g[a];
+			}
+		for (a = 5; a >= 0; a--) {
+			for (c2 = a + 1; c2 < 6; c2++)
+				g[a] -= H[6 * a + c2] * g[c2];
+			g[a] /= H[6 * a + a];
+		}
+		for (i = 0; i < NT; i++) {
+			const double *p = tr.x[i];
+			double wx[3];
+			bp_vec_cross(wx, g, p);
+			for (j = 0; j < 3; j++)
+				bk[i][j] -= wx[j] + g[3 + j];
+		}
+	}
+	for (f = 0; f < NFR; f++) {
+		struct bp_pose F;
+		double q[6];
+		ct_femur(&tr, (double)f / NFR, f / 100.0, &F);
+		hm += atan2(-F.R[1], F.R[4]) / NFR;
+		ct_q(&tr, BP_KNEE_HINGE, (double)f / NFR, q);
+		qm += q[0] / NFR;
+	}
+	for (f = 0; f < n; f++) {
+		struct bp_pose F, T;
+		double q[6], *y = Y + 3 * NT * f, *z = Z + 3 * NS * f, h;
+		frame(&truth, f % NFR, r, 0, &F, &T, q, y, z);
+		h = atan2(-F.R[1], F.R[4]) - hm;
+		for (i = 0; i < NT; i++) {
+			double dl[3], d[3];
+			for (j = 0; j < 3; j++)
+				d[j] = b[i][j] * h + bk[i][j] * (q[0] - qm);
+			bp_mat_vec(dl, F.R, d);
+			for (j = 0; j < 3; j++)
+				y[3 * i + j] += dl[j] + bp_rng_gauss(r, 0.3);
+		}
+		for (i = 0; i < 3 * NS; i++)
+			z[i] += bp_rng_gauss(r, 0.05);
+	}
+	bp_rng_free(r);
+	for (mo = 0; mo < 2; mo++) {
+		struct bp_knee k = truth;
+		struct bp_chain_calib_opts o;
+		struct bp_chain_calib_info info;
+		double loc[4];
+		bp_chain_calib_opts_default(&o);
+		o.weighting = BP_CHAIN_W_TRIAL;
+		o.model = mo ? BP_CHAIN_MODEL_ANGLES : BP_CHAIN_MODEL_MEAN;
+		o.coef_out = coef;
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS, Y,
+		                                    Z, (size_t)n, NULL, &o, &info,
+		                                    NULL),
+		                 BP_OK);
+		axis_errors(&truth.par, &k.par, &err[mo][0], &err[mo][1]);
+		local_errors(&k.par, &truth.par, loc);
+		if (getenv("BP_VERBOSE"))
+			printf("artifact model %d: axis %.3f deg, %.3f mm\n", mo,
+			       err[mo][0], err[mo][1]);
+		if (mo) {
+			ck_assert_int_eq(info.sta_on[0], 1);
+			ck_assert_int_eq(info.sta_on[1], 1);
+		}
+	}
+	ck_assert_double_le(err[1][0], 0.3);
+	ck_assert_double_le(err[1][1], 0.5);
+	ck_assert_double_le(3 * err[1][0], err[0][0]);
+	{
+		/* The truth's hip field less its rotation about the hinge's
+		 * line, against the model's. */
+		double g[NT][3], num = 0, den = 0, a, e2 = 0, t2 = 0;
+		for (i = 0; i < NT; i++) {
+			double dd[3];
+			bp_vec_sub(dd, tr.x[i], truth.par.c);
+			bp_vec_cross(g[i], truth.par.u, dd);
+			num += bp_vec_dot(b[i], g[i]);
+			den += bp_vec_dot(g[i], g[i]);
+		}
+		a = num / den;
+		for (i = 0; i < NT; i++)
+			for (j = 0; j < 3; j++) {
+				double tv = b[i][j] - a * g[i][j],
+				       mv = coef[(i * BP_CHAIN_NDRV + 1) * 3 + j];
+				e2 += (mv - tv) * (mv - tv);
+				t2 += tv * tv;
+			}
+		if (getenv("BP_VERBOSE"))
+			printf("artifact model: hip coefficients %.1f %% RMS off\n",
+			       100 * sqrt(e2 / t2));
+		ck_assert_double_le(sqrt(e2 / t2), 0.1);
+	}
+	{
+		struct bp_knee k = truth;
+		struct bp_chain_calib_opts o;
+		struct bp_chain_calib_info info;
+		double *Y3 = malloc(sizeof(double) * 9 * (size_t)n);
+		ck_assert(Y3);
+		for (f = 0; f < n; f++)
+			memcpy(Y3 + 9 * f, Y + 3 * NT * f, 9 * sizeof(double));
+		bp_chain_calib_opts_default(&o);
+		o.weighting = BP_CHAIN_W_TRIAL;
+		o.model = BP_CHAIN_MODEL_ANGLES;
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], 3, tr.s[0], NS, Y3,
+		                                    Z, (size_t)n, NULL, &o, &info,
+		                                    NULL),
+		                 BP_OK);
+		ck_assert_int_eq(info.sta_on[0] + info.sta_on[1], 0);
+		free(Y3);
+	}
+	free(Y);
+	free(Z);
+}
+END_TEST
+
 static Suite *chain_suite(void)
 {
 	Suite *s = suite_create("chain");
@@ -1539,6 +1707,7 @@ static Suite *chain_suite(void)
 	tcase_add_test(tc, test_trial_prior);
 	tcase_add_test(tc, test_cycle_se);
 	tcase_add_test(tc, test_cycles_found);
+	tcase_add_test(tc, test_trial_model);
 	suite_add_tcase(s, tc);
 	return s;
 }
