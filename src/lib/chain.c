@@ -129,16 +129,30 @@ int bpi_chain_eval(struct bp_knee *k, int nq, int nth,
 				/* A = [yt]x: H_dd += A^T D A, H_dtau += A D,
 				 * H_tautau += D; g_d += yt x De, g_tau +=
 				 * De. */
-				const double A[9] = {0, -yt[2], yt[1], yt[2], 0,
-				                     -yt[0], -yt[1], yt[0], 0};
-				for (a = 0; a < 3; a++)
-					for (b = 0; b < 3; b++) {
-						Add[3 * a + b] +=
-						    D[0] * A[a] * A[b] +
-						    D[1] * A[3 + a] * A[3 + b] +
-						    D[2] * A[6 + a] * A[6 + b];
-						Adt[3 * a + b] += A[3 * a + b] * D[b];
-					}
+				/* Written out without A's zeros (the sums and
+				 * products are those of the loops over A that the
+				 * lower triangle had, to the bit; the upper
+				 * triangle mirrors it). */
+				const double x0 = yt[0], x1 = yt[1], x2 = yt[2];
+				double t;
+				Add[0] += D[1] * x2 * x2 + D[2] * x1 * x1;
+				Add[4] += D[0] * x2 * x2 + D[2] * x0 * x0;
+				Add[8] += D[0] * x1 * x1 + D[1] * x0 * x0;
+				t = -(D[2] * x0 * x1);
+				Add[3] += t;
+				Add[1] += t;
+				t = -(D[1] * x0 * x2);
+				Add[6] += t;
+				Add[2] += t;
+				t = -(D[0] * x1 * x2);
+				Add[7] += t;
+				Add[5] += t;
+				Adt[1] += -x2 * D[1];
+				Adt[2] += x1 * D[2];
+				Adt[3] += x2 * D[0];
+				Adt[5] += -x0 * D[2];
+				Adt[6] += -x1 * D[0];
+				Adt[7] += x0 * D[1];
 				for (j = 0; j < 3; j++)
 					Dtt[j] += D[j];
 				gr[0] += yt[1] * De[2] - yt[2] * De[1];
