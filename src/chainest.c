@@ -602,10 +602,15 @@ static void prior_table(const struct cmdline *c, struct table *t)
 {
 	struct bp_sta_table tab;
 	struct bp_error err;
+	char *def = NULL;
 	size_t i;
 	int j;
-	if (bp_sta_table_load(&tab, c->sta_prior, &err) != BP_OK)
+	if (strcmp(c->sta_prior, "default") == 0 &&
+	    bp_sta_default_table_path(&def, &err) != BP_OK)
 		bp_fatal_error(&err);
+	if (bp_sta_table_load(&tab, def ? def : c->sta_prior, &err) != BP_OK)
+		bp_fatal_error(&err);
+	free(def);
 	t->prior = malloc((3 * t->th.names.n + 1) * sizeof *t->prior);
 	if (!t->prior)
 		bp_fatal_nomem();
