@@ -937,26 +937,40 @@ static struct bp_chain_opts chain_opts(const struct cmdline *c,
 /* The trial's weights at the table's knee parameters (the frames fitted,
  * the parameters kept), for the sources other than a calibration, and
  * after a calibration that was refused. */
-static void trial_weights(const struct cmdline *c, struct bp_reader *r,
-                          struct table *t, struct kneeinfo *ki)
+/* bp_chain_calibrate() on the table's frames (every calib_stride()-th)
+ * with its weights, the knee k (fit_theta 0: the trial's weights alone);
+ * wc: calib_opts()'s buffer (WC_SIZE, to free). */
+static int run_calibration(const struct cmdline *c, const struct table *t,
+                           struct bp_knee *k, int fit_theta, double **wc,
+                           struct bp_chain_calib_info *info,
+                           struct bp_error *err)
 {
 	struct bp_chain_opts o = chain_opts(c, t);
 	struct bp_chain_calib_opts co;
+	double *Y, *Z;
+	size_t n;
+	int st;
+	*wc = malloc(WC_SIZE(t->th.names.n) * sizeof **wc);
+	if (!*wc)
+		bp_fatal_nomem();
+	n = trial_markers(t, calib_stride(c, t), &Y, &Z);
+	co = calib_opts(c, t, *wc);
+	co.fit_theta = fit_theta;
+	st = bp_chain_calibrate(k, t->th.loc, t->th.names.n, t->sh.loc,
+	                        t->sh.names.n, Y, Z, n, &o, &co, info, err);
+	free(Y);
+	free(Z);
+	return st;
+}
+
+static void trial_weights(const struct cmdline *c, struct bp_reader *r,
+                          struct table *t, struct kneeinfo *ki)
+{
 	struct bp_chain_calib_info info;
 	struct bp_knee k = t->knee;
 	struct bp_error err;
-	double *wc = malloc(WC_SIZE(t->th.names.n) * sizeof *wc);
-	int st;
-	if (!wc)
-		bp_fatal_nomem();
-	double *Y, *Z;
-	size_t n = trial_markers(t, calib_stride(c, t), &Y, &Z);
-	co = calib_opts(c, t, wc);
-	co.fit_theta = 0;
-	st = bp_chain_calibrate(&k, t->th.loc, t->th.names.n, t->sh.loc,
-	                        t->sh.names.n, Y, Z, n, &o, &co, &info, &err);
-	free(Y);
-	free(Z);
+	double *wc;
+	int st = run_calibration(c, t, &k, 0, &wc, &info, &err);
 	if (st == BP_ENOMEM)
 		bp_fatal_nomem();
 	if (st == BP_OK || st == BP_ENOCONV)
@@ -970,23 +984,12 @@ static void trial_weights(const struct cmdline *c, struct bp_reader *r,
 static void calibrate(const struct cmdline *c, struct bp_reader *r,
                       struct table *t, struct kneeinfo *ki)
 {
-	struct bp_chain_opts o = chain_opts(c, t);
-	struct bp_chain_calib_opts co;
 	struct bp_knee k = t->knee;
 	struct bp_error err;
 	const char *file = bp_reader_name(r);
 	long line = bp_reader_line(r);
-	double *wc = malloc(WC_SIZE(t->th.names.n) * sizeof *wc);
-	int st;
-	if (!wc)
-		bp_fatal_nomem();
-	double *Y, *Z;
-	size_t n = trial_markers(t, calib_stride(c, t), &Y, &Z);
-	co = calib_opts(c, t, wc);
-	st = bp_chain_calibrate(&k, t->th.loc, t->th.names.n, t->sh.loc,
-	                        t->sh.names.n, Y, Z, n, &o, &co, &ki->cal, &err);
-	free(Y);
-	free(Z);
+	double *wc;
+	int st = run_calibration(c, t, &k, 1, &wc, &ki->cal, &err);
 	ki->calibrated = 1;
 	if (t->tw && (st == BP_OK || st == BP_ENOCONV) && se_ok(c, &ki->cal))
 		keep_weights(t, wc, &ki->cal, c->trial_model, ki);

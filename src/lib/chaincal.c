@@ -1002,6 +1002,19 @@ static void calib_means(struct calib *cb, const struct bp_knee *k,
 		free(G);
 }
 
+/* C = A B, n x n. */
+static void matmul(int n, const double *A, const double *B, double *C)
+{
+	int a, b, e;
+	for (a = 0; a < n; a++)
+		for (b = 0; b < n; b++) {
+			double t = 0;
+			for (e = 0; e < n; e++)
+				t += A[a * n + e] * B[e * n + b];
+			C[a * n + b] = t;
+		}
+}
+
 /*
  * One round's variances var (nt x 3, updated; vnew work space) from the
  * residuals at the current states with the knee k, and from them (and
@@ -1085,22 +1098,8 @@ static int calib_reweight(struct calib *cb, struct bp_knee *k,
 		}
 		/* The shank's error carried into a thigh residual: J M Hs M
 		 * J^T (the shank's weights the inverse of its variance). */
-		for (a = 0; a < np; a++)
-			for (b = 0; b < np; b++) {
-				double t = 0;
-				int e;
-				for (e = 0; e < np; e++)
-					t += Sm[a * np + e] * M[e * np + b];
-				T[a * np + b] = t;
-			}
-		for (a = 0; a < np; a++)
-			for (b = 0; b < np; b++) {
-				double t = 0;
-				int e;
-				for (e = 0; e < np; e++)
-					t += M[a * np + e] * T[e * np + b];
-				Sm[a * np + b] = t;
-			}
+		matmul(np, Sm, M, T);
+		matmul(np, M, T, Sm);
 		for (ci = 0; ci < n3; ci++) {
 			const double *row = J + ci * NP_MAX;
 			double *v = V + ci * NP_MAX, sc = 0;

@@ -1380,6 +1380,23 @@ START_TEST(test_trial_prior)
 }
 END_TEST
 
+/* The thigh markers y moved by displacements d (NT x 3, femur frame of
+ * pose F) with noise N(0, sdt^2), the shank markers z with N(0, sds^2). */
+static void displace(const struct bp_pose *F, double d[][3],
+                     struct bp_rng *r, double sdt, double sds, double *y,
+                     double *z)
+{
+	int i, j;
+	for (i = 0; i < NT; i++) {
+		double dl[3];
+		bp_mat_vec(dl, F->R, d[i]);
+		for (j = 0; j < 3; j++)
+			y[3 * i + j] += dl[j] + bp_rng_gauss(r, sdt);
+	}
+	for (i = 0; i < 3 * NS; i++)
+		z[i] += bp_rng_gauss(r, sds);
+}
+
 /* The hinge's error from the truth in the calibration's local
  * coordinates about the fitted axis (knee.h): the direction's components
  * along (e1, e2) (rad) and the true line's offset from the fitted point
@@ -1433,7 +1450,7 @@ START_TEST(test_cycle_se)
 		struct bp_knee k = truth;
 		struct bp_chain_calib_opts o;
 		struct bp_chain_calib_info info;
-		double w[3], t[3], err[4];
+		double w[3], t[3], err[4], off[NT][3];
 		int f, i, j;
 		for (f = 0; f < n; f++) {
 			struct bp_pose F, T;
@@ -1445,15 +1462,10 @@ START_TEST(test_cycle_se)
 				}
 			frame(&truth, f % NFR, r, 0, &F, &T, q, y, z);
 			for (i = 0; i < NT; i++) {
-				double off[3], lo[3];
-				bp_vec_cross(off, w, tr.x[i]);
-				bp_vec_add(off, off, t);
-				bp_mat_vec(lo, F.R, off);
-				for (j = 0; j < 3; j++)
-					y[3 * i + j] += lo[j] + bp_rng_gauss(r, 0.3);
+				bp_vec_cross(off[i], w, tr.x[i]);
+				bp_vec_add(off[i], off[i], t);
 			}
-			for (i = 0; i < 3 * NS; i++)
-				z[i] += bp_rng_gauss(r, 0.3);
+			displace(&F, off, r, 0.3, 0.3, y, z);
 		}
 		bp_rng_free(r);
 		bp_chain_calib_opts_default(&o);
@@ -1595,19 +1607,14 @@ START_TEST(test_trial_model)
 	}
 	for (f = 0; f < n; f++) {
 		struct bp_pose F, T;
-		double q[6], *y = Y + 3 * NT * f, *z = Z + 3 * NS * f, h;
+		double q[6], *y = Y + 3 * NT * f, *z = Z + 3 * NS * f, h,
+		       d[NT][3];
 		frame(&truth, f % NFR, r, 0, &F, &T, q, y, z);
 		h = atan2(-F.R[1], F.R[4]) - hm;
-		for (i = 0; i < NT; i++) {
-			double dl[3], d[3];
+		for (i = 0; i < NT; i++)
 			for (j = 0; j < 3; j++)
-				d[j] = b[i][j] * h + bk[i][j] * (q[0] - qm);
-			bp_mat_vec(dl, F.R, d);
-			for (j = 0; j < 3; j++)
-				y[3 * i + j] += dl[j] + bp_rng_gauss(r, 0.3);
-		}
-		for (i = 0; i < 3 * NS; i++)
-			z[i] += bp_rng_gauss(r, 0.05);
+				d[i][j] = b[i][j] * h + bk[i][j] * (q[0] - qm);
+		displace(&F, d, r, 0.3, 0.05, y, z);
 	}
 	bp_rng_free(r);
 	for (mo = 0; mo < 2; mo++) {
