@@ -1123,15 +1123,19 @@ static int calib_reweight(struct calib *cb, struct bp_knee *k,
 			const double *v = V + ci * NP_MAX;
 			if (isnan(r[ci]))
 				continue;
-			for (ck = 0; ck < n3; ck++) {
+			/* J M J^T is symmetric: each pair once. */
+			for (ck = ci; ck < n3; ck++) {
 				const double *row = J + ck * NP_MAX;
-				double p = 0;
+				double h = v[0] * row[0] + v[1] * row[1] + v[2] * row[2] +
+				           v[3] * row[3] + v[4] * row[4] + v[5] * row[5],
+				       p, q;
 				if (isnan(r[ck]))
 					continue;
-				for (a = 0; a < 6; a++)
-					p += v[a] * row[a];
-				p = (ci == ck) - w[ck] * p;
+				p = (ci == ck) - w[ck] * h;
+				q = (ci == ck) - w[ci] * h;
 				G[ci * n3 + ck] += p * p;
+				if (ck != ci)
+					G[ck * n3 + ci] += q * q;
 			}
 		}
 	}
@@ -1282,11 +1286,14 @@ static void wspace_free(struct wspace *w)
 
 /* The trial's weighting (above): round 0 at the caller's thigh weights
  * and the shank's rigidity, then the rounds. */
+#define ROUND_XTOL 1e-3  /* mm */
+
 static int calib_trial(struct calib *cb, struct bp_knee *k,
                        const struct bp_chain_calib_opts *o, struct wspace *ws,
                        struct bp_chain_calib_info *info)
 {
 	struct bp_chain *c = cb->c;
+	struct bp_chain_calib_opts loose;
 	double change;
 	size_t i;
 	int st;
@@ -1309,8 +1316,13 @@ static int calib_trial(struct calib *cb, struct bp_knee *k,
 	for (i = 0; i < c->ns; i++)
 		c->wse[i] = c->ws[i] / info->shank_var;
 	c->aniso = 1;
-	st = calib_fit(cb, k, o, info);
+	/* The fits before the last stop at ROUND_XTOL: the next round's
+	 * weights do not depend on what a tighter one would change. */
+	loose = *o;
+	loose.xtol = fmax(o->xtol, ROUND_XTOL);
+	st = calib_fit(cb, k, o->max_rounds > 0 ? &loose : o, info);
 	while ((st == BP_OK || st == BP_ENOCONV) && info->rounds < o->max_rounds) {
+		int last;
 		if (c->coef)
 			calib_drivers(cb, 0);
 		if (o->model != BP_CHAIN_MODEL_NONE)
@@ -1320,8 +1332,9 @@ static int calib_trial(struct calib *cb, struct bp_knee *k,
 		if (st != BP_OK)
 			break;
 		info->rounds++;
-		st = calib_fit(cb, k, o, info);
-		if (change <= log1p(o->wtol))
+		last = info->rounds == o->max_rounds || change <= log1p(o->wtol);
+		st = calib_fit(cb, k, last ? o : &loose, info);
+		if (last)
 			break;
 	}
 	return st;

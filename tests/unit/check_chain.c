@@ -1712,9 +1712,14 @@ static Suite *chain_suite(void)
 	tcase_add_test(tc, test_calibrate_bad);
 	tcase_add_test(tc, test_trial_weights);
 	tcase_add_test(tc, test_trial_prior);
-	tcase_add_test(tc, test_cycle_se);
 	tcase_add_test(tc, test_cycles_found);
 	tcase_add_test(tc, test_trial_model);
+	suite_add_tcase(s, tc);
+	/* 150 calibrations of 880 frames: minutes under the sanitizers. */
+	tc = tcase_create("coverage");
+	tcase_add_checked_fixture(tc, setup, teardown);
+	tcase_set_timeout(tc, 900);
+	tcase_add_test(tc, test_cycle_se);
 	suite_add_tcase(s, tc);
 	return s;
 }
