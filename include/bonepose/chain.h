@@ -314,7 +314,9 @@ struct bp_chain_calib_info {
 	double cost0;     /* the trial's weighted sum of squares (mm^2) at the
 	                     start parameters, each frame fitted */
 	double cost;      /* at the fitted parameters */
-	double rms0, rms; /* the same as weighted RMS residuals, mm */
+	double rms0, rms; /* the same as weighted RMS residuals, mm (with
+	                     the trial's weights, rms0 at the caller's and
+	                     rms at the trial's) */
 	int iter;         /* outer iterations (both methods' with the
 	                     fallback) */
 	int fallback;     /* 1: the joint method did not converge within
@@ -369,15 +371,40 @@ struct bp_chain_calib_info {
  * are left out.  On BP_OK, knee's parameters are the fitted ones; the
  * hinge's point is the point of the fitted axis nearest the start point
  * (its position along the axis is not identifiable).  info may be NULL.
+ * With o->max_frames, only every k-th frame is fitted (info->stride).
+ *
+ * The standard errors (info->se): the delete-a-block jackknife of theta
+ * over the trial's cycles (o->cycles, or found where the knee's first
+ * coordinate rises through the middle of its range; at least 3, merged
+ * into at most 20 blocks), or over 10 runs of frames with fewer cycles,
+ * each deletion taken to first order (one Newton step of the reduced
+ * problem); never below the noise's (info->se_noise).  They count what
+ * varies between the blocks, not a bias that every cycle shares.
+ *
+ * With o->weighting BP_CHAIN_W_TRIAL, the weights come from the trial
+ * (chaincal.c explains how): each thigh marker's mean displacement
+ * (o->x_out) and error variance per femoral axis (weights in o->wc_out)
+ * by o->max_rounds rounds of reweighted least squares, combined with
+ * o->prior's variances by empirical Bayes shrinkage (info->shrink), the
+ * shank cluster by its own rigidity (info->shank_var, W_s its inverse),
+ * and with o->model BP_CHAIN_MODEL_ANGLES the markers' displacements
+ * linear in the knee and hip angles (o->coef_out, info->sta_ref,
+ * info->sta_on); copts' weights multiply them.  bp_chain_create() with
+ * x_out, wc_out (w_thigh NULL), w_shank_cluster 1 / shank_var and
+ * sta_coef, sta_ref fits the frames as the calibration did.  With
+ * o->fit_theta 0 the knee's parameters are kept and only the frames are
+ * fitted: the trial's weights alone, for any model (no standard errors).
+ *
  * Failures come with a message in err (may be NULL).
- * BP_EINVAL: a model without calibration parameters (free, linkage), bad
- * options or markers; BP_EDEGEN: no frame could be fitted, or the trial
+ * BP_EINVAL: a model without calibration parameters (free, linkage) with
+ * fit_theta, bad options or markers; BP_EDEGEN: no frame could be fitted, or the trial
  * does not determine theta (at the start parameters, a diagonal entry of
  * the reduced normal matrix below BP_CHAIN_SENS^2 times the sum of
  * the weights, or a pivot of its unit-diagonal Cholesky factor below
  * BP_CHAIN_RANK); BP_ENOCONV: not converged within max_iter (the joint
- * method: nor the nested one after it, info->fallback); BP_ENOMEM.  knee is unchanged unless BP_OK or BP_ENOCONV (the
- * best parameters found then).
+ * method: nor the nested one after it, info->fallback); BP_ENOMEM.  knee
+ * is unchanged unless BP_OK or BP_ENOCONV (the best parameters found
+ * then).
  */
 int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
                        const double *s, size_t ns, const double *Y,
