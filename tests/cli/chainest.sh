@@ -8,7 +8,10 @@
 # a warning, the later frames unaffected; parameters saved and read back
 # give the same bytes; the whole pipeline with every model; the artifact
 # table's weights (one per marker as --weights, the shank's noise SD as
-# --shank-weight, per femoral axis different from both); usage errors.
+# --shank-weight, per femoral axis different from both); the trial's own
+# weights (the default on a calibration, better than none, reported, off
+# with explicit weights, a wrong prior given way), --calib-frames; usage
+# errors.
 . "$(dirname "$0")/lib.sh"
 KIN="flexion abduction internal anterior proximal medial"
 LM="FH.x FH.y FH.z LE.x LE.y LE.z ME.x ME.y ME.z MC.x MC.y MC.z LC.x LC.y LC.z MM.x MM.y MM.z LM.x LM.y LM.z"

@@ -8,7 +8,10 @@
  * weight; every status with its NaN outputs; the shank cluster's weight;
  * per-coordinate thigh weights (the exact minimum of their cost, the
  * free model with them, their Jacobian, invalid ones); and the calibration of a hinge axis from a noisy gait trial (both
- * methods) and of a spherical centre, and its failures.
+ * methods) and of a spherical centre, and its failures; the weights from
+ * the trial itself on a case of known variances, a table combined with
+ * them, the artifact model, and the between-cycle standard errors'
+ * coverage and blocks.
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/chain.h"
