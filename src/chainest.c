@@ -812,41 +812,34 @@ static void gather(const struct table *t, const double *v, double *y,
 			z[3 * i + k] = v[t->sh.idx[i][k]];
 }
 
-/* The frames a calibration or the trial's weights fit: every stride-th
- * of the table (--calib-frames). */
-static size_t calib_stride(const struct cmdline *c, const struct table *t)
-{
-	size_t m = c->calib.max_frames;
-	return m > 0 && t->nrows > m ? (t->nrows + m - 1) / m : 1;
-}
-
-/* The markers of every stride-th row of the table, from its rows: Y (n
- * x nt x 3, to free), Z (n x ns x 3); returns n. */
-static size_t trial_markers(const struct table *t, size_t stride, double **Y,
+/* The markers of the table's rows that a calibration of at most max
+ * frames fits (bp_chain_subsample(); 0: all), from its rows: Y (n x nt x
+ * 3, to free), Z (n x ns x 3); returns n. */
+static size_t trial_markers(const struct table *t, size_t max, double **Y,
                             double **Z)
 {
-	size_t n = (t->nrows + stride - 1) / stride, nt = t->th.names.n,
+	size_t n = bp_chain_subsample_count(t->nrows, max), nt = t->th.names.n,
 	       ns = t->sh.names.n, k;
 	*Y = malloc((3 * nt * n + 1) * sizeof **Y);
 	*Z = malloc((3 * ns * n + 1) * sizeof **Z);
 	if (!*Y || !*Z)
 		bp_fatal_nomem();
 	for (k = 0; k < n; k++)
-		gather(t, t->rows + k * stride * t->nin, *Y + 3 * nt * k,
-		       *Z + 3 * ns * k);
+		gather(t, t->rows + bp_chain_subsample(t->nrows, max, k) * t->nin,
+		       *Y + 3 * nt * k, *Z + 3 * ns * k);
 	return n;
 }
 
-/* The functional parameters of the table's markers, every stride-th
- * frame. */
+/* The functional parameters of the table's markers (at most max frames:
+ * trial_markers()). */
 static void functional_params(const struct cmdline *c, struct bp_reader *r,
-                              const struct table *t, size_t stride,
+                              const struct table *t, size_t max,
                               struct bp_knee_params *p)
 {
 	struct bp_chain_functional_info info;
 	struct bp_error err;
 	double *Y, *Z;
-	size_t n = trial_markers(t, stride, &Y, &Z);
+	size_t n = trial_markers(t, max, &Y, &Z);
 	int st = bp_chain_functional(p, c->joint, t->th.loc, t->th.names.n,
 	                             t->sh.loc, t->sh.names.n, Y, Z, n, NULL,
 	                             &info, &err);
@@ -882,7 +875,7 @@ static struct bp_chain_calib_opts calib_opts(const struct cmdline *c,
                                              const struct table *t, double *wc)
 {
 	struct bp_chain_calib_opts o = c->calib;
-	o.max_frames = 0;  /* trial_markers() took every stride-th */
+	o.max_frames = 0;  /* trial_markers() took the frames */
 	if (t->tw) {
 		o.weighting = BP_CHAIN_W_TRIAL;
 		o.prior = t->prior;
@@ -937,7 +930,7 @@ static struct bp_chain_opts chain_opts(const struct cmdline *c,
 /* The trial's weights at the table's knee parameters (the frames fitted,
  * the parameters kept), for the sources other than a calibration, and
  * after a calibration that was refused. */
-/* bp_chain_calibrate() on the table's frames (every calib_stride()-th)
+/* bp_chain_calibrate() on the table's frames (--calib-frames of them)
  * with its weights, the knee k (fit_theta 0: the trial's weights alone);
  * wc: calib_opts()'s buffer (WC_SIZE, to free). */
 static int run_calibration(const struct cmdline *c, const struct table *t,
@@ -953,7 +946,7 @@ static int run_calibration(const struct cmdline *c, const struct table *t,
 	*wc = malloc(WC_SIZE(t->th.names.n) * sizeof **wc);
 	if (!*wc)
 		bp_fatal_nomem();
-	n = trial_markers(t, calib_stride(c, t), &Y, &Z);
+	n = trial_markers(t, c->calib.max_frames, &Y, &Z);
 	co = calib_opts(c, t, *wc);
 	co.fit_theta = fit_theta;
 	st = bp_chain_calibrate(k, t->th.loc, t->th.names.n, t->sh.loc,
@@ -1093,7 +1086,7 @@ static void knee_setup(const struct cmdline *c, struct bp_reader *r,
 		static_params(c, f, &p);
 	else if (c->joint != BP_KNEE_FREE && from == SRC_FUNCTIONAL)
 		functional_params(c, r, t,
-		                  c->source == SRC_CALIBRATE ? calib_stride(c, t) : 1,
+		                  c->source == SRC_CALIBRATE ? c->calib.max_frames : 0,
 		                  &p);
 	else if (c->joint != BP_KNEE_FREE && from == SRC_FILE) {
 		if (tabno >= pf->n && pf->n > 1)

@@ -305,8 +305,8 @@ struct bp_chain_calib_opts {
 	                    increasing) of ncycles cycles: the blocks of the
 	                    standard errors */
 	size_t ncycles;
-	size_t max_frames;  /* fit at most this many frames, evenly spread
-	                    over the trial (every k-th); 0: all [0] */
+	size_t max_frames;  /* fit at most this many frames, spread over the
+	                    trial (bp_chain_subsample()); 0: all [0] */
 };
 void bp_chain_calib_opts_default(struct bp_chain_calib_opts *o);
 
@@ -340,7 +340,8 @@ struct bp_chain_calib_info {
 	                     as if the frames' residuals were independent */
 	enum bp_chain_blocks blocks;  /* what se's blocks are */
 	size_t nblocks;   /* how many */
-	size_t stride;    /* 1, or k: every k-th frame (max_frames) */
+	size_t stride;    /* 1, or k: one frame in each run of k
+	                     (max_frames, bp_chain_subsample()) */
 	int rounds;       /* BP_CHAIN_W_TRIAL: reweighting rounds made */
 	double shrink;    /* BP_CHAIN_W_TRIAL with a prior: its weight in
 	                     the last round (1: the table's variances, scaled;
@@ -371,7 +372,7 @@ struct bp_chain_calib_info {
  * are left out.  On BP_OK, knee's parameters are the fitted ones; the
  * hinge's point is the point of the fitted axis nearest the start point
  * (its position along the axis is not identifiable).  info may be NULL.
- * With o->max_frames, only every k-th frame is fitted (info->stride).
+ * With o->max_frames, only bp_chain_subsample()'s frames are fitted.
  *
  * The standard errors (info->se): the delete-a-block jackknife of theta
  * over the trial's cycles (o->cycles, or found where the knee's first
@@ -406,6 +407,19 @@ struct bp_chain_calib_info {
  * is unchanged unless BP_OK or BP_ENOCONV (the best parameters found
  * then).
  */
+/*
+ * The frames a calibration with max_frames fits of a trial of nframes
+ * (all when max_frames is 0 or at least nframes): one in each run of k =
+ * ceil(nframes / max_frames) frames, at an offset within the run that the
+ * golden ratio's multiples spread over it (i k + floor(frac(0.618... i)
+ * k)), so that a periodic movement is sampled at all its phases (every
+ * k-th frame would see only a few when k is near a multiple of half its
+ * period).  bp_chain_subsample_count() is how many,
+ * bp_chain_subsample() the index of the i-th, increasing.
+ */
+size_t bp_chain_subsample_count(size_t nframes, size_t max_frames);
+size_t bp_chain_subsample(size_t nframes, size_t max_frames, size_t i);
+
 int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
                        const double *s, size_t ns, const double *Y,
                        const double *Z, size_t nframes,

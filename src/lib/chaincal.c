@@ -1340,6 +1340,29 @@ static int calib_trial(struct calib *cb, struct bp_knee *k,
 	return st;
 }
 
+static size_t subsample_run(size_t nframes, size_t max_frames)
+{
+	return max_frames > 0 && nframes > max_frames
+	               ? (nframes + max_frames - 1) / max_frames
+	               : 1;
+}
+
+size_t bp_chain_subsample_count(size_t nframes, size_t max_frames)
+{
+	size_t k = subsample_run(nframes, max_frames);
+	return (nframes + k - 1) / k;
+}
+
+size_t bp_chain_subsample(size_t nframes, size_t max_frames, size_t i)
+{
+	size_t k = subsample_run(nframes, max_frames), f;
+	double u = 0.6180339887498949 * (double)i;
+	if (k == 1)
+		return i;
+	f = i * k + (size_t)((u - floor(u)) * (double)k);
+	return f < nframes ? f : nframes - 1;
+}
+
 int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
                        const double *s, size_t ns, const double *Y,
                        const double *Z, size_t nframes,
@@ -1354,7 +1377,7 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	struct bp_knee k;
 	struct bp_pose *poses = NULL;
 	double c0[3], *mem = NULL, sw0 = 0;
-	size_t f, per, nsel, stride = 1, bstart[BLOCKS_MAX + 1], nb;
+	size_t f, per, nsel, sel, stride, bstart[BLOCKS_MAX + 1], nb;
 	int st, trial;
 	if (!info)
 		info = &dummy;
@@ -1400,9 +1423,8 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	cb.np = 6 + cb.nq;
 	cb.Y = Y;
 	cb.Z = Z;
-	if (o->max_frames > 0 && nframes > o->max_frames)
-		stride = (nframes + o->max_frames - 1) / o->max_frames;
-	nsel = (nframes + stride - 1) / stride;
+	stride = subsample_run(nframes, o->max_frames);
+	nsel = bp_chain_subsample_count(nframes, o->max_frames);
 	info->stride = stride;
 	per = (size_t)(cb.np * cb.np + 2 * cb.np * cb.m + 2 * cb.np +
 	               2 * cb.nq);
@@ -1426,9 +1448,10 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	cb.q2 = cb.q + nsel * (size_t)cb.nq;
 	/* The start: every frame fitted in order at the start parameters. */
 	info->cost0 = 0;
-	for (f = 0; f < nframes; f += stride) {
+	for (sel = 0; sel < nsel; sel++) {
 		struct bp_chain_result res;
 		struct bp_chain_diag dg;
+		f = bp_chain_subsample(nframes, o->max_frames, sel);
 		if (bp_chain_frame(cb.c, Y + 3 * nt * f, Z + 3 * ns * f, &res,
 		                   NULL, &dg) != BP_EST_OK) {
 			info->nfailed++;
