@@ -98,7 +98,7 @@ static void usage(void)
 "      --calib-xtol=MM   calibrate: convergence, as --xtol [1e-6]\n"
 "      --calib-method=M  calibrate: joint (Schur) or nested [joint]\n"
 "      --calib-frames=N  calibrate on at most N frames of a longer trial,\n"
-"                        every k-th (0: all) [2000]\n"
+"                        spread over it (0: all) [2000]\n"
 "  -p, --pose=FILE       also write both segments' poses\n"
 "  -J, --coords=FILE     also write the joint's coordinates (deg, mm)\n"
 "  -R, --residuals=FILE  also write each frame's RMS and marker residuals\n"

@@ -1693,6 +1693,36 @@ START_TEST(test_trial_model)
 }
 END_TEST
 
+/* The subsample of a long trial: increasing, within the trial, as many
+ * as bp_chain_subsample_count() says (at most max_frames), all frames
+ * when the trial is short; and of 1000 gait cycles of 220 frames at
+ * most 2000 frames (runs of 111, half a cycle: every 111th frame would
+ * fall on 2 phases) fall on at least 150 of the 220 phases. */
+START_TEST(test_subsample)
+{
+	unsigned char seen[220];
+	size_t i, n, prev = 0, phases = 0;
+	ck_assert_uint_eq(bp_chain_subsample_count(500, 2000), 500);
+	ck_assert_uint_eq(bp_chain_subsample_count(500, 0), 500);
+	for (i = 0; i < 500; i++)
+		ck_assert_uint_eq(bp_chain_subsample(500, 2000, i), i);
+	n = bp_chain_subsample_count(220000, 2000);
+	ck_assert_uint_le(n, 2000);
+	ck_assert_uint_ge(n, 1980);
+	memset(seen, 0, sizeof seen);
+	for (i = 0; i < n; i++) {
+		size_t f = bp_chain_subsample(220000, 2000, i);
+		ck_assert_uint_lt(f, 220000);
+		if (i > 0)
+			ck_assert_uint_gt(f, prev);
+		prev = f;
+		phases += !seen[f % 220];
+		seen[f % 220] = 1;
+	}
+	ck_assert_uint_ge(phases, 150);
+}
+END_TEST
+
 static Suite *chain_suite(void)
 {
 	Suite *s = suite_create("chain");
@@ -1717,6 +1747,7 @@ static Suite *chain_suite(void)
 	tcase_add_test(tc, test_trial_prior);
 	tcase_add_test(tc, test_cycles_found);
 	tcase_add_test(tc, test_trial_model);
+	tcase_add_test(tc, test_subsample);
 	suite_add_tcase(s, tc);
 	/* 150 calibrations of 880 frames: minutes under the sanitizers. */
 	tc = tcase_create("coverage");
