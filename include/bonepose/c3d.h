@@ -14,16 +14,28 @@
  *   - takes labels from POINT:LABELS and its continuations LABELS2,
  *     LABELS3, ... (files of more than 255 points), the rate from
  *     POINT:RATE, the units from POINT:UNITS (converted to mm);
- *   - takes the frame count from TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD
- *     (the 32-bit convention for more than 65535 frames), else
- *     POINT:LONG_FRAMES, else POINT:FRAMES (unsigned 16-bit), else the
- *     header;
+ *   - takes the frame count from POINT:FRAMES (unsigned 16-bit) below
+ *     65535, else TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD (the 32-bit
+ *     convention for more than 65535 frames), else POINT:LONG_FRAMES,
+ *     else POINT:FRAMES, else the header;
  *   - gives invalid points (a negative residual word) as NaN and skips the
  *     analog data;
+ *   - reads the events of the EVENT group and of the header's event block;
  *   - holds the parameter section and one frame record (memory is
  *     constant in the number of frames: frames are read by seeking);
  *   - checks every offset against the file: a malformed or truncated file
- *     is an error naming the byte offset or the parameter.
+ *     is an error naming the byte offset or the parameter;
+ *   - reads past what the de facto readers (ezc3d, BTK, the vendors'
+ *     tools) read past, saying each in info->warnings: zero bytes before
+ *     the header, a parameter section pointer of 0 or wrong (block 2 is
+ *     tried), a wrong header key byte in a file that is otherwise C3D, a
+ *     processor type 1-3 for 84-86, a parameter block count of 0 or too
+ *     small, header point and analog counts that disagree with the
+ *     parameters (the pair that fits the file's size is read), a data
+ *     start of 0 with POINT:DATA_START, parameters of no group, and frame
+ *     counts cut to 16 bits in files of more than 65535 frames.  The first
+ *     two bytes of the parameter section are ignored, as the specification
+ *     says.
  */
 #ifndef BONEPOSE_C3D_H
 #define BONEPOSE_C3D_H
@@ -52,6 +64,11 @@ struct bp_c3d_info {
 	size_t analog_per_frame;  /* analog samples per 3D frame (skipped) */
 	long data_offset;         /* byte offset of the first frame record */
 	size_t frame_bytes;       /* bytes per frame record */
+	/* What the file gets wrong that the reader read past, one message
+	 * each ("byte offset 0: ...", no file name): a program says them as
+	 * warnings. */
+	const char *const *warnings;
+	size_t nwarnings;
 };
 
 struct bp_c3d;
@@ -61,6 +78,14 @@ struct bp_c3d;
  * is NULL and err says what is wrong ("FILE: what"), naming the byte
  * offset or the parameter. */
 int bp_c3d_open(struct bp_c3d **c, const char *path, struct bp_error *err);
+/* bp_c3d_open() with flags: BP_C3D_PARTIAL opens a file cut inside its
+ * frames (one that bp_c3d_open() refuses, BP_ETRUNC) that holds at least
+ * one whole frame: the frames wholly in the file read as usual, and
+ * reading the first that is not fails with BP_ETRUNC and the message
+ * bp_c3d_open() would have given. */
+#define BP_C3D_PARTIAL 1u
+int bp_c3d_openf(struct bp_c3d **c, const char *path, unsigned flags,
+                 struct bp_error *err);
 void bp_c3d_close(struct bp_c3d *c);
 const struct bp_c3d_info *bp_c3d_info(const struct bp_c3d *c);
 
@@ -87,11 +112,15 @@ long bp_c3d_param_row(const struct bp_c3d *c, const char *group,
                       const char *name, size_t row, char *buf,
                       size_t bufsize);
 /* One event of the EVENT group (as Vicon Nexus, Qualisys and others
- * write it). */
+ * write it) or of the header's event block.  A row of a character
+ * parameter has at most 255 bytes: labels are kept whole. */
 struct bp_c3d_event {
-	char context[64];  /* EVENT:CONTEXTS, trimmed ("Right", "Left",
-	                      "General"); "General" if the file has none */
-	char label[64];    /* EVENT:LABELS, trimmed ("Foot Strike") */
+	char context[256]; /* EVENT:CONTEXTS, trimmed ("Right", "Left",
+	                      "General"); "General" if the file has none;
+	                      "" for the header's events, which have none */
+	char label[256];   /* EVENT:LABELS, trimmed ("Foot Strike"); the
+	                      header's 4 characters (2 in files without the
+	                      key 12345 at its word 150), trimmed ("RHS") */
 	double time;       /* s from the start of the capture (its frame 1 at
 	                      0): EVENT:TIMES, 60 minutes + seconds, rounded
 	                      to the 7 significant digits of the stored
@@ -114,6 +143,20 @@ struct bp_c3d_event {
  */
 int bp_c3d_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
                   size_t *n, struct bp_error *err);
+
+/*
+ * The events of the header's event block (words 150 to 234 of the C3D
+ * specification, counting from 1: the key 12345 at word 150 when labels
+ * have 4 characters, the number of events at word 151, at most 18, their
+ * times at words 153-188 as reals of the file's processor format, their
+ * display flags at 189-197, not read, and their labels at 199-234), in
+ * file order, as bp_c3d_events() gives them; times from the start of the
+ * capture as there.  BP_OK (*n 0 when the block holds none); BP_EPARSE
+ * with err "FILE: byte offset N: what" for a count above 18 or a time
+ * that is not finite; BP_ENOMEM.
+ */
+int bp_c3d_header_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
+                         size_t *n, struct bp_error *err);
 
 /* Decode a 4-byte VAX F-floating number as stored in a DEC C3D file
  * (exactly; the reserved operand, sign with exponent 0, gives NaN). */

@@ -21,6 +21,12 @@ static int designed(const struct bp_butter *f)
 	       isfinite(f->wc) && f->wc > 0;
 }
 
+/* Is section k the first-order section of an odd order? */
+static int first_order(const struct bp_butter *f, int k)
+{
+	return f->order % 2 && k == f->nsect - 1;
+}
+
 int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
                      int flags)
 {
@@ -31,8 +37,8 @@ int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
 	memset(f, 0, sizeof *f);
 	f->fs = f->fc = f->fc_pass = f->wc = NAN;
 	if (order < 1 || order > BP_FILTER_MAXORDER || !isfinite(fs) ||
-	    fs <= 0 || !isfinite(fc) || fc <= 0 || fc >= fs / 2 ||
-	    (flags & ~BP_FILTER_UNCORRECTED))
+	    fs <= 0 || !isfinite(fc) || !(fc >= BP_FILTER_FC_MIN * fs) ||
+	    !(fc <= BP_FILTER_FC_MAX * fs) || (flags & ~BP_FILTER_UNCORRECTED))
 		return BP_EINVAL;
 	/* Pre-warping: the analogue prototype's cutoff is tan(pi fc / fs)
 	 * (the factor 2 fs of s = 2 fs (z - 1) / (z + 1) cancels out). */
@@ -55,7 +61,10 @@ int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
 	 * is the section Kp^2 / (s^2 + 2 c Kp s + Kp^2); with
 	 * s = (1 - 1/z) / (1 + 1/z) it becomes
 	 * Kp^2 (1 + 2/z + 1/z^2) / ((1 + 2 c Kp + Kp^2)
-	 *   + 2 (Kp^2 - 1) / z + (1 - 2 c Kp + Kp^2) / z^2). */
+	 *   + 2 (Kp^2 - 1) / z + (1 - 2 c Kp + Kp^2) / z^2).
+	 * Its delta form: c1 = 2 + a1 = 4 Kp (c + Kp) / a0 and
+	 * 1 + a1 + a2 = 4 Kp^2 / a0 = 4 b0, written so that nothing cancels
+	 * however small Kp is. */
 	for (k = 0; k < N / 2; k++) {
 		double zeta = sin((2 * k + 1) * PI / (2.0 * N));
 		double a0 = 1 + 2 * zeta * Kp + K2;
@@ -65,6 +74,7 @@ int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
 		s->b2 = s->b0;
 		s->a1 = 2 * (K2 - 1) / a0;
 		s->a2 = (1 - 2 * zeta * Kp + K2) / a0;
+		s->c1 = 4 * Kp * (zeta + Kp) / a0;
 	}
 	/* The real pole -Kp of an odd order: Kp / (s + Kp) becomes
 	 * Kp (1 + 1/z) / ((1 + Kp) + (Kp - 1) / z). */
@@ -75,28 +85,46 @@ int bp_filter_design(struct bp_butter *f, int order, double fc, double fs,
 		s->b2 = 0;
 		s->a1 = (Kp - 1) / (1 + Kp);
 		s->a2 = 0;
+		s->c1 = 0; /* 1 + a1 = 2 b0: the delta form needs no more */
 	}
 	return BP_OK;
 }
 
 double bp_filter_response(const struct bp_butter *f, double freq)
 {
-	double w, c1, s1, c2, s2, g = 1;
+	double w, c1, s1, c2, s2, ur, ui, g = 1;
 	int k;
 	if (!designed(f) || !isfinite(freq))
 		return NAN;
 	w = 2 * PI * freq / f->fs;
-	/* z^-1 = cos w - i sin w, z^-2 = cos 2w - i sin 2w. */
+	/* z^-1 = cos w - i sin w, z^-2 = cos 2w - i sin 2w, and
+	 * u = 1 - z^-1 = 2 sin^2(w / 2) + i sin w, without cancellation near
+	 * 0 Hz. */
 	c1 = cos(w);
 	s1 = sin(w);
 	c2 = cos(2 * w);
 	s2 = sin(2 * w);
+	ur = 2 * sin(w / 2) * sin(w / 2);
+	ui = s1;
 	for (k = 0; k < f->nsect; k++) {
 		const struct bp_biquad *s = &f->sect[k];
-		double nr = s->b0 + s->b1 * c1 + s->b2 * c2;
-		double ni = -(s->b1 * s1 + s->b2 * s2);
-		double dr = 1 + s->a1 * c1 + s->a2 * c2;
-		double di = -(s->a1 * s1 + s->a2 * s2);
+		double nr, ni, dr, di;
+		if (first_order(f, k)) {
+			/* b0 (1 + z^-1) / (u + 2 b0 z^-1) */
+			nr = s->b0 * (1 + c1);
+			ni = -s->b0 * s1;
+			dr = ur + 2 * s->b0 * c1;
+			di = ui - 2 * s->b0 * s1;
+		} else {
+			/* b0 (1 + z^-1)^2 / (u^2 + c1 z^-1 u + 4 b0 z^-2) */
+			double zr = c1, zi = -s1; /* z^-1 */
+			nr = s->b0 * (1 + 2 * c1 + c2);
+			ni = -s->b0 * (2 * s1 + s2);
+			dr = ur * ur - ui * ui + s->c1 * (zr * ur - zi * ui) +
+			     4 * s->b0 * c2;
+			di = 2 * ur * ui + s->c1 * (zr * ui + zi * ur) -
+			     4 * s->b0 * s2;
+		}
 		g *= (nr * nr + ni * ni) / (dr * dr + di * di);
 	}
 	return g;
@@ -134,26 +162,46 @@ void bp_filter_opts_default(struct bp_filter_opts *o)
 	o->minrun = 3;
 }
 
-/* One pass of the cascade over y[0..n-1] in place, each section started
- * in the steady state of a constant input equal to its first input. */
+/*
+ * One pass of the cascade over y[0..n-1] in place, each section started
+ * in the steady state of a constant input equal to its first input.
+ * Each section runs in delta form: with u = 1 - z^-1, a second-order
+ * section's denominator 1 + a1 z^-1 + a2 z^-2 is
+ * u^2 + c1 z^-1 u + 4 b0 z^-2, so its recursion is carried by the output
+ * y1 and its last step d = y1 - y2:
+ *     d <- d - c1 d + b0 ((x - y2) + 2 (x1 - y2) + (x2 - y2)),
+ *     y <- y1 + d,
+ * and a first-order section's is y <- y1 + b0 ((x - y1) + (x1 - y1)).
+ * The coefficients that decide the poles near z = 1 (c1, of the order of
+ * the cutoff, b0 of its square) are then held to full relative
+ * precision, where a1 = -2 + c1 and a2 = 1 - c1 + 4 b0 would round them
+ * away at low cutoffs; and a constant input is a fixed point exactly (no
+ * rounded gain at 0 Hz), so a constant passes unchanged to the bit.
+ */
 static void cascade(const struct bp_butter *f, double *y, size_t n)
 {
 	int k;
 	for (k = 0; k < f->nsect; k++) {
 		const struct bp_biquad *s = &f->sect[k];
-		double b0 = s->b0, b1 = s->b1, b2 = s->b2, a1 = s->a1, a2 = s->a2;
-		double x0 = y[0];
-		/* Steady state of the transposed direct form II under a constant
-		 * input x0: output g x0 with g the gain at 0 Hz (1 up to
-		 * rounding), z1 = y - b0 x, z2 = b2 x - a2 y. */
-		double g = (b0 + b1 + b2) / (1 + a1 + a2), yss = g * x0;
-		double z1 = yss - b0 * x0, z2 = b2 * x0 - a2 * yss;
+		double b0 = s->b0, c1 = s->c1;
+		double x1 = y[0], x2 = y[0], y1 = y[0], d = 0;
 		size_t i;
+		if (first_order(f, k)) {
+			for (i = 0; i < n; i++) {
+				double xi = y[i];
+				y1 += b0 * ((xi - y1) + (x1 - y1));
+				x1 = xi;
+				y[i] = y1;
+			}
+			continue;
+		}
 		for (i = 0; i < n; i++) {
-			double xi = y[i], yi = b0 * xi + z1;
-			z1 = b1 * xi - a1 * yi + z2;
-			z2 = b2 * xi - a2 * yi;
-			y[i] = yi;
+			double xi = y[i], y2 = y1 - d;
+			d = d - c1 * d + b0 * ((xi - y2) + 2 * (x1 - y2) + (x2 - y2));
+			y1 += d;
+			x2 = x1;
+			x1 = xi;
+			y[i] = y1;
 		}
 	}
 }
@@ -169,25 +217,37 @@ static void reverse(double *y, size_t n)
 	}
 }
 
+/* Above this a run is scaled: the reflection (up to 3 times a sample)
+ * and the sections' sums (about 10 times more) would overflow near
+ * DBL_MAX. */
+#define RUN_SCALE_ABOVE 0x1p1000
+
 /* Filter one run x[0], x[stride], ... of n finite samples with padding p
- * (p <= n - 1), through buf (n + 2 p doubles). */
+ * (p <= n - 1), through buf (n + 2 p doubles).  A run of samples beyond
+ * RUN_SCALE_ABOVE is filtered scaled by a power of two (exactly: the
+ * filter is linear), so that it comes out finite; others are not
+ * scaled at all. */
 static void filter_run(const struct bp_butter *f, double *x, size_t n,
                        size_t stride, size_t p, double *buf)
 {
 	size_t i, k, L = n + 2 * p;
-	double x0 = x[0], x1 = x[(n - 1) * stride];
+	double s = 1, big = 0;
 	for (i = 0; i < n; i++)
-		buf[p + i] = x[i * stride];
+		big = fmax(big, fabs(x[i * stride]));
+	if (big > RUN_SCALE_ABOVE)
+		s = ldexp(1, -ilogb(big));
+	for (i = 0; i < n; i++)
+		buf[p + i] = s * x[i * stride];
 	for (k = 1; k <= p; k++) {
-		buf[p - k] = 2 * x0 - x[k * stride];
-		buf[p + n - 1 + k] = 2 * x1 - x[(n - 1 - k) * stride];
+		buf[p - k] = 2 * buf[p] - buf[p + k];
+		buf[p + n - 1 + k] = 2 * buf[p + n - 1] - buf[p + n - 1 - k];
 	}
 	cascade(f, buf, L);
 	reverse(buf, L);
 	cascade(f, buf, L);
 	reverse(buf, L);
 	for (i = 0; i < n; i++)
-		x[i * stride] = buf[p + i];
+		x[i * stride] = buf[p + i] / s;
 }
 
 /* bp_filter_zerolag() with its work array (at least m + 2 pad doubles)
@@ -277,6 +337,9 @@ struct resid_ctx {
 	double *buf;       /* work of zerolag_work() */
 	size_t m;
 	double fs;
+	double rscale;     /* the residuals are summed divided by this: 1,
+	                      or a power of two for samples whose squares
+	                      would overflow */
 	int order, flags;
 	size_t minrun;
 };
@@ -297,11 +360,11 @@ static double residual_at(struct resid_ctx *c, double fc)
 	zerolag_work(&f, c->y, c->m, 1, pad, c->minrun, c->buf, &d);
 	for (i = 0; i < c->m; i++)
 		if (isfinite(c->x[i])) {
-			double e = c->x[i] - c->y[i];
+			double e = (c->x[i] - c->y[i]) / c->rscale;
 			ss += e * e;
 			n++;
 		}
-	return n ? sqrt(ss / (double)n) : NAN;
+	return n ? c->rscale * sqrt(ss / (double)n) : NAN;
 }
 
 /* Is grid cutoff g within the fitted range? */
@@ -381,8 +444,12 @@ int bp_filter_residual(const double *x, size_t m, size_t stride, double fs,
 		st = BP_ENOMEM;
 		goto done;
 	}
-	for (i = 0; i < m; i++)
+	c.rscale = 1;
+	for (i = 0; i < m; i++) {
 		xc[i] = x[i * stride];
+		if (isfinite(xc[i]) && fabs(xc[i]) > 0x1p500)
+			c.rscale = fmax(c.rscale, ldexp(1, ilogb(xc[i])));
+	}
 	c.x = xc;
 
 	for (k = 0; k < o.ngrid; k++) {
@@ -412,10 +479,11 @@ int bp_filter_residual(const double *x, size_t m, size_t stride, double fs,
 		r.intercept = mr - r.slope * mf;
 		for (k = 0; k < o.ngrid; k++)
 			if (in_fit(G[k], &o, step)) {
-				double e = R[k] - (r.intercept + r.slope * G[k]);
+				double e = (R[k] - (r.intercept + r.slope * G[k])) /
+				           c.rscale;
 				ss += e * e;
 			}
-		r.rfit = sqrt(ss / nn);
+		r.rfit = c.rscale * sqrt(ss / nn);
 	}
 	if (!(r.slope < 0) || !(R[0] > r.intercept)) {
 		st = BP_EDEGEN;

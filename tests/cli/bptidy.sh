@@ -37,12 +37,13 @@ paste <(col t1.tsv flexion) <(awk -F '\t' '!/^#/ && $1 == 1 { print $4 }' tidy.t
 errstats -q -r kin3.tsv -c flexion tidy.tsv > /dev/null 2>&1 || true
 gaitevents -q -e right.foot-strike=0 tidy.tsv > /dev/null || fail "tidy output read as a stream"; ok
 
-# Gait cycles with their side (text) and number.
+# Gait cycles with their side (text) and number (within the trial, both
+# sides in the order they start: one key per cycle).
 fblgen --cycles 3 | gskin | gaitevents -q -F -e right.foot-strike=0,110,220 -e left.foot-strike=55,165 > k.tsv
 { gaitcycles -q -s right -c flexion k.tsv; gaitcycles -q -s left -c flexion k.tsv; } > cyc.tsv
 bptidy -m cycle.side,cycle.duration cyc.tsv > ct.tsv
 assert_eq "$(grep -v '^#' ct.tsv | head -n 1)" "$(printf 'trial\tcycle\tcycle.side\tcycle.duration\tframe\ttime\tpercent\tflexion')" "cycle header"
-assert_eq "$(grep -v '^#' ct.tsv | awk -F '\t' 'NR > 1 { print $2, $3 }' | uniq -c | awk '{ printf "%s %s %s, ", $1, $2, $3 }')" "101 0 right, 101 1 right, 101 0 left, " "cycles and sides"
+assert_eq "$(grep -v '^#' ct.tsv | awk -F '\t' 'NR > 1 { print $2, $3 }' | uniq -c | awk '{ printf "%s %s %s, ", $1, $2, $3 }')" "101 0 right, 101 2 right, 101 1 left, " "cycles and sides"
 assert_eq "$(col ct.tsv cycle.duration | sort -u)" "1.1" "duration column"
 # R-style parsing: one table, every column numeric but the side.
 assert_eq "$(sed 's/#.*//' ct.tsv | awk -F '\t' 'NF && !h { h = 1; next } NF { if ($3 != "right" && $3 != "left") b++; for (i = 1; i <= NF; i++) if (i != 3 && $i !~ /^-?[0-9.]+$/) b++ } END { print b + 0 }')" 0 "cycles parse"
@@ -78,6 +79,22 @@ if command -v man > /dev/null; then
 	grep -qF 'read.delim("knee.tsv", comment.char = "#")' page.txt || fail "bonepose-stream(5): the R example"; ok
 	grep -qF 'read_csv(sep="\t", comment="#")' page.txt || fail "bonepose-stream(5): the pandas recipe"; ok
 fi
+
+# Numbers are read as every program reads them (issue 20): a missing value
+# in any spelling is NaN, a number stays as it was written (bit for bit);
+# text, an infinity, blanks around a number are the reader's located
+# errors, with --blocks too; a stats stream's label stays text.
+printf '# bonepose markers 1\nframe\ttime\tA.x\tA.y\tA.z\n0\t0\tnan\t\t+5\n1\t0.01\tNAN\t1e3\t0.1000000000001\n# end 2\n' > num.tsv
+assert_eq "$(bptidy num.tsv | grep '^[0-9]')" "$(printf '0\t0\t0\tNaN\tNaN\t+5\n0\t1\t0.01\tNaN\t1e3\t0.1000000000001')" "numbers as written, missing as NaN"
+for v in zz inf -inf ' 12 ' 12x 0x10 1,5 1e400; do
+	sed "s/^1\t0.01\tNAN\t1e3/1\t0.01\tNAN\t$v/" num.tsv > bad.tsv
+	for b in "" -b; do
+		expect_err 1 "bptidy: bad.tsv:4: column 'A.y': " bptidy $b bad.tsv
+		grep -qF "'$v'" .err || fail "bptidy $b: the field '$v' not named: $(cat .err)"; ok
+	done
+done
+printf '# bonepose stats 1\nlabel\ttrials\tframes\nsvd 12\t3\t330\n1e3\t1\tnan\n# end 2\n' > st.tsv
+assert_eq "$(bptidy st.tsv | grep -v '^#' | sed 1d)" "$(printf '0\tsvd 12\t3\t330\n0\t1e3\t1\tNaN')" "a stats label"
 
 # Refused: tables of other columns, a 'trial' column already.
 { cat kin3.tsv; fblgen; } > mixed.tsv

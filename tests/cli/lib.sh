@@ -26,6 +26,51 @@ ok() { NCHECK=$((NCHECK + 1)); }
 skip() { printf 'SKIP: %s\n' "$*" >&2; exit 77; }
 done_ok() { printf '%s: %d checks passed\n' "$(basename "$0")" "$NCHECK"; exit 0; }
 
+# The full device, where every write fails with ENOSPC: the tests of a
+# full disk write to $FULL.  In some containers /dev/full is not that
+# device; there need_full says so and the assertion that needs it is
+# skipped, while the rest of the test runs.  BP_FULL_DEVICE (for the
+# tests only) names another path to take for it: tests/cli/fulldevice.sh
+# gives /dev/null, so that the skips are tested too.
+FULL=${BP_FULL_DEVICE:-/dev/full}
+FULL_WHY=
+# full_device: 0 if $FULL is the full device; otherwise 1, the reason in
+# FULL_WHY.  (A path that is not a character device is never written.)
+full_device() {
+	local err
+	if [ ! -e "$FULL" ]; then
+		FULL_WHY="it does not exist"
+	elif [ ! -c "$FULL" ]; then
+		FULL_WHY="not a character device"
+	elif ! { : > "$FULL"; } 2>/dev/null; then
+		FULL_WHY="it cannot be opened for writing"
+	elif err=$( { printf x > "$FULL"; } 2>&1 ); then
+		FULL_WHY="a write to it succeeds"
+	else
+		case $err in
+		*"No space left on device"*) FULL_WHY=; return 0 ;;
+		esac
+		FULL_WHY="a write to it fails otherwise: ${err##*: }"
+	fi
+	return 1
+}
+# need_full WHAT: 0 if $FULL is the full device; otherwise say that the
+# assertion WHAT is skipped (and why, the first time) and return 1:
+#   need_full "prog -o /dev/full" && expect_err 1 "prog: write error" prog -o "$FULL"
+FULL_STATE=
+need_full() {
+	if [ -z "$FULL_STATE" ]; then
+		if full_device; then FULL_STATE=yes; else
+			FULL_STATE=no
+			printf 'SKIP: %s is not the full device (%s): the assertions on a full disk are skipped:\n' \
+				"$FULL" "$FULL_WHY" >&2
+		fi
+	fi
+	[ "$FULL_STATE" = yes ] && return 0
+	printf 'SKIP:   %s\n' "$1" >&2
+	return 1
+}
+
 # BP_VALGRIND=1: every program runs under valgrind memcheck
 # (tests/tools/vgrun); a memory error, or a definite leak of a run that
 # succeeds, makes it exit 99, which fails the test.
@@ -123,13 +168,35 @@ sweep_vs_serial() {
 	[ "$(grep -vc '^#' "$dir/results.tsv")" = 5 ] || fail "results.tsv: 4 configurations"; ok
 }
 
+# man_unescape: lines of a page's source as roff prints them (the escapes
+# the pages use in examples: \e \(dq \(aq \- \&).
+man_unescape() {
+	sed 's/\\e/\x01/g; s/\\(dq/"/g; s/\\(aq/'"'"'/g; s/\\-/-/g; s/\\&//g; s/\x01/\\/g'
+}
+# man_text FILE: the page as man(1) shows it (UTF-8 where the C.UTF-8
+# locale exists), 1000 columns wide so that no line is broken, without
+# the indents; cached in $T/.man.
+man_text() {
+	local r=$T/.man/${1//\//_} loc=C
+	if [ ! -f "$r" ]; then
+		mkdir -p "$T/.man"
+		locale -a 2>/dev/null | grep -qix 'c\.utf-\{0,1\}8' && loc=C.UTF-8
+		LC_ALL=$loc MANWIDTH=1000 man -l "$1" 2>/dev/null | sed 's/^ *//' > "$r" ||
+			fail "man -l $1"
+	fi
+	cat "$r"
+}
 # in_page PAGE CMD: CMD is one of the example lines (.Dl) of the EXAMPLES
-# of man page PAGE (section 1; "PAGE.7" for another section).
+# of man page PAGE (section 1; "PAGE.7" for another section), and man(1)
+# shows it as written, so that a reader can paste it.
 in_page() {
 	local f=$BP_SRC/man/man1/$1.1
 	case $1 in *.[0-9]) f=$BP_SRC/man/man${1##*.}/$1 ;; esac
 	sed -n '/^\.Sh EXAMPLES/,/^\.Sh /p' "$f" | sed -n 's/^\.Dl //p' |
-		sed 's/\\e/\\/g' | grep -qxF -- "$2" || fail "'$2' is not an example of $1"
+		man_unescape | grep -qxF -- "$2" || fail "'$2' is not an example of $1"
+	if command -v man >/dev/null; then
+		man_text "$f" | grep -qxF -- "$2" || fail "$1: man shows the example '$2' otherwise"
+	fi
 	ok
 }
 # run PAGE CMD: CMD is an example of PAGE, and it succeeds.

@@ -312,8 +312,11 @@ START_TEST(test_write_error)
 {
 	struct bp_writer *w;
 	const char *names[1] = {"x"};
+	const char *full = tu_full_device("a writer on /dev/full fails with BP_EIO");
 	int i;
-	ck_assert_int_eq(bp_writer_open(&w, "/dev/full", NULL), BP_OK);
+	if (!full)
+		return;
+	ck_assert_int_eq(bp_writer_open(&w, full, NULL), BP_OK);
 	bp_writer_begin(w, "stats", NULL, 1, names);
 	for (i = 0; i < 100000; i++)
 		bp_writer_row(w, (double[]){1.0}, 1);
@@ -601,6 +604,24 @@ START_TEST(test_writer_truncates_late)
 }
 END_TEST
 
+/* The text columns of the stream format (bonepose-stream(5)): these and
+ * no others, and only in their own kind of table. */
+START_TEST(test_text_columns)
+{
+	static const struct { const char *kind, *name; int text; } c[] = {
+		{"stats", "label", 1}, {"artifacts-table", "marker", 1},
+		{"subject", "point", 1}, {"subject", "segment", 1},
+		{"subject", "role", 1}, {"stats", "trials", 0},
+		{"stats", "marker", 0}, {"kinematics", "label", 0},
+		{"markers", "point", 0}, {"subject", "x", 0},
+		{"nope", "label", 0}, {"", "", 0}};
+	size_t i;
+	for (i = 0; i < sizeof c / sizeof c[0]; i++)
+		ck_assert_msg(bp_stream_text_column(c[i].kind, c[i].name) ==
+		              c[i].text, "%s %s", c[i].kind, c[i].name);
+}
+END_TEST
+
 START_TEST(test_meta)
 {
 	struct bp_meta m, c;
@@ -623,6 +644,20 @@ START_TEST(test_meta)
 	ck_assert_uint_eq(bp_meta_remove(&c, "provenance"), 2);
 	ck_assert_uint_eq(c.n, 2);
 	ck_assert_uint_eq(m.n, 4);
+	{
+		/* a formatted value longer than any buffer, whole: the list of
+		 * a long --columns option, say (it was cut at 1023 bytes) */
+		char big[3001];
+		memset(big, 'x', 3000);
+		big[3000] = '\0';
+		big[1500] = 'y';
+		ck_assert_int_eq(bp_meta_setf(&c, "long", "%zu (%s)", (size_t)42,
+		                              big), BP_OK);
+		ck_assert_uint_eq(strlen(bp_meta_get(&c, "long")), 3005);
+		ck_assert_int_eq(strncmp(bp_meta_get(&c, "long"), "42 (", 4), 0);
+		ck_assert_str_eq(bp_meta_get(&c, "long") + 3004, ")");
+		ck_assert_int_eq(bp_meta_get(&c, "long")[1504], 'y');
+	}
 	ck_assert_int_eq(bp_strv_split_words(&w, " FH, LE  ME\t"), BP_OK);
 	ck_assert_uint_eq(w.n, 3);
 	ck_assert_str_eq(w.v[2], "ME");
@@ -789,6 +824,7 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_abandon);
 	tcase_add_test(tc, test_writer_refuses);
 	tcase_add_test(tc, test_writer_truncates_late);
+	tcase_add_test(tc, test_text_columns);
 	tcase_add_test(tc, test_meta);
 	tcase_add_test(tc, test_meta_lines);
 	tcase_add_test(tc, test_stats);
