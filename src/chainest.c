@@ -73,7 +73,20 @@ static void usage(void)
 "      --shank-noise-sd=MM  the shank markers' noise SD for --sta-weights\n"
 "                        [--noise-sd]\n"
 "  -W, --shank-weight=W  the shank cluster's weight as a whole [1]\n"
-"      --fbl-params=FILE  linkage: a one-row 'fblparams' table [Table 1]\n"
+"      --trial-weights=WHEN  weights estimated from the trial: each thigh\n"
+"                        marker's error variance along each femoral axis,\n"
+"                        the shank cluster's from its rigidity: auto (when\n"
+"                        the trial is read whole, is long enough and no\n"
+"                        weights are given), on or off [auto]\n"
+"      --sta-prior=FILE  an artifact table combined with the trial's own\n"
+"                        estimates (implies --trial-weights=on)\n"
+"      --trial-rounds=N  the trial's weights: reweighting rounds, at most [2]\n"
+"      --trial-model=M   with the trial's weights, the thigh markers' artifact\n"
+"                        model: none, mean (their mean displacements) or\n"
+"                        angles (and linear in the knee and hip angles)\n"
+"                        [mean]\n"
+"      --fbl-params=FILE  linkage: a one-row 'fblparams' table [Table 1]\n");
+	printf(
 "      --subject=FILE    linkage: the attachment points ACLF PCLF ACLT PCLT\n"
 "                        [the shipped subject-male-1.8m.tsv]\n"
 "      --static-flexion=DEG  linkage: the model's flexion in the static\n"
@@ -84,6 +97,8 @@ static void usage(void)
 "      --calib-iter=N    calibrate: outer iterations [100]\n"
 "      --calib-xtol=MM   calibrate: convergence, as --xtol [1e-6]\n"
 "      --calib-method=M  calibrate: joint (Schur) or nested [joint]\n"
+"      --calib-frames=N  calibrate on at most N frames of a longer trial,\n"
+"                        spread over it (0: all) [2000]\n"
 "  -p, --pose=FILE       also write both segments' poses\n"
 "  -J, --coords=FILE     also write the joint's coordinates (deg, mm)\n"
 "  -R, --residuals=FILE  also write each frame's RMS and marker residuals\n"
@@ -110,6 +125,11 @@ struct cmdline {
 	double noise_sd, shank_sd, shank_weight, static_flexion, max_se_deg,
 	       max_se_mm;
 	int sta_iso, sta_mean;
+	int trial_w;           /* TW_AUTO, TW_ON, TW_OFF */
+	int trial_model;       /* enum bp_chain_model */
+	int tw_given;          /* --trial-model or --trial-rounds given */
+	int given_w;           /* --sta-weights, --weights or --shank-weight */
+	const char *sta_prior;
 	int start_given;          /* --start */
 	const char *calib_opt;    /* the last calibration option given */
 	const char *iter_opt;     /* the last of --max-iter and --xtol */
@@ -122,7 +142,11 @@ struct cmdline {
 enum { O_START = 256, O_MAXSE, O_FEMUR, O_TIBIA, O_STA, O_NOISE, O_SNOISE,
        O_STAISO, O_STAMEAN, O_FBL,
        O_SUBJECT, O_FLEX0, O_MAXIT, O_XTOL, O_MAXRMS, O_CITER, O_CXTOL,
-       O_CMETHOD };
+       O_CMETHOD, O_TRIALW, O_PRIOR, O_CFRAMES, O_TMODEL, O_TROUNDS };
+
+enum { TW_AUTO, TW_ON, TW_OFF };
+/* --trial-weights=auto: the fewest frames of a trial that gets them. */
+#define TRIAL_W_MIN_FRAMES 50
 
 static void defaults(struct cmdline *c)
 {
@@ -140,6 +164,8 @@ static void defaults(struct cmdline *c)
 	c->max_se_mm = 5;
 	bp_chain_opts_default(&c->copt);
 	bp_chain_calib_opts_default(&c->calib);
+	c->calib.max_frames = 2000;
+	c->trial_model = BP_CHAIN_MODEL_MEAN;
 }
 
 /* The solver's options; 1 if ch was one of them. */
@@ -182,6 +208,29 @@ static int solver_option(struct cmdline *c, int ch, const char *arg)
 		c->calib.method = (enum bp_chain_calib_method)bp_opt_choice_or_die(
 		        "--calib-method", arg, cm);
 		return 1;
+	case O_CFRAMES:
+		c->calib.max_frames = (size_t)bp_opt_long_or_die("--calib-frames",
+		                                                 arg, 0, 1000000000);
+		if (c->calib.max_frames > 0 && c->calib.max_frames < 10)
+			bp_fatal_usage("--calib-frames: '%s': 0, or at least 10",
+			               arg);
+		return 1;
+	case O_TROUNDS:
+		c->calib.max_rounds = (int)bp_opt_long_or_die("--trial-rounds", arg,
+		                                              0, 1000);
+		c->tw_given = 1;
+		return 1;
+	case O_TMODEL: {
+		static const char *const tm[] = {"none", "mean", "angles", NULL};
+		c->trial_model = bp_opt_choice_or_die("--trial-model", arg, tm);
+		c->tw_given = 1;
+		return 1;
+	}
+	case O_TRIALW: {
+		static const char *const tw[] = {"auto", "on", "off", NULL};
+		c->trial_w = bp_opt_choice_or_die("--trial-weights", arg, tw);
+		return 1;
+	}
 	case O_MAXSE: {
 		double v[3];
 		char buf[256];
@@ -225,8 +274,9 @@ static int model_option(struct cmdline *c, int ch, const char *arg)
 	case 'k': c->shank = arg; return 1;
 	case O_FEMUR: c->femur = arg; return 1;
 	case O_TIBIA: c->tibia = arg; return 1;
-	case 'w': c->weights = arg; return 1;
-	case O_STA: c->sta = arg; return 1;
+	case 'w': c->weights = arg; c->given_w = 1; return 1;
+	case O_STA: c->sta = arg; c->given_w = 1; return 1;
+	case O_PRIOR: c->sta_prior = arg; return 1;
 	case O_NOISE:
 		c->noise_sd = bp_opt_double_or_die("--noise-sd", arg, 1e-6, 1e6);
 		return 1;
@@ -239,6 +289,7 @@ static int model_option(struct cmdline *c, int ch, const char *arg)
 	case 'W':
 		c->shank_weight = bp_opt_double_or_die("--shank-weight", arg, 1e-12,
 		                                       1e12);
+		c->given_w = 1;
 		return 1;
 	case O_FBL: c->fbl_params = arg; return 1;
 	case O_SUBJECT: c->subject = arg; return 1;
@@ -286,23 +337,38 @@ static void check_args(struct cmdline *c, int source_given)
 		bp_fatal_usage("--fbl-params, --subject and --static-flexion "
 		               "apply to --joint=linkage only");
 	/* An option that would do nothing here is a usage error naming what
-	 * it needs, never a silent no-op. */
-	if (!c->sta && (c->sta_iso || c->sta_mean || !isnan(c->noise_sd) ||
+	 * it needs, never a silent no-op (--noise-sd also qualifies
+	 * --sta-prior). */
+	if (!c->sta && (c->sta_iso || c->sta_mean ||
+	                (!isnan(c->noise_sd) && !c->sta_prior) ||
 	                !isnan(c->shank_sd)))
 		bp_fatal_usage("%s qualifies --sta-weights, which is not given",
 		               c->sta_iso ? "--sta-isotropic"
 		               : c->sta_mean ? "--sta-mean"
-		               : !isnan(c->noise_sd) ? "--noise-sd"
-		                                     : "--shank-noise-sd");
+		               : !isnan(c->shank_sd) ? "--shank-noise-sd"
+		                                     : "--noise-sd");
+	if (c->sta_prior && c->sta)
+		bp_fatal_usage("--sta-prior and --sta-weights: give one table");
+	if (c->sta_prior && c->trial_w == TW_OFF)
+		bp_fatal_usage("--sta-prior needs the trial's weights "
+		               "(--trial-weights=off)");
+	if (c->tw_given && c->trial_w == TW_OFF)
+		bp_fatal_usage("--trial-model and --trial-rounds qualify the "
+		               "trial's weights, which --trial-weights=off turns "
+		               "off");
+	if (c->sta_prior)
+		c->trial_w = TW_ON;
 	if (c->source != SRC_CALIBRATE && (c->start_given || c->calib_opt))
 		bp_fatal_usage("%s applies to --axis=calibrate only",
 		               c->start_given ? "--start" : c->calib_opt);
 	/* free, unless the thigh is weighted per axis, is two closed-form
 	 * SVD fits: nothing iterates */
-	if (c->joint == BP_KNEE_FREE && c->iter_opt && (!c->sta || c->sta_iso))
+	if (c->joint == BP_KNEE_FREE && c->iter_opt && (!c->sta || c->sta_iso) &&
+	    c->trial_w != TW_ON)
 		bp_fatal_usage("%s: --joint=free is solved in closed form (an SVD "
-		               "fit per segment) unless --sta-weights weights the "
-		               "thigh per axis", c->iter_opt);
+		               "fit per segment) unless --sta-weights or "
+		               "--trial-weights=on weights the thigh per axis",
+		               c->iter_opt);
 	if (c->weights) /* checked now, before any input is read */
 		bp_opt_weights_check_or_die("--weights", c->weights);
 	if (isnan(c->noise_sd))
@@ -342,6 +408,11 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"calib-iter", required_argument, NULL, O_CITER},
 		{"calib-xtol", required_argument, NULL, O_CXTOL},
 		{"calib-method", required_argument, NULL, O_CMETHOD},
+		{"calib-frames", required_argument, NULL, O_CFRAMES},
+		{"trial-weights", required_argument, NULL, O_TRIALW},
+		{"sta-prior", required_argument, NULL, O_PRIOR},
+		{"trial-model", required_argument, NULL, O_TMODEL},
+		{"trial-rounds", required_argument, NULL, O_TROUNDS},
 		{"pose", required_argument, NULL, 'p'},
 		{"coords", required_argument, NULL, 'J'},
 		{"residuals", required_argument, NULL, 'R'},
@@ -433,9 +504,15 @@ struct table {
 	long framecol, timecol, trial;
 	struct bp_knee knee;
 	struct bp_chain *ch;
-	double *Y, *Z;         /* the trial's markers (buffered tables) */
 	double *rows;          /* the trial's input rows (buffered tables) */
 	size_t nrows;
+	int tw;                /* 1: weights from the trial */
+	double shank_w;        /* W_s, the shank cluster's weight */
+	double *prior;         /* --sta-prior: the thigh markers' variances
+	                          (nt x 3, NaN: not in the table) */
+	double *coef;          /* the trial's artifact model (nt x
+	                          BP_CHAIN_NDRV x 3), or NULL */
+	double ref[BP_CHAIN_NDRV];
 };
 
 /* A metadata value of the stream, or else of the static. */
@@ -558,6 +635,36 @@ static void landmarks(struct bp_reader *r, const struct ref *f,
 	seg_data(r, f, g, P, "landmark");
 }
 
+/* --sta-prior: each thigh marker's error variance along each femoral axis
+ * about its mean position (which the trial's weighting fits), noise^2 +
+ * SD^2, NaN for a marker the table does not have. */
+static void prior_table(const struct cmdline *c, struct table *t)
+{
+	struct bp_sta_table tab;
+	struct bp_error err;
+	char *def = NULL;
+	size_t i;
+	int j;
+	if (strcmp(c->sta_prior, "default") == 0 &&
+	    bp_sta_default_table_path(&def, &err) != BP_OK)
+		bp_fatal_error(&err);
+	if (bp_sta_table_load(&tab, def ? def : c->sta_prior, &err) != BP_OK)
+		bp_fatal_error(&err);
+	free(def);
+	t->prior = malloc((3 * t->th.names.n + 1) * sizeof *t->prior);
+	if (!t->prior)
+		bp_fatal_nomem();
+	for (i = 0; i < t->th.names.n; i++) {
+		long m = bp_sta_table_find(&tab, t->th.names.v[i]);
+		for (j = 0; j < 3; j++)
+			t->prior[3 * i + j] =
+			        m < 0 ? NAN
+			              : c->noise_sd * c->noise_sd +
+			                    tab.m[m].sd[j] * tab.m[m].sd[j];
+	}
+	bp_sta_table_free(&tab);
+}
+
 /*
  * Weights: --sta-weights, then --weights.  The inverse of each
  * coordinate's error variance about the marker's static position:
@@ -613,6 +720,8 @@ static void weights(const struct cmdline *c, struct bp_reader *r,
 			}
 		bp_sta_table_free(&tab);
 	}
+	if (c->sta_prior)
+		prior_table(c, t);
 	if (!c->weights)
 		return;
 	bp_opt_weights_or_die("--weights", c->weights, &wl, &wv);
@@ -650,8 +759,8 @@ static void table_free(struct table *t)
 	seg_free(&t->lt);
 	bp_strv_free(&t->out);
 	bp_chain_free(t->ch);
-	free(t->Y);
-	free(t->Z);
+	free(t->prior);
+	free(t->coef);
 	free(t->rows);
 }
 
@@ -704,6 +813,8 @@ struct kneeinfo {
 	int calibrated;        /* 1: bp_chain_calibrate() ran */
 	int kept_start;        /* 1: its result was refused */
 	struct bp_chain_calib_info cal;
+	int weighted;          /* 1: the trial's weights were found */
+	struct bp_chain_calib_info wcal;  /* and how (rounds, shank) */
 	double match;          /* linkage: the static's fit, mm */
 	double q0;             /* linkage: the static's flexion, rad */
 };
@@ -728,14 +839,53 @@ static void static_params(const struct cmdline *c, const struct ref *f,
 		bp_vec_scale(p->u, p->u, -1);
 }
 
+/* The markers of a row into y (thigh) and z (shank). */
+static void gather(const struct table *t, const double *v, double *y,
+                   double *z)
+{
+	size_t i, k;
+	for (i = 0; i < t->th.names.n; i++)
+		for (k = 0; k < 3; k++)
+			y[3 * i + k] = v[t->th.idx[i][k]];
+	for (i = 0; i < t->sh.names.n; i++)
+		for (k = 0; k < 3; k++)
+			z[3 * i + k] = v[t->sh.idx[i][k]];
+}
+
+/* The markers of the table's rows that a calibration of at most max
+ * frames fits (bp_chain_subsample(); 0: all), from its rows: Y (n x nt x
+ * 3, to free), Z (n x ns x 3); returns n. */
+static size_t trial_markers(const struct table *t, size_t max, double **Y,
+                            double **Z)
+{
+	size_t n = bp_chain_subsample_count(t->nrows, max), nt = t->th.names.n,
+	       ns = t->sh.names.n, k;
+	*Y = malloc((3 * nt * n + 1) * sizeof **Y);
+	*Z = malloc((3 * ns * n + 1) * sizeof **Z);
+	if (!*Y || !*Z)
+		bp_fatal_nomem();
+	for (k = 0; k < n; k++)
+		gather(t, t->rows + bp_chain_subsample(t->nrows, max, k) * t->nin,
+		       *Y + 3 * nt * k, *Z + 3 * ns * k);
+	return n;
+}
+
+/* The functional parameters of the table's markers (at most max frames:
+ * trial_markers()). */
 static void functional_params(const struct cmdline *c, struct bp_reader *r,
-                              const struct table *t, struct bp_knee_params *p)
+                              const struct table *t, size_t max,
+                              struct bp_knee_params *p)
 {
 	struct bp_chain_functional_info info;
 	struct bp_error err;
-	if (bp_chain_functional(p, c->joint, t->th.loc, t->th.names.n, t->sh.loc,
-	                        t->sh.names.n, t->Y, t->Z, t->nrows, NULL, &info,
-	                        &err) != BP_OK)
+	double *Y, *Z;
+	size_t n = trial_markers(t, max, &Y, &Z);
+	int st = bp_chain_functional(p, c->joint, t->th.loc, t->th.names.n,
+	                             t->sh.loc, t->sh.names.n, Y, Z, n, NULL,
+	                             &info, &err);
+	free(Y);
+	free(Z);
+	if (st != BP_OK)
 		bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "--axis=%s: %s",
 		            source_names[c->source], err.msg);
 	if (info.fallback)
@@ -756,22 +906,127 @@ static int se_ok(const struct cmdline *c, const struct bp_chain_calib_info *i)
 	            i->se[2] * i->se[2]) <= c->max_se_mm;
 }
 
+/* The calibration's options for the table: with the trial's weights
+ * when it gets them (their thigh weights into wc, the markers' moved
+ * local coordinates into wc + 3 nt, the artifact model into wc + 6 nt:
+ * a buffer of WC_SIZE(nt)). */
+#define WC_SIZE(nt) ((6 + 3 * BP_CHAIN_NDRV) * (nt) + 1)
+static struct bp_chain_calib_opts calib_opts(const struct cmdline *c,
+                                             const struct table *t, double *wc)
+{
+	struct bp_chain_calib_opts o = c->calib;
+	o.max_frames = 0;  /* trial_markers() took the frames */
+	if (t->tw) {
+		o.weighting = BP_CHAIN_W_TRIAL;
+		o.prior = t->prior;
+		o.wc_out = wc;
+		o.x_out = wc + 3 * t->th.names.n;
+		o.model = (enum bp_chain_model)c->trial_model;
+		o.coef_out = wc + 6 * t->th.names.n;
+	}
+	return o;
+}
+
+/* The trial's weights found (calibration info i, calib_opts()'s wc)
+ * become the table's: per femoral axis for the thigh markers (the
+ * --weights multipliers in them), W_s from the shank's rigidity, and the
+ * thigh markers' mean positions. */
+static void keep_weights(struct table *t, const double *wc,
+                         const struct bp_chain_calib_info *i, int model,
+                         struct kneeinfo *ki)
+{
+	size_t k, nt = t->th.names.n;
+	for (k = 0; k < nt; k++)
+		t->th.w[k] = 1;
+	memcpy(t->th.wc, wc, 3 * nt * sizeof *wc);
+	memcpy(t->th.loc, wc + 3 * nt, 3 * nt * sizeof *wc);
+	if (model == BP_CHAIN_MODEL_ANGLES && (i->sta_on[0] || i->sta_on[1])) {
+		free(t->coef);
+		t->coef = malloc(3 * BP_CHAIN_NDRV * nt * sizeof *t->coef);
+		if (!t->coef)
+			bp_fatal_nomem();
+		memcpy(t->coef, wc + 6 * nt, 3 * BP_CHAIN_NDRV * nt * sizeof *wc);
+		memcpy(t->ref, i->sta_ref, sizeof t->ref);
+	}
+	t->shank_w = 1 / i->shank_var;
+	ki->weighted = 1;
+	ki->wcal = *i;
+}
+
+/* The chain's options with the table's weights. */
+static struct bp_chain_opts chain_opts(const struct cmdline *c,
+                                       const struct table *t)
+{
+	struct bp_chain_opts o = c->copt;
+	o.w_thigh = t->th.w;
+	o.wc_thigh = t->th.wc;
+	o.w_shank = t->sh.w;
+	o.w_shank_cluster = t->shank_w;
+	o.sta_coef = t->coef;
+	memcpy(o.sta_ref, t->ref, sizeof o.sta_ref);
+	return o;
+}
+
+/* The trial's weights at the table's knee parameters (the frames fitted,
+ * the parameters kept), for the sources other than a calibration, and
+ * after a calibration that was refused. */
+/* bp_chain_calibrate() on the table's frames (--calib-frames of them)
+ * with its weights, the knee k (fit_theta 0: the trial's weights alone);
+ * wc: calib_opts()'s buffer (WC_SIZE, to free). */
+static int run_calibration(const struct cmdline *c, const struct table *t,
+                           struct bp_knee *k, int fit_theta, double **wc,
+                           struct bp_chain_calib_info *info,
+                           struct bp_error *err)
+{
+	struct bp_chain_opts o = chain_opts(c, t);
+	struct bp_chain_calib_opts co;
+	double *Y, *Z;
+	size_t n;
+	int st;
+	*wc = malloc(WC_SIZE(t->th.names.n) * sizeof **wc);
+	if (!*wc)
+		bp_fatal_nomem();
+	n = trial_markers(t, c->calib.max_frames, &Y, &Z);
+	co = calib_opts(c, t, *wc);
+	co.fit_theta = fit_theta;
+	st = bp_chain_calibrate(k, t->th.loc, t->th.names.n, t->sh.loc,
+	                        t->sh.names.n, Y, Z, n, &o, &co, info, err);
+	free(Y);
+	free(Z);
+	return st;
+}
+
+static void trial_weights(const struct cmdline *c, struct bp_reader *r,
+                          struct table *t, struct kneeinfo *ki)
+{
+	struct bp_chain_calib_info info;
+	struct bp_knee k = t->knee;
+	struct bp_error err;
+	double *wc;
+	int st = run_calibration(c, t, &k, 0, &wc, &info, &err);
+	if (st == BP_ENOMEM)
+		bp_fatal_nomem();
+	if (st == BP_OK || st == BP_ENOCONV)
+		keep_weights(t, wc, &info, c->trial_model, ki);
+	else
+		bp_warn_at(bp_reader_name(r), bp_reader_line(r), "the trial's "
+		           "weights: %s: the given weights are used", err.msg);
+	free(wc);
+}
+
 static void calibrate(const struct cmdline *c, struct bp_reader *r,
                       struct table *t, struct kneeinfo *ki)
 {
-	struct bp_chain_opts o = c->copt;
 	struct bp_knee k = t->knee;
 	struct bp_error err;
 	const char *file = bp_reader_name(r);
 	long line = bp_reader_line(r);
-	int st;
-	o.w_thigh = t->th.w;
-	o.wc_thigh = t->th.wc;
-	o.w_shank = t->sh.w;
-	st = bp_chain_calibrate(&k, t->th.loc, t->th.names.n, t->sh.loc,
-	                        t->sh.names.n, t->Y, t->Z, t->nrows, &o, &c->calib,
-	                        &ki->cal, &err);
+	double *wc;
+	int st = run_calibration(c, t, &k, 1, &wc, &ki->cal, &err);
 	ki->calibrated = 1;
+	if (t->tw && (st == BP_OK || st == BP_ENOCONV) && se_ok(c, &ki->cal))
+		keep_weights(t, wc, &ki->cal, c->trial_model, ki);
+	free(wc);
 	if (st == BP_ENOMEM)
 		bp_fatal_nomem();
 	if (st == BP_ENOCONV)
@@ -862,13 +1117,17 @@ static void knee_setup(const struct cmdline *c, struct bp_reader *r,
 	                   : source_names[c->source];
 	if (c->joint == BP_KNEE_LINKAGE) {
 		linkage_knee(c, f, t, ki);
+		if (t->tw)
+			trial_weights(c, r, t, ki);
 		return;
 	}
 	bp_knee_params_default(&p, c->joint);
 	if (c->joint != BP_KNEE_FREE && from == SRC_STATIC)
 		static_params(c, f, &p);
 	else if (c->joint != BP_KNEE_FREE && from == SRC_FUNCTIONAL)
-		functional_params(c, r, t, &p);
+		functional_params(c, r, t,
+		                  c->source == SRC_CALIBRATE ? c->calib.max_frames : 0,
+		                  &p);
 	else if (c->joint != BP_KNEE_FREE && from == SRC_FILE) {
 		if (tabno >= pf->n && pf->n > 1)
 			bp_fatal_at(c->params, 0, "%zu rows of parameters for more "
@@ -879,6 +1138,8 @@ static void knee_setup(const struct cmdline *c, struct bp_reader *r,
 		bp_fatal_at(c->static_path, 0, "%s", err.msg);
 	if (c->source == SRC_CALIBRATE)
 		calibrate(c, r, t, ki);
+	if (t->tw && !ki->weighted)
+		trial_weights(c, r, t, ki);
 }
 
 /* "x: 1.5, y: 2" of the parameters (and the calibration) for the
@@ -916,6 +1177,40 @@ static void knee_text(const struct cmdline *c, const struct table *t,
 	if (used < len)
 		snprintf(buf + used, len - used, " (%s)",
 		         c->joint == BP_KNEE_HINGE ? "rad, rad, mm, mm" : "mm");
+}
+
+/* "from the trial: ..." of the trial's weights for the metadata: the
+ * rounds, the model, the prior's weight, the shank's SD, and each thigh
+ * marker's SDs along X, Y, Z (the inverse square roots of its weights,
+ * mm).  To free. */
+static char *weights_text(const struct cmdline *c, const struct table *t,
+                          const struct kneeinfo *ki)
+{
+	static const char *const models[] = {"none", "mean", "angles"};
+	size_t nt = t->th.names.n, len = 256 + 64 * nt, used, i;
+	char *b = malloc(len);
+	if (!b)
+		bp_fatal_nomem();
+	used = (size_t)snprintf(b, len, "from the trial: %d rounds, model %s%s, "
+	                        "shank SD %.3g mm", ki->wcal.rounds,
+	                        models[c->trial_model],
+	                        c->trial_model == BP_CHAIN_MODEL_ANGLES && !t->coef
+	                                ? " (refused: too little motion)"
+	                                : "",
+	                        sqrt(ki->wcal.shank_var));
+	if (t->prior && used < len)
+		used += (size_t)snprintf(b + used, len - used, ", the table's "
+		                         "weight %.3g", ki->wcal.shrink);
+	if (used < len)
+		used += (size_t)snprintf(b + used, len - used, "; thigh SDs (mm, "
+		                         "X Y Z):");
+	for (i = 0; i < nt && used < len; i++)
+		used += (size_t)snprintf(b + used, len - used, "%s %s %.3g %.3g "
+		                         "%.3g", i ? "," : "", t->th.names.v[i],
+		                         1 / sqrt(t->th.wc[3 * i]),
+		                         1 / sqrt(t->th.wc[3 * i + 1]),
+		                         1 / sqrt(t->th.wc[3 * i + 2]));
+	return b;
 }
 
 /* ---- the table's columns and outputs --------------------------------- */
@@ -1033,6 +1328,14 @@ static void begin_outputs(const struct cmdline *c, struct bp_reader *r,
 	if (c->verbose)
 		fprintf(stderr, "%s: %s: %s\n", bp_progname(), bp_reader_name(r),
 		        kt);
+	if (ki->weighted) {
+		char *wt = weights_text(c, t, ki);
+		bp_meta_set(&meta, "chainest.weights", wt);
+		if (c->verbose)
+			fprintf(stderr, "%s: %s: weights %s\n", bp_progname(),
+			        bp_reader_name(r), wt);
+		free(wt);
+	}
 	bp_nomem_or_die(bp_meta_set_words(&meta, "chainest.thigh", &t->th.names));
 	bp_nomem_or_die(bp_meta_set_words(&meta, "chainest.shank", &t->sh.names));
 	bp_meta_set(&meta, "chainest.static", c->static_path);
@@ -1058,7 +1361,9 @@ static void save_params(const struct cmdline *c, const struct table *t,
 		bp_meta_set(&meta, "frame", "femur anatomical frame, mm; se: the "
 		            "calibration's standard errors in its local "
 		            "coordinates (knee.h: rad for the hinge's direction, "
-		            "mm)");
+		            "mm), from the variation between the trial's cycles "
+		            "(runs of frames when it has fewer than 3: cycles "
+		            "0); se_noise: the noise's alone");
 		bp_meta_add(&meta, "provenance", o->prov);
 		bp_nomem_or_die(bp_strv_push(&n, "trial"));
 		for (k = 0; k < np; k++)
@@ -1071,6 +1376,12 @@ static void save_params(const struct cmdline *c, const struct table *t,
 		bp_nomem_or_die(bp_strv_push(&n, "rms0"));
 		bp_nomem_or_die(bp_strv_push(&n, "rms"));
 		bp_nomem_or_die(bp_strv_push(&n, "frames"));
+		for (k = 0; k < (size_t)nth; k++) {
+			char b[32];
+			snprintf(b, sizeof b, "se_noise%d", (int)k + 1);
+			bp_nomem_or_die(bp_strv_push(&n, b));
+		}
+		bp_nomem_or_die(bp_strv_push(&n, "cycles"));
 		bp_writer_begin(o->sw, "kneeparams", &meta, n.n,
 		                (const char *const *)n.v);
 		bp_strv_free(&n);
@@ -1086,6 +1397,15 @@ static void save_params(const struct cmdline *c, const struct table *t,
 	bp_writer_num(o->sw, ki->calibrated ? ki->cal.rms0 : NAN);
 	bp_writer_num(o->sw, ki->calibrated ? ki->cal.rms : NAN);
 	bp_writer_num(o->sw, ki->calibrated ? (double)ki->cal.nframes : NAN);
+	for (k = 0; k < (size_t)nth; k++)
+		bp_writer_num(o->sw, ki->calibrated && !ki->kept_start
+		                             ? ki->cal.se_noise[k]
+		                             : NAN);
+	bp_writer_num(o->sw, ki->calibrated && !ki->kept_start
+	                             ? (ki->cal.blocks == BP_CHAIN_BLOCKS_CYCLES
+	                                        ? (double)ki->cal.nblocks
+	                                        : 0)
+	                             : NAN);
 	bp_writer_endrow(o->sw);
 }
 
@@ -1140,18 +1460,6 @@ static void warn_frame(const struct cmdline *c, const struct table *t,
 	}
 }
 
-/* The markers of a row into y (thigh) and z (shank). */
-static void gather(const struct table *t, const double *v, double *y,
-                   double *z)
-{
-	size_t i, k;
-	for (i = 0; i < t->th.names.n; i++)
-		for (k = 0; k < 3; k++)
-			y[3 * i + k] = v[t->th.idx[i][k]];
-	for (i = 0; i < t->sh.names.n; i++)
-		for (k = 0; k < 3; k++)
-			z[3 * i + k] = v[t->sh.idx[i][k]];
-}
 
 static void write_leading(const struct table *t, const double *v,
                           struct bp_writer *w)
@@ -1237,24 +1545,21 @@ static void solve_frame(const struct cmdline *c, struct table *t,
 	write_extra(c, t, v, &res, st, &d, dist, o);
 }
 
-/* Read the whole table into t->rows, t->Y, t->Z (the parameters that the
- * trial defines need every frame first). */
+/* Read the whole table into t->rows (the parameters that the trial
+ * defines need every frame first): its input values, 8 bytes a column,
+ * the array grown by half. */
 static void buffer_rows(struct bp_reader *r, struct table *t)
 {
-	size_t cap = 0, nt = t->th.names.n, ns = t->sh.names.n;
+	size_t cap = 0;
 	while (bp_reader_row_or_die(r)) {
 		if (t->nrows == cap) {
-			cap = cap ? 2 * cap : 256;
+			cap = cap ? cap + cap / 2 : 256;
 			t->rows = realloc(t->rows, cap * t->nin * sizeof *t->rows);
-			t->Y = realloc(t->Y, cap * 3 * nt * sizeof *t->Y);
-			t->Z = realloc(t->Z, cap * 3 * ns * sizeof *t->Z);
-			if (!t->rows || !t->Y || !t->Z)
+			if (!t->rows)
 				bp_fatal_nomem();
 		}
 		memcpy(t->rows + t->nrows * t->nin, bp_reader_values(r),
 		       t->nin * sizeof *t->rows);
-		gather(t, t->rows + t->nrows * t->nin, t->Y + 3 * nt * t->nrows,
-		       t->Z + 3 * ns * t->nrows);
 		t->nrows++;
 	}
 	if (t->nrows == 0)
@@ -1308,8 +1613,10 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	struct bp_error err;
 	const char *sd = bp_meta_get(bp_reader_meta(r), "side");
 	const char *ss = bp_meta_get(&f->st.meta, "side");
-	int buffered = c->source == SRC_FUNCTIONAL || c->source == SRC_CALIBRATE;
+	int buffered = c->source == SRC_FUNCTIONAL || c->source == SRC_CALIBRATE ||
+	               c->trial_w == TW_ON;
 	memset(&t, 0, sizeof t);
+	t.shank_w = c->shank_weight;
 	bp_reader_expect_kind_or_die(r, "markers");
 	if (sd && ss && strcmp(sd, ss) != 0)
 		bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "the stream is "
@@ -1323,10 +1630,11 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	plan_columns(r, &t);
 	if (buffered)
 		buffer_rows(r, &t);
+	t.tw = c->trial_w == TW_ON ||
+	          (c->trial_w == TW_AUTO && buffered && !c->given_w &&
+	           t.nrows >= TRIAL_W_MIN_FRAMES);
 	knee_setup(c, r, f, pf, tabno, &t, &ki);
-	co.w_thigh = t.th.w;
-	co.wc_thigh = t.th.wc;
-	co.w_shank = t.sh.w;
+	co = chain_opts(c, &t);
 	if (bp_chain_create(&t.ch, &t.knee, t.th.loc, t.th.names.n, t.sh.loc,
 	                    t.sh.names.n, &co, &err) != BP_OK)
 		bp_fatal("%s", err.msg);

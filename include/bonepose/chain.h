@@ -103,6 +103,13 @@ struct bp_chain_diag {
 	int restart;         /* 1 if started from single-segment fits */
 };
 
+/* The drivers of the thigh cluster's artifact model: the knee's first
+ * coordinate (the hinge's angle, the others' flexion) and the hip's
+ * flexion taken as the femur's sagittal angle in the laboratory,
+ * atan2(-Y_f.x, Y_f.y) (Y_f the femur frame's Y axis: the pelvis taken
+ * upright, as stagen(1) takes it), both in rad. */
+#define BP_CHAIN_NDRV 2
+
 struct bp_chain_opts {
 	const double *w_thigh;  /* one weight >= 0 per thigh marker (NULL:
 	                           all 1); copied */
@@ -122,6 +129,17 @@ struct bp_chain_opts {
 	                           by more than this [1e-6] */
 	double max_rms;         /* a frame whose RMS residual exceeds this
 	                           (mm) is BP_EST_RESIDUAL [Inf] */
+	const double *sta_coef; /* NULL, or the thigh markers' artifact
+	                           model: a marker's position in the femur
+	                           frame is x_i + sum_k b_ik (d_k - ref_k),
+	                           d the drivers (BP_CHAIN_NDRV), b_ik the
+	                           3 coefficients (mm/rad) at sta_coef[(i *
+	                           BP_CHAIN_NDRV + k) * 3]; copied.  A
+	                           frame's drivers come from the previous
+	                           frame's solution (the start fits after a
+	                           reset), and the frame is fitted again
+	                           from its solution with its own */
+	double sta_ref[BP_CHAIN_NDRV];  /* ref_k (rad) [0] */
 };
 /* The defaults in brackets above. */
 void bp_chain_opts_default(struct bp_chain_opts *o);
@@ -232,11 +250,63 @@ enum bp_chain_calib_method {
 	                        not converge */
 };
 
+/* Where a calibration's weights come from. */
+enum bp_chain_weighting {
+	BP_CHAIN_W_GIVEN = 0,  /* the caller's (bp_chain_opts) */
+	BP_CHAIN_W_TRIAL       /* estimated from the trial itself (below) */
+};
+
+/* The thigh cluster's artifact model of a trial's weighting: the markers'
+ * mean displacements, and their displacements linear in the drivers. */
+enum bp_chain_model {
+	BP_CHAIN_MODEL_NONE = 0,  /* the static's positions */
+	BP_CHAIN_MODEL_MEAN,      /* moved by their means over the trial */
+	BP_CHAIN_MODEL_ANGLES     /* and linear in the knee and hip angles */
+};
+
+/* What the between-cycle standard errors' blocks are. */
+enum bp_chain_blocks {
+	BP_CHAIN_BLOCKS_NONE = 0,  /* too few frames: no such standard error */
+	BP_CHAIN_BLOCKS_CYCLES,    /* cycles (given, or found in the knee's
+	                              first coordinate), at least 3 */
+	BP_CHAIN_BLOCKS_SEGMENTS   /* fewer cycles: equal runs of frames */
+};
+
 struct bp_chain_calib_opts {
 	enum bp_chain_calib_method method;  /* [BP_CALIB_JOINT] */
 	int max_iter;    /* outer iterations, at most [100] */
 	double xtol;     /* mm: converged when a step moves no marker of any
 	                    frame by more than this [1e-6] */
+	int fit_theta;   /* 1: fit the knee's parameters [1]; 0: keep them,
+	                    fit the frames only (with BP_CHAIN_W_TRIAL: the
+	                    trial's weights alone, for any model) */
+	enum bp_chain_weighting weighting;  /* [BP_CHAIN_W_GIVEN] */
+	int max_rounds;  /* BP_CHAIN_W_TRIAL: reweighting rounds, at most
+	                    [2] */
+	double wtol;     /* BP_CHAIN_W_TRIAL: done when no weight changes by
+	                    more than this fraction in a round [0.02] */
+	const double *prior;  /* BP_CHAIN_W_TRIAL: NULL, or a table's error
+	                    variances (mm^2) of each thigh marker along the
+	                    femur frame's X, Y, Z (nt x 3), combined with the
+	                    trial's (bp_chain_calibrate()) */
+	double *wc_out;  /* BP_CHAIN_W_TRIAL: NULL, or where the thigh
+	                    markers' weights found go (nt x 3, mm^-2, the
+	                    wc_thigh of bp_chain_opts, w_thigh all 1) */
+	enum bp_chain_model model;  /* BP_CHAIN_W_TRIAL: the artifact model
+	                    [BP_CHAIN_MODEL_MEAN] */
+	double *coef_out;  /* BP_CHAIN_MODEL_ANGLES: NULL, or where its
+	                    coefficients go (nt x BP_CHAIN_NDRV x 3, the
+	                    sta_coef of bp_chain_opts; sta_ref in info) */
+	double *x_out;   /* BP_CHAIN_W_TRIAL: NULL, or where the thigh
+	                    markers' local coordinates go, moved by their
+	                    mean displacements over the trial (nt x 3, femur
+	                    frame, the x of bp_chain_create()) */
+	const size_t *cycles;  /* NULL, or the first frames (trial indices,
+	                    increasing) of ncycles cycles: the blocks of the
+	                    standard errors */
+	size_t ncycles;
+	size_t max_frames;  /* fit at most this many frames, spread over the
+	                    trial (bp_chain_subsample()); 0: all [0] */
 };
 void bp_chain_calib_opts_default(struct bp_chain_calib_opts *o);
 
@@ -244,7 +314,9 @@ struct bp_chain_calib_info {
 	double cost0;     /* the trial's weighted sum of squares (mm^2) at the
 	                     start parameters, each frame fitted */
 	double cost;      /* at the fitted parameters */
-	double rms0, rms; /* the same as weighted RMS residuals, mm */
+	double rms0, rms; /* the same as weighted RMS residuals, mm (with
+	                     the trial's weights, rms0 at the caller's and
+	                     rms at the trial's) */
 	int iter;         /* outer iterations (both methods' with the
 	                     fallback) */
 	int fallback;     /* 1: the joint method did not converge within
@@ -255,13 +327,35 @@ struct bp_chain_calib_info {
 	                     included */
 	size_t nframes;   /* frames in the calibration */
 	size_t nfailed;   /* frames left out: their start fit failed */
-	double se[BP_KNEE_MAXTHETA];  /* approximate standard errors of the
-	                     fitted parameters in their local coordinates
-	                     (knee.h: rad for the hinge's direction, mm for
-	                     points), sigma sqrt((S^-1)_ll) with S the
-	                     reduced normal matrix and sigma^2 the residual
-	                     variance per unit weight; NaN beyond the
+	double se[BP_KNEE_MAXTHETA];  /* standard errors of the fitted
+	                     parameters in their local coordinates (knee.h:
+	                     rad for the hinge's direction, mm for points),
+	                     from the variation between the trial's blocks
+	                     (blocks): the delete-a-block jackknife; where
+	                     there are no blocks, se_noise; NaN beyond the
 	                     model's parameters or on failure */
+	double se_noise[BP_KNEE_MAXTHETA];  /* the noise's alone: sigma
+	                     sqrt((S^-1)_ll), S the reduced normal matrix and
+	                     sigma^2 the residual variance per unit weight,
+	                     as if the frames' residuals were independent */
+	enum bp_chain_blocks blocks;  /* what se's blocks are */
+	size_t nblocks;   /* how many */
+	size_t stride;    /* 1, or k: one frame in each run of k
+	                     (max_frames, bp_chain_subsample()) */
+	int rounds;       /* BP_CHAIN_W_TRIAL: reweighting rounds made */
+	double shrink;    /* BP_CHAIN_W_TRIAL with a prior: its weight in
+	                     the last round (1: the table's variances, scaled;
+	                     0: the trial's); NaN without one */
+	double sta_ref[BP_CHAIN_NDRV];  /* BP_CHAIN_MODEL_ANGLES: the drivers'
+	                     means over the trial (rad) */
+	int sta_on[BP_CHAIN_NDRV];  /* BP_CHAIN_MODEL_ANGLES: 1 for each
+	                     driver in the model: one that moves 10 deg
+	                     between its 5th and 95th percentiles, with at
+	                     least 4 thigh markers (its coefficients 0
+	                     otherwise) */
+	double shank_var; /* BP_CHAIN_W_TRIAL: the shank cluster's error
+	                     variance per coordinate (mm^2) from its own
+	                     rigid fits; W_s = 1 / shank_var */
 };
 
 
@@ -278,16 +372,54 @@ struct bp_chain_calib_info {
  * are left out.  On BP_OK, knee's parameters are the fitted ones; the
  * hinge's point is the point of the fitted axis nearest the start point
  * (its position along the axis is not identifiable).  info may be NULL.
+ * With o->max_frames, only bp_chain_subsample()'s frames are fitted.
+ *
+ * The standard errors (info->se): the delete-a-block jackknife of theta
+ * over the trial's cycles (o->cycles, or found where the knee's first
+ * coordinate rises through the middle of its range; at least 3, merged
+ * into at most 20 blocks), or over 10 runs of frames with fewer cycles,
+ * each deletion taken to first order (one Newton step of the reduced
+ * problem); never below the noise's (info->se_noise).  They count what
+ * varies between the blocks, not a bias that every cycle shares.
+ *
+ * With o->weighting BP_CHAIN_W_TRIAL, the weights come from the trial
+ * (chaincal.c explains how): each thigh marker's mean displacement
+ * (o->x_out) and error variance per femoral axis (weights in o->wc_out)
+ * by o->max_rounds rounds of reweighted least squares, combined with
+ * o->prior's variances by empirical Bayes shrinkage (info->shrink), the
+ * shank cluster by its own rigidity (info->shank_var, W_s its inverse),
+ * and with o->model BP_CHAIN_MODEL_ANGLES the markers' displacements
+ * linear in the knee and hip angles (o->coef_out, info->sta_ref,
+ * info->sta_on); copts' weights multiply them.  bp_chain_create() with
+ * x_out, wc_out (w_thigh NULL), w_shank_cluster 1 / shank_var and
+ * sta_coef, sta_ref fits the frames as the calibration did.  With
+ * o->fit_theta 0 the knee's parameters are kept and only the frames are
+ * fitted: the trial's weights alone, for any model (no standard errors).
+ *
  * Failures come with a message in err (may be NULL).
- * BP_EINVAL: a model without calibration parameters (free, linkage), bad
- * options or markers; BP_EDEGEN: no frame could be fitted, or the trial
+ * BP_EINVAL: a model without calibration parameters (free, linkage) with
+ * fit_theta, bad options or markers; BP_EDEGEN: no frame could be fitted, or the trial
  * does not determine theta (at the start parameters, a diagonal entry of
  * the reduced normal matrix below BP_CHAIN_SENS^2 times the sum of
  * the weights, or a pivot of its unit-diagonal Cholesky factor below
  * BP_CHAIN_RANK); BP_ENOCONV: not converged within max_iter (the joint
- * method: nor the nested one after it, info->fallback); BP_ENOMEM.  knee is unchanged unless BP_OK or BP_ENOCONV (the
- * best parameters found then).
+ * method: nor the nested one after it, info->fallback); BP_ENOMEM.  knee
+ * is unchanged unless BP_OK or BP_ENOCONV (the best parameters found
+ * then).
  */
+/*
+ * The frames a calibration with max_frames fits of a trial of nframes
+ * (all when max_frames is 0 or at least nframes): one in each run of k =
+ * ceil(nframes / max_frames) frames, at an offset within the run that the
+ * golden ratio's multiples spread over it (i k + floor(frac(0.618... i)
+ * k)), so that a periodic movement is sampled at all its phases (every
+ * k-th frame would see only a few when k is near a multiple of half its
+ * period).  bp_chain_subsample_count() is how many,
+ * bp_chain_subsample() the index of the i-th, increasing.
+ */
+size_t bp_chain_subsample_count(size_t nframes, size_t max_frames);
+size_t bp_chain_subsample(size_t nframes, size_t max_frames, size_t i);
+
 int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
                        const double *s, size_t ns, const double *Y,
                        const double *Z, size_t nframes,

@@ -8,7 +8,10 @@
  * weight; every status with its NaN outputs; the shank cluster's weight;
  * per-coordinate thigh weights (the exact minimum of their cost, the
  * free model with them, their Jacobian, invalid ones); and the calibration of a hinge axis from a noisy gait trial (both
- * methods) and of a spherical centre, and its failures.
+ * methods) and of a spherical centre, and its failures; the weights from
+ * the trial itself on a case of known variances, a table combined with
+ * them, the artifact model, and the between-cycle standard errors'
+ * coverage and blocks.
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/chain.h"
@@ -1223,6 +1226,503 @@ START_TEST(test_calibrate_bad)
 }
 END_TEST
 
+/* ---- the trial's weights and the between-cycle standard errors ------ */
+
+/* The noise SD of thigh marker i along femoral axis j in the tests of
+ * the trial's weights: 0.3 to 2.4 mm, a weight range of 64. */
+static double known_sd(int i, int j)
+{
+	static const double sd[6] = {0.3, 0.5, 0.8, 1.2, 1.7, 2.4};
+	return sd[(5 * i + 3 * j) % 6];
+}
+
+/* A trial of n frames of the truth: every thigh marker with noise
+ * N(0, known_sd(i, j)^2) along each femoral axis, every shank coordinate
+ * with N(0, ssd^2). */
+static void known_trial(struct bp_knee *truth, int n, double ssd,
+                        unsigned long seed, double **Y, double **Z)
+{
+	struct bp_rng *r = bp_rng_new(seed);
+	int f, i, j;
+	*Y = malloc(sizeof(double) * 3 * NT * (size_t)n);
+	*Z = malloc(sizeof(double) * 3 * NS * (size_t)n);
+	ck_assert(*Y && *Z);
+	for (f = 0; f < n; f++) {
+		struct bp_pose F, T;
+		double q[6], *y = *Y + 3 * NT * f, *z = *Z + 3 * NS * f;
+		frame(truth, f % NFR, r, 0, &F, &T, q, y, z);
+		for (i = 0; i < NT; i++) {
+			double e[3], le[3];
+			for (j = 0; j < 3; j++)
+				e[j] = bp_rng_gauss(r, known_sd(i, j));
+			bp_mat_vec(le, F.R, e);
+			bp_vec_add(y + 3 * i, y + 3 * i, le);
+		}
+		for (i = 0; i < 3 * NS; i++)
+			z[i] += bp_rng_gauss(r, ssd);
+	}
+	bp_rng_free(r);
+}
+
+/* Weights from the trial itself (BP_CHAIN_W_TRIAL) on a case whose
+ * variances are known: each thigh coordinate's noise SD along each
+ * femoral axis 0.3 to 2.4 mm, six gait cycles (660 frames), with a
+ * nearly rigid shank (0.05 mm) and with a noisy one (1.5 mm, where the
+ * precise thigh coordinates carry much of the fit).  Every weight found
+ * is 1 / sd^2 within 30 % and within 7 % on average over the 36 (a
+ * variance from 660 frames has a relative SD of 5.5 %, more where the
+ * coordinate's leverage is high: 2 SDs reach 25 %), and the shank's variance is its
+ * noise's within 15 %, calibrating the hinge or fitting the frames only.
+ * The residuals of a fit with other weights carry the other coordinates'
+ * errors into each (the hat matrix's off-diagonal terms): without their
+ * correction the 0.3 mm coordinates came out at 0.65 mm after the
+ * unweighted first fit (measured). */
+START_TEST(test_trial_weights)
+{
+	static const double ssd[2] = {0.05, 1.5};
+	struct bp_knee truth;
+	int cs, fit;
+	const int n = 6 * NFR;
+	truth_knee(&truth, BP_KNEE_HINGE);
+	for (cs = 0; cs < 2; cs++) {
+		double *Y, *Z;
+		known_trial(&truth, n, ssd[cs], 31 + (unsigned long)cs, &Y, &Z);
+		for (fit = 0; fit < 2; fit++) {
+			struct bp_knee k = truth;
+			struct bp_chain_calib_opts o;
+			struct bp_chain_calib_info info;
+			double wc[3 * NT], xo[3 * NT], worst = 0, mean = 0;
+			int i, j;
+			bp_chain_calib_opts_default(&o);
+			o.weighting = BP_CHAIN_W_TRIAL;
+			o.fit_theta = fit;
+			o.wc_out = wc;
+			o.x_out = xo;
+			ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS,
+			                                    Y, Z, (size_t)n, NULL, &o,
+			                                    &info, NULL),
+			                 BP_OK);
+			ck_assert_int_ge(info.rounds, 1);
+			for (i = 0; i < NT; i++)
+				for (j = 0; j < 3; j++) {
+					double sd = known_sd(i, j),
+					       rel = wc[3 * i + j] * sd * sd - 1;
+					if (fabs(rel) > fabs(worst))
+						worst = rel;
+					mean += fabs(rel) / (3 * NT);
+					ck_assert_msg(fabs(rel) <= 0.3, "shank %g, fit %d: "
+					              "marker %d axis %d: weight %g, "
+					              "1/sd^2 %g", ssd[cs], fit, i, j,
+					              wc[3 * i + j], 1 / (sd * sd));
+					/* The means: noise only, so the markers
+					 * hardly move (SD 2.4 / sqrt(660) = 0.09 mm). */
+					ck_assert_double_le(fabs(xo[3 * i + j] - tr.x[i][j]),
+					                    0.5);
+				}
+			ck_assert_double_le(mean, 0.07);
+			ck_assert_double_eq_tol(info.shank_var / (ssd[cs] * ssd[cs]),
+			                        1, 0.15);
+			if (getenv("BP_VERBOSE"))
+				printf("trial weights (shank %g mm, fit %d): worst "
+				       "weight %+.1f %%, mean |error| %.1f %%, shank "
+				       "var %.4g (%.4g), %d rounds\n", ssd[cs], fit,
+				       100 * worst, 100 * mean, info.shank_var,
+				       ssd[cs] * ssd[cs], info.rounds);
+		}
+		free(Y);
+		free(Z);
+	}
+}
+END_TEST
+
+/* The prior (a table of variances) combined with the trial's: the true
+ * table prevails (its weight near 1, the weights found within 15 % of
+ * the truth), a wrong one (the rows given to other markers) gives way
+ * to the trial (its weight near 0, the weights within 15 % again), and a
+ * true table scaled by 3 is still taken at its pattern. */
+START_TEST(test_trial_prior)
+{
+	struct bp_knee truth;
+	double *Y, *Z, prior[3 * NT], wc[3 * NT];
+	int cs, i, j;
+	const int n = 6 * NFR;
+	truth_knee(&truth, BP_KNEE_HINGE);
+	known_trial(&truth, n, 0.05, 41, &Y, &Z);
+	for (cs = 0; cs < 3; cs++) {
+		struct bp_knee k = truth;
+		struct bp_chain_calib_opts o;
+		struct bp_chain_calib_info info;
+		for (i = 0; i < NT; i++)
+			for (j = 0; j < 3; j++) {
+				int m = cs == 1 ? (i + 5) % NT : i;
+				double sd = known_sd(m, j);
+				prior[3 * i + j] = (cs == 2 ? 3 : 1) * sd * sd;
+			}
+		bp_chain_calib_opts_default(&o);
+		o.weighting = BP_CHAIN_W_TRIAL;
+		o.prior = prior;
+		o.wc_out = wc;
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS, Y,
+		                                    Z, (size_t)n, NULL, &o, &info,
+		                                    NULL),
+		                 BP_OK);
+		if (getenv("BP_VERBOSE"))
+			printf("prior %d: its weight %.3f\n", cs, info.shrink);
+		if (cs == 1)
+			ck_assert_double_lt(info.shrink, 0.1);
+		else
+			ck_assert_double_gt(info.shrink, 0.5);
+		for (i = 0; i < NT; i++)
+			for (j = 0; j < 3; j++) {
+				double sd = known_sd(i, j);
+				ck_assert_double_eq_tol(wc[3 * i + j] * sd * sd, 1, 0.15);
+			}
+	}
+	free(Y);
+	free(Z);
+}
+END_TEST
+
+/* The thigh markers y moved by displacements d (NT x 3, femur frame of
+ * pose F) with noise N(0, sdt^2), the shank markers z with N(0, sds^2). */
+static void displace(const struct bp_pose *F, double d[][3],
+                     struct bp_rng *r, double sdt, double sds, double *y,
+                     double *z)
+{
+	int i, j;
+	for (i = 0; i < NT; i++) {
+		double dl[3];
+		bp_mat_vec(dl, F->R, d[i]);
+		for (j = 0; j < 3; j++)
+			y[3 * i + j] += dl[j] + bp_rng_gauss(r, sdt);
+	}
+	for (i = 0; i < 3 * NS; i++)
+		z[i] += bp_rng_gauss(r, sds);
+}
+
+/* The hinge's error from the truth in the calibration's local
+ * coordinates about the fitted axis (knee.h): the direction's components
+ * along (e1, e2) (rad) and the true line's offset from the fitted point
+ * along them (mm). */
+static void local_errors(const struct bp_knee_params *fit,
+                         const struct bp_knee_params *truth, double *err)
+{
+	double e1[3], e2[3], d[3], u[3], lam;
+	bp_knee_hinge_basis(fit->u, e1, e2);
+	bp_vec_copy(u, truth->u);
+	if (bp_vec_dot(u, fit->u) < 0)
+		bp_vec_scale(u, u, -1);
+	err[0] = bp_vec_dot(u, e1);
+	err[1] = bp_vec_dot(u, e2);
+	/* The true line's point nearest the fitted point. */
+	bp_vec_sub(d, fit->c, truth->c);
+	lam = bp_vec_dot(d, u);
+	bp_vec_axpy(d, truth->c, lam, u);
+	bp_vec_sub(d, d, fit->c);
+	err[2] = bp_vec_dot(d, e1);
+	err[3] = bp_vec_dot(d, e2);
+}
+
+/* The standard errors from the variation between cycles cover the truth
+ * at their nominal rate.  Eight gait cycles of a hinge knee, each with
+ * its own rigid offset of the thigh cluster from the femur (rotations
+ * N(0, 0.4 deg^2) and translations N(0, 0.8 mm^2) about every axis,
+ * fixed within the cycle), 0.3 mm of noise: each cycle's offset biases
+ * the calibrated axis its own way, so that the axis errs by far more
+ * than the noise alone would make it.  Over 150 seeds, the 95 % interval
+ * +-t(7) se (the jackknife over the 8 cycles has 7 degrees of freedom)
+ * holds the truth in 89 to 99 % of the 600 cases (4 parameters per
+ * seed; the binomial SD of 0.95 over 150 independent seeds is 1.8 %,
+ * and the parameters of a seed are not independent), where the noise's
+ * standard error alone holds it in fewer than 60 %. */
+START_TEST(test_cycle_se)
+{
+	const int nc = 8, n = 8 * NFR, nseeds = 150;
+	const double t7 = 2.3646;
+	struct bp_knee truth;
+	size_t cycles[8];
+	int s, c, l, cover = 0, cover_noise = 0, total = 0;
+	double *Y = malloc(sizeof(double) * 3 * NT * (size_t)n),
+	       *Z = malloc(sizeof(double) * 3 * NS * (size_t)n);
+	ck_assert(Y && Z);
+	truth_knee(&truth, BP_KNEE_HINGE);
+	for (c = 0; c < nc; c++)
+		cycles[c] = (size_t)(c * NFR);
+	for (s = 0; s < nseeds; s++) {
+		struct bp_rng *r = bp_rng_new(1000 + (unsigned long)s);
+		struct bp_knee k = truth;
+		struct bp_chain_calib_opts o;
+		struct bp_chain_calib_info info;
+		double w[3], t[3], err[4], off[NT][3];
+		int f, i, j;
+		for (f = 0; f < n; f++) {
+			struct bp_pose F, T;
+			double q[6], *y = Y + 3 * NT * f, *z = Z + 3 * NS * f;
+			if (f % NFR == 0)
+				for (j = 0; j < 3; j++) {
+					w[j] = bp_rng_gauss(r, 0.4 * RAD);
+					t[j] = bp_rng_gauss(r, 0.8);
+				}
+			frame(&truth, f % NFR, r, 0, &F, &T, q, y, z);
+			for (i = 0; i < NT; i++) {
+				bp_vec_cross(off[i], w, tr.x[i]);
+				bp_vec_add(off[i], off[i], t);
+			}
+			displace(&F, off, r, 0.3, 0.3, y, z);
+		}
+		bp_rng_free(r);
+		bp_chain_calib_opts_default(&o);
+		o.cycles = cycles;
+		o.ncycles = (size_t)nc;
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS, Y,
+		                                    Z, (size_t)n, NULL, &o, &info,
+		                                    NULL),
+		                 BP_OK);
+		ck_assert_int_eq(info.blocks, BP_CHAIN_BLOCKS_CYCLES);
+		ck_assert_uint_eq(info.nblocks, (size_t)nc);
+		local_errors(&k.par, &truth.par, err);
+		for (l = 0; l < 4; l++) {
+			cover += fabs(err[l]) <= t7 * info.se[l];
+			cover_noise += fabs(err[l]) <= t7 * info.se_noise[l];
+			total++;
+		}
+	}
+	if (getenv("BP_VERBOSE"))
+		printf("cycle standard errors: coverage %.3f (the noise's: "
+		       "%.3f) over %d\n", (double)cover / total,
+		       (double)cover_noise / total, total);
+	ck_assert_double_ge((double)cover / total, 0.89);
+	ck_assert_double_le((double)cover / total, 0.99);
+	ck_assert_double_lt((double)cover_noise / total, 0.6);
+	free(Y);
+	free(Z);
+}
+END_TEST
+
+/* The cycles found in the knee's flexion: eight gait cycles give seven
+ * rises through the mid-range after the first, so seven blocks (the
+ * ends joined); one cycle gives runs of frames. */
+START_TEST(test_cycles_found)
+{
+	struct bp_knee truth;
+	double *Y, *Z;
+	int nc;
+	truth_knee(&truth, BP_KNEE_HINGE);
+	for (nc = 1; nc <= 8; nc += 7) {
+		struct bp_knee k = truth;
+		struct bp_chain_calib_info info;
+		trial(&truth, nc * NFR, 0.5, 51, &Y, &Z);
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS, Y,
+		                                    Z, (size_t)(nc * NFR), NULL, NULL,
+		                                    &info, NULL),
+		                 BP_OK);
+		if (nc == 8) {
+			ck_assert_int_eq(info.blocks, BP_CHAIN_BLOCKS_CYCLES);
+			ck_assert_uint_eq(info.nblocks, 7);
+		} else {
+			ck_assert_int_eq(info.blocks, BP_CHAIN_BLOCKS_SEGMENTS);
+			ck_assert_uint_eq(info.nblocks, 10);
+		}
+		ck_assert_double_ge(info.se[0], info.se_noise[0]);
+		free(Y);
+		free(Z);
+	}
+}
+END_TEST
+
+/* The artifact model (BP_CHAIN_MODEL_ANGLES): a thigh cluster whose
+ * every marker moves linearly with the knee's angle (a deformation: the
+ * field's rigid part taken out, 6 mm/rad SD per coordinate, 5 mm over
+ * the cycle's flexion) and with the hip's (as stagen(1)'s hip driver has
+ * it, the femur's sagittal angle in the laboratory; 15 mm/rad, 5 mm over
+ * the cycle), 4 cycles, 0.3 mm of noise.  Weighted and with the means
+ * alone, the calibrated axis takes up what the deformation pulls it (a
+ * deformation is not orthogonal to the axis' effect once the shank
+ * holds the tibia); with the model the axis is found within 0.3 deg and
+ * 0.5 mm, at least 3 times closer in direction, and the model's hip
+ * coefficients are the truth's (less the rotation about the hinge's
+ * line, which the hinge's angle takes up) within 10 % RMS.  With 3 thigh
+ * markers the model is not used (too little left beside the joint's own
+ * freedom). */
+START_TEST(test_trial_model)
+{
+	const int n = 4 * NFR;
+	struct bp_knee truth;
+	struct bp_rng *r = bp_rng_new(61);
+	double *Y = malloc(sizeof(double) * 3 * NT * (size_t)n),
+	       *Z = malloc(sizeof(double) * 3 * NS * (size_t)n), b[NT][3],
+	       bk[NT][3], hm = 0, qm = 0, err[2][2],
+	       coef[NT * BP_CHAIN_NDRV * 3];
+	int f, i, j, mo;
+	ck_assert(Y && Z);
+	truth_knee(&truth, BP_KNEE_HINGE);
+	for (i = 0; i < NT; i++)
+		for (j = 0; j < 3; j++) {
+			b[i][j] = bp_rng_gauss(r, 15);
+			bk[i][j] = bp_rng_gauss(r, 6);
+		}
+	{
+		/* The knee's field less its rigid part: least squares on
+		 * w x x_i + t (6 unknowns). */
+		double H[36] = {0}, g[6] = {0};
+		int a, c2;
+		for (i = 0; i < NT; i++) {
+			const double *p = tr.x[i];
+			double Jr[3][6] = {{0, p[2], -p[1], 1, 0, 0},
+			                   {-p[2], 0, p[0], 0, 1, 0},
+			                   {p[1], -p[0], 0, 0, 0, 1}};
+			for (j = 0; j < 3; j++)
+				for (a = 0; a < 6; a++) {
+					g[a] += Jr[j][a] * bk[i][j];
+					for (c2 = 0; c2 < 6; c2++)
+						H[6 * a + c2] += Jr[j][a] * Jr[j][c2];
+				}
+		}
+		/* Gaussian elimination (H is positive definite). */
+		for (a = 0; a < 6; a++)
+			for (c2 = a + 1; c2 < 6; c2++) {
+				double fct = H[6 * c2 + a] / H[6 * a + a];
+				int e;
+				for (e = a; e < 6; e++)
+					H[6 * c2 + e] -= fct * H[6 * a + e];
+				g[c2] -= fct * g[a];
+			}
+		for (a = 5; a >= 0; a--) {
+			for (c2 = a + 1; c2 < 6; c2++)
+				g[a] -= H[6 * a + c2] * g[c2];
+			g[a] /= H[6 * a + a];
+		}
+		for (i = 0; i < NT; i++) {
+			const double *p = tr.x[i];
+			double wx[3];
+			bp_vec_cross(wx, g, p);
+			for (j = 0; j < 3; j++)
+				bk[i][j] -= wx[j] + g[3 + j];
+		}
+	}
+	for (f = 0; f < NFR; f++) {
+		struct bp_pose F;
+		double q[6];
+		ct_femur(&tr, (double)f / NFR, f / 100.0, &F);
+		hm += atan2(-F.R[1], F.R[4]) / NFR;
+		ct_q(&tr, BP_KNEE_HINGE, (double)f / NFR, q);
+		qm += q[0] / NFR;
+	}
+	for (f = 0; f < n; f++) {
+		struct bp_pose F, T;
+		double q[6], *y = Y + 3 * NT * f, *z = Z + 3 * NS * f, h,
+		       d[NT][3];
+		frame(&truth, f % NFR, r, 0, &F, &T, q, y, z);
+		h = atan2(-F.R[1], F.R[4]) - hm;
+		for (i = 0; i < NT; i++)
+			for (j = 0; j < 3; j++)
+				d[i][j] = b[i][j] * h + bk[i][j] * (q[0] - qm);
+		displace(&F, d, r, 0.3, 0.05, y, z);
+	}
+	bp_rng_free(r);
+	for (mo = 0; mo < 2; mo++) {
+		struct bp_knee k = truth;
+		struct bp_chain_calib_opts o;
+		struct bp_chain_calib_info info;
+		double loc[4];
+		bp_chain_calib_opts_default(&o);
+		o.weighting = BP_CHAIN_W_TRIAL;
+		o.model = mo ? BP_CHAIN_MODEL_ANGLES : BP_CHAIN_MODEL_MEAN;
+		o.coef_out = coef;
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], NT, tr.s[0], NS, Y,
+		                                    Z, (size_t)n, NULL, &o, &info,
+		                                    NULL),
+		                 BP_OK);
+		axis_errors(&truth.par, &k.par, &err[mo][0], &err[mo][1]);
+		local_errors(&k.par, &truth.par, loc);
+		if (getenv("BP_VERBOSE"))
+			printf("artifact model %d: axis %.3f deg, %.3f mm\n", mo,
+			       err[mo][0], err[mo][1]);
+		if (mo) {
+			ck_assert_int_eq(info.sta_on[0], 1);
+			ck_assert_int_eq(info.sta_on[1], 1);
+		}
+	}
+	ck_assert_double_le(err[1][0], 0.3);
+	ck_assert_double_le(err[1][1], 0.5);
+	ck_assert_double_le(3 * err[1][0], err[0][0]);
+	{
+		/* The truth's hip field less its rotation about the hinge's
+		 * line, against the model's. */
+		double g[NT][3], num = 0, den = 0, a, e2 = 0, t2 = 0;
+		for (i = 0; i < NT; i++) {
+			double dd[3];
+			bp_vec_sub(dd, tr.x[i], truth.par.c);
+			bp_vec_cross(g[i], truth.par.u, dd);
+			num += bp_vec_dot(b[i], g[i]);
+			den += bp_vec_dot(g[i], g[i]);
+		}
+		a = num / den;
+		for (i = 0; i < NT; i++)
+			for (j = 0; j < 3; j++) {
+				double tv = b[i][j] - a * g[i][j],
+				       mv = coef[(i * BP_CHAIN_NDRV + 1) * 3 + j];
+				e2 += (mv - tv) * (mv - tv);
+				t2 += tv * tv;
+			}
+		if (getenv("BP_VERBOSE"))
+			printf("artifact model: hip coefficients %.1f %% RMS off\n",
+			       100 * sqrt(e2 / t2));
+		ck_assert_double_le(sqrt(e2 / t2), 0.1);
+	}
+	{
+		struct bp_knee k = truth;
+		struct bp_chain_calib_opts o;
+		struct bp_chain_calib_info info;
+		double *Y3 = malloc(sizeof(double) * 9 * (size_t)n);
+		ck_assert(Y3);
+		for (f = 0; f < n; f++)
+			memcpy(Y3 + 9 * f, Y + 3 * NT * f, 9 * sizeof(double));
+		bp_chain_calib_opts_default(&o);
+		o.weighting = BP_CHAIN_W_TRIAL;
+		o.model = BP_CHAIN_MODEL_ANGLES;
+		ck_assert_int_eq(bp_chain_calibrate(&k, tr.x[0], 3, tr.s[0], NS, Y3,
+		                                    Z, (size_t)n, NULL, &o, &info,
+		                                    NULL),
+		                 BP_OK);
+		ck_assert_int_eq(info.sta_on[0] + info.sta_on[1], 0);
+		free(Y3);
+	}
+	free(Y);
+	free(Z);
+}
+END_TEST
+
+/* The subsample of a long trial: increasing, within the trial, as many
+ * as bp_chain_subsample_count() says (at most max_frames), all frames
+ * when the trial is short; and of 1000 gait cycles of 220 frames at
+ * most 2000 frames (runs of 111, half a cycle: every 111th frame would
+ * fall on 2 phases) fall on at least 150 of the 220 phases. */
+START_TEST(test_subsample)
+{
+	unsigned char seen[220];
+	size_t i, n, prev = 0, phases = 0;
+	ck_assert_uint_eq(bp_chain_subsample_count(500, 2000), 500);
+	ck_assert_uint_eq(bp_chain_subsample_count(500, 0), 500);
+	for (i = 0; i < 500; i++)
+		ck_assert_uint_eq(bp_chain_subsample(500, 2000, i), i);
+	n = bp_chain_subsample_count(220000, 2000);
+	ck_assert_uint_le(n, 2000);
+	ck_assert_uint_ge(n, 1980);
+	memset(seen, 0, sizeof seen);
+	for (i = 0; i < n; i++) {
+		size_t f = bp_chain_subsample(220000, 2000, i);
+		ck_assert_uint_lt(f, 220000);
+		if (i > 0)
+			ck_assert_uint_gt(f, prev);
+		prev = f;
+		phases += !seen[f % 220];
+		seen[f % 220] = 1;
+	}
+	ck_assert_uint_ge(phases, 150);
+}
+END_TEST
+
 static Suite *chain_suite(void)
 {
 	Suite *s = suite_create("chain");
@@ -1243,6 +1743,17 @@ static Suite *chain_suite(void)
 	tcase_add_test(tc, test_calibrate_stiff);
 	tcase_add_test(tc, test_functional);
 	tcase_add_test(tc, test_calibrate_bad);
+	tcase_add_test(tc, test_trial_weights);
+	tcase_add_test(tc, test_trial_prior);
+	tcase_add_test(tc, test_cycles_found);
+	tcase_add_test(tc, test_trial_model);
+	tcase_add_test(tc, test_subsample);
+	suite_add_tcase(s, tc);
+	/* 150 calibrations of 880 frames: minutes under the sanitizers. */
+	tc = tcase_create("coverage");
+	tcase_add_checked_fixture(tc, setup, teardown);
+	tcase_set_timeout(tc, 900);
+	tcase_add_test(tc, test_cycle_se);
 	suite_add_tcase(s, tc);
 	return s;
 }
