@@ -8,7 +8,10 @@
 # a warning, the later frames unaffected; parameters saved and read back
 # give the same bytes; the whole pipeline with every model; the artifact
 # table's weights (one per marker as --weights, the shank's noise SD as
-# --shank-weight, per femoral axis different from both); usage errors.
+# --shank-weight, per femoral axis different from both); the trial's own
+# weights (the default on a calibration, better than none, reported, off
+# with explicit weights, a wrong prior given way), --calib-frames; usage
+# errors.
 . "$(dirname "$0")/lib.sh"
 KIN="flexion abduction internal anterior proximal medial"
 LM="FH.x FH.y FH.z LE.x LE.y LE.z ME.x ME.y ME.z MC.x MC.y MC.z LC.x LC.y LC.z MM.x MM.y MM.z LM.x LM.y LM.z"
@@ -67,10 +70,12 @@ done
 # The calibration's standard errors in '# chainest.knee:' are those saved
 # with --save-params (se1, se2, ...), one per parameter, each as %.3g:
 # a centre's three were printed with a '0' after the third ("0.795" as
-# "0.7950", "nan" as "nan0").
+# "0.7950", "nan" as "nan0").  (A hinge on this spherical knee has
+# standard errors of degrees, beyond the default --max-se, which would
+# refuse it and save NaN: --max-se keeps it.)
 fblgen --knee spherical --cycles 2 | addnoise -q --seed 7 --points '*' > snoisy.tsv
 for j in spherical universal hinge; do
-	chainest -q --joint $j --axis calibrate --save-params se-$j.tsv -s static.tsv snoisy.tsv > se-$j.out
+	chainest -q --joint $j --axis calibrate --max-se 20,20 --save-params se-$j.tsv -s static.tsv snoisy.tsv > se-$j.out
 	want=$(awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) if ($i ~ /^se[0-9]$/) c[++n] = i; h = 1; next }
 		{ for (k = 1; k <= n; k++) s = s sprintf(" %.3g", $(c[k])); print "se" s }' se-$j.tsv)
 	unit="(mm)"; [ $j = hinge ] && unit="(rad, rad, mm, mm)"
@@ -78,9 +83,12 @@ for j in spherical universal hinge; do
 	assert_eq "$got" "$want $unit" "$j: the standard errors in the metadata"
 done
 # Saved and read back: the same estimates, to the 9 decimals of the
-# parameters' file (1e-9 of the axis, a few 1e-7 mm over 400 mm).
-chainest -q --joint hinge --axis calibrate -s static.tsv hnoisy.tsv > a.tsv
-chainest -q --joint hinge --params calibrate.tsv -s static.tsv hnoisy.tsv > b.tsv
+# parameters' file (1e-9 of the axis, a few 1e-7 mm over 400 mm), with
+# the same weights (the file holds the knee's parameters, not the weights
+# that a trial's own weighting finds).
+chainest -q --joint hinge --axis calibrate --trial-weights off --save-params c0.tsv \
+	-s static.tsv hnoisy.tsv > a.tsv
+chainest -q --joint hinge --params c0.tsv -s static.tsv hnoisy.tsv > b.tsv
 assert_close "$(maxabsdiff a.tsv b.tsv $LM)" 0 1e-6 "--params of --save-params"
 # A trial whose knee stays as in the static determines no axis: the calibration is
 # refused (the start kept) with a warning.
@@ -208,6 +216,55 @@ chainest -q --joint free --sta-weights default --xtol 1e-3 -s static.tsv wtrial.
 chainest -q --joint free --sta-weights default -s static.tsv wtrial.tsv > x0.tsv
 d=$(maxabsdiff x0.tsv x1.tsv $LM)
 awk -v d="$d" 'BEGIN { exit !(d > 0) }' || fail "--xtol changes nothing for free weighted per axis"; ok
+
+# ---- weights from the trial itself ----------------------------------------
+# The default on a calibration: the trial's weights, reported; none with
+# --trial-weights=off or explicit weights, whose outputs are those of the
+# option alone; --trial-weights=on reads a streamed source whole.  On
+# the paper's configuration (one realisation of marker-specific drivers,
+# 5 noise draws) the trial's weights, with the artifact model or
+# without, lower both pooled RMS errors of the calibrated hinge to less
+# than 0.6 of the unweighted default's before them (measured: 0.40 and
+# 0.38; 0.39 and 0.54 with the model).
+fblgen | stagen -q --seed 5007 --drivers marker --model mix |
+	addnoise -q --seed 105007 --trials 5 --points 'ATH*,LTH*,PTH*' > ttrial.tsv
+fblgen | gskin > tnominal.tsv
+pooled() { # KINEMATICS: mean over the trials of the pooled rotation and translation RMS
+	errstats -q --nominal tnominal.tsv "$1" | awk -F '\t' '/^#/ { next }
+	!h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+	$(c["trial"]) != "NaN" { r += sqrt(($(c["flexion.rms"])^2 + $(c["abduction.rms"])^2 + $(c["internal.rms"])^2) / 3)
+		t += sqrt(($(c["anterior.rms"])^2 + $(c["proximal.rms"])^2 + $(c["medial.rms"])^2) / 3); n++ }
+	END { printf "%.4f %.4f\n", r / n, t / n }'
+}
+for m in off mean angles; do
+	case $m in off) o="--trial-weights off" ;; *) o="--trial-model $m" ;; esac
+	chainest -q -s static.tsv --thigh thigh12 --axis calibrate $o ttrial.tsv > tw.$m.tsv
+	gskin -q tw.$m.tsv > twk.$m.tsv
+done
+grep -q '^# chainest.weights: from the trial: [0-9] rounds, model mean, shank SD' tw.mean.tsv ||
+	fail "the default: no '# chainest.weights:' line"; ok
+grep -q '^# chainest.weights:' tw.off.tsv && fail "--trial-weights off: a weights line"; ok
+e_off=$(pooled twk.off.tsv) e_mean=$(pooled twk.mean.tsv) e_ang=$(pooled twk.angles.tsv)
+awk -v a="$e_off" -v b="$e_mean" -v c="$e_ang" 'BEGIN { split(a, x, " "); split(b, y, " "); split(c, z, " ")
+	exit !(y[1] < 0.6 * x[1] && y[2] < 0.6 * x[2] && z[1] < 0.6 * x[1] && z[2] < 0.6 * x[2]) }' ||
+	fail "the trial's weights: RMS off $e_off, mean $e_mean, angles $e_ang (deg, mm)"; ok
+chainest -q -s static.tsv --thigh thigh12 --axis calibrate --sta-weights default ttrial.tsv > tx1.tsv
+chainest -q -s static.tsv --thigh thigh12 --axis calibrate --sta-weights default --trial-weights off ttrial.tsv > tx2.tsv
+cmp -s <(grep -v '^# provenance' tx1.tsv) <(grep -v '^# provenance' tx2.tsv) ||
+	fail "explicit weights: the trial's weights are not off"; ok
+chainest -q -s static.tsv --thigh thigh12 --trial-weights on ttrial.tsv > ton.tsv
+grep -q '^# chainest.weights: from the trial' ton.tsv || fail "--trial-weights on: no weights line"; ok
+# A wrong table as a prior gives way to the trial: its weight is small.
+awk -F '\t' -v OFS='\t' '/^#/ || $1 == "marker" { print; next }
+	{ t = $3; $3 = $5; $5 = $7; $7 = t; print }' "$tab" > cycled.tsv
+chainest -q -s static.tsv --thigh thigh12 --axis calibrate --sta-prior cycled.tsv ttrial.tsv > tp.tsv
+w=$(grep '^# chainest.weights:' tp.tsv | head -n 1 | sed "s/.*the table's weight \([^;]*\);.*/\1/")
+assert_close "$w" 0 0.2 "a cycled table's weight as a prior"
+# --calib-frames: a long trial is fitted on every k-th frame.
+fblgen --cycles 30 | addnoise -q --seed 8 --points '*' > long.tsv
+chainest -q -s static.tsv --axis calibrate --calib-frames 300 -S lp.tsv long.tsv > /dev/null
+assert_eq "$(col lp.tsv frames)" 300 "--calib-frames 300 of 3300 frames"
+assert_eq "$(col lp.tsv cycles)" 20 "the standard errors' blocks: 20 of the 30 cycles' groups"
 
 # ---- usage errors -------------------------------------------------------
 expect_err 2 "chainest: --static=FILE is required" chainest
