@@ -523,48 +523,6 @@ static const char *meta_either(const struct bp_reader *r,
 	return v ? v : bp_meta_get(&f->st.meta, key);
 }
 
-/* The markers a list names: names, globs, or the one name of a
- * '# cluster.NAME:' metadata list; fallback is tried when list is the
- * default name and the metadata has no such cluster. */
-static void resolve(struct bp_reader *r, const struct ref *f,
-                    const char *list, const char *opt, struct bp_strv *out)
-{
-	struct bp_strv items = BP_STRV_INIT, pts = BP_STRV_INIT;
-	const char *file = bp_reader_name(r);
-	size_t i, j;
-	if (bp_strv_split_list(&items, list) != BP_OK)
-		bp_fatal_usage("%s: invalid list '%s'", opt, list);
-	if (items.n == 1 && !bp_is_glob(items.v[0])) {
-		char key[256];
-		const char *v;
-		snprintf(key, sizeof key, "cluster.%s", items.v[0]);
-		if ((v = meta_either(r, f, key)) != NULL) {
-			bp_strv_free(&items);
-			bp_nomem_or_die(bp_strv_split_words(&items, v));
-		}
-	}
-	bp_reader_points_or_die(r, &pts);
-	for (i = 0; i < items.n; i++) {
-		const char *it = items.v[i];
-		if (bp_is_glob(it)) {
-			struct bp_select sel;
-			if (bp_select_parse(&sel, it) != BP_OK)
-				bp_fatal_usage("%s: invalid pattern '%s'", opt, it);
-			for (j = 0; j < pts.n; j++)
-				if (bp_select_match(&sel, pts.v[j]))
-					bp_nomem_or_die(bp_strv_add_unique(out, pts.v[j]));
-			bp_select_free(&sel);
-		} else if (bp_strv_find(&pts, it) < 0) {
-			bp_fatal_at(file, bp_reader_line(r), "%s: marker '%s' is not "
-			            "in the stream", opt, it);
-		} else {
-			bp_nomem_or_die(bp_strv_add_unique(out, it));
-		}
-	}
-	bp_strv_free(&items);
-	bp_strv_free(&pts);
-}
-
 /* The local coordinates (frame P of the static) and input columns of the
  * names of g; weights 1. */
 static void seg_data(struct bp_reader *r, const struct ref *f, struct seg *g,
@@ -588,18 +546,27 @@ static void seg_data(struct bp_reader *r, const struct ref *f, struct seg *g,
 	}
 }
 
+/* The clusters (bp_cluster_or_die()): --thigh, else the paper's thigh
+ * markers; --shank, else the metadata's '# cluster.shank:', else the
+ * shank markers' usual names. */
 static void clusters(const struct cmdline *c, struct bp_reader *r,
                      const struct ref *f, struct table *t)
 {
 	const char *file = bp_reader_name(r);
-	const char *shank = c->shank;
+	const char *shank = c->shank, *from = NULL;
 	size_t i;
-	if (!shank)
-		shank = meta_either(r, f, "cluster.shank") ? "shank"
-		                                           : "ASH*,LSH*,PSH*,MSH*";
-	resolve(r, f, c->thigh ? c->thigh : "ATH*,LTH*,PTH*", "--thigh",
-	        &t->th.names);
-	resolve(r, f, shank, "--shank", &t->sh.names);
+	if (!shank && meta_either(r, f, "cluster.shank")) {
+		shank = "shank";
+		from = "the metadata's '# cluster.shank:'";
+	} else if (!shank) {
+		shank = "ASH*,LSH*,PSH*,MSH*";
+		from = "the default ASH*,LSH*,PSH*,MSH*; give --shank";
+	}
+	bp_cluster_or_die(r, &f->st, c->thigh ? c->thigh : "ATH*,LTH*,PTH*",
+	                  "--thigh", "thigh", c->thigh ? NULL : "the default "
+	                  "ATH*,LTH*,PTH*; give --thigh", &t->th.names);
+	bp_cluster_or_die(r, &f->st, shank, "--shank", "shank", from,
+	                  &t->sh.names);
 	if (t->th.names.n < 3 || t->sh.names.n < 1)
 		bp_fatal_at(file, bp_reader_line(r), "the thigh cluster has %zu "
 		            "markers and the shank %zu: at least 3 and 1 are "
@@ -612,26 +579,17 @@ static void clusters(const struct cmdline *c, struct bp_reader *r,
 	seg_data(r, f, &t->sh, &f->T0, "shank marker");
 }
 
-/* A segment's landmarks: its frame's, and the '# segment.SEG:' points
- * that '# landmarks:' names. */
+/* A segment's landmarks: its frame's, then the segment's others
+ * (bp_landmarks_or_die(): the '# segment.SEG:' points that '# landmarks:'
+ * names). */
 static void landmarks(struct bp_reader *r, const struct ref *f,
                       const char *segname, const struct bp_strv *frame,
                       struct seg *g, const struct bp_pose *P)
 {
-	struct bp_strv seg = BP_STRV_INIT, lml = BP_STRV_INIT;
-	char key[64];
 	size_t i;
-	snprintf(key, sizeof key, "segment.%s", segname);
 	for (i = 0; i < frame->n; i++)
 		bp_nomem_or_die(bp_strv_add_unique(&g->names, frame->v[i]));
-	bp_nomem_or_die(bp_strv_split_words(&seg, meta_either(r, f, key)));
-	bp_nomem_or_die(bp_strv_split_words(&lml, meta_either(r, f,
-	                                                      "landmarks")));
-	for (i = 0; i < seg.n; i++)
-		if (bp_strv_find(&lml, seg.v[i]) >= 0)
-			bp_nomem_or_die(bp_strv_add_unique(&g->names, seg.v[i]));
-	bp_strv_free(&seg);
-	bp_strv_free(&lml);
+	bp_landmarks_or_die(r, &f->st, segname, NULL, NULL, NULL, &g->names);
 	seg_data(r, f, g, P, "landmark");
 }
 

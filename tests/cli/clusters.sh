@@ -1,7 +1,8 @@
 #!/bin/bash
 # The one reading of clusters and landmarks (bonepose(7), CLUSTERS AND
 # LANDMARKS) in every program that takes them: poseest (--cluster,
-# --landmarks) and gapfill (--cluster).  Names and globs in the header's order, a point
+# --landmarks), chainest (--thigh, --shank, the segments' landmarks) and
+# gapfill (--cluster).  Names and globs in the header's order, a point
 # once; one name of a '# cluster.NAME:' or '# segment.NAME:' list, of the
 # stream or else of the static; the same refusals with the same words; a
 # segment's landmarks from '# segment.SEG:' and '# landmarks:'.
@@ -43,6 +44,12 @@ for p in "poseest -s static.tsv -c" "gapfill -m rigid -c"; do
 	expect_err 1 "$prog: trial.tsv:25: cluster marker 'knee' is not in the stream, nor a '# cluster.knee:' or '# segment.knee:' list of its metadata (from --cluster knee)" $p knee trial.tsv
 	expect_err 2 "$prog: --cluster: invalid list 'ATH1,,ATH2'" $p ATH1,,ATH2 trial.tsv
 done
+chainest -q -s static.tsv -t thigh12 -k 'ASH*,LSH*,PSH*' -o a.tsv trial.tsv || fail "chainest"; ok
+expect_err 1 "chainest: trial.tsv:25: thigh pattern 'XTH*' matches no point of the stream" chainest -s static.tsv -t 'ATH*,XTH*' trial.tsv
+expect_err 1 "chainest: trial.tsv:25: shank marker 'NOPE' is not in the stream (from --shank ASH1,NOPE)" chainest -s static.tsv -k ASH1,NOPE trial.tsv
+expect_err 1 "chainest: trial.tsv:25: thigh marker 'knee' is not in the stream, nor a '# cluster.knee:' or '# segment.knee:' list of its metadata (from --thigh knee)" chainest -s static.tsv -t knee trial.tsv
+# The shank as a '# segment.tibia:' list (its landmarks among its points).
+chainest -q -s static.tsv -t thigh12 -k tibia -J j.tsv trial.tsv > a.tsv 2> err.txt || fail "chainest -k tibia: $(cat err.txt)"; ok
 
 # Landmarks: the '# segment.SEG:' points that '# landmarks:' names ...
 poseest -q -s static.tsv trial.tsv > a.tsv
