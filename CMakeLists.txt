@@ -110,7 +110,7 @@ set_target_properties(bonepose PROPERTIES
 
 add_library(bonepose_prog STATIC ${BP_PROG_SOURCES})
 target_include_directories(bonepose_prog PUBLIC ${PROJECT_SOURCE_DIR}/src/prog
-  PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
+  ${PROJECT_SOURCE_DIR}/src/lib)
 target_link_libraries(bonepose_prog PUBLIC bonepose)
 
 # Installed programs find a shared libbonepose outside the system's

@@ -3,7 +3,7 @@
  * layout that OpenSim reads).  See bptotrc(1).
  */
 #include "bpprog.h"
-#include "bonepose/axes.h"
+#include "axes.h"
 #include "bonepose/trc.h"
 
 #include <errno.h>

@@ -3,9 +3,9 @@
  * marker stream (mm, bonepose axes).  See c3dtobp(1).
  */
 #include "bpprog.h"
-#include "bonepose/axes.h"
+#include "axes.h"
 #include "bonepose/c3d.h"
-#include "bonepose/events.h"
+#include "events.h"
 
 #include <getopt.h>
 #include <math.h>

@@ -19,7 +19,7 @@
 #include "bonepose/functional.h"
 #include "bonepose/knee.h"
 #include "bonepose/sta.h"
-#include "bonepose/subject.h"
+#include "subject.h"
 
 #include <getopt.h>
 #include <math.h>

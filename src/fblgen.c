@@ -7,8 +7,8 @@
 #include "bpprog.h"
 #include "bonepose/fbl.h"
 #include "bonepose/knee.h"
-#include "bonepose/pattern.h"
-#include "bonepose/subject.h"
+#include "pattern.h"
+#include "subject.h"
 
 #include <getopt.h>
 #include <math.h>

@@ -11,8 +11,8 @@
  * output grows as the input does.
  */
 #include "bpprog.h"
-#include "bonepose/events.h"
-#include "bonepose/gait.h"
+#include "events.h"
+#include "gait.h"
 #include "bonepose/table.h"
 
 #include <getopt.h>

@@ -10,8 +10,8 @@
  * temporary file), the markers kept in memory on the first pass.
  */
 #include "bpprog.h"
-#include "bonepose/events.h"
-#include "bonepose/gait.h"
+#include "events.h"
+#include "gait.h"
 #include "bonepose/table.h"
 
 #include <getopt.h>

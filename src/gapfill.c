@@ -10,7 +10,7 @@
  * the metadata that comes before the rows, and once to write it.
  */
 #include "bpprog.h"
-#include "bonepose/gapfill.h"
+#include "gapfill.h"
 #include "bonepose/table.h"
 
 #include <getopt.h>

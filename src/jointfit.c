@@ -10,8 +10,8 @@
  * points.
  */
 #include "bpprog.h"
-#include "bonepose/hjc.h"
-#include "bonepose/jointfit.h"
+#include "hjc.h"
+#include "jointfit.h"
 
 #include <getopt.h>
 #include <math.h>

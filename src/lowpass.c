@@ -10,7 +10,7 @@
  * the other columns copied as they were.
  */
 #include "bpprog.h"
-#include "bonepose/filter.h"
+#include "filter.h"
 #include "bonepose/table.h"
 
 #include <getopt.h>

@@ -12,7 +12,7 @@
  */
 #include "bpprog.h"
 #include "bonepose/estimate.h"
-#include "bonepose/linalg.h"
+#include "linalg.h"
 
 #include <getopt.h>
 #include <math.h>

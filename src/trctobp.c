@@ -3,7 +3,7 @@
  * as a bonepose marker stream (mm, bonepose axes).  See trctobp(1).
  */
 #include "bpprog.h"
-#include "bonepose/axes.h"
+#include "axes.h"
 #include "bonepose/trc.h"
 
 #include <getopt.h>

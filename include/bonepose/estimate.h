@@ -21,10 +21,13 @@
  * static, to its estimate in the current frame.
  *
  * Methods (Cereatti, Della Croce & Cappozzo 2006): the four-marker
- * geometric frame, the weighted least-squares SVD fit, and the point
- * cluster technique with unit (PCTu) or adjusted (PCTa) masses; pose.h
- * documents each.  A multi-segment estimator (a chain of segments through
- * a joint model) reports its frames with the same enum bp_est_status and
+ * geometric frame (bonepose(7), CONVENTIONS), the weighted least-squares
+ * rigid fit of the static cluster by the SVD of the cross-covariance
+ * (Soderkvist & Wedin 1993, with the reflection correction), and the point
+ * cluster technique, the principal axes of the cluster's inertia with
+ * unit (PCTu) or adjusted (PCTa) masses (Andriacchi et al. 1998).  A
+ * multi-segment estimator (a chain of segments through a joint model,
+ * chain.h) reports its frames with the same enum bp_est_status and
  * struct bp_est_diag.
  */
 #ifndef BONEPOSE_ESTIMATE_H
@@ -34,12 +37,37 @@
 
 #include "bonepose/error.h"
 #include "bonepose/geom.h"
-#include "bonepose/linalg.h"
-#include "bonepose/pose.h"
+
+/* The 3x3 SVD and symmetric eigen-decompositions of the SVD and PCT fits
+ * (bp_est_opts.linalg). */
+enum bp_linalg {
+	BP_LINALG_NATIVE = 0, /* hand-written Jacobi methods, several times
+	                         faster for 3x3 */
+	BP_LINALG_LAPACK = 1  /* LAPACK dgesvd and dsyev, the reference */
+};
+
+/* Two inertia eigenvalues whose ratio is below this are flagged as too
+ * close to define their axes reliably (bp_est_diag.close). */
+#define BP_PCT_CLOSE 1.01
+
+/* Options of the PCTa mass adjustment (Cereatti et al. 2006): the masses
+ * that make the inertia's sum of squared moments that of the static. */
+struct bp_pcta_opts {
+	double mmin, mmax;  /* bounds of each mass (total fixed at n) */
+	double tol;         /* converged when |Lambda/Lambda0 - 1| <= tol */
+	int maxeval;        /* evaluations of the objective, at most */
+	int warm;           /* start from the previous frame's masses
+	                       (clamped into the bounds), not unit masses */
+};
+/* mmin 0.1, mmax 10, tol 1e-9, maxeval 500, warm 0. */
+void bp_pcta_opts_default(struct bp_pcta_opts *o);
+/* NLopt's name of a result code (bp_est_diag.nlopt_status), for
+ * messages: "roundoff-limited", "maximum evaluations reached", ... */
+const char *bp_pcta_status_str(int nlopt_status);
 
 enum bp_est_method {
 	BP_EST_GEOMETRIC = 0,  /* four markers in the roles of the paper's
-	                          ATH1, ATH2, LTH3, PTH1 (pose.h) */
+	                          ATH1, ATH2, LTH3, PTH1 */
 	BP_EST_SVD,            /* weighted least-squares rigid fit */
 	BP_EST_PCTU,           /* principal axes, unit masses */
 	BP_EST_PCTA            /* principal axes, adjusted masses */

@@ -2,7 +2,7 @@
  * axes.c - signed axis permutations of axes.h (the converters' --axes).
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/axes.h"
+#include "axes.h"
 
 #include <ctype.h>
 #include <stddef.h>

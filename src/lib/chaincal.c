@@ -6,7 +6,7 @@
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/chain.h"
-#include "bonepose/pose.h"
+#include "pose.h"
 #include "chain_internal.h"
 
 #include <math.h>

@@ -10,7 +10,7 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/chain.h"
 #include "bonepose/functional.h"
-#include "bonepose/pose.h"
+#include "pose.h"
 
 #include <math.h>
 #include <stdlib.h>

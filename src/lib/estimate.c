@@ -5,7 +5,7 @@
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/estimate.h"
-#include "pose_internal.h"
+#include "pose.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -4,7 +4,7 @@
  * "# events.SIDE.LABEL: T1 T2 ..." lines read and written.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/events.h"
+#include "events.h"
 
 #include <ctype.h>
 #include <math.h>

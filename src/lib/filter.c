@@ -6,7 +6,7 @@
  * steady-state starts; and Winter's residual analysis.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/filter.h"
+#include "filter.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -6,7 +6,7 @@
  * natural cubic spline resampling (GSL).
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/gait.h"
+#include "gait.h"
 #include "bonepose/geom.h"
 
 #include <gsl/gsl_errno.h>

@@ -6,9 +6,9 @@
  * rigid fit of pose.h.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/gapfill.h"
+#include "gapfill.h"
 #include "bonepose/geom.h"
-#include "bonepose/pose.h"
+#include "pose.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_interp.h>

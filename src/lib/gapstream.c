@@ -8,7 +8,7 @@
  * the longest gap filled plus the context.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/gapfill.h"
+#include "gapfill.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -6,7 +6,7 @@
  * by the frame's pose, the left side by mirroring z.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/hjc.h"
+#include "hjc.h"
 
 #include <math.h>
 #include <string.h>

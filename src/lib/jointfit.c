@@ -9,8 +9,8 @@
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/functional.h"
-#include "bonepose/jointfit.h"
-#include "bonepose/pose.h"
+#include "jointfit.h"
+#include "pose.h"
 
 #include <math.h>
 #include <stdlib.h>

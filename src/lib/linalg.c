@@ -11,7 +11,7 @@
  * forever, and U is completed by cross products.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/linalg.h"
+#include "linalg.h"
 
 #include <float.h>
 #include <math.h>

@@ -3,7 +3,7 @@
  * periodic cubic spline (pattern.h).
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/pattern.h"
+#include "pattern.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_interp.h>

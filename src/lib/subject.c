@@ -2,7 +2,7 @@
  * subject.c - reading subject files (subject.h).
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/subject.h"
+#include "subject.h"
 
 #include <math.h>
 #include <stdio.h>

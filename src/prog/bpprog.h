@@ -26,7 +26,7 @@
 #include <stdio.h>
 
 #include "bonepose/bonepose.h"
-#include "bonepose/axes.h"
+#include "axes.h"
 
 /* ---- exit statuses and diagnostics (diag.c) -------------------------- */
 

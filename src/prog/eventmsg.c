@@ -4,7 +4,7 @@
  * which kinds the stream has.
  */
 #include "bpprog.h"
-#include "bonepose/events.h"
+#include "events.h"
 
 #include <stdio.h>
 #include <stdlib.h>

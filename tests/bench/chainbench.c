@@ -24,7 +24,7 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/chain.h"
 #include "bonepose/knee.h"
-#include "bonepose/pose.h"
+#include "pose.h"
 
 #include "chaintrial.h"
 

@@ -149,6 +149,15 @@ else
 		case " $libs " in *" $l "*) ;; *) fail "static: $l not in Libs ($libs)" ;; esac
 	done; ok
 fi
+# Each installed header compiles alone, without a warning: it includes
+# what it uses, and only installed headers.
+for h in "$P"/include/bonepose/*.h; do
+	# shellcheck disable=SC2046
+	printf '#include <bonepose/%s>\nint bp_header_probe;\n' "$(basename "$h")" |
+		cc -std=c11 -Wall -Wextra -Wpedantic -fsyntax-only -x c - $(pkg-config --cflags bonepose) 2> cc.log ||
+		{ cat cc.log >&2; fail "$(basename "$h") does not compile alone"; }
+	[ ! -s cc.log ] || fail "$(basename "$h") alone: $(cat cc.log)"
+done; ok
 # shellcheck disable=SC2046
 cc -std=c11 -o "$P/bin/bpcount" bpcount.c $(pkg-config --cflags --libs bonepose) 2> cc.log \
 	|| { cat cc.log >&2; fail "cc \$(pkg-config --cflags --libs bonepose)"; }

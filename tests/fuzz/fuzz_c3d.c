@@ -15,7 +15,7 @@
 #include "bonepose/bonepose.h"
 #include "fuzz_memfile.h"
 #include "bonepose/c3d.h"
-#include "bonepose/events.h"
+#include "events.h"
 
 #include <math.h>
 #include <stdint.h>

@@ -15,8 +15,8 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/fbl.h"
 #include "bonepose/knee.h"
-#include "bonepose/pattern.h"
-#include "bonepose/subject.h"
+#include "pattern.h"
+#include "subject.h"
 
 #include <math.h>
 #include <string.h>

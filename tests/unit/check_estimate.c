@@ -8,7 +8,7 @@
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/estimate.h"
-#include "pose_internal.h"
+#include "pose.h"
 #include "testutil.h"
 
 #include <check.h>

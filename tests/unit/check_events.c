@@ -9,7 +9,7 @@
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/c3d.h"
-#include "bonepose/events.h"
+#include "events.h"
 #include "bonepose/table.h"
 #include "testutil.h"
 

@@ -8,8 +8,8 @@
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/fbl.h"
-#include "bonepose/pattern.h"
-#include "bonepose/subject.h"
+#include "pattern.h"
+#include "subject.h"
 
 #include "testutil.h"
 

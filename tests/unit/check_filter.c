@@ -11,7 +11,7 @@
  * check of a time column against the rate (table.h) that lowpass makes.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/filter.h"
+#include "filter.h"
 #include "bonepose/rng.h"
 #include "bonepose/table.h"
 #include "testutil.h"

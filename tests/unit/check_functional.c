@@ -18,8 +18,8 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/anat.h"
 #include "bonepose/functional.h"
-#include "bonepose/linalg.h"
-#include "bonepose/pose.h"
+#include "linalg.h"
+#include "pose.h"
 #include "bonepose/rng.h"
 #include "testutil.h"
 

@@ -9,8 +9,8 @@
  * resampled in time, rows missing, against the closed form.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/filter.h"
-#include "bonepose/gait.h"
+#include "filter.h"
+#include "gait.h"
 #include "bonepose/rng.h"
 #include "testutil.h"
 

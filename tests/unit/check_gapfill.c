@@ -8,7 +8,7 @@
  * poses, following a steady drift, and NaN where too few donors are seen.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/gapfill.h"
+#include "gapfill.h"
 #include "bonepose/geom.h"
 #include "bonepose/rng.h"
 #include "testutil.h"

@@ -8,9 +8,9 @@
  * data, the rigid fill's fallback, and bad arguments.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/gapfill.h"
+#include "gapfill.h"
 #include "bonepose/geom.h"
-#include "bonepose/pose.h"
+#include "pose.h"
 #include "bonepose/rng.h"
 #include "testutil.h"
 

@@ -7,7 +7,7 @@
  * their own axis labelling; invalid and degenerate input.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/hjc.h"
+#include "hjc.h"
 #include "testutil.h"
 
 #include <check.h>

@@ -14,7 +14,7 @@
  * message it promises.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/jointfit.h"
+#include "jointfit.h"
 #include "testutil.h"
 
 #include <check.h>

@@ -10,7 +10,7 @@
 #include "bonepose/bonepose.h"
 #include "bonepose/fbl.h"
 #include "bonepose/knee.h"
-#include "bonepose/subject.h"
+#include "subject.h"
 
 #include "testutil.h"
 

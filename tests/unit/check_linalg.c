@@ -7,9 +7,8 @@
  * |det R - 1| < 1e-12 for every pose.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/linalg.h"
-#include "bonepose/pose.h"
-#include "pose_internal.h"
+#include "linalg.h"
+#include "pose.h"
 #include "testutil.h"
 
 #include <check.h>

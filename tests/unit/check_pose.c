@@ -6,9 +6,8 @@
  * and PCTa convergence.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/linalg.h"
-#include "bonepose/pose.h"
-#include "pose_internal.h"
+#include "linalg.h"
+#include "pose.h"
 #include "testutil.h"
 
 #include <check.h>

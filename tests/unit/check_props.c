@@ -20,7 +20,7 @@
  * every element, never infinite, never a reflection.
  */
 #include "bonepose/bonepose.h"
-#include "bonepose/pose.h"
+#include "pose.h"
 #include "testutil.h"
 
 #include <check.h>

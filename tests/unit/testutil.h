@@ -10,7 +10,7 @@
 #define BONEPOSE_TESTUTIL_H
 
 #include "bonepose/bonepose.h"
-#include "bonepose/pose.h"
+#include "pose.h"
 
 #include <check.h>
 #include <errno.h>

@@ -13,10 +13,9 @@
 #ifndef BONEPOSE_LINALG_H
 #define BONEPOSE_LINALG_H
 
-enum bp_linalg {
-	BP_LINALG_NATIVE = 0, /* the hand-written Jacobi methods */
-	BP_LINALG_LAPACK = 1  /* LAPACK dsyev and dgesvd */
-};
+/* enum bp_linalg (BP_LINALG_NATIVE, BP_LINALG_LAPACK), the backend, is
+ * estimate.h's: an estimator's option. */
+#include "bonepose/estimate.h"
 
 /*
  * Eigen-decomposition of the symmetric A (only its upper triangle is

@@ -22,6 +22,7 @@
 
 #include <stddef.h>
 
+#include "bonepose/estimate.h"
 #include "bonepose/geom.h"
 
 /*
@@ -33,9 +34,6 @@
  */
 #define BP_POSE_COLLINEAR 1e-4
 
-/* Two inertia eigenvalues whose ratio is below this are flagged as too
- * close to define their axes reliably. */
-#define BP_PCT_CLOSE 1.01
 /* Two inertia eigenvalues closer than this fraction of the largest are
  * taken as equal (to rounding): their axes are undetermined and PCT gives
  * no frame (BP_EDEGEN). */
@@ -127,20 +125,22 @@ int bp_pct_frame(struct bp_pose *P, const double *p, const double *m,
                  size_t n, const struct bp_pose *prev,
                  struct bp_pct_info *info);
 
+/* bp_pose_svd() and bp_pct_frame() with the backend of their 3x3
+ * decompositions chosen (those two are these with BP_LINALG_NATIVE): for
+ * the estimator objects (estimate.c, bp_est_opts.linalg) and the tests. */
+int bpi_pose_svd(struct bp_pose *P, const double *x, const double *y,
+                 const double *w, size_t n, enum bp_linalg la,
+                 struct bp_svd_info *info);
+int bpi_pct_frame(struct bp_pose *P, const double *p, const double *m,
+                  size_t n, const struct bp_pose *prev, enum bp_linalg la,
+                  struct bp_pct_info *info);
+
 /* The sum of the squared eigenvalues of the inertia tensor of p with
  * masses m (its squared Frobenius norm); NaN on bad input. */
 double bp_pct_lambda(const double *p, const double *m, size_t n);
 
-/* Options of the PCTa mass adjustment. */
-struct bp_pcta_opts {
-	double mmin, mmax;  /* bounds of each mass (total fixed at n) */
-	double tol;         /* converged when |Lambda/Lambda0 - 1| <= tol */
-	int maxeval;        /* evaluations of the objective, at most */
-	int warm;           /* start from the masses in m (clamped into the
-	                       bounds), not from unit masses */
-};
-/* mmin 0.1, mmax 10, tol 1e-9, maxeval 500, warm 0. */
-void bp_pcta_opts_default(struct bp_pcta_opts *o);
+/* The options of the PCTa mass adjustment, struct bp_pcta_opts and
+ * bp_pcta_opts_default(), are estimate.h's. */
 
 struct bp_pcta_info {
 	double resid;       /* Lambda(m) / Lambda0 - 1 at the solution */
@@ -161,8 +161,7 @@ struct bp_pcta_info {
  */
 int bp_pcta_masses(double *m, const double *p, size_t n, double lambda0,
                    const struct bp_pcta_opts *opts, struct bp_pcta_info *info);
-/* NLopt's name of a result code (bp_pcta_info.nlopt_status), for
- * messages: "roundoff-limited", "maximum evaluations reached", ... */
-const char *bp_pcta_status_str(int nlopt_status);
+/* bp_pcta_status_str(), the words of bp_pcta_info.nlopt_status, is
+ * estimate.h's. */
 
 #endif
