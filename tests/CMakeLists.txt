@@ -33,6 +33,11 @@ foreach(src ${BP_UNIT_TESTS})
     ENVIRONMENT "BP_SRC=${PROJECT_SOURCE_DIR}")
 endforeach()
 
+# The end-to-end tests' time limit: ten times their normal run, for
+# make check-valgrind, where every program runs under memcheck (5 to 20
+# times slower); a hang still ends in a failure.
+set(BP_CLI_TIMEOUT 1500)
+
 # BP_BIN: the programs (BUILD/bin); BP_BUILD: the build tree (the install
 # test installs it); BP_TRC_DIR: the optional OpenSim TRC trials, passed
 # through from the environment of ctest.
@@ -49,7 +54,7 @@ foreach(k RANGE ${bp_last_shard})
   set_tests_properties(cli.badinput.${k} PROPERTIES
     ENVIRONMENT "BP_BADINPUT_SHARD=${k}/${BP_BADINPUT_SHARDS};BP_BIN=${BP_BUILD_BINDIR};BP_BUILD=${PROJECT_BINARY_DIR};BP_SRC=${PROJECT_SOURCE_DIR};LC_ALL=C"
     SKIP_RETURN_CODE 77
-    TIMEOUT 600)
+    TIMEOUT ${BP_CLI_TIMEOUT})
 endforeach()
 foreach(script ${BP_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
@@ -57,7 +62,7 @@ foreach(script ${BP_CLI_TESTS})
   set_tests_properties(cli.${name} PROPERTIES
     ENVIRONMENT "BP_BIN=${BP_BUILD_BINDIR};BP_BUILD=${PROJECT_BINARY_DIR};BP_SRC=${PROJECT_SOURCE_DIR};LC_ALL=C"
     SKIP_RETURN_CODE 77
-    TIMEOUT 600)
+    TIMEOUT ${BP_CLI_TIMEOUT})
 endforeach()
 
 # Test tools (not installed): bpcat passes any stream through the core
@@ -81,4 +86,4 @@ add_test(NAME cli.install-shared COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/in
 set_tests_properties(cli.install-shared PROPERTIES
   ENVIRONMENT "BP_SHARED_TEST=1;BP_BIN=${BP_BUILD_BINDIR};BP_BUILD=${PROJECT_BINARY_DIR};BP_SRC=${PROJECT_SOURCE_DIR};LC_ALL=C"
   SKIP_RETURN_CODE 77
-  TIMEOUT 600)
+  TIMEOUT ${BP_CLI_TIMEOUT})
