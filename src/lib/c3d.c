@@ -918,8 +918,15 @@ static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
 
 	if ((st = read_header(c, &key, msg, msgsize)) != BP_OK)
 		return st;
-	if ((st = read_params(c, key, msg, msgsize)) != BP_OK)
+	if ((st = read_params(c, key, msg, msgsize)) != BP_OK) {
+		/* With a wrong key byte, a parameter section that cannot be
+		 * read means the file is no C3D file at all: say that, not
+		 * what its bytes happened to look like. */
+		if (!key && st == BP_EPARSE)
+			say(msg, msgsize, "byte offset %lld: not a C3D file (key "
+			    "byte is 0x%02x, expected 0x50)", c->base + 1, h[1]);
 		return st;
+	}
 	proc = in->processor;
 
 	in->scale = f32(proc, h + 12);

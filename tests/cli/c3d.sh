@@ -218,8 +218,19 @@ c3dtobp q-pkey.c3d > q.tsv 2> q.err
 assert_eq "$(cat q.err)" "" "parameter section key bytes: no warning"
 grep -v '^#' q.tsv | cmp -s - clean.tsv || fail "parameter section key bytes: markers differ"; ok
 # A key byte that is wrong in a file that is no C3D file stays refused.
-printf '\002\121' > q-nokey.c3d; head -c 2000 /dev/urandom >> q-nokey.c3d
-expect_err 1 "c3dtobp: q-nokey.c3d: byte offset 1: not a C3D file (key byte is 0x51, expected 0x50)" c3dtobp q-nokey.c3d
+# Fixed bytes, not random ones: block 2 with no processor byte, and
+# block 2 that looks like a parameter section (processor byte 84, 85 or
+# 86) whose first record is a parameter of an unknown data type.
+nokey() { # NAME BYTE3-OF-BLOCK2
+	perl -e 'my $b = "\x02\x51" . ("\xa7" x 510);
+	         my $p = "\x01\x50\x02" . chr($ARGV[0]) . "\x01\x01A\x05\x00\x86";
+	         print $b, $p, "\xa7" x (1488 - length $p);' "$2" > "$1"
+	expect_err 1 "c3dtobp: $1: byte offset 1: not a C3D file (key byte is 0x51, expected 0x50)" c3dtobp "$1"
+}
+nokey q-nokey.c3d 7
+nokey q-nokey-84.c3d 84
+nokey q-nokey-85.c3d 85
+nokey q-nokey-86.c3d 86
 # More than 65535 frames (70000 of one point, independent truth: frame k
 # holds (k, 0, 1000 + k) mm): POINT:FRAMES at its 16-bit limit and nothing
 # else, or cut to 16 bits beside TRIAL's two-word fields, or cut to 16
