@@ -90,40 +90,46 @@ endforeach()
 # that only bonepose's own programs link, never installed.
 file(GLOB BP_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/lib/*.c)
 file(GLOB BP_PROG_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/prog/*.c)
-add_library(bonepose ${BP_LIB_SOURCES})
-target_include_directories(bonepose PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
+# The core is compiled once (bonepose_objects) with its symbols hidden:
+# only what an installed header declares, between its "#pragma GCC
+# visibility push(default)" and "pop", is exported from a shared
+# libbonepose (tests/cli/install.sh compares the two).  The programs, the
+# unit tests and the benchmarks also call the core's internal functions
+# (src/lib/*.h), so they link bonepose_core: the static libbonepose
+# itself, or, in a shared build, a static archive of the same objects.
+add_library(bonepose_objects OBJECT ${BP_LIB_SOURCES})
+set_target_properties(bonepose_objects PROPERTIES
+  C_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ${BUILD_SHARED_LIBS})
+target_include_directories(bonepose_objects PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
 # Where datafile.c looks: the installed data directory, and the same place
 # relative to the running program's directory.  The source tree's data/ is
 # not compiled in: the build tree reaches it through BUILD/share/bonepose.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/lib/datafile.c
   PROPERTIES COMPILE_DEFINITIONS
   "BP_DATADIR=\"${CMAKE_INSTALL_FULL_DATADIR}/bonepose\";BP_DATADIR_REL=\"${BP_DATADIR_REL}\"")
-target_link_libraries(bonepose PUBLIC PkgConfig::GSL PkgConfig::NLOPT
-  ${LAPACK_LIBRARIES} m)
+add_library(bonepose $<TARGET_OBJECTS:bonepose_objects>)
 set_target_properties(bonepose PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${BONEPOSE_SOVERSION}
-  POSITION_INDEPENDENT_CODE ${BUILD_SHARED_LIBS})
+  VERSION ${PROJECT_VERSION} SOVERSION ${BONEPOSE_SOVERSION})
+set(bp_core_targets bonepose_objects bonepose)
+if(BUILD_SHARED_LIBS)
+  add_library(bonepose_core STATIC $<TARGET_OBJECTS:bonepose_objects>)
+  list(APPEND bp_core_targets bonepose_core)
+else()
+  add_library(bonepose_core ALIAS bonepose)
+endif()
+foreach(t ${bp_core_targets})
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${t} PUBLIC PkgConfig::GSL PkgConfig::NLOPT
+    ${LAPACK_LIBRARIES} m)
+endforeach()
 
 add_library(bonepose_prog STATIC ${BP_PROG_SOURCES})
 target_include_directories(bonepose_prog PUBLIC ${PROJECT_SOURCE_DIR}/src/prog
   ${PROJECT_SOURCE_DIR}/src/lib)
-target_link_libraries(bonepose_prog PUBLIC bonepose)
-
-# Installed programs find a shared libbonepose outside the system's
-# directories through a relative run path (so the tree can move).
-if(BUILD_SHARED_LIBS)
-  list(FIND CMAKE_C_IMPLICIT_LINK_DIRECTORIES "${CMAKE_INSTALL_FULL_LIBDIR}"
-       bp_system_libdir)
-  if(bp_system_libdir EQUAL -1)
-    file(RELATIVE_PATH bp_bin_to_lib "${CMAKE_INSTALL_FULL_BINDIR}"
-         "${CMAKE_INSTALL_FULL_LIBDIR}")
-    set(CMAKE_INSTALL_RPATH "$ORIGIN/${bp_bin_to_lib}")
-  endif()
-endif()
+target_link_libraries(bonepose_prog PUBLIC bonepose_core)
 
 # One thin program per file in src/, built into BUILD/bin.
 file(GLOB BP_PROGRAMS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)

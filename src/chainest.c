@@ -20,6 +20,7 @@
 #include "bonepose/knee.h"
 #include "bonepose/sta.h"
 #include "subject.h"
+#include "bonepose/estimate.h"
 
 #include <getopt.h>
 #include <math.h>

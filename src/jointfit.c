@@ -12,6 +12,7 @@
 #include "bpprog.h"
 #include "hjc.h"
 #include "jointfit.h"
+#include "bonepose/functional.h"
 
 #include <getopt.h>
 #include <math.h>

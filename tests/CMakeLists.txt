@@ -21,7 +21,7 @@ endif()
 foreach(src ${BP_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE bonepose PkgConfig::CHECK)
+  target_link_libraries(${name} PRIVATE bonepose_core PkgConfig::CHECK)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/lib)
   # The tests (never installed) read the source tree's data and samples.
   target_compile_definitions(${name} PRIVATE

@@ -13,6 +13,8 @@
 
 #include "bonepose/geom.h"
 
+#pragma GCC visibility push(default)
+
 #define BP_RIGHT 1
 #define BP_LEFT (-1)
 
@@ -58,5 +60,7 @@ struct bp_jcs {
  */
 int bp_grood_suntay(struct bp_jcs *out, const struct bp_pose *femur,
                     const struct bp_pose *tibia, int side);
+
+#pragma GCC visibility pop
 
 #endif

@@ -44,6 +44,8 @@
 
 #include "bonepose/error.h"
 
+#pragma GCC visibility push(default)
+
 #define BP_C3D_INTEL 1
 #define BP_C3D_DEC 2
 #define BP_C3D_MIPS 3
@@ -161,5 +163,7 @@ int bp_c3d_header_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
 /* Decode a 4-byte VAX F-floating number as stored in a DEC C3D file
  * (exactly; the reserved operand, sign with exponent 0, gives NaN). */
 double bp_c3d_dec_float(const unsigned char b[4]);
+
+#pragma GCC visibility pop
 
 #endif

@@ -42,7 +42,7 @@
  * frame takes about 4 iterations (tests/bench/chainbench.c).
  *
  * Start.  At a first frame, after bp_chain_reset() and after a failed
- * frame: the femur from the SVD fit of the thigh cluster (pose.h), q from
+ * frame: the femur from the SVD fit of the thigh cluster (BP_EST_SVD), q from
  * the projection (bp_knee_project()) of the relative pose of that fit and
  * the shank cluster's SVD fit; with too few shank markers for its SVD, q
  * of the static; with too few thigh markers for the thigh's SVD, the femur
@@ -70,6 +70,8 @@
 #include "bonepose/geom.h"
 #include "bonepose/functional.h"
 #include "bonepose/knee.h"
+
+#pragma GCC visibility push(default)
 
 /* The smallest Cholesky pivot of the unit-diagonal normal matrix: below
  * it a combination of the unknowns is taken as undetermined (its
@@ -478,5 +480,7 @@ int bp_chain_functional(struct bp_knee_params *p, enum bp_knee_model m,
                         size_t nframes, const struct bp_functional_opts *fo,
                         struct bp_chain_functional_info *info,
                         struct bp_error *err);
+
+#pragma GCC visibility pop
 
 #endif

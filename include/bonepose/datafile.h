@@ -19,6 +19,8 @@
 
 #include "bonepose/error.h"
 
+#pragma GCC visibility push(default)
+
 /* The environment variable that names the data directory (first choice). */
 #define BP_DATADIR_ENV "BONEPOSE_DATADIR"
 
@@ -33,5 +35,7 @@
  * to choose one); BP_ENOMEM.  On failure *path is NULL.
  */
 int bp_datafile_find(const char *name, char **path, struct bp_error *err);
+
+#pragma GCC visibility pop
 
 #endif

@@ -20,6 +20,8 @@
 
 #include <stddef.h>
 
+#pragma GCC visibility push(default)
+
 #if defined(__GNUC__)
 #define BP_PRINTF(a, b) __attribute__((format(printf, a, b)))
 #define BP_NORETURN __attribute__((noreturn))
@@ -62,5 +64,7 @@ int bp_error_set(struct bp_error *e, int status, const char *fmt, ...)
  * 0 or less (file NULL: no location). */
 int bp_error_at(struct bp_error *e, int status, const char *file, long line,
                 const char *fmt, ...) BP_PRINTF(5, 6);
+
+#pragma GCC visibility pop
 
 #endif

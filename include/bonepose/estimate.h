@@ -38,6 +38,8 @@
 #include "bonepose/error.h"
 #include "bonepose/geom.h"
 
+#pragma GCC visibility push(default)
+
 /* The 3x3 SVD and symmetric eigen-decompositions of the SVD and PCT fits
  * (bp_est_opts.linalg). */
 enum bp_linalg {
@@ -176,7 +178,7 @@ struct bp_est_opts {
 	                             for every frame; 0: only when the residual
 	                             limit needs it (a few per cent faster) [1] */
 	enum bp_linalg linalg;    /* the 3x3 SVD and eigen-decompositions
-	                             (linalg.h) [BP_LINALG_NATIVE] */
+	                             (enum bp_linalg) [BP_LINALG_NATIVE] */
 };
 /* SVD, no weights, pcta_min BP_EST_PCTA_MIN, bp_pcta_opts_default(), no
  * residual limit, diagnostics on, the native decompositions. */
@@ -250,5 +252,7 @@ void bp_est_reset(struct bp_est *e);
  * frame.  NaN when P is. */
 void bp_est_motion(const struct bp_est *e, const struct bp_pose *P,
                    struct bp_pose *D);
+
+#pragma GCC visibility pop
 
 #endif

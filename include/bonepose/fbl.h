@@ -45,6 +45,8 @@
 #include "bonepose/error.h"
 #include "bonepose/geom.h"
 
+#pragma GCC visibility push(default)
+
 /* Table 1 of the paper (after Gill & O'Connor 1996). */
 #define BP_FBL_L_ACL 29.9
 #define BP_FBL_L_PCL 32.2
@@ -145,5 +147,7 @@ void bp_fbl_attachments(const struct bp_fbl *m, double acl_femur[3],
  * number of roots (0 or 2). */
 int bp_fbl_roots(const struct bp_fbl *m, double flexion, double ta[2][2],
                  int physical[2]);
+
+#pragma GCC visibility pop
 
 #endif

@@ -6,7 +6,7 @@
  *
  * Segment 1 is the proximal segment (pelvis for the hip, femur for the
  * knee), segment 2 the distal one.  Poses are struct bp_pose (geom.h),
- * p_lab = R p_local + o, one per frame, from any estimator (pose.h); a
+ * p_lab = R p_local + o, one per frame, from any estimator (estimate.h); a
  * frame with a NaN in either pose is left out.  Lengths are mm, angles
  * radians.  Functions never print; on failure the estimates are NaN and
  * the diagnostics hold what was measured (in particular the range of
@@ -62,6 +62,8 @@
 #include <stddef.h>
 
 #include "bonepose/geom.h"
+
+#pragma GCC visibility push(default)
 
 /* The default smallest range of motion accepted: 10 deg (in radians). */
 #define BP_FUNCTIONAL_MIN_ROM (10.0 * 3.14159265358979323846 / 180.0)
@@ -285,5 +287,7 @@ struct bp_sara {
 int bp_functional_sara(struct bp_sara *s, const struct bp_pose *p1,
                        const struct bp_pose *p2, size_t n,
                        const struct bp_functional_opts *opts);
+
+#pragma GCC visibility pop
 
 #endif

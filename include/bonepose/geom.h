@@ -9,6 +9,8 @@
 #ifndef BONEPOSE_GEOM_H
 #define BONEPOSE_GEOM_H
 
+#pragma GCC visibility push(default)
+
 /* A rigid pose: p_outer = R p_local + o. */
 struct bp_pose {
 	double o[3];  /* origin, mm */
@@ -72,5 +74,7 @@ void bp_pose_set_nan(struct bp_pose *P);
  */
 int bp_frame_yz(struct bp_pose *P, const double o[3], const double ydir[3],
                 const double zhint[3]);
+
+#pragma GCC visibility pop
 
 #endif

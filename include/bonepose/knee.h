@@ -76,6 +76,8 @@
 #include "bonepose/fbl.h"
 #include "bonepose/geom.h"
 
+#pragma GCC visibility push(default)
+
 enum bp_knee_model {
 	BP_KNEE_FREE = 0,
 	BP_KNEE_SPHERICAL,
@@ -204,5 +206,7 @@ void bp_knee_hinge_basis(const double u[3], double e1[3], double e2[3]);
  * non-finite dth, or the hinge's u + t1 e1 + t2 e2 null).
  */
 int bp_knee_theta_step(struct bp_knee *k, const double *dth);
+
+#pragma GCC visibility pop
 
 #endif

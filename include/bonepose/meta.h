@@ -14,6 +14,8 @@
 
 #include "bonepose/strv.h"
 
+#pragma GCC visibility push(default)
+
 /*
  * The fields are private: read the lines with bp_meta_count(),
  * bp_meta_line() and bp_meta_key(), change them with the calls below.
@@ -78,5 +80,7 @@ size_t bp_meta_remove_prefix(struct bp_meta *m, const char *prefix);
 const char *bp_meta_get(const struct bp_meta *m, const char *key);
 /* The index (bp_meta_line()) of the first "# key: ..." line, or -1. */
 long bp_meta_find(const struct bp_meta *m, const char *key);
+
+#pragma GCC visibility pop
 
 #endif

@@ -14,6 +14,8 @@
 
 #include <stddef.h>
 
+#pragma GCC visibility push(default)
+
 #define BP_NUM_DECIMALS 9
 /* A buffer of this size holds any number bp_num_format() writes. */
 #define BP_NUM_BUFSIZE 40
@@ -34,5 +36,7 @@ size_t bp_num_format_z(char *buf, double v);
 
 /* The value v becomes after a write/read round trip. */
 double bp_num_quantize(double v);
+
+#pragma GCC visibility pop
 
 #endif

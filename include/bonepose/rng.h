@@ -12,6 +12,8 @@
 
 #include <stdint.h>
 
+#pragma GCC visibility push(default)
+
 struct bp_rng;
 
 struct bp_rng *bp_rng_new(unsigned long seed);
@@ -28,5 +30,7 @@ unsigned long bp_seed_derive(uint64_t seed, const char *salt, uint64_t k);
 uint64_t bp_seed_auto(void);
 /* The splitmix64 step, a good 64-bit mixer. */
 uint64_t bp_mix64(uint64_t x);
+
+#pragma GCC visibility pop
 
 #endif

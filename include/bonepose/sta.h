@@ -23,6 +23,8 @@
 #include "bonepose/error.h"
 #include "bonepose/geom.h"
 
+#pragma GCC visibility push(default)
+
 struct bp_rng;
 
 /* The file kind of an artifact table ("# bonepose artifacts-table 1"). */
@@ -124,5 +126,7 @@ double bp_sta_hip_flexion(const struct bp_pose *femur);
  */
 int bp_sta_mislocate(double LE[3], double ME[3], const double FH[3],
                      double deg, int side);
+
+#pragma GCC visibility pop
 
 #endif

@@ -15,6 +15,8 @@
 #ifndef BONEPOSE_STATS_H
 #define BONEPOSE_STATS_H
 
+#pragma GCC visibility push(default)
+
 struct bp_acc {
 	unsigned long n;       /* values added (NaN not counted) */
 	unsigned long nan;     /* NaN values seen and skipped */
@@ -42,5 +44,7 @@ double bp_ci95_halfwidth(double sd, unsigned long n);
 
 /* An angle in degrees wrapped into [-180, 180). */
 double bp_wrap_deg(double a);
+
+#pragma GCC visibility pop
 
 #endif

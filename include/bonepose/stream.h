@@ -25,6 +25,8 @@
 #include "bonepose/meta.h"
 #include "bonepose/strv.h"
 
+#pragma GCC visibility push(default)
+
 #define BP_STREAM_VERSION 1
 /* Limits that turn absurd input into a clear error. */
 #define BP_STREAM_MAX_LINE (64L * 1024 * 1024)
@@ -206,5 +208,7 @@ const char *bp_writer_error(const struct bp_writer *w);
  * must still be freed with bp_writer_close().
  */
 void bp_writer_abandon(struct bp_writer *w);
+
+#pragma GCC visibility pop
 
 #endif

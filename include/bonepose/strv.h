@@ -14,6 +14,8 @@
 
 #include <stddef.h>
 
+#pragma GCC visibility push(default)
+
 struct bp_strv {
 	size_t n;    /* strings held */
 	size_t cap;  /* room for this many before growing (and the NULL) */
@@ -72,5 +74,7 @@ int bp_select_match(const struct bp_select *s, const char *name);
 void bp_select_free(struct bp_select *s);
 /* 1 if s has glob characters (*, ?, [). */
 int bp_is_glob(const char *s);
+
+#pragma GCC visibility pop
 
 #endif

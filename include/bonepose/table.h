@@ -7,7 +7,7 @@
  * The stream reader (stream.h) holds one row at a time; bp_table_read()
  * reads the rest of the current table into a frame-major array of chosen
  * columns, so that column j of row i is v[i ncols + j] and a column is a
- * series of stride ncols, the layout filter.h, gapfill.h and gait.h take.
+ * series of stride ncols, the layout the programs' filters take.
  * Memory: 8 bytes per row and column kept, grown by doubling.
  */
 #ifndef BONEPOSE_TABLE_H
@@ -18,6 +18,8 @@
 #include "bonepose/error.h"
 #include "bonepose/meta.h"
 #include "bonepose/stream.h"
+
+#pragma GCC visibility push(default)
 
 struct bp_table {
 	size_t nrows;  /* rows held */
@@ -118,5 +120,7 @@ int bp_table_time_grid(const double *time, size_t n, size_t stride,
  * median takes a copy of the steps). */
 int bp_table_time_step(const double *time, size_t n, size_t stride,
                        double *step);
+
+#pragma GCC visibility pop
 
 #endif

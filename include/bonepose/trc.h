@@ -26,6 +26,8 @@
 
 #include "bonepose/error.h"
 
+#pragma GCC visibility push(default)
+
 struct bp_trc_header {
 	char *file;               /* 4th field of the PathFileType line */
 	double data_rate;         /* DataRate (Hz) */
@@ -78,5 +80,7 @@ int bp_trc_write_header(FILE *f, const struct bp_trc_header *h);
  * same numbers. */
 int bp_trc_write_row(FILE *f, const struct bp_trc_header *h, long frame,
                      double time, const double *xyz);
+
+#pragma GCC visibility pop
 
 #endif

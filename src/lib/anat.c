@@ -1,7 +1,8 @@
 /*
  * anat.c - anatomical frames and the Grood & Suntay knee JCS (anat.h).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
 #include "bonepose/anat.h"
 
 #include <math.h>

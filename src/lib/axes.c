@@ -1,7 +1,8 @@
 /*
  * axes.c - signed axis permutations of axes.h (the converters' --axes).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/strv.h"
 #include "axes.h"
 
 #include <ctype.h>

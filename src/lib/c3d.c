@@ -4,8 +4,10 @@
  * or the file size first; a problem is reported with the byte offset (from
  * the start of the file) or the parameter it concerns.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/strv.h"
 #include "bonepose/c3d.h"
+#include "bonepose/num.h"
 
 #include <ctype.h>
 #include <errno.h>

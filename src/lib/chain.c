@@ -6,7 +6,10 @@
  * small Cholesky factorisation.  The calibration over a trial is
  * chaincal.c's, on the internals that chain_internal.h shares.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/estimate.h"
+#include "bonepose/geom.h"
+#include "bonepose/knee.h"
 #include "bonepose/chain.h"
 #include "pose.h"
 #include "chain_internal.h"

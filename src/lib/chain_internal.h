@@ -14,6 +14,7 @@
 #include "bonepose/chain.h"
 #include "bonepose/geom.h"
 #include "bonepose/knee.h"
+#include "bonepose/estimate.h"
 
 /* Unknowns of one frame (6 + ndof) and with the calibration parameters. */
 #define NP_MAX (6 + BP_KNEE_MAXDOF)

@@ -4,7 +4,10 @@
  * every frame's unknowns, the frames' blocks eliminated (Schur complement)
  * or refitted (nested).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/estimate.h"
+#include "bonepose/geom.h"
+#include "bonepose/knee.h"
 #include "bonepose/chain.h"
 #include "pose.h"
 #include "chain_internal.h"

@@ -7,7 +7,9 @@
  * calibration (bp_chain_calibrate()), which needs a start within a few
  * degrees.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
+#include "bonepose/knee.h"
 #include "bonepose/chain.h"
 #include "bonepose/functional.h"
 #include "pose.h"

@@ -8,6 +8,7 @@
  * program directory) for this file alone.
  */
 #include "bonepose/datafile.h"
+#include "bonepose/error.h"
 
 #include <errno.h>
 #include <stdlib.h>

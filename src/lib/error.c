@@ -2,7 +2,7 @@
  * error.c - status phrases and the messages of struct bp_error (see
  * error.h).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
 
 #include <stdarg.h>
 #include <stdio.h>

@@ -3,9 +3,11 @@
  * the calibration on the static cluster, one call per frame, and the state
  * that carries from frame to frame (PCT's axes, PCTa's masses).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
 #include "bonepose/estimate.h"
 #include "pose.h"
+#include "bonepose/strv.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -3,11 +3,14 @@
  * slugs of sides and labels, a growable list, its sorted order, and the
  * "# events.SIDE.LABEL: T1 T2 ..." lines read and written.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/meta.h"
+#include "bonepose/num.h"
 #include "events.h"
 
 #include <ctype.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 

@@ -2,7 +2,8 @@
  * fbl.c - the four-bar linkage knee model (fbl.h): closure in closed form
  * on the physical branch, with the paper's alpha0 and theta0 offsets.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
 #include "bonepose/fbl.h"
 
 #include <ctype.h>

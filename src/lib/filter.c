@@ -5,7 +5,7 @@
  * pass over each gap-free run with odd reflection at its ends and
  * steady-state starts; and Winter's residual analysis.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
 #include "filter.h"
 
 #include <math.h>

@@ -11,7 +11,8 @@
  * here: the singular values of A / sqrt(N) lie between about 0.01 (a
  * noise-level spread of the motion) and sqrt(2).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
 #include "bonepose/anat.h"
 #include "bonepose/functional.h"
 #include "linalg.h"

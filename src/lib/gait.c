@@ -5,7 +5,7 @@
  * relative to it, robust peak detection with parabolic refinement, and
  * natural cubic spline resampling (GSL).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
 #include "gait.h"
 #include "bonepose/geom.h"
 

@@ -5,7 +5,7 @@
  * the rigid-body fill of a cluster marker from its donors with the SVD
  * rigid fit of pose.h.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
 #include "gapfill.h"
 #include "bonepose/geom.h"
 #include "pose.h"

@@ -7,7 +7,7 @@
  * no gap that may still be filled covers them, so memory is bounded by
  * the longest gap filled plus the context.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
 #include "gapfill.h"
 
 #include <math.h>

@@ -1,7 +1,8 @@
 /*
  * geom.c - small 3-D geometry (see geom.h).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
 
 #include <math.h>
 #include <string.h>

@@ -5,8 +5,10 @@
  * of hjc.h (X anterior, Y up, Z right); the laboratory positions follow
  * by the frame's pose, the left side by mirroring z.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
 #include "hjc.h"
+#include "bonepose/strv.h"
 
 #include <math.h>
 #include <string.h>

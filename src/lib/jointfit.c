@@ -7,10 +7,12 @@
  * poses, the estimates into the segments' technical frames, and a refusal
  * into a sentence that says what the trial lacked.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
 #include "bonepose/functional.h"
 #include "jointfit.h"
 #include "pose.h"
+#include "bonepose/strv.h"
 
 #include <math.h>
 #include <stdlib.h>

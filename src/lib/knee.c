@@ -5,7 +5,9 @@
  * projection of a measured relative pose onto a model, and the linkage's
  * tie to the static.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/fbl.h"
+#include "bonepose/geom.h"
 #include "bonepose/knee.h"
 
 #include <ctype.h>

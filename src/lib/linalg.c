@@ -10,7 +10,8 @@
  * rank-deficient cross-covariance) are left alone instead of rotated
  * forever, and U is completed by cross products.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/estimate.h"
 #include "linalg.h"
 
 #include <float.h>

@@ -18,7 +18,8 @@
  * locale.
  */
 #define _GNU_SOURCE
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/num.h"
 #include "num_fast.h"
 
 #include <errno.h>

@@ -2,7 +2,8 @@
  * pattern.c - gait patterns read from a stream and interpolated with a
  * periodic cubic spline (pattern.h).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/stream.h"
 #include "pattern.h"
 
 #include <gsl/gsl_errno.h>

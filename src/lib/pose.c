@@ -5,7 +5,9 @@
  * linalg.h (Jacobi, or LAPACK dgesvd and dsyev), NLopt does the PCTa mass
  * adjustment.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/estimate.h"
+#include "bonepose/geom.h"
 #include "linalg.h"
 #include "pose.h"
 

@@ -8,9 +8,13 @@
  * name once per table (a sorted permutation, which also finds duplicate
  * names), so that looking columns up is a binary search.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/meta.h"
+#include "bonepose/stream.h"
+#include "bonepose/strv.h"
 #include "num_fast.h"
 #include "stream_internal.h"
+#include "bonepose/num.h"
 
 #include <errno.h>
 #include <fcntl.h>

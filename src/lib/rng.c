@@ -1,7 +1,7 @@
 /*
  * rng.c - GSL mt19937 with explicit state, and seed derivation.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/rng.h"
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>

@@ -2,8 +2,14 @@
  * sta.c - the soft tissue artifact model of stagen(1) (sta.h): artifact
  * tables, driver statistics, unit-SD waveforms, and landmark mislocation.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/anat.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
+#include "bonepose/stream.h"
 #include "bonepose/sta.h"
+#include "bonepose/datafile.h"
+#include "bonepose/meta.h"
+#include "bonepose/rng.h"
 
 #include <errno.h>
 #include <math.h>

@@ -4,7 +4,7 @@
  * magnitude as LAPACK's dnrm2 scales a norm, for when the plain ones
  * overflow (see stats.h).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/stats.h"
 
 #include <gsl/gsl_cdf.h>
 #include <math.h>

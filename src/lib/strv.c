@@ -2,7 +2,8 @@
  * strv.c - growable string vectors, list splitting and name selection
  * (see strv.h).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/strv.h"
 
 #include <fnmatch.h>
 #include <stdlib.h>

@@ -1,8 +1,12 @@
 /*
  * subject.c - reading subject files (subject.h).
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/anat.h"
+#include "bonepose/error.h"
+#include "bonepose/geom.h"
+#include "bonepose/stream.h"
 #include "subject.h"
+#include "bonepose/meta.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -3,7 +3,10 @@
  * of a table from its metadata or its time column, and the check of a
  * time column against a rate.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/meta.h"
+#include "bonepose/num.h"
+#include "bonepose/stream.h"
 #include "bonepose/table.h"
 
 #include <math.h>

@@ -3,8 +3,10 @@
  * (getline) and splits it in place; the writer prints numbers with
  * bp_num_format(), so that a written file reads back to the same values.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/num.h"
 #include "bonepose/trc.h"
+#include "bonepose/strv.h"
 
 #include <ctype.h>
 #include <errno.h>

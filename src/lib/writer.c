@@ -11,7 +11,10 @@
  * failure is recorded once (status and message); later writes are
  * dropped, and the owner's hook, if any, is told at once.
  */
-#include "bonepose/bonepose.h"
+#include "bonepose/error.h"
+#include "bonepose/meta.h"
+#include "bonepose/num.h"
+#include "bonepose/stream.h"
 #include "num_fast.h"
 #include "stream_internal.h"
 

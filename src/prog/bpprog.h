@@ -27,6 +27,10 @@
 
 #include "bonepose/bonepose.h"
 #include "axes.h"
+#include "bonepose/error.h"
+#include "bonepose/meta.h"
+#include "bonepose/stream.h"
+#include "bonepose/strv.h"
 
 /* ---- exit statuses and diagnostics (diag.c) -------------------------- */
 

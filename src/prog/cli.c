@@ -3,6 +3,12 @@
  * tier: see bpprog.h).
  */
 #include "bpprog.h"
+#include "axes.h"
+#include "bonepose/error.h"
+#include "bonepose/strv.h"
+#include "bonepose/version.h"
+#include "bonepose/num.h"
+#include "bonepose/rng.h"
 
 #include <errno.h>
 #include <gsl/gsl_errno.h>

@@ -6,6 +6,10 @@
  * CLUSTERS AND LANDMARKS.
  */
 #include "bpprog.h"
+#include "bonepose/error.h"
+#include "bonepose/stream.h"
+#include "bonepose/strv.h"
+#include "bonepose/meta.h"
 
 #include <stdio.h>
 #include <string.h>

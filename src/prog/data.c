@@ -7,6 +7,10 @@
 #include "bpprog.h"
 #include "bonepose/datafile.h"
 #include "bonepose/fbl.h"
+#include "bonepose/error.h"
+#include "bonepose/num.h"
+#include "bonepose/stream.h"
+#include "bonepose/strv.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -3,6 +3,7 @@
  * (program-support tier: see bpprog.h).
  */
 #include "bpprog.h"
+#include "bonepose/error.h"
 
 #include <stdarg.h>
 #include <stdio.h>

@@ -7,6 +7,11 @@
  * the list, with every file the program reads and writes).
  */
 #include "bpprog.h"
+#include "bonepose/anat.h"
+#include "bonepose/error.h"
+#include "bonepose/stream.h"
+#include "bonepose/strv.h"
+#include "bonepose/meta.h"
 
 #include <stdlib.h>
 #include <string.h>

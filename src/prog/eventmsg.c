@@ -5,6 +5,7 @@
  */
 #include "bpprog.h"
 #include "events.h"
+#include "bonepose/strv.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -10,6 +10,8 @@
  * compared by what they name, never as strings.
  */
 #include "bpprog.h"
+#include "bonepose/error.h"
+#include "bonepose/stream.h"
 
 #include <errno.h>
 #include <fcntl.h>

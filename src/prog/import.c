@@ -3,6 +3,11 @@
  * of laboratory files (program-support tier: see bpprog.h).
  */
 #include "bpprog.h"
+#include "axes.h"
+#include "bonepose/error.h"
+#include "bonepose/meta.h"
+#include "bonepose/stream.h"
+#include "bonepose/strv.h"
 
 #include <errno.h>
 #include <getopt.h>

@@ -5,6 +5,10 @@
  * match nothing made fatal errors located at the table's header.
  */
 #include "bpprog.h"
+#include "bonepose/error.h"
+#include "bonepose/stream.h"
+#include "bonepose/strv.h"
+#include "bonepose/meta.h"
 
 #include <stdlib.h>
 #include <string.h>

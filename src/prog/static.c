@@ -4,6 +4,10 @@
  * table's rows, its metadata, and the warning that a "static" moves.
  */
 #include "bpprog.h"
+#include "bonepose/geom.h"
+#include "bonepose/stream.h"
+#include "bonepose/meta.h"
+#include "bonepose/strv.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -6,6 +6,9 @@
  */
 #include "bpprog.h"
 #include "bonepose/table.h"
+#include "bonepose/error.h"
+#include "bonepose/stream.h"
+#include "bonepose/meta.h"
 
 #include <math.h>
 

@@ -13,7 +13,8 @@
 #
 # BP_SHARED_TEST=1 (the ctest test cli.install-shared): the same with
 # a second build of bonepose as a shared library (-DBUILD_SHARED_LIBS=ON,
-# about 20 s of compiling), its soname and its run path checked too.
+# about 20 s of compiling), its soname and its exported symbols (those
+# its headers declare) checked too.
 . "$(dirname "$0")/lib.sh"
 BP_BUILD=${BP_BUILD:?BP_BUILD must name the build tree}
 command -v cc >/dev/null || skip "no C compiler (cc)"
@@ -73,10 +74,27 @@ done
 if [ $shared = 1 ]; then
 	so=$libdir/libbonepose.so.$version
 	[ -f "$so" ] || fail "no $so"; ok
-	readelf -d "$so" | grep -q "SONAME.*\[libbonepose\.so\.[0-9]*\]" || fail "soname of $so"; ok
+	readelf -d "$so" | grep -q "SONAME.*\[libbonepose\.so\.0\]" || fail "soname of $so: $(readelf -d "$so" | grep SONAME)"; ok
+	[ "$(readlink "$libdir/libbonepose.so.0")" = "libbonepose.so.$version" ] || fail "no libbonepose.so.0 link"; ok
 	[ -L "$libdir/libbonepose.so" ] || fail "no libbonepose.so link for the linker"; ok
 	[ ! -e "$libdir/libbonepose.a" ] || fail "a static library in the shared install"; ok
-	readelf -d "$P/bin/poseest" | grep -q 'R.*PATH.*\$ORIGIN' || fail "poseest: no relative run path"; ok
+	# The programs carry the core (they call its internal functions too).
+	! readelf -d "$P/bin/poseest" | grep -q 'NEEDED.*libbonepose' || fail "poseest needs the shared library"; ok
+	# The library exports its API and nothing else: the functions and
+	# objects that the installed headers declare (gcc -aux-info lists the
+	# functions of a translation unit that includes them all).
+	for h in "$P"/include/bonepose/*.h; do printf '#include <bonepose/%s>\n' "$(basename "$h")"; done > api.c
+	cc -std=c11 -fsyntax-only -aux-info api.aux -I"$P/include" api.c || fail "the installed headers together"
+	{ grep -F "/* $P/include/bonepose/" api.aux | sed -n 's/^.*\*\/ extern [^(]*[ *]\([A-Za-z_][A-Za-z0-9_]*\) (.*$/\1/p'
+	  cc -std=c11 -E -P -I"$P/include" api.c | sed -n 's/^extern [^(]*[ *]\(bp_[A-Za-z0-9_]*\) *\(\[[^]]*\]\)* *;$/\1/p'
+	} | sort -u > api.txt
+	[ "$(wc -l < api.txt)" -gt 200 ] || fail "the API from the headers: only $(wc -l < api.txt) names"; ok
+	nm -D --defined-only "$so" | awk '{ print $NF }' | sort -u > exported.txt
+	if ! cmp -s api.txt exported.txt; then
+		diff api.txt exported.txt | sed -n 's/^< /declared, not exported: /p; s/^> /exported, not declared: /p' >&2
+		fail "$so exports other symbols than its headers declare"
+	fi; ok
+	grep -qx bp_est_diag_names exported.txt || fail "the object bp_est_diag_names not exported"; ok
 else
 	[ -f "$libdir/libbonepose.a" ] || fail "no $libdir/libbonepose.a"; ok
 fi
