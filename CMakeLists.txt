@@ -37,12 +37,13 @@ endif()
 set(BP_SANITIZE_FLAGS "")
 if(BONEPOSE_SANITIZE)
   set(BP_SANITIZE_FLAGS -fsanitize=address,undefined)
-  # -O0: a pointer stays in its stack slot until its function returns, so
-  # that LeakSanitizer's report on a fatal error path is a real leak (an
-  # optimiser need not keep a pointer alive across bp_fatal(), which does
-  # not return, and the block it points to then looks lost).
+  # The code under test is the optimised code (the build type's -O2).
+  # LeakSanitizer checks the runs that do not end through bp_fatal*():
+  # those leave what they hold to exit() (src/prog/diag.c), and an
+  # optimiser need not keep a pointer alive across a call that does not
+  # return.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -O0)
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

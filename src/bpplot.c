@@ -1051,7 +1051,7 @@ static void run_gnuplot(const struct cmdline *c, const struct plot *p,
 		        "to see it)%s\n", bp_progname(), gp, how,
 		        said ? "; it says:" : "");
 		relay(ef, 1);
-		exit(BP_EXIT_FAILURE);
+		bp_fatal_exit(BP_EXIT_FAILURE);
 	}
 	relay(ef, 0);
 	fclose(ef);

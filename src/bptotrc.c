@@ -270,7 +270,6 @@ int main(int argc, char **argv)
 		         "line break");
 	write_rows(&c, r, &h, idx, fcol, tcol, first, out);
 	bp_output_close_or_die(out);
-	/* (freed before a fatal error can follow, as in bptomot) */
 	bp_strv_free(&pts);
 	free(idx);
 	bp_select_free(&sel);

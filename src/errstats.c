@@ -809,10 +809,8 @@ static void merge(struct state *s)
 		int st;
 		while ((st = bp_reader_next_table(r)) == BP_OK) {
 			size_t il, it, ifr, itr, isk, k, j;
-			/* (static: still reachable at a fatal exit inside the
-			 * row loop, which LeakSanitizer reported as leaks) */
-			static size_t *cols;
-			static double *v;
+			size_t *cols;
+			double *v;
 			bp_reader_expect_kind_or_die(r, "stats");
 			il = bp_reader_require_or_die(r, "label");
 			bp_reader_set_text(r, il);

@@ -208,13 +208,10 @@ static void regrid(const struct bp_reader *r, struct trial *tr, size_t index)
 		free(k);
 		return;
 	}
-	if (k[n - 1] + 1 > 16.0 * (double)n + 1000) {
-		double span = k[n - 1] + 1;
-		free(k);
+	if (k[n - 1] + 1 > 16.0 * (double)n + 1000)
 		bp_fatal_at(tr->file, tr->hl, "the time column spans %.0f frames "
 		            "at %.9g Hz for %zu rows: more rows missing than the "
-		            "table has", span, tr->rate, n);
-	}
+		            "table has", k[n - 1] + 1, tr->rate, n);
 	m = (size_t)k[n - 1] + 1;
 	v = malloc(m * nc * sizeof *v);
 	if (!v)
@@ -262,13 +259,9 @@ static void read_trial(struct bp_reader *r, const struct bp_strv *pts,
 	cols[0] = tcol;
 	for (k = 0; k < pts->n; k++) {
 		long idx[3];
-		if (bp_reader_find_point(r, pts->v[k], idx) != BP_OK) {
-			/* Freed before the exit, so that a leak checker sees
-			 * none. */
-			free(cols);
+		if (bp_reader_find_point(r, pts->v[k], idx) != BP_OK)
 			bp_fatal_at(tr->file, tr->hl, "point '%s' is not in the "
 			            "stream (%s)", pts->v[k], hint->v[k]);
-		}
 		for (i = 0; i < 3; i++)
 			cols[1 + 3 * k + i] = (size_t)idx[i];
 	}

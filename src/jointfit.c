@@ -417,15 +417,11 @@ static long (*find_points(struct bp_reader *r, const struct dataset *d))[3]
 	if (!idx)
 		bp_fatal_nomem();
 	for (i = 0; i < d->pts.n; i++)
-		if (bp_reader_find_point(r, d->pts.v[i], idx[i]) != BP_OK) {
-			/* Freed before the exit, so that a leak checker sees
-			 * none. */
-			free(idx);
+		if (bp_reader_find_point(r, d->pts.v[i], idx[i]) != BP_OK)
 			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
 			            "point '%s' (%s.x, %s.y, %s.z) is not in the "
 			            "stream", d->pts.v[i], d->pts.v[i], d->pts.v[i],
 			            d->pts.v[i]);
-		}
 	return idx;
 }
 
@@ -654,13 +650,9 @@ static void fit_hip(const struct cmdline *c, struct dataset *d,
 	o.name1 = "pelvis";
 	o.name2 = "thigh";
 	if (bp_jfit_run(&F->hip, c->hipfit, pel, gsize(d, G_PELVIS), thi,
-	                gsize(d, G_THIGH), d->n, &o, &err) != BP_OK) {
-		/* (Freed first: LeakSanitizer counts them lost at the exit.) */
-		free(pel);
-		free(thi);
+	                gsize(d, G_THIGH), d->n, &o, &err) != BP_OK)
 		die_fit(d, side, "hip centre", bp_jfit_method_name(c->hipfit),
 		        &err);
-	}
 	F->have_hip = 1;
 	/* The centre in every frame of the trial, for the knee's fit. */
 	d->hjc = malloc(3 * (d->n + 1) * sizeof *d->hjc);
@@ -741,12 +733,8 @@ static void fit_knee(const struct cmdline *c, struct dataset *d,
 		ref = group_array(d, G_KREF);
 	o.ref_point = ref ? ref : d->hjc;
 	if (bp_jfit_run(&F->knee, BP_JFIT_SARA, thi, gsize(d, G_THIGH), sha,
-	                gsize(d, G_SHANK), d->n, &o, &err) != BP_OK) {
-		free(thi);
-		free(sha);
-		free(ref);
+	                gsize(d, G_SHANK), d->n, &o, &err) != BP_OK)
 		die_fit(d, side, "knee axis", "sara", &err);
-	}
 	F->have_knee = 1;
 	if (c->mall) {
 		double *ma = group_array(d, G_MALL);

@@ -439,10 +439,8 @@ static struct bp_sta_wave *make_waves(const struct cmdline *c,
 		double wk, wh;
 		bp_sta_weights(&wk, &wh, c->model, c->share, c->weight, rng);
 		if (bp_sta_wave_make(&wave[i], st, wk, wh) != BP_OK &&
-		    L->nmov > 0) {
-			free(wave);   /* (a fatal path without leaks) */
+		    L->nmov > 0)
 			no_wave_die(c, r, st);
-		}
 	}
 	return wave;
 }

@@ -81,6 +81,11 @@ void bp_warn_cap_report(struct bp_warn_cap *c, const char *file, long line);
  * -q and not counted by bp_warning_count(). */
 void bp_note_at(const char *file, long line, const char *fmt, ...)
 	BP_PRINTF(3, 4);
+/* The end of a run that failed: exit(status), what the program holds
+ * left for exit() to free (the leak checkers check only the runs that
+ * end otherwise).  Every bp_fatal*() ends so; a program that has printed
+ * its own message calls it directly. */
+BP_NORETURN void bp_fatal_exit(int status);
 /* "PROG: ..." then exit(BP_EXIT_FAILURE). */
 BP_NORETURN void bp_fatal(const char *fmt, ...) BP_PRINTF(1, 2);
 /* "PROG: FILE:LINE: ..." then exit(BP_EXIT_FAILURE). */
@@ -195,10 +200,7 @@ int bp_reader_another_table_or_die(struct bp_reader *r, long trials);
  * located at the next table), and rewind to its first row.  r must be
  * rewindable and at the start of its first table's rows. */
 void bp_reader_single_table_or_die(struct bp_reader *r, const char *opt);
-/* bp_reader_rewind_table(), a failure being fatal.  (A program calls this
- * rather than bp_reader_die() itself, so that the heap blocks it holds
- * stay live across the call: a noreturn call in the program's own frame
- * lets the compiler drop them, and LeakSanitizer then reports them.) */
+/* bp_reader_rewind_table(), a failure being fatal. */
 void bp_reader_rewind_or_die(struct bp_reader *r);
 /* bp_reader_row(): 1 for a row, 0 at the end of the table. */
 int bp_reader_row_or_die(struct bp_reader *r);

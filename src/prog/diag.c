@@ -5,6 +5,7 @@
 #include "bpprog.h"
 #include "bonepose/error.h"
 
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,6 +14,22 @@
 static const char *progname = "bonepose";
 static int quiet;
 static unsigned long nwarn;
+static volatile sig_atomic_t fatal;
+
+/* A run that ends through bp_fatal*() leaves what it holds to exit().
+ * LeakSanitizer (make check SANITIZE=1) asks this function at exit
+ * whether to check for leaks: it checks every run that ends otherwise
+ * (successfully, or by a main that returns a failure). */
+#if defined(__SANITIZE_ADDRESS__)
+int __lsan_is_turned_off(void);
+int __lsan_is_turned_off(void) { return fatal; }
+#endif
+
+void bp_fatal_exit(int status)
+{
+	fatal = 1;
+	exit(status);
+}
 
 void bp_set_progname(const char *name)
 {
@@ -113,7 +130,7 @@ void bp_fatal(const char *fmt, ...)
 	va_start(ap, fmt);
 	vmsg(NULL, 0, NULL, fmt, ap);
 	va_end(ap);
-	exit(BP_EXIT_FAILURE);
+	bp_fatal_exit(BP_EXIT_FAILURE);
 }
 
 void bp_fatal_at(const char *file, long line, const char *fmt, ...)
@@ -122,7 +139,7 @@ void bp_fatal_at(const char *file, long line, const char *fmt, ...)
 	va_start(ap, fmt);
 	vmsg(file, line, NULL, fmt, ap);
 	va_end(ap);
-	exit(BP_EXIT_FAILURE);
+	bp_fatal_exit(BP_EXIT_FAILURE);
 }
 
 void bp_fatal_error(const struct bp_error *e)
@@ -134,7 +151,7 @@ void bp_fatal_usage_hint(void)
 {
 	fflush(stdout);
 	fprintf(stderr, "Try '%s --help' for more information.\n", progname);
-	exit(BP_EXIT_USAGE);
+	bp_fatal_exit(BP_EXIT_USAGE);
 }
 
 void bp_fatal_usage(const char *fmt, ...)

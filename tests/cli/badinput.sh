@@ -43,8 +43,9 @@ while IFS= read -r line; do
 	[ "$got" = "$status" ] || fail "'$cmd' exited $got, expected $status: $(head -c 300 err.txt)"
 	first=$(head -n 1 err.txt)
 	case $first in "$prefix"*) ;; *) fail "'$cmd': stderr '$first' does not start with '$prefix'" ;; esac
-	# under SANITIZE=1 a report (a leak on a fatal path) is a failure,
-	# although the program's own message came first
+	# under SANITIZE=1 a report (a memory error, undefined behaviour, a
+	# leak of a run that succeeds) is a failure, although the program's
+	# own message came first
 	! grep -q 'Sanitizer' err.txt || fail "'$cmd': $(grep -m 1 -A 4 'Sanitizer' err.txt)"
 	ok; n=$((n + 1))
 done < "$cases"

@@ -30,9 +30,10 @@ printf 'int f(void) { /* exit(1) */ puts("exit(2)"); exit(3); }\n' > "$T/probe.c
 # 2. The core and its headers know nothing of the program tier.
 bad=$(grep -lE '#include[[:space:]]*"bpprog\.h"' src/lib/* include/bonepose/* 2>/dev/null || true)
 [ -z "$bad" ] || fail "the core includes bpprog.h: $bad"; ok
-# ... and only programs (src/*.c, the benchmarks) include it.
+# ... and only programs (src/*.c, the benchmarks, the leak checkers'
+# probe program) include it.
 bad=$(grep -rlE '#include[[:space:]]*"bpprog\.h"' src tests tools 2>/dev/null |
-	grep -vE '^src/[a-z0-9]+\.c$|^src/prog/|^tests/bench/' || true)
+	grep -vE '^src/[a-z0-9]+\.c$|^src/prog/|^tests/bench/|^tests/cli/leakcheck\.sh$' || true)
 [ -z "$bad" ] || fail "bpprog.h used outside the programs: $bad"; ok
 
 # 3. A program-tier function whose body can end the program is named so.
