@@ -91,6 +91,11 @@ const char *bp_reader_colname(const struct bp_reader *r, size_t col);
 /* Index of the column named name, or -1 (a binary search: columns are
  * indexed by name once per table). */
 long bp_reader_find(const struct bp_reader *r, const char *name);
+/* The indices of the columns names[0..n-1] into idx: BP_OK; BP_EPARSE
+ * at the first one absent, "FILE:LINE: required column 'NAME' missing"
+ * located at the header row. */
+int bp_reader_require(const struct bp_reader *r, const char *const *names,
+                      size_t n, size_t *idx, struct bp_error *err);
 /* Column indices of NAME.x, NAME.y, NAME.z; BP_EINVAL if any is absent. */
 int bp_reader_find_point(const struct bp_reader *r, const char *name,
                          long idx[3]);

@@ -18,6 +18,7 @@
 #include "bonepose/error.h"
 #include "bonepose/meta.h"
 #include "bonepose/stream.h"
+#include "bonepose/strv.h"
 
 #pragma GCC visibility push(default)
 
@@ -42,6 +43,26 @@ void bp_table_free(struct bp_table *t);
  */
 int bp_table_read(struct bp_table *t, struct bp_reader *r,
                   const size_t *cols, size_t ncols);
+/*
+ * bp_table_read() that also keeps the text of the NTEXT columns tcols[]
+ * (declared text: bp_reader_set_text()): row i's field of tcols[j] is
+ * appended to text as its entry i ntext + j (ntext 0: tcols and text may
+ * be NULL).  For the small data files that name their rows (markers,
+ * points).  A table's rows follow its header row line by line, so row i
+ * of the rows read was line bp_reader_header_line(r) + 1 + i when they
+ * were read from the table's start.
+ */
+int bp_table_read_text(struct bp_table *t, struct bp_reader *r,
+                       const size_t *cols, size_t ncols,
+                       const size_t *tcols, size_t ntext,
+                       struct bp_strv *text);
+
+/* The side of the current table's "# side:" metadata into *side:
+ * BP_RIGHT for "right", BP_LEFT for "left" (anat.h), def without one.
+ * BP_OK; BP_EPARSE for any other value, "FILE:LINE: '# side:' must be
+ * 'right' or 'left', not 'X'", located at its line. */
+int bp_table_side(const struct bp_reader *r, int def, int *side,
+                  struct bp_error *err);
 
 /* Column col of t at the fractional row index x, linear between rows;
  * NaN for x outside [0, nrows - 1] or col out of range. */

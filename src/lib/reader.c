@@ -636,6 +636,22 @@ int bp_reader_find_point(const struct bp_reader *r, const char *name,
 	return BP_OK;
 }
 
+int bp_reader_require(const struct bp_reader *r, const char *const *names,
+                      size_t n, size_t *idx, struct bp_error *err)
+{
+	size_t i;
+	for (i = 0; i < n; i++) {
+		long c = bp_reader_find(r, names[i]);
+		if (c < 0)
+			return bp_error_at(err, BP_EPARSE, r->name,
+			                   bp_reader_header_line(r),
+			                   "required column '%s' missing",
+			                   names[i]);
+		idx[i] = (size_t)c;
+	}
+	return BP_OK;
+}
+
 int bp_reader_points(const struct bp_reader *r, struct bp_strv *names)
 {
 	size_t i, n0 = names->n;

@@ -10,6 +10,8 @@
 #include "bonepose/datafile.h"
 #include "bonepose/meta.h"
 #include "bonepose/rng.h"
+#include "bonepose/strv.h"
+#include "bonepose/table.h"
 
 #include <errno.h>
 #include <math.h>
@@ -44,20 +46,54 @@ long bp_sta_table_find(const struct bp_sta_table *t, const char *name)
 	return -1;
 }
 
+/* A row of an artifact table (the marker's name, then the six columns
+ * cols[] in v) of file at line as t's next marker. */
+static int take_marker(struct bp_sta_table *t, const char *name,
+                       const double *v, const char *const *cols,
+                       const char *file, long line, struct bp_error *err)
+{
+	struct bp_sta_marker *m = &t->m[t->n];
+	size_t k;
+	if (!name[0])
+		return bp_error_at(err, BP_EPARSE, file, line,
+		                   "empty marker name");
+	m->name = strdup(name);
+	if (!m->name)
+		return bp_error_at(err, BP_ENOMEM, file, 0, "out of memory");
+	t->n++;
+	if (bp_sta_table_find(t, m->name) != (long)t->n - 1)
+		return bp_error_at(err, BP_EPARSE, file, line,
+		                   "marker '%s' listed twice", m->name);
+	for (k = 0; k < 3; k++) {
+		m->mean[k] = v[2 * k];
+		m->sd[k] = v[2 * k + 1];
+		if (!isfinite(m->mean[k]) || !isfinite(m->sd[k]) ||
+		    m->sd[k] < 0)
+			return bp_error_at(err, BP_EPARSE, file, line,
+			                   "marker '%s': %s and %s must be finite "
+			                   "numbers and the SD >= 0", m->name,
+			                   cols[2 * k], cols[2 * k + 1]);
+	}
+	return BP_OK;
+}
+
 int bp_sta_table_load(struct bp_sta_table *t, const char *path,
                       struct bp_error *err)
 {
-	static const char *cols[6] = {"x.mean", "x.sd", "y.mean",
-	                              "y.sd",   "z.mean", "z.sd"};
+	static const char *const cols[7] = {"marker", "x.mean", "x.sd",
+	                                    "y.mean", "y.sd",   "z.mean",
+	                                    "z.sd"};
 	struct bp_reader *r;
-	size_t cap = 0, k;
-	long ci[6], cm;
-	const char *side;
+	struct bp_table tab;
+	struct bp_strv names = BP_STRV_INIT;
+	size_t ci[7], i;
+	long hl;
 	int st;
 
 	t->n = 0;
 	t->m = NULL;
 	t->side = BP_RIGHT;
+	bp_table_init(&tab);
 	st = bp_reader_open(&r, path, 0, err);
 	if (st != BP_OK)
 		return st;
@@ -77,86 +113,30 @@ int bp_sta_table_load(struct bp_sta_table *t, const char *path,
 		                 bp_reader_kind(r));
 		goto out;
 	}
-	side = bp_meta_get(bp_reader_meta(r), "side");
-	if (side && strcmp(side, "left") == 0) {
-		t->side = BP_LEFT;
-	} else if (side && strcmp(side, "right") != 0) {
-		st = bp_error_at(err, BP_EPARSE, path, bp_reader_line(r),
-		                 "'# side:' must be 'right' or 'left', not '%s'",
-		                 side);
+	st = bp_table_side(r, BP_RIGHT, &t->side, err);
+	if (st == BP_OK)
+		st = bp_reader_require(r, cols, 7, ci, err);
+	if (st != BP_OK)
+		goto out;
+	hl = bp_reader_header_line(r);
+	st = bp_table_read_text(&tab, r, ci + 1, 6, ci, 1, &names);
+	if (st != BP_OK) {
+		if (st == BP_ENOMEM)
+			bp_error_at(err, st, path, 0, "out of memory");
+		else
+			bp_error_set(err, st, "%s", bp_reader_error(r));
 		goto out;
 	}
-	cm = bp_reader_find(r, "marker");
-	if (cm < 0) {
-		st = bp_error_at(err, BP_EPARSE, path, bp_reader_line(r),
-		                 "required column 'marker' missing");
+	t->m = calloc(tab.nrows ? tab.nrows : 1, sizeof *t->m);
+	if (!t->m) {
+		st = bp_error_at(err, BP_ENOMEM, path, 0, "out of memory");
 		goto out;
 	}
-	bp_reader_set_text(r, (size_t)cm);
-	for (k = 0; k < 6; k++) {
-		ci[k] = bp_reader_find(r, cols[k]);
-		if (ci[k] < 0) {
-			st = bp_error_at(err, BP_EPARSE, path,
-			                 bp_reader_line(r), "required column "
-			                 "'%s' missing", cols[k]);
+	for (i = 0; i < tab.nrows; i++) {
+		st = take_marker(t, names.v[i], tab.v + 6 * i, cols + 1, path,
+		                 hl + 1 + (long)i, err);
+		if (st != BP_OK)
 			goto out;
-		}
-	}
-	while ((st = bp_reader_row(r)) == BP_OK) {
-		const double *v = bp_reader_values(r);
-		struct bp_sta_marker *m;
-		size_t len;
-		const char *nm = bp_reader_field(r, (size_t)cm, &len);
-		if (len == 0) {
-			st = bp_error_at(err, BP_EPARSE, path,
-			                 bp_reader_line(r), "empty marker name");
-			goto out;
-		}
-		if (t->n == cap) {
-			struct bp_sta_marker *nw;
-			cap = cap ? 2 * cap : 16;
-			nw = realloc(t->m, cap * sizeof *nw);
-			if (!nw) {
-				st = bp_error_at(err, BP_ENOMEM, path, 0,
-				                 "out of memory");
-				goto out;
-			}
-			t->m = nw;
-		}
-		m = &t->m[t->n];
-		m->name = malloc(len + 1);
-		if (!m->name) {
-			st = bp_error_at(err, BP_ENOMEM, path, 0,
-			                 "out of memory");
-			goto out;
-		}
-		memcpy(m->name, nm, len);
-		m->name[len] = '\0';
-		t->n++;
-		if (bp_sta_table_find(t, m->name) != (long)t->n - 1) {
-			st = bp_error_at(err, BP_EPARSE, path,
-			                 bp_reader_line(r), "marker '%s' "
-			                 "listed twice", m->name);
-			goto out;
-		}
-		for (k = 0; k < 3; k++) {
-			m->mean[k] = v[ci[2 * k]];
-			m->sd[k] = v[ci[2 * k + 1]];
-			if (!isfinite(m->mean[k]) || !isfinite(m->sd[k]) ||
-			    m->sd[k] < 0) {
-				st = bp_error_at(err, BP_EPARSE, path,
-				                 bp_reader_line(r),
-				                 "marker '%s': %s and %s must "
-				                 "be finite numbers and the SD "
-				                 ">= 0", m->name, cols[2 * k],
-				                 cols[2 * k + 1]);
-				goto out;
-			}
-		}
-	}
-	if (st != BP_EOF) {
-		bp_error_set(err, st, "%s", bp_reader_error(r));
-		goto out;
 	}
 	if (t->n == 0) {
 		st = bp_error_at(err, BP_EPARSE, path, bp_reader_line(r),
@@ -172,6 +152,8 @@ int bp_sta_table_load(struct bp_sta_table *t, const char *path,
 	st = BP_OK;
 out:
 	bp_reader_close(r);
+	bp_table_free(&tab);
+	bp_strv_free(&names);
 	if (st != BP_OK)
 		bp_sta_table_free(t);
 	return st;

@@ -7,6 +7,8 @@
 #include "bonepose/stream.h"
 #include "subject.h"
 #include "bonepose/meta.h"
+#include "bonepose/strv.h"
+#include "bonepose/table.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -29,11 +31,6 @@ const struct bp_subject_point *bp_subject_find(const struct bp_subject *s,
 		if (strcmp(s->pt[i].name, name) == 0)
 			return &s->pt[i];
 	return NULL;
-}
-
-static int field_is(const char *f, size_t len, const char *word)
-{
-	return strlen(word) == len && memcmp(f, word, len) == 0;
 }
 
 static const char *const required[] = {"FH", "LE", "ME", "MC", "LC", "MM",
@@ -75,112 +72,96 @@ static int reexpress(struct bp_subject *s, int seg)
 	return BP_OK;
 }
 
+/* Row (point, segment, role; x, y, z) of file at line into s->pt[s->n]. */
+static int take_point(struct bp_subject *s, const char *const *text,
+                      const double *xyz, const char *file, long line,
+                      struct bp_error *err)
+{
+	struct bp_subject_point *q = &s->pt[s->n];
+	const char *f = text[0];
+	size_t len = strlen(f), j;
+	if (len == 0 || len >= BP_SUBJECT_MAXNAME || strpbrk(f, ". "))
+		return bp_error_at(err, BP_EPARSE, file, line, "invalid point "
+		                   "name (1 to %d characters, no '.' or space)",
+		                   BP_SUBJECT_MAXNAME - 1);
+	memcpy(q->name, f, len + 1);
+	if (bp_subject_find(s, q->name))
+		return bp_error_at(err, BP_EPARSE, file, line,
+		                   "point '%s' given twice", q->name);
+	f = text[1];
+	if (strcmp(f, "femur") == 0)
+		q->segment = BP_SEG_FEMUR;
+	else if (strcmp(f, "tibia") == 0)
+		q->segment = BP_SEG_TIBIA;
+	else
+		return bp_error_at(err, BP_EPARSE, file, line, "point '%s': "
+		                   "segment must be 'femur' or 'tibia'",
+		                   q->name);
+	f = text[2];
+	if (strcmp(f, "marker") == 0)
+		q->role = BP_ROLE_MARKER;
+	else if (strcmp(f, "landmark") == 0)
+		q->role = BP_ROLE_LANDMARK;
+	else if (strcmp(f, "fbl") == 0)
+		q->role = BP_ROLE_FBL;
+	else
+		return bp_error_at(err, BP_EPARSE, file, line, "point '%s': role "
+		                   "must be 'marker', 'landmark' or 'fbl'",
+		                   q->name);
+	for (j = 0; j < 3; j++)
+		q->p[j] = xyz[j];
+	if (!bp_vec_isfinite(q->p))
+		return bp_error_at(err, BP_EPARSE, file, line,
+		                   "point '%s': a coordinate is missing", q->name);
+	return BP_OK;
+}
+
 int bp_subject_read(struct bp_subject *s, const char *path,
                     struct bp_error *err)
 {
-	struct bp_reader *r;
-	long c[6];
 	static const char *const names[6] = {"point", "segment", "role",
 	                                      "x", "y", "z"};
-	size_t cap = 0, i, j;
+	struct bp_reader *r;
+	struct bp_table tab;
+	struct bp_strv text = BP_STRV_INIT;
+	size_t c[6], i;
+	long hl;
 	int st;
 
 	s->n = 0;
 	s->pt = NULL;
 	s->moved[0] = s->moved[1] = 0;
 	bp_meta_init(&s->meta);
+	bp_table_init(&tab);
 	st = bp_reader_open_kind(&r, path, "subject", err);
 	if (st != BP_OK)
 		return st;
-	for (j = 0; j < 6; j++) {
-		c[j] = bp_reader_find(r, names[j]);
-		if (c[j] < 0) {
-			bp_error_at(err, BP_EPARSE, bp_reader_name(r),
-			            bp_reader_line(r), "required column '%s' "
-			            "missing", names[j]);
-			bp_reader_close(r);
-			return BP_EPARSE;
-		}
+	st = bp_reader_require(r, names, 6, c, err);
+	if (st != BP_OK) {
+		bp_reader_close(r);
+		return st;
 	}
-	for (j = 0; j < 3; j++)
-		bp_reader_set_text(r, (size_t)c[j]);
 	bp_meta_copy(&s->meta, bp_reader_meta(r));
-	for (;;) {
-		struct bp_subject_point *q;
-		const char *f;
-		size_t len;
-		double *v;
-		st = bp_reader_row(r);
-		if (st == BP_EOF)
-			break;
-		if (st != BP_OK) {
+	hl = bp_reader_header_line(r);
+	st = bp_table_read_text(&tab, r, c + 3, 3, c, 3, &text);
+	if (st != BP_OK) {
+		if (st == BP_ENOMEM)
+			bp_error_set(err, st, "out of memory");
+		else
 			bp_error_set(err, st, "%s", bp_reader_error(r));
+		goto fail;
+	}
+	s->pt = calloc(tab.nrows ? tab.nrows : 1, sizeof *s->pt);
+	if (!s->pt) {
+		st = bp_error_set(err, BP_ENOMEM, "out of memory");
+		goto fail;
+	}
+	for (i = 0; i < tab.nrows; i++) {
+		st = take_point(s, (const char *const *)text.v + 3 * i,
+		                tab.v + 3 * i, bp_reader_name(r), hl + 1 + (long)i,
+		                err);
+		if (st != BP_OK)
 			goto fail;
-		}
-		if (s->n == cap) {
-			struct bp_subject_point *np;
-			cap = cap ? 2 * cap : 32;
-			np = realloc(s->pt, cap * sizeof *np);
-			if (!np) {
-				bp_error_set(err, BP_ENOMEM, "out of memory");
-				st = BP_ENOMEM;
-				goto fail;
-			}
-			s->pt = np;
-		}
-		q = &s->pt[s->n];
-		f = bp_reader_field(r, (size_t)c[0], &len);
-		st = BP_EPARSE;
-		if (len == 0 || len >= BP_SUBJECT_MAXNAME ||
-		    memchr(f, '.', len) || memchr(f, ' ', len)) {
-			bp_error_at(err, BP_EPARSE, bp_reader_name(r),
-			            bp_reader_line(r), "invalid point name (1 "
-			            "to %d characters, no '.' or space)",
-			            BP_SUBJECT_MAXNAME - 1);
-			goto fail;
-		}
-		memcpy(q->name, f, len);
-		q->name[len] = '\0';
-		if (bp_subject_find(s, q->name)) {
-			bp_error_at(err, BP_EPARSE, bp_reader_name(r),
-			            bp_reader_line(r), "point '%s' given twice",
-			            q->name);
-			goto fail;
-		}
-		f = bp_reader_field(r, (size_t)c[1], &len);
-		if (field_is(f, len, "femur"))
-			q->segment = BP_SEG_FEMUR;
-		else if (field_is(f, len, "tibia"))
-			q->segment = BP_SEG_TIBIA;
-		else {
-			bp_error_at(err, BP_EPARSE, bp_reader_name(r),
-			            bp_reader_line(r), "point '%s': segment "
-			            "must be 'femur' or 'tibia'", q->name);
-			goto fail;
-		}
-		f = bp_reader_field(r, (size_t)c[2], &len);
-		if (field_is(f, len, "marker"))
-			q->role = BP_ROLE_MARKER;
-		else if (field_is(f, len, "landmark"))
-			q->role = BP_ROLE_LANDMARK;
-		else if (field_is(f, len, "fbl"))
-			q->role = BP_ROLE_FBL;
-		else {
-			bp_error_at(err, BP_EPARSE, bp_reader_name(r),
-			            bp_reader_line(r), "point '%s': role must "
-			            "be 'marker', 'landmark' or 'fbl'",
-			            q->name);
-			goto fail;
-		}
-		v = bp_reader_values(r);
-		for (j = 0; j < 3; j++)
-			q->p[j] = v[c[3 + j]];
-		if (!bp_vec_isfinite(q->p)) {
-			bp_error_at(err, BP_EPARSE, bp_reader_name(r),
-			            bp_reader_line(r), "point '%s': a "
-			            "coordinate is missing", q->name);
-			goto fail;
-		}
 		s->n++;
 	}
 	for (i = 0; i < sizeof required / sizeof *required; i++) {
@@ -204,9 +185,13 @@ int bp_subject_read(struct bp_subject *s, const char *path,
 			goto fail;
 		}
 	bp_reader_close(r);
+	bp_table_free(&tab);
+	bp_strv_free(&text);
 	return BP_OK;
 fail:
 	bp_reader_close(r);
+	bp_table_free(&tab);
+	bp_strv_free(&text);
 	bp_subject_free(s);
 	return st;
 }

@@ -3,10 +3,12 @@
  * of a table from its metadata or its time column, and the check of a
  * time column against a rate.
  */
+#include "bonepose/anat.h"
 #include "bonepose/error.h"
 #include "bonepose/meta.h"
 #include "bonepose/num.h"
 #include "bonepose/stream.h"
+#include "bonepose/strv.h"
 #include "bonepose/table.h"
 
 #include <math.h>
@@ -27,13 +29,26 @@ void bp_table_free(struct bp_table *t)
 int bp_table_read(struct bp_table *t, struct bp_reader *r,
                   const size_t *cols, size_t ncols)
 {
+	return bp_table_read_text(t, r, cols, ncols, NULL, 0, NULL);
+}
+
+int bp_table_read_text(struct bp_table *t, struct bp_reader *r,
+                       const size_t *cols, size_t ncols,
+                       const size_t *tcols, size_t ntext,
+                       struct bp_strv *text)
+{
 	size_t nc = bp_reader_ncols(r), j;
 	int st;
-	if (ncols == 0 || (!cols && ncols != nc))
+	if (ncols == 0 || (!cols && ncols != nc) || (ntext && (!tcols || !text)))
 		return BP_EINVAL;
 	for (j = 0; cols && j < ncols; j++)
 		if (cols[j] >= nc)
 			return BP_EINVAL;
+	for (j = 0; j < ntext; j++) {
+		if (tcols[j] >= nc)
+			return BP_EINVAL;
+		bp_reader_set_text(r, tcols[j]);
+	}
 	if (t->ncols != ncols) {
 		free(t->v);
 		t->v = NULL;
@@ -61,9 +76,33 @@ int bp_table_read(struct bp_table *t, struct bp_reader *r,
 				row[j] = v[cols[j]];
 		else
 			memcpy(row, v, ncols * sizeof *row);
+		for (j = 0; j < ntext; j++) {
+			size_t len;
+			const char *f = bp_reader_field(r, tcols[j], &len);
+			if (bp_strv_pushn(text, f, len) != BP_OK)
+				return BP_ENOMEM;
+		}
 		t->nrows++;
 	}
 	return st == BP_EOF ? BP_OK : st;
+}
+
+int bp_table_side(const struct bp_reader *r, int def, int *side,
+                  struct bp_error *err)
+{
+	const char *s = bp_meta_get(bp_reader_meta(r), "side");
+	*side = def;
+	if (!s)
+		return BP_OK;
+	if (strcmp(s, "right") == 0)
+		*side = BP_RIGHT;
+	else if (strcmp(s, "left") == 0)
+		*side = BP_LEFT;
+	else
+		return bp_error_at(err, BP_EPARSE, bp_reader_name(r),
+		                   bp_reader_meta_line(r, "side"), "'# side:' "
+		                   "must be 'right' or 'left', not '%s'", s);
+	return BP_OK;
 }
 
 double bp_table_value_at(const struct bp_table *t, size_t col, double x)

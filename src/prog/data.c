@@ -11,6 +11,7 @@
 #include "bonepose/num.h"
 #include "bonepose/stream.h"
 #include "bonepose/strv.h"
+#include "bonepose/table.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -29,28 +30,36 @@ char *bp_datafile_or_die(const char *name)
 void bp_fbl_params_read_or_die(struct bp_fbl_params *p, const char *path)
 {
 	struct bp_reader *r = bp_reader_open_or_die(path, 0);
+	struct bp_table t;
 	size_t i, nc;
-	double *v;
+	long hl;
+	int st;
 	bp_reader_next_table_or_die(r);
 	bp_reader_expect_kind_or_die(r, "fblparams");
 	nc = bp_reader_ncols(r);
-	if (!bp_reader_row_or_die(r))
+	hl = bp_reader_header_line(r);
+	bp_table_init(&t);
+	st = bp_table_read(&t, r, NULL, nc);
+	bp_nomem_or_die(st);
+	if (st != BP_OK)
+		bp_reader_die(r);
+	if (t.nrows == 0)
 		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
 		            "no row of parameters");
-	v = bp_reader_values(r);
 	for (i = 0; i < nc; i++) {
 		const char *name = bp_reader_colname(r, i);
-		if (!isfinite(v[i]))
-			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+		if (!isfinite(t.v[i]))
+			bp_fatal_at(bp_reader_name(r), hl + 1,
 			            "parameter '%s' is missing", name);
-		if (bp_fbl_params_set(p, name, v[i]) != BP_OK)
-			bp_fatal_at(bp_reader_name(r), bp_reader_line(r) - 1,
+		if (bp_fbl_params_set(p, name, t.v[i]) != BP_OK)
+			bp_fatal_at(bp_reader_name(r), hl,
 			            "unknown parameter '%s' (L_ACL, L_PCL, "
 			            "D_femur, D_tibia, alpha0, theta0)", name);
 	}
-	if (bp_reader_row_or_die(r))
-		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+	if (t.nrows > 1)
+		bp_fatal_at(bp_reader_name(r), hl + 2,
 		            "more than one row of parameters");
+	bp_table_free(&t);
 	bp_reader_close(r);
 }
 

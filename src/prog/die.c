@@ -12,6 +12,7 @@
 #include "bonepose/stream.h"
 #include "bonepose/strv.h"
 #include "bonepose/meta.h"
+#include "bonepose/table.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -82,15 +83,11 @@ int bp_reader_another_table_or_die(struct bp_reader *r, long trials)
 
 int bp_reader_side_or_die(const struct bp_reader *r, int def)
 {
-	const char *s = bp_meta_get(bp_reader_meta(r), "side");
-	if (!s)
-		return def;
-	if (strcmp(s, "right") == 0)
-		return BP_RIGHT;
-	if (strcmp(s, "left") == 0)
-		return BP_LEFT;
-	bp_fatal_at(bp_reader_name(r), bp_reader_meta_line(r, "side"),
-	            "'# side:' must be 'right' or 'left', not '%s'", s);
+	struct bp_error e;
+	int side;
+	if (bp_table_side(r, def, &side, &e) != BP_OK)
+		bp_fatal_error(&e);
+	return side;
 }
 
 void bp_reader_single_table_or_die(struct bp_reader *r, const char *opt)

@@ -89,6 +89,21 @@ START_TEST(test_table_bad)
 	ck_assert_int_eq(t.side, BP_LEFT);
 	ck_assert_double_eq(t.m[0].sd[2], 6);
 	bp_sta_table_free(&t);
+	/* the side by the streams' one rule, located at its line */
+	snprintf(buf, sizeof buf, "# bonepose artifacts-table 1\n# source: x\n"
+	         "# side: both\n%sA\t1\t2\t3\t4\t5\t6\n# end 1\n",
+	         strchr(hdr, '\n') + 1);
+	ck_assert_int_eq(bp_sta_table_load(&t, tmpwrite(buf), &e), BP_EPARSE);
+	ck_assert_int_eq(e.line, 3);
+	ck_assert_ptr_nonnull(strstr(e.msg, "'# side:' must be 'right' or "
+	                             "'left', not 'both'"));
+	/* a row's line after a row of another fault: the first is told */
+	snprintf(buf, sizeof buf, "%sA\t1\t1\t1\t1\t1\t1\n"
+	         "B\t1\t-1\t1\t1\t1\t1\nA\t1\t1\t1\t1\t1\t1\n# end 3\n",
+	         hdr);
+	ck_assert_int_eq(bp_sta_table_load(&t, tmpwrite(buf), &e), BP_EPARSE);
+	ck_assert_int_eq(e.line, 4);
+	ck_assert_ptr_nonnull(strstr(e.msg, "marker 'B': x.mean and x.sd"));
 	ck_assert_int_ne(bp_sta_table_load(&t, "/nonexistent/x.tsv", &e), BP_OK);
 }
 END_TEST

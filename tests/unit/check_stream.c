@@ -3,6 +3,7 @@
  * lists, statistics accumulators and small geometry.
  */
 #include "bonepose/bonepose.h"
+#include "bonepose/table.h"
 
 #include "testutil.h"
 
@@ -623,6 +624,75 @@ START_TEST(test_text_columns)
 }
 END_TEST
 
+/* The small data files' idiom: required columns, the "# side:" rule,
+ * a whole table with its text columns, and each row's line. */
+START_TEST(test_small_file)
+{
+	static const char *const want[3] = {"name", "b", "a"};
+	static const char *const nope[2] = {"a", "c"};
+	const char *text =
+		"# bonepose stats 1\n"
+		"# side: left\n"
+		"a\tname\tb\n"          /* line 3 */
+		"1\tone\t2\n"
+		"NaN\t\t4\n"
+		"5\tthree words\t6\n"   /* line 6 */
+		"# end 3\n";
+	struct bp_reader *r;
+	struct bp_error e;
+	struct bp_table t;
+	struct bp_strv names = BP_STRV_INIT;
+	size_t idx[3];
+	int side;
+	ck_assert_int_eq(bp_reader_open(&r, tmpwrite(text), 0, &e), BP_OK);
+	ck_assert_int_eq(bp_reader_next_table(r), BP_OK);
+	ck_assert_int_eq(bp_reader_require(r, nope, 2, idx, &e), BP_EPARSE);
+	ck_assert_int_eq(e.line, 3);
+	ck_assert_str_eq(strchr(e.msg, ' ') + 1, "required column 'c' missing");
+	ck_assert_int_eq(bp_reader_require(r, want, 3, idx, &e), BP_OK);
+	ck_assert_uint_eq(idx[0], 1);
+	ck_assert_uint_eq(idx[1], 2);
+	ck_assert_uint_eq(idx[2], 0);
+	ck_assert_int_eq(bp_table_side(r, BP_RIGHT, &side, &e), BP_OK);
+	ck_assert_int_eq(side, BP_LEFT);
+	bp_table_init(&t);
+	ck_assert_int_eq(bp_table_read_text(&t, r, idx + 1, 2, idx, 1, &names),
+	                 BP_OK);
+	ck_assert_uint_eq(t.nrows, 3);
+	ck_assert_uint_eq(names.n, 3);
+	ck_assert_str_eq(names.v[0], "one");
+	ck_assert_str_eq(names.v[1], "");
+	ck_assert_str_eq(names.v[2], "three words");
+	ck_assert_double_eq(t.v[0], 2);
+	ck_assert_double_eq(t.v[1], 1);
+	ck_assert(isnan(t.v[3]));
+	ck_assert_double_eq(t.v[4], 6);
+	ck_assert_int_eq(bp_reader_header_line(r) + 1 + 2, 6);
+	ck_assert_int_eq(bp_table_read_text(&t, r, idx, 1, idx, 1, NULL),
+	                 BP_EINVAL);
+	bp_strv_free(&names);
+	bp_table_free(&t);
+	bp_reader_close(r);
+	/* no "# side:": the default; another value: refused at its line */
+	ck_assert_int_eq(bp_reader_open(&r, tmpwrite("# bonepose markers 1\n"
+	                 "# a: b\nframe\n# end 0\n"), 0, &e), BP_OK);
+	ck_assert_int_eq(bp_reader_next_table(r), BP_OK);
+	ck_assert_int_eq(bp_table_side(r, BP_RIGHT, &side, &e), BP_OK);
+	ck_assert_int_eq(side, BP_RIGHT);
+	bp_reader_close(r);
+	ck_assert_int_eq(bp_reader_open(&r, tmpwrite("# bonepose markers 1\n"
+	                 "# a: b\n# side: up\nframe\n# end 0\n"), 0, &e),
+	                 BP_OK);
+	ck_assert_int_eq(bp_reader_next_table(r), BP_OK);
+	ck_assert_int_eq(bp_table_side(r, BP_LEFT, &side, &e), BP_EPARSE);
+	ck_assert_int_eq(side, BP_LEFT);
+	ck_assert_int_eq(e.line, 3);
+	ck_assert_str_eq(strchr(e.msg, ' ') + 1,
+	                 "'# side:' must be 'right' or 'left', not 'up'");
+	bp_reader_close(r);
+}
+END_TEST
+
 START_TEST(test_meta)
 {
 	struct bp_meta m, c;
@@ -826,6 +896,7 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_writer_refuses);
 	tcase_add_test(tc, test_writer_truncates_late);
 	tcase_add_test(tc, test_text_columns);
+	tcase_add_test(tc, test_small_file);
 	tcase_add_test(tc, test_meta);
 	tcase_add_test(tc, test_meta_lines);
 	tcase_add_test(tc, test_stats);

@@ -185,6 +185,14 @@ awk -v points=2500 -v tables=1 -f "$BP_SRC/tools/bench.d/gen-wide.awk" > w2500.t
 sed '1a # label: #12 markers' k.tsv > k-hashlabel.tsv
 sed "1a # trc.file: a$(printf '\t')b.trc" m.tsv > m-tabfile.tsv
 awk -F '\t' -v OFS='\t' '/^#/ || !h { if (!/^#/) h = 1; print; next } { $2 += 720; print }' "$BP_SRC/data/gait-normative.tsv" > pat720.tsv
+# the small data files, read whole, their faults located at their rows
+# and at the artifact table's '# side:'
+printf '# bonepose fblparams 1\nL_ACL\tL_PCL\n30\tNaN\n# end 1\n' > fblp-nan.tsv
+printf '# bonepose fblparams 1\nL_ACL\n30\n31\n# end 2\n' > fblp-two.tsv
+printf '# bonepose fblparams 1\nL_ACL\n# end 0\n' > fblp-none.tsv
+sed 's/^# side: right$/# side: up/' "$BP_SRC/data/stagen-table2.tsv" > sta-side.tsv
+awk -F '\t' -v OFS='\t' '/^#/ || !h { if (!/^#/) h = 1; print; next } ++n == 3 { $3 = -1 } { print }' \
+	"$BP_SRC/data/stagen-table2.tsv" > sta-sd.tsv
 # clearer messages (issue 17): CR-only line ends and a byte-order mark in a
 # stream and a TRC file, TRC rows separated by blanks, a landmark beyond
 # any laboratory, a walk without hip flexion
