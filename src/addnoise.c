@@ -27,10 +27,9 @@ static void usage(void)
 "                        input, as a sequence of N tables [1]\n"
 "      --first-trial=K   number the trials from K (to split a Monte Carlo\n"
 "                        run over machines) [0]\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings or notes on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "warnings or notes")
+BP_HELP_END("")
 "\n"
 "Trial k draws from GSL's mt19937 seeded from (seed, k), so it is the same\n"
 "whether computed alone or among others.  See addnoise(1), bonepose(7).\n");

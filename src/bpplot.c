@@ -60,9 +60,8 @@ static void usage(void)
 "  -s, --size=WxH        pixels [900 wide (300 a column), 300 a row]\n"
 "      --script=FILE     write the gnuplot script (data included) to FILE\n"
 "                        ('-': standard output) and do not run gnuplot\n"
-"  -q, --quiet           no warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_QUIET("", "warnings")
+BP_HELP_END("")
 "\n"
 "The environment variable BP_GNUPLOT names the gnuplot to run [gnuplot].\n"
 "See bpplot(1), bonepose(7).\n");

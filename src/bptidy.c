@@ -34,10 +34,9 @@ static void usage(void)
 "  -b, --blocks          for gnuplot's 'index': the tables as blocks\n"
 "                        separated by two blank lines, each with its header\n"
 "                        row (not a stream; not for pandas or R)\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "warnings")
+BP_HELP_END("")
 "\n"
 "Every table must have the columns of the first, in the same order.\n"
 "See bptidy(1), bonepose-stream(5).\n");

@@ -37,10 +37,9 @@ static void usage(void)
 "  -n, --name=TEXT       the first line (the storage's name) [the output\n"
 "                        file name, or 'bonepose kinematics']\n"
 "  -t, --trial=K         the table (from 0) of a multi-table stream [0]\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "warnings")
+BP_HELP_END("")
 "\n"
 "Several FILEs (the right and the left knee) are written side by side;\n"
 "their times must agree.  Angles stay in degrees (inDegrees=yes).  See\n"

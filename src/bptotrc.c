@@ -28,10 +28,9 @@ static void usage(void)
 "  -r, --rate=HZ         DataRate when the stream has no '# rate:' [from\n"
 "                        the time column]\n"
 "  -t, --trial=K         the table (from 0) of a multi-table stream [0]\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "warnings")
+BP_HELP_END("")
 "\n"
 "Frame# is frame + the stream's '# trc.first-frame:' (1 if absent).\n"
 "See bptotrc(1), bonepose(7).\n");

@@ -104,10 +104,9 @@ static void usage(void)
 "  -J, --coords=FILE     also write the joint's coordinates (deg, mm)\n"
 "  -R, --residuals=FILE  also write each frame's RMS and marker residuals\n"
 "  -v, --verbose         the knee's parameters on standard error\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "warnings")
+BP_HELP_END("")
 "\n"
 "A frame that cannot be solved is written NaN with a warning; the stream\n"
 "goes on.  See chainest(1), bonepose(7).\n");

@@ -35,10 +35,9 @@ static void usage(void)
 "  -t, --table           the paper's layout, 'mean (SD)' per component, as\n"
 "                        text for people instead of a stream\n"
 "  -d, --digits=N        decimals in --table [1]\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "warnings")
+BP_HELP_END("")
 "\n"
 "See errstats(1) for the exact meaning of every column.\n");
 	exit(BP_EXIT_OK);

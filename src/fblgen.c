@@ -68,10 +68,9 @@ static void usage(void)
 "                          vertical is hip flexion minus this [10]\n"
 "      --attachments       also write the linkage attachment points\n"
 "                          ACLF PCLF ACLT PCLT (as landmarks)\n"
-"  -o, --output=FILE       write to FILE instead of standard output\n"
-"  -q, --quiet             no warnings on standard error\n"
-"  -h, --help              this help, then exit\n"
-"  -V, --version           version, then exit\n"
+BP_HELP_OUTPUT("  ")
+BP_HELP_QUIET("  ", "warnings")
+BP_HELP_END("  ")
 "\n"
 "Options given after --params override it.  See fblgen(1), gskin(1).\n",
 	HINGE_C0, HINGE_C1, HINGE_C2);

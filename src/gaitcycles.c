@@ -47,10 +47,9 @@ static void usage(void)
 "                        than N frames [the points less one, 100]\n"
 "      --tolerance=PCT   warn of a cycle whose duration is more than PCT %%\n"
 "                        from the median of the trial's cycles [25]\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no summary or warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "summary or warnings")
+BP_HELP_END("")
 "\n"
 "Cycles are numbered within each trial, both sides together, in the order\n"
 "they start.  A table without one complete cycle (two events of the kind\n"
@@ -507,6 +506,33 @@ static int write_cycle(const struct cmdline *c, const struct bp_reader *r,
 	return 1;
 }
 
+/* What every cycle of a trial takes: its events in time order, the
+ * trial's metadata less what each cycle carries of its own, the capped
+ * warnings. */
+static void cut_events_meta(struct cut *cu, const struct bp_events *e,
+                            const struct bp_meta *meta)
+{
+	size_t i;
+	bp_events_init(&cu->byt);
+	for (i = 0; i < e->n; i++)
+		bp_nomem_or_die(bp_events_add(&cu->byt, e->v[i].side,
+		                              e->v[i].label, e->v[i].time));
+	if (cu->byt.n > 1)
+		qsort(cu->byt.v, cu->byt.n, sizeof *cu->byt.v, cmp_time);
+	bp_meta_init(&cu->base);
+	bp_meta_copy(&cu->base, meta);
+	/* The trial's own event lines, and the per-event comparison of
+	 * gaitevents, would repeat in every cycle: each carries its own. */
+	bp_events_remove_meta(&cu->base);
+	bp_meta_remove_prefix(&cu->base, "gaitevents.compare.");
+	bp_meta_remove_prefix(&cu->base, "cycle.");
+	bp_warn_cap_init(&cu->wshort, "cycles left out as too short",
+	                 BP_WARN_CAP);
+	bp_warn_cap_init(&cu->wlong, "cycles of an unusual duration",
+	                 BP_WARN_CAP);
+	bp_warn_cap_init(&cu->wnan, "cycles with NaN values", BP_WARN_CAP);
+}
+
 static void process_table(const struct cmdline *c, struct bp_reader *r,
                           struct bp_writer *w, const char *prov)
 {
@@ -560,24 +586,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	cu.maxstep = ((double)c->max_gap + 1.5) * tr.step;
 	cu.median = median_duration(cy, ncy);
 	cu.ncycles = ncy;
-	bp_events_init(&cu.byt);
-	for (i = 0; i < e.n; i++)
-		bp_nomem_or_die(bp_events_add(&cu.byt, e.v[i].side, e.v[i].label,
-		                              e.v[i].time));
-	if (cu.byt.n > 1)
-		qsort(cu.byt.v, cu.byt.n, sizeof *cu.byt.v, cmp_time);
-	bp_meta_init(&cu.base);
-	bp_meta_copy(&cu.base, bp_reader_meta(r));
-	/* The trial's own event lines, and the per-event comparison of
-	 * gaitevents, would repeat in every cycle: each carries its own. */
-	bp_events_remove_meta(&cu.base);
-	bp_meta_remove_prefix(&cu.base, "gaitevents.compare.");
-	bp_meta_remove_prefix(&cu.base, "cycle.");
-	bp_warn_cap_init(&cu.wshort, "cycles left out as too short",
-	                 BP_WARN_CAP);
-	bp_warn_cap_init(&cu.wlong, "cycles of an unusual duration",
-	                 BP_WARN_CAP);
-	bp_warn_cap_init(&cu.wnan, "cycles with NaN values", BP_WARN_CAP);
+	cut_events_meta(&cu, &e, bp_reader_meta(r));
 	for (i = 0, k = 0; i < ncy; i++)
 		if (strcmp(cy[i].left ? "left" : "right", c->side) == 0)
 			nwritten += (size_t)write_cycle(c, r, w, prov, &cu, &cy[i], k++,

@@ -47,10 +47,9 @@ static void usage(void)
 "  -k, --compare         compare the events found with those of the input's\n"
 "                        metadata (from c3dtobp): differences in frames\n"
 "  -l, --list            write a table of the events instead of the stream\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no summary or warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "summary or warnings")
+BP_HELP_END("")
 "\n"
 "Filter the markers first (lowpass): peaks of noisy trajectories move.\n"
 "See gaitevents(1), bonepose(7).\n");

@@ -47,10 +47,9 @@ static void usage(void)
 "  -w, --window=N        spline: valid samples used on each side [10]\n"
 "  -n, --context=N       rigid: frames on each side that place the marker\n"
 "                        in its cluster [10]\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no summary or warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "summary or warnings")
+BP_HELP_END("")
 "\n"
 "See gapfill(1), bonepose(7).\n");
 	exit(BP_EXIT_OK);

@@ -28,10 +28,9 @@ static void usage(void)
 "                           and malleoli [MC,LC,MM,LM]\n"
 "  -s, --side=SIDE          right or left [the stream's '# side:', or right]\n"
 "  -p, --pose=FILE          also write the anatomical frames as a pose stream\n"
-"  -o, --output=FILE        write to FILE instead of standard output\n"
-"  -q, --quiet              no warnings on standard error\n"
-"  -h, --help               this help, then exit\n"
-"  -V, --version            version, then exit\n"
+BP_HELP_OUTPUT("   ")
+BP_HELP_QUIET("   ", "warnings")
+BP_HELP_END("   ")
 "\n"
 "A frame with a missing landmark, or where the floating axis is undefined,\n"
 "gives NaN and a warning.  See gskin(1), bonepose(7).\n");

@@ -66,10 +66,9 @@ static void usage(void)
 "  -R, --rename=LIST       rename the points written: OLD=NEW,... (RHJC=FH)\n"
 "  -v, --verbose           the fits' residuals and ranges of motion on\n"
 "                          standard error\n"
-"  -o, --output=FILE       write to FILE instead of standard output\n"
-"  -q, --quiet             no warnings on standard error\n"
-"  -h, --help              this help, then exit\n"
-"  -V, --version           version, then exit\n"
+BP_HELP_OUTPUT("  ")
+BP_HELP_QUIET("  ", "warnings")
+BP_HELP_END("  ")
 "\n"
 "Points written, for side S (R or L): SHJC (the hip centre), SLE, SME (the\n"
 "knee axis carried by the thigh), SLC, SMC (carried by the shank), SMM.\n"

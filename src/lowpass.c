@@ -45,10 +45,9 @@ static void usage(void)
 "  -p, --pad=N           samples of odd reflection at each end of a run\n"
 "                        [long enough for the transient to fall to 1e-6]\n"
 "  -R, --residual        Winter's residual analysis: suggested cutoffs\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "warnings")
+BP_HELP_END("")
 "\n"
 "See lowpass(1), bonepose(7).\n");
 	exit(BP_EXIT_OK);

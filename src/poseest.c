@@ -68,10 +68,9 @@ static void usage(void)
 "  -R, --residual        add diagnostic columns poseest.SEG.NAME, NAME: rms,\n"
 "                        nused; PCT: eig1-3, close; PCTa: pcta_resid,\n"
 "                        pcta_evals\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "warnings")
+BP_HELP_END("")
 "\n"
 "A frame that cannot be solved is written NaN with a warning; the stream\n"
 "goes on.  See poseest(1), bonepose(7).\n");

@@ -44,10 +44,9 @@ static void usage(void)
 "                        rotated internally) [0]\n"
 "  -a, --artifacts       write the artifacts (femoral frame, mm) and the\n"
 "                        drivers instead of the markers\n"
-"  -o, --output=FILE     write to FILE instead of standard output\n"
-"  -q, --quiet           no warnings or notes on standard error\n"
-"  -h, --help            this help, then exit\n"
-"  -V, --version         version, then exit\n"
+BP_HELP_OUTPUT("")
+BP_HELP_QUIET("", "warnings or notes")
+BP_HELP_END("")
 "\n"
 "The femur pose comes from the landmarks FH, LE, ME; the knee flexion from\n"
 "them and MC, LC, MM, LM (Grood & Suntay).  See stagen(1), bonepose(7).\n");

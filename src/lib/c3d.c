@@ -183,6 +183,75 @@ static void copy_name(char *dst, const unsigned char *src, size_t n)
 	dst[n] = '\0';
 }
 
+/* The record of a parameter (id > 0, its name alen bytes) at offset p of
+ * the parameter section, appended to c->par (cap: its room). */
+static int param_record(struct bp_c3d *c, size_t p, size_t alen, int id,
+                        size_t *capp, char *msg, size_t msgsize)
+{
+	const unsigned char *b = c->ps;
+	size_t q = p + 2 + alen, d, n = 1, k;
+	long long at = c->psoff + (long long)p;
+	struct param *pr;
+	if (c->npar == *capp) {
+		size_t nc = *capp ? 2 * *capp : 64;
+		struct param *np = realloc(c->par, nc * sizeof *np);
+		if (!np) {
+			say(msg, msgsize, "out of memory");
+			return BP_ENOMEM;
+		}
+		c->par = np;
+		*capp = nc;
+	}
+	pr = &c->par[c->npar];
+	copy_name(pr->name, b + p + 2, alen);
+	pr->group = id;
+	if (q + 4 > c->pssize) {
+		say(msg, msgsize, "byte offset %lld: parameter %s "
+		    "runs past the end of the parameter section",
+		    at, pr->name);
+		return BP_EPARSE;
+	}
+	pr->type = (signed char)b[q + 2];
+	pr->ndim = b[q + 3];
+	if (pr->type != -1 && pr->type != 1 && pr->type != 2 &&
+	    pr->type != 4) {
+		say(msg, msgsize, "byte offset %lld: parameter %s "
+		    "has unknown data type %d", at + 2 + (long long)alen + 2,
+		    pr->name, pr->type);
+		return BP_EPARSE;
+	}
+	if (pr->ndim > 7) {
+		say(msg, msgsize, "byte offset %lld: parameter %s "
+		    "has %d dimensions (at most 7)",
+		    at + 2 + (long long)alen + 3, pr->name, pr->ndim);
+		return BP_EPARSE;
+	}
+	if (q + 4 + (size_t)pr->ndim > c->pssize) {
+		say(msg, msgsize, "byte offset %lld: parameter %s: "
+		    "dimensions run past the end of the parameter "
+		    "section", at, pr->name);
+		return BP_EPARSE;
+	}
+	for (k = 0; k < (size_t)pr->ndim; k++) {
+		pr->dims[k] = b[q + 4 + k];
+		n *= (size_t)pr->dims[k];
+	}
+	pr->nelem = n;
+	pr->data = q + 4 + (size_t)pr->ndim;
+	d = n * (size_t)(pr->type < 0 ? 1 : pr->type);
+	if (d > c->pssize - pr->data) {
+		say(msg, msgsize, "byte offset %lld: data of "
+		    "parameter %s (%zu bytes) run past the end of the "
+		    "parameter section", c->psoff + (long long)pr->data,
+		    pr->name, d);
+		return BP_EPARSE;
+	}
+	if (pr->data + d > c->psused)
+		c->psused = pr->data + d;
+	c->npar++;
+	return BP_OK;
+}
+
 static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
 {
 	size_t p = 4, cap = 0, gcap = 0;
@@ -219,63 +288,9 @@ static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
 			if (q + 2 > c->psused)
 				c->psused = q + 2;
 		} else {
-			struct param *pr;
-			size_t d, n = 1, k;
-			if (c->npar == cap) {
-				size_t nc = cap ? 2 * cap : 64;
-				struct param *np = realloc(c->par, nc * sizeof *np);
-				if (!np)
-					goto nomem;
-				c->par = np;
-				cap = nc;
-			}
-			pr = &c->par[c->npar];
-			copy_name(pr->name, b + p + 2, alen);
-			pr->group = id;
-			if (q + 4 > c->pssize) {
-				say(msg, msgsize, "byte offset %lld: parameter %s "
-				    "runs past the end of the parameter section",
-				    at, pr->name);
-				return BP_EPARSE;
-			}
-			pr->type = (signed char)b[q + 2];
-			pr->ndim = b[q + 3];
-			if (pr->type != -1 && pr->type != 1 && pr->type != 2 &&
-			    pr->type != 4) {
-				say(msg, msgsize, "byte offset %lld: parameter %s "
-				    "has unknown data type %d", at + 2 + (long long)alen + 2,
-				    pr->name, pr->type);
-				return BP_EPARSE;
-			}
-			if (pr->ndim > 7) {
-				say(msg, msgsize, "byte offset %lld: parameter %s "
-				    "has %d dimensions (at most 7)",
-				    at + 2 + (long long)alen + 3, pr->name, pr->ndim);
-				return BP_EPARSE;
-			}
-			if (q + 4 + (size_t)pr->ndim > c->pssize) {
-				say(msg, msgsize, "byte offset %lld: parameter %s: "
-				    "dimensions run past the end of the parameter "
-				    "section", at, pr->name);
-				return BP_EPARSE;
-			}
-			for (k = 0; k < (size_t)pr->ndim; k++) {
-				pr->dims[k] = b[q + 4 + k];
-				n *= (size_t)pr->dims[k];
-			}
-			pr->nelem = n;
-			pr->data = q + 4 + (size_t)pr->ndim;
-			d = n * (size_t)(pr->type < 0 ? 1 : pr->type);
-			if (d > c->pssize - pr->data) {
-				say(msg, msgsize, "byte offset %lld: data of "
-				    "parameter %s (%zu bytes) run past the end of the "
-				    "parameter section", c->psoff + (long long)pr->data,
-				    pr->name, d);
-				return BP_EPARSE;
-			}
-			if (pr->data + d > c->psused)
-				c->psused = pr->data + d;
-			c->npar++;
+			int st = param_record(c, p, alen, id, &cap, msg, msgsize);
+			if (st != BP_OK)
+				return st;
 		}
 		if (off == 0)
 			break;

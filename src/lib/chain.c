@@ -777,6 +777,46 @@ void bpi_chain_fitdata(const struct bp_chain *c, const double *y,
 	d->use = c->use;
 }
 
+/* The frame's fit through the knee model from (F, q): Levenberg-Marquardt
+ * (again from the static's flexion when a restarted linkage does not close
+ * at the projected start; again at the solution's drivers with an
+ * artifact model), F's rotation re-orthonormalised.  ne holds the last
+ * accepted point's normal equations. */
+static enum bp_est_status joint_fit(struct bp_chain *c,
+                                    const struct fitdata *d,
+                                    struct bp_pose *F, double *q,
+                                    struct bp_chain_diag *dg,
+                                    struct neq **ne, struct neq **tmp)
+{
+	const int nq = c->nq;
+	enum bp_est_status st;
+	int it2;
+	st = bpi_chain_lm(&c->knee, nq, d, F, q, c->o.max_iter, c->o.xtol, ne,
+	                  tmp, &dg->iter);
+	if (st == BP_EST_DEGENERATE && dg->restart &&
+	    c->knee.par.model == BP_KNEE_LINKAGE && dg->iter == 0) {
+		/* The projected start may be where the linkage does not
+		 * close: from the static's flexion instead. */
+		static_q(&c->knee, q);
+		bp_knee_reset(&c->knee);
+		st = bpi_chain_lm(&c->knee, nq, d, F, q, c->o.max_iter, c->o.xtol,
+		                  ne, tmp, &it2);
+		dg->iter += it2;
+	}
+	if (st == BP_EST_OK && c->coef) {
+		/* Again at the solution's own drivers. */
+		double dd[BP_CHAIN_NDRV];
+		bpi_chain_drivers(F, q, dd);
+		bpi_chain_move(c->x, c->nt, c->coef, dd, c->o.sta_ref, c->xs);
+		st = bpi_chain_lm(&c->knee, nq, d, F, q, c->o.max_iter, c->o.xtol,
+		                  ne, tmp, &it2);
+		dg->iter += it2;
+	}
+	if (st == BP_EST_OK)
+		reorthonormalize(F->R);
+	return st;
+}
+
 enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
                                     const double *z,
                                     struct bp_chain_result *res, double *dist,
@@ -825,33 +865,8 @@ enum bp_est_status bp_chain_frame(struct bp_chain *c, const double *y,
 		bpi_chain_drivers(&F, q, dd);
 		bpi_chain_move(c->x, c->nt, c->coef, dd, c->o.sta_ref, c->xs);
 	}
-	if (st == BP_EST_OK && (m != BP_KNEE_FREE || c->aniso || c->coef)) {
-		st = bpi_chain_lm(&c->knee, nq, &d, &F, q, c->o.max_iter, c->o.xtol,
-		              &ne, &tmp, &dg.iter);
-		if (st == BP_EST_DEGENERATE && dg.restart &&
-		    m == BP_KNEE_LINKAGE && dg.iter == 0) {
-			/* The projected start may be where the linkage does
-			 * not close: from the static's flexion instead. */
-			int it2;
-			static_q(&c->knee, q);
-			bp_knee_reset(&c->knee);
-			st = bpi_chain_lm(&c->knee, nq, &d, &F, q, c->o.max_iter,
-			              c->o.xtol, &ne, &tmp, &it2);
-			dg.iter += it2;
-		}
-		if (st == BP_EST_OK && c->coef) {
-			/* Again at the solution's own drivers. */
-			double dd[BP_CHAIN_NDRV];
-			int it2;
-			bpi_chain_drivers(&F, q, dd);
-			bpi_chain_move(c->x, c->nt, c->coef, dd, c->o.sta_ref, c->xs);
-			st = bpi_chain_lm(&c->knee, nq, &d, &F, q, c->o.max_iter,
-			                  c->o.xtol, &ne, &tmp, &it2);
-			dg.iter += it2;
-		}
-		if (st == BP_EST_OK)
-			reorthonormalize(F.R);
-	}
+	if (st == BP_EST_OK && (m != BP_KNEE_FREE || c->aniso || c->coef))
+		st = joint_fit(c, &d, &F, q, &dg, &ne, &tmp);
 	if (st == BP_EST_OK &&
 	    bpi_chain_eval(&c->knee, nq, 0, &d, &F, q, ne, 0, dist) != BP_OK)
 		st = BP_EST_DEGENERATE;

@@ -278,6 +278,31 @@ static void calib_swap(struct calib *cb)
 
 /* One method's iterations from the start fits; BP_OK, BP_ENOCONV,
  * BP_EDEGEN. */
+/* The nested method's trial: every frame refitted at the trial theta of
+ * k2, from the linear prediction (cb->F2, cb->q2); the cost, or NaN when
+ * a frame's fit fails.  inner counts the frames' iterations. */
+static double nested_refit(struct calib *cb, struct bp_knee *k2,
+                           long *inner)
+{
+	const int nq = cb->nq;
+	struct fitdata d;
+	struct neq *ne = &cb->c->ne[0], *tmp = &cb->c->ne[1];
+	double c2 = 0;
+	size_t f;
+	for (f = 0; f < cb->nf && !isnan(c2); f++) {
+		int fi;
+		calib_data(cb, f, &d);
+		if (bpi_chain_lm(k2, nq, &d, &cb->F2[f], cb->q2 + f * (size_t)nq,
+		                 cb->c->o.max_iter, cb->c->o.xtol, &ne, &tmp,
+		                 &fi) != BP_EST_OK)
+			c2 = NAN;
+		*inner += fi;
+	}
+	if (!isnan(c2))
+		c2 = calib_cost(cb, k2, cb->F2, cb->q2);
+	return c2;
+}
+
 static int calib_run(struct calib *cb, struct bp_knee *k,
                      const struct bp_chain_calib_opts *o, double *cost,
                      int *iter, long *inner)
@@ -347,24 +372,8 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			           cb->q + f * (size_t)nq, delta, nq);
 		}
 		if (nested) {
-			/* Refit every frame at the trial theta, from the
-			 * linear prediction. */
-			struct fitdata d;
-			struct neq *ne = &cb->c->ne[0], *tmp = &cb->c->ne[1];
 			bound = 0;
-			c2 = 0;
-			for (f = 0; f < cb->nf && !isnan(c2); f++) {
-				int fi;
-				calib_data(cb, f, &d);
-				if (bpi_chain_lm(&k2, nq, &d, &cb->F2[f],
-				             cb->q2 + f * (size_t)nq,
-				             cb->c->o.max_iter, cb->c->o.xtol, &ne,
-				             &tmp, &fi) != BP_EST_OK)
-					c2 = NAN;
-				*inner += fi;
-			}
-			if (!isnan(c2))
-				c2 = calib_cost(cb, &k2, cb->F2, cb->q2);
+			c2 = nested_refit(cb, &k2, inner);
 		} else {
 			c2 = calib_cost(cb, &k2, cb->F2, cb->q2);
 		}

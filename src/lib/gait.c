@@ -252,16 +252,57 @@ static void bracket(const double *t, size_t tstride, size_t m, double s,
  * than maxstep ends a run, and each point is interpolated on the run
  * that holds it (the spline built once per run).
  */
+/* The finite samples (times into *ct, values into *cy, *nf of them,
+ * malloc'd) of the cycle [start, end] and BP_GAIT_MARGIN samples beyond
+ * it either way, which keep the spline's natural end conditions away
+ * from it.  BP_EINVAL for a time there that is not finite or does not
+ * increase; BP_ENOMEM. */
+static int cycle_samples(const double *t, size_t tstride, const double *x,
+                         size_t xstride, size_t m, double start, double end,
+                         double **ctp, double **cyp, size_t *nf)
+{
+	size_t lo, hi, i, below, above;
+	double *ct, *cy;
+	bracket(t, tstride, m, start, &below, &above);
+	lo = below >= BP_GAIT_MARGIN ? below - BP_GAIT_MARGIN : 0;
+	bracket(t, tstride, m, end, &below, &above);
+	hi = above + BP_GAIT_MARGIN < m - 1 ? above + BP_GAIT_MARGIN : m - 1;
+	ct = malloc((hi - lo + 1) * sizeof *ct);
+	cy = malloc((hi - lo + 1) * sizeof *cy);
+	if (!ct || !cy) {
+		free(ct);
+		free(cy);
+		return BP_ENOMEM;
+	}
+	*nf = 0;
+	for (i = lo; i <= hi; i++) {
+		double ti = sample_time(t, tstride, i), yi = x[i * xstride];
+		if (!isfinite(ti) ||
+		    (i > lo && !(ti > sample_time(t, tstride, i - 1)))) {
+			free(ct);
+			free(cy);
+			return BP_EINVAL;
+		}
+		if (isfinite(yi)) {
+			ct[*nf] = ti;
+			cy[(*nf)++] = yi;
+		}
+	}
+	*ctp = ct;
+	*cyp = cy;
+	return BP_OK;
+}
+
 static int resample(double *out, size_t npoints, const double *t,
                     size_t tstride, const double *x, size_t xstride,
                     size_t m, double start, double end, double maxstep,
                     size_t *nmissing)
 {
 	double *ct, *cy, t0, tm;
-	size_t lo, hi, i, k, j = 0, nf = 0, r0 = 0, r1 = 0, miss = 0, below;
-	size_t above;
+	size_t k, j = 0, nf = 0, r0 = 0, r1 = 0, miss = 0;
 	gsl_interp *sp = NULL;
 	int have = 0; /* 1: [r0, r1] is the current run (indices into ct) */
+	int st;
 	if (nmissing)
 		*nmissing = 0;
 	if (!out)
@@ -276,32 +317,9 @@ static int resample(double *out, size_t npoints, const double *t,
 	tm = sample_time(t, tstride, m - 1);
 	if (!(start >= t0) || !(end <= tm))
 		return BP_EINVAL;
-	/* BP_GAIT_MARGIN samples beyond the cycle keep the spline's natural
-	 * end conditions away from it. */
-	bracket(t, tstride, m, start, &below, &above);
-	lo = below >= BP_GAIT_MARGIN ? below - BP_GAIT_MARGIN : 0;
-	bracket(t, tstride, m, end, &below, &above);
-	hi = above + BP_GAIT_MARGIN < m - 1 ? above + BP_GAIT_MARGIN : m - 1;
-	ct = malloc((hi - lo + 1) * sizeof *ct);
-	cy = malloc((hi - lo + 1) * sizeof *cy);
-	if (!ct || !cy) {
-		free(ct);
-		free(cy);
-		return BP_ENOMEM;
-	}
-	for (i = lo; i <= hi; i++) {
-		double ti = sample_time(t, tstride, i), yi = x[i * xstride];
-		if (!isfinite(ti) ||
-		    (i > lo && !(ti > sample_time(t, tstride, i - 1)))) {
-			free(ct);
-			free(cy);
-			return BP_EINVAL;
-		}
-		if (isfinite(yi)) {
-			ct[nf] = ti;
-			cy[nf++] = yi;
-		}
-	}
+	st = cycle_samples(t, tstride, x, xstride, m, start, end, &ct, &cy, &nf);
+	if (st != BP_OK)
+		return st;
 	for (k = 0; k < npoints; k++) {
 		double tk = k + 1 == npoints ? end :
 		            start + (double)k * (end - start) /

@@ -737,6 +737,37 @@ void bp_reader_skip(struct bp_reader *r, size_t col, int skip)
 		r->is_text[col] = skip ? 2 : 0;
 }
 
+/* A '#' line where a row may stand (s, n bytes): the table's end line,
+ * checked against the rows read (BP_EOF), or an error. */
+static int end_line(struct bp_reader *r, const char *s, size_t n)
+{
+	unsigned long declared;
+	char tmp[64], extra, q[64];
+	if (!is_end_line(s, n)) {
+		if (starts(s, n, "# bonepose "))
+			return rerr(r, BP_ETRUNC,
+			            "a new table starts before the '# end' line "
+			            "of the previous one (stream cut short?)");
+		return rerr(r, BP_EPARSE,
+		            "a '#' line inside the table's data; metadata and "
+		            "comments go before the header row");
+	}
+	if (n >= sizeof tmp)
+		return rerr(r, BP_EPARSE, "malformed end line");
+	memcpy(tmp, s, n);
+	tmp[n] = '\0';
+	if (sscanf(tmp, "# end %lu%c", &declared, &extra) != 1)
+		return rerr(r, BP_EPARSE,
+		            "malformed end line '%s' (expected '# end N')",
+		            quote(s, n, q, sizeof q));
+	if (declared != r->nrows)
+		return rerr(r, BP_ETRUNC,
+		            "the end line says %lu rows, but the table has %lu "
+		            "(rows lost?)", declared, r->nrows);
+	r->state = R_ENDED;
+	return BP_EOF;
+}
+
 int bp_reader_row(struct bp_reader *r)
 {
 	char *s, *p, *e;
@@ -753,34 +784,8 @@ int bp_reader_row(struct bp_reader *r)
 		            "(did the producer fail?)");
 	if (st != BP_OK)
 		return st;
-	if (n && s[0] == '#') {
-		unsigned long declared;
-		char tmp[64], extra;
-		if (!is_end_line(s, n)) {
-			if (starts(s, n, "# bonepose "))
-				return rerr(r, BP_ETRUNC,
-				            "a new table starts before the '# end' "
-				            "line of the previous one (stream cut "
-				            "short?)");
-			return rerr(r, BP_EPARSE,
-			            "a '#' line inside the table's data; metadata "
-			            "and comments go before the header row");
-		}
-		if (n >= sizeof tmp)
-			return rerr(r, BP_EPARSE, "malformed end line");
-		memcpy(tmp, s, n);
-		tmp[n] = '\0';
-		if (sscanf(tmp, "# end %lu%c", &declared, &extra) != 1)
-			return rerr(r, BP_EPARSE,
-			            "malformed end line '%s' (expected '# end N')",
-			            quote(s, n, q, sizeof q));
-		if (declared != r->nrows)
-			return rerr(r, BP_ETRUNC,
-			            "the end line says %lu rows, but the table has "
-			            "%lu (rows lost?)", declared, r->nrows);
-		r->state = R_ENDED;
-		return BP_EOF;
-	}
+	if (n && s[0] == '#')
+		return end_line(r, s, n);
 	p = s;
 	e = s + n;
 	for (k = 0;; k++) {

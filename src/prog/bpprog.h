@@ -359,6 +359,19 @@ struct bp_import {
 #define BP_IMPORT_SKIP 1
 #define BP_IMPORT_RAW 2
 
+/* The common options' lines of every program's --help, defined once
+ * (bp_cli_common_option_or_exit() handles them).  The option column is 24
+ * characters wide; PAD (a string of spaces, "" as a rule) widens it for a
+ * program whose other options are longer.  WHAT: what -q silences
+ * ("warnings", "warnings or notes", ...). */
+#define BP_HELP_OUTPUT(pad) \
+	"  -o, --output=FILE     " pad "write to FILE instead of standard output\n"
+#define BP_HELP_QUIET(pad, what) \
+	"  -q, --quiet           " pad "no " what " on standard error\n"
+#define BP_HELP_END(pad) \
+	"  -h, --help            " pad "this help, then exit\n" \
+	"  -V, --version         " pad "version, then exit\n"
+
 /* The options of bp_import_args_or_exit(), for the importers' --help. */
 #define BP_IMPORT_OPTIONS_HELP \
 	"  -a, --axes=MAP        the file's axes that become bonepose x, y, z, for\n" \
@@ -372,10 +385,9 @@ struct bp_import {
 	"                        ('# landmarks:' metadata) [none]\n" \
 	"  -z, --keep-zeros      keep a coordinate triplet of exactly 0 0 0 (by\n" \
 	"                        default a gap: written as NaN, and counted)\n" \
-	"  -o, --output=FILE     write to FILE instead of standard output\n" \
-	"  -q, --quiet           no warnings on standard error\n" \
-	"  -h, --help            this help, then exit\n" \
-	"  -V, --version         version, then exit\n" \
+	BP_HELP_OUTPUT("") \
+	BP_HELP_QUIET("", "warnings") \
+	BP_HELP_END("") \
 	"\n" \
 	"Bonepose axes: X anterior, Y up, Z to the subject's right.\n"
 

@@ -55,8 +55,10 @@ done < "$cases"
 printf 'badinput.sh: %d cases passed, %d skipped for want of a full device\n' "$n" "$nfull"
 [ "$sk" = 0 ] || done_ok
 # A bad option is told once (getopt's message), then where to look: not
-# getopt's message and a second one of the program's own.
-for p in addnoise bptomot bptotrc c3dtobp errstats fblgen gskin poseest stagen trctobp; do
+# getopt's message and a second one of the program's own; by every
+# program of the tree (src/PROG.c).
+for src in "$BP_SRC"/src/*.c; do
+	p=$(basename "$src" .c)
 	for args in "-Z" "--no-such-option" "-o" "--output" "--help=x"; do
 		set +e
 		$p $args > out.txt 2> err.txt < /dev/null

@@ -1,0 +1,57 @@
+#!/bin/bash
+# No function in src/ is over 100 lines: the lines of a function's body,
+# between the line of its opening brace and that of its closing one (the
+# house style puts both alone in column 0).  The functions still over it
+# are listed below with their length: one of them may only shrink (and
+# leaves the list when it is 100 or less), and any other over 100 lines
+# fails the test.
+. "$(dirname "$0")/lib.sh"
+cd "$BP_SRC"
+command -v perl > /dev/null || skip "no perl"
+# FILE FUNCTION LINES: not yet split
+cat > "$T/known" <<'KNOWN'
+src/lib/chain.c bpi_chain_eval 218
+src/lib/chaincal.c bp_chain_calibrate 187
+src/lib/chaincal.c calib_reweight 184
+src/lib/trc.c read_header 182
+src/lib/functional.c bp_functional_sphere 168
+src/lib/filter.c bp_filter_residual 139
+src/lib/c3d.c setup 136
+src/lib/c3d.c read_params 125
+src/lib/gapfill.c rigid_gap 120
+KNOWN
+# FILE FUNCTION LINES of every function definition
+lengths() {
+	perl -e '
+	for my $f (@ARGV) {
+		open(my $fh, "<", $f) or die "$f: $!";
+		my @l = <$fh>;
+		for (my $i = 0; $i < @l; $i++) {
+			next unless $l[$i] =~ /^\{\s*$/;
+			my ($j, $head) = ($i - 1, "");
+			while ($j >= 0 && $l[$j] !~ /^\s*$/ && $l[$j] !~ /^[}#]/ &&
+			       $l[$j] !~ /\*\/\s*$/) { $head = $l[$j] . $head; $j--; }
+			my ($name) = $head =~ /(\w+)\s*\(/;
+			my $k = $i + 1;
+			$k++ while $k < @l && $l[$k] !~ /^\}/;
+			printf "%s %s %d\n", $f, $name // "?", $k - $i - 1;
+		}
+	}' "$@"
+}
+lengths src/*.c src/lib/*.c src/prog/*.c > "$T/all"
+[ "$(wc -l < "$T/all")" -gt 500 ] || fail "only $(wc -l < "$T/all") functions found in src/"; ok
+awk 'NR == FNR { max[$1 " " $2] = $3; next }
+	$3 > 100 { k = $1 " " $2
+		if (!(k in max)) print k ": " $3 " lines (at most 100)"
+		else if ($3 > max[k]) print k ": " $3 " lines, grown from " max[k] }
+	' "$T/known" "$T/all" > "$T/long"
+[ ! -s "$T/long" ] || fail "functions over 100 lines:
+$(cat "$T/long")"; ok
+# The list holds only what is still over 100 lines.
+awk 'NR == FNR { n[$1 " " $2] = $3; next } !(($1 " " $2) in n) || n[$1 " " $2] <= 100 { print $1 " " $2 }' \
+	"$T/all" "$T/known" > "$T/stale"
+[ ! -s "$T/stale" ] || fail "split now, take out of the list: $(tr '\n' ' ' < "$T/stale")"; ok
+# The scan must count a body: 102 lines between the braces.
+{ printf 'static int f(void)\n{\n'; for i in $(seq 102); do printf '\tx();\n'; done; printf '}\n'; } > "$T/probe.c"
+assert_eq "$(lengths "$T/probe.c" | sed "s|^$T/||")" "probe.c f 102" "the probe"
+done_ok
