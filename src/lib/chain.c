@@ -13,6 +13,7 @@
 #include "bonepose/chain.h"
 #include "pose.h"
 #include "chain_internal.h"
+#include "linalg.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -292,117 +293,17 @@ int bpi_chain_eval(struct bp_knee *k, int nq, int nth,
 	return BP_OK;
 }
 
-/* ---- small dense algebra ---------------------------------------------- */
-
-/* Cholesky A = L L^T of the n x n symmetric A (row-major, lower triangle
- * of L written over A's).  0, or -1 at a pivot that is not positive. */
-int bpi_cholesky(double *A, int n, int lda)
-{
-	int i, j, k;
-	for (j = 0; j < n; j++) {
-		double s = A[j * lda + j];
-		for (k = 0; k < j; k++)
-			s -= A[j * lda + k] * A[j * lda + k];
-		if (!(s > 0))
-			return -1;
-		s = sqrt(s);
-		A[j * lda + j] = s;
-		for (i = j + 1; i < n; i++) {
-			double t = A[i * lda + j];
-			for (k = 0; k < j; k++)
-				t -= A[i * lda + k] * A[j * lda + k];
-			A[i * lda + j] = t / s;
-		}
-	}
-	return 0;
-}
-
-/* Solve L L^T x = b in place (b becomes x). */
-void bpi_chol_solve(const double *L, int n, int lda, double *b)
-{
-	int i, k;
-	for (i = 0; i < n; i++) {
-		double s = b[i];
-		for (k = 0; k < i; k++)
-			s -= L[i * lda + k] * b[k];
-		b[i] = s / L[i * lda + i];
-	}
-	for (i = n - 1; i >= 0; i--) {
-		double s = b[i];
-		for (k = i + 1; k < n; k++)
-			s -= L[k * lda + i] * b[k];
-		b[i] = s / L[i * lda + i];
-	}
-}
-
-/*
- * Solve (H + lambda diag H) x = -g for the n unknowns (H n x n of leading
- * dimension lda), on the system scaled to unit diagonal.  0; 1 when the
- * damped matrix is not positive definite (more damping may help); -1
- * when a diagonal entry is not positive (an unknown no residual depends
- * on).
- */
-int bpi_solve_damped(const double *H, const double *g, int n, int lda,
-                        double lambda, double *x)
-{
-	double A[P_MAX * P_MAX], sc[P_MAX];
-	int i, j;
-	for (i = 0; i < n; i++) {
-		double h = H[i * lda + i];
-		if (!(h > 0) || !isfinite(h))
-			return -1;
-		sc[i] = 1 / sqrt(h);
-	}
-	for (i = 0; i < n; i++) {
-		for (j = 0; j <= i; j++)
-			A[i * n + j] = H[i * lda + j] * sc[i] * sc[j];
-		A[i * n + i] = 1 + lambda;
-		x[i] = -g[i] * sc[i];
-	}
-	if (bpi_cholesky(A, n, n) != 0)
-		return 1;
-	bpi_chol_solve(A, n, n, x);
-	for (i = 0; i < n; i++)
-		x[i] *= sc[i];
-	return 0;
-}
-
-/* Does the n x n normal matrix H (leading dimension lda) determine all
- * its unknowns?  Cholesky of its unit-diagonal scaling: every pivot (the
- * sine of the angle between a column and the span of the earlier ones)
- * at least BP_CHAIN_RANK. */
-int bpi_full_rank(const double *H, int n, int lda)
-{
-	double A[P_MAX * P_MAX], sc[P_MAX];
-	int i, j;
-	for (i = 0; i < n; i++) {
-		double h = H[i * lda + i];
-		if (!(h > 0) || !isfinite(h))
-			return 0;
-		sc[i] = 1 / sqrt(h);
-	}
-	for (i = 0; i < n; i++)
-		for (j = 0; j <= i; j++)
-			A[i * n + j] = H[i * lda + j] * sc[i] * sc[j];
-	if (bpi_cholesky(A, n, n) != 0)
-		return 0;
-	for (i = 0; i < n; i++)
-		if (!(A[i * n + i] >= BP_CHAIN_RANK))
-			return 0;
-	return 1;
-}
-
 /* Do the markers determine the n unknowns of normal equations ne: every
  * joint coordinate moves some marker by at least BP_CHAIN_SENS mm per
  * unit (a marker on a hinge's axis is not moved, to rounding: a column
- * of rounding errors would pass the scale-free test), and bpi_full_rank()? */
+ * of rounding errors would pass the scale-free test), and bp_full_rank()? */
 static int determined(const struct neq *ne, int n)
 {
 	int k;
 	for (k = 6; k < n; k++)
 		if (!(ne->cmax[k] >= BP_CHAIN_SENS))
 			return 0;
-	return bpi_full_rank(ne->H, n, n);
+	return bp_full_rank(ne->H, n, n, BP_CHAIN_RANK);
 }
 
 /* ---- steps -------------------------------------------------------------- */
@@ -437,19 +338,6 @@ double bpi_chain_step_bound(const double *delta, int n, const struct neq *ne)
 	return b;
 }
 
-/* R (3 I - R^T R) / 2: one Newton-Schulz step back onto the rotations
- * (products of rotations drift from orthonormality by rounding). */
-static void reorthonormalize(double R[9])
-{
-	double P[9], Q[9];
-	int i;
-	bp_mat_tmul(P, R, R);
-	for (i = 0; i < 9; i++)
-		P[i] = ((i % 4 == 0) ? 1.5 : 0.0) - 0.5 * P[i];
-	bp_mat_mul(Q, R, P);
-	memcpy(R, Q, sizeof Q);
-}
-
 /*
  * Levenberg-Marquardt from (F, q) (chain.h).  ne and tmp are work space;
  * on return ne holds the normal equations of the last accepted point.
@@ -471,7 +359,7 @@ enum bp_est_status bpi_chain_lm(struct bp_knee *k, int nq,
 	    !determined(*ne, n))
 		return BP_EST_DEGENERATE;
 	while (it < max_iter) {
-		int st = bpi_solve_damped((*ne)->H, (*ne)->g, n, n, lambda, delta);
+		int st = bp_solve_damped((*ne)->H, (*ne)->g, n, n, lambda, delta);
 		it++;
 		if (st < 0) {
 			*iter = it;
@@ -813,7 +701,7 @@ static enum bp_est_status joint_fit(struct bp_chain *c,
 		dg->iter += it2;
 	}
 	if (st == BP_EST_OK)
-		reorthonormalize(F->R);
+		bp_reorthonormalize(F->R);
 	return st;
 }
 

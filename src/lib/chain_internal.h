@@ -15,10 +15,14 @@
 #include "bonepose/geom.h"
 #include "bonepose/knee.h"
 #include "bonepose/estimate.h"
+#include "linalg.h"
 
 /* Unknowns of one frame (6 + ndof) and with the calibration parameters. */
 #define NP_MAX (6 + BP_KNEE_MAXDOF)
 #define P_MAX (NP_MAX + BP_KNEE_MAXTHETA)
+#if P_MAX > BP_DENSE_MAX
+#error "the chain's normal equations exceed linalg.h's dense solves"
+#endif
 
 /* Levenberg-Marquardt's damping: start, floor, and the ceiling beyond
  * which no step lowers the cost. */
@@ -96,16 +100,6 @@ static inline void bpi_to_femur(double out[3], const struct bp_pose *F, const do
 int bpi_chain_eval(struct bp_knee *k, int nq, int nth,
                    const struct fitdata *d, const struct bp_pose *F,
                    const double *q, struct neq *ne, int want_h, double *dist);
-/* Cholesky A = L L^T in place (n x n, leading dimension lda): 0, or -1 at
- * a pivot that is not positive; and the solution of L L^T x = b in place. */
-int bpi_cholesky(double *A, int n, int lda);
-void bpi_chol_solve(const double *L, int n, int lda, double *b);
-/* (H + lambda diag H) x = -g on the unit-diagonal scaling: 0; 1 when not
- * positive definite; -1 when a diagonal entry is not positive. */
-int bpi_solve_damped(const double *H, const double *g, int n, int lda,
-                     double lambda, double *x);
-/* Every pivot of the unit-diagonal Cholesky factor at least BP_CHAIN_RANK. */
-int bpi_full_rank(const double *H, int n, int lda);
 /* F (exp([d]x), tau) and q + dq; the most the step moves a marker. */
 void bpi_chain_step(struct bp_pose *F2, double *q2, const struct bp_pose *F,
                     const double *q, const double *delta, int nq);

@@ -11,6 +11,7 @@
 #include "bonepose/chain.h"
 #include "pose.h"
 #include "chain_internal.h"
+#include "linalg.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -180,17 +181,17 @@ static int calib_schur(struct calib *cb, double lf, double lt, double *S,
 		memcpy(L, A, sizeof(double) * (size_t)(np * np));
 		for (a = 0; a < np; a++)
 			L[a * np + a] *= 1 + lf;
-		if (bpi_cholesky(L, np, np) != 0)
+		if (bp_chol(L, np, np) != 0)
 			return 1;
 		for (b = 0; b < m; b++) {
 			for (r = 0; r < np; r++)
 				col[r] = B[r * m + b];
-			bpi_chol_solve(L, np, np, col);
+			bp_chol_solve(L, np, np, col);
 			for (r = 0; r < np; r++)
 				X[r * m + b] = col[r];
 		}
 		memcpy(yv, g, sizeof(double) * (size_t)np);
-		bpi_chol_solve(L, np, np, yv);
+		bp_chol_solve(L, np, np, yv);
 		for (a = 0; a < m; a++) {
 			for (b = 0; b < m; b++) {
 				double s = 0;
@@ -234,7 +235,7 @@ static double theta_bound(const struct calib *cb, const double *dth)
 /* Does the reduced normal matrix S determine theta: every parameter
  * moves the markers, at an RMS of at least BP_CHAIN_SENS mm per
  * unit (rad or mm) that the frames' unknowns cannot take up, and no
- * combination is undetermined (bpi_full_rank())? */
+ * combination is undetermined (bp_full_rank())? */
 static int theta_determined(const struct calib *cb, const double *S)
 {
 	int l;
@@ -242,7 +243,7 @@ static int theta_determined(const struct calib *cb, const double *S)
 		if (!(S[l * cb->m + l] >= BP_CHAIN_SENS *
 		                               BP_CHAIN_SENS * cb->sw))
 			return 0;
-	return bpi_full_rank(S, cb->m, cb->m);
+	return bp_full_rank(S, cb->m, cb->m, BP_CHAIN_RANK);
 }
 
 /* Standard errors of theta at the current states: sigma sqrt((S^-1)_ll),
@@ -254,13 +255,13 @@ static int calib_se(struct calib *cb, struct bp_knee *k, double *se)
 	       e[BP_KNEE_MAXTHETA], cost, dof;
 	int l, i;
 	if (calib_blocks(cb, k, &cost) != BP_OK ||
-	    calib_schur(cb, 0, 0, S, rhs) != 0 || bpi_cholesky(S, cb->m, cb->m) != 0)
+	    calib_schur(cb, 0, 0, S, rhs) != 0 || bp_chol(S, cb->m, cb->m) != 0)
 		return BP_EDEGEN;
 	dof = 3.0 * (double)cb->nobs - (double)cb->nf * cb->np - cb->m;
 	for (l = 0; l < cb->m; l++) {
 		for (i = 0; i < cb->m; i++)
 			e[i] = i == l;
-		bpi_chol_solve(S, cb->m, cb->m, e);
+		bp_chol_solve(S, cb->m, cb->m, e);
 		se[l] = dof > 0 ? sqrt(cost / dof * e[l]) : NAN;
 	}
 	return BP_OK;
@@ -340,7 +341,7 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			/* The frames at their optima, theta damped.  The
 			 * back-substitution below uses X and yv of the
 			 * undamped frames (calib_schur(0, 0) last). */
-			st = bpi_solve_damped(S0, rhs0, m, m, lambda, dth);
+			st = bp_solve_damped(S0, rhs0, m, m, lambda, dth);
 		} else {
 			if (calib_schur(cb, lambda, lambda, S, rhs) != 0) {
 				lambda *= 10;
@@ -350,7 +351,7 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			}
 			for (st = 0; st < m; st++)
 				rhs[st] = -rhs[st];
-			st = bpi_solve_damped(S, rhs, m, m, 0, dth);
+			st = bp_solve_damped(S, rhs, m, m, 0, dth);
 		}
 		if (st < 0)
 			return BP_EDEGEN;
@@ -599,19 +600,19 @@ static int calib_jackknife(struct calib *cb, struct bp_knee *k,
 		for (a = 0; a < np; a++)
 			for (c = 0; c < np; c++)
 				L[a * np + c] = ne->H[a * P + c];
-		if (bpi_cholesky(L, np, np) != 0) {
+		if (bp_chol(L, np, np) != 0) {
 			st = BP_EDEGEN;
 			goto out;
 		}
 		for (c = 0; c < m; c++) {
 			for (r = 0; r < np; r++)
 				col[r] = ne->H[r * P + np + c];
-			bpi_chol_solve(L, np, np, col);
+			bp_chol_solve(L, np, np, col);
 			for (r = 0; r < np; r++)
 				X[r * m + c] = col[r];
 		}
 		memcpy(yv, ne->g, sizeof(double) * (size_t)np);
-		bpi_chol_solve(L, np, np, yv);
+		bp_chol_solve(L, np, np, yv);
 		for (a = 0; a < m; a++) {
 			double ra = ne->g[np + a];
 			for (r = 0; r < np; r++)
@@ -631,13 +632,13 @@ static int calib_jackknife(struct calib *cb, struct bp_knee *k,
 		double Sm[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA];
 		for (a = 0; a < m * m; a++)
 			Sm[a] = S[a] - Sb[b][a];
-		if (bpi_cholesky(Sm, m, m) != 0) {
+		if (bp_chol(Sm, m, m) != 0) {
 			st = BP_EDEGEN;
 			goto out;
 		}
 		for (a = 0; a < m; a++)
 			db[b][a] = -(R[a] - rb[b][a]);
-		bpi_chol_solve(Sm, m, m, db[b]);
+		bp_chol_solve(Sm, m, m, db[b]);
 		for (a = 0; a < m; a++)
 			mean[a] += db[b][a] / (double)nb;
 	}
@@ -910,9 +911,9 @@ static void project_out(double *dx, const double *G, int ng, size_t nt)
 				H[a * ng + b] += ga[i] * gb[i];
 		}
 	}
-	if (bpi_cholesky(H, ng, ng) != 0)
+	if (bp_chol(H, ng, ng) != 0)
 		return;
-	bpi_chol_solve(H, ng, ng, g);
+	bp_chol_solve(H, ng, ng, g);
 	for (a = 0; a < ng; a++)
 		for (i = 0; i < 3 * nt; i++)
 			dx[i] -= g[a] * G[(size_t)a * 3 * nt + i];
@@ -981,13 +982,13 @@ static void calib_means(struct calib *cb, const struct bp_knee *k,
 					r[a][j] += u[a] * (yt[j] - d.x[3 * i + j]);
 			}
 		}
-		if (bpi_cholesky(A, np, np) != 0)
+		if (bp_chol(A, np, np) != 0)
 			continue;
 		for (j = 0; j < 3; j++) {
 			double col[3];
 			for (a = 0; a < np; a++)
 				col[a] = r[a][j];
-			bpi_chol_solve(A, np, np, col);
+			bp_chol_solve(A, np, np, col);
 			for (a = 0; a < np; a++)
 				dx[(size_t)col_of[a] * 3 * nt + 3 * i + j] = col[a];
 		}
@@ -1074,12 +1075,12 @@ static int calib_reweight(struct calib *cb, struct bp_knee *k,
 			return BP_EDEGEN;
 		}
 		memcpy(L, ne->H, sizeof(double) * (size_t)(np * np));
-		if (bpi_cholesky(L, np, np) != 0)
+		if (bp_chol(L, np, np) != 0)
 			continue;
 		for (b = 0; b < np; b++) {
 			for (a = 0; a < np; a++)
 				col[a] = a == b;
-			bpi_chol_solve(L, np, np, col);
+			bp_chol_solve(L, np, np, col);
 			for (a = 0; a < np; a++)
 				M[a * np + b] = col[a];
 		}

@@ -231,25 +231,6 @@ static int marker_rom(struct bp_rom *rom, const double *v, size_t nf,
 	return st == BP_EINVAL ? BP_EDEGEN : st;
 }
 
-/* x = A^-1 b for a symmetric A, through its eigen-decomposition; eig
- * receives the eigenvalues (increasing).  BP_EDEGEN unless A is positive
- * definite beyond SINGULAR. */
-static int solve_spd3(double x[3], const double A[9], const double b[3],
-                      double eig[3])
-{
-	double V[9], y[3];
-	int i, st = bp_sym3_eig_jacobi(A, eig, V);
-	if (st != BP_OK)
-		return st;
-	if (!(eig[2] > 0) || !(eig[0] > SINGULAR * eig[2]))
-		return BP_EDEGEN;
-	bp_mat_tvec(y, V, b);
-	for (i = 0; i < 3; i++)
-		y[i] /= eig[i];
-	bp_mat_vec(x, V, y);
-	return BP_OK;
-}
-
 /* Halvorsen's noise variance at centre c (w: points about the origin o,
  * mean: each marker's mean, cnt: its count). */
 static double sphere_sigma2(const double *w, size_t nf, size_t m,
@@ -383,7 +364,7 @@ int bp_functional_sphere(double c[3], double *radius, const double *v,
 		goto out;
 	}
 	/* Gamage & Lasenby's estimate. */
-	st = solve_spd3(cw, A, h, eig);
+	st = bp_solve_spd3(cw, A, h, eig, SINGULAR);
 	if (st != BP_OK)
 		goto out;
 	if (opts->bias) {
@@ -398,7 +379,7 @@ int bp_functional_sphere(double c[3], double *radius, const double *v,
 			for (a = 0; a < 3; a++)
 				Ac[4 * a] -= s2 * ntot;
 			bp_vec_axpy(hc, h, -s2, W);
-			st = solve_spd3(cn, Ac, hc, eig);
+			st = bp_solve_spd3(cn, Ac, hc, eig, SINGULAR);
 			if (st != BP_OK)
 				goto out;
 			step = bp_vec_dist(cn, cw);
@@ -503,23 +484,6 @@ static void normal6(double N6[36], double r6[6], double *Q, size_t *used,
 	}
 }
 
-/* x = sum over eigenpairs i >= from of (v_i . r / w_i) v_i (V row-major,
- * columns the eigenvectors). */
-static void solve6(double x[6], const double w[6], const double V[36],
-                   const double r[6], int from)
-{
-	int i, j;
-	memset(x, 0, 6 * sizeof *x);
-	for (i = from; i < 6; i++) {
-		double d = 0;
-		for (j = 0; j < 6; j++)
-			d += V[6 * j + i] * r[j];
-		d /= w[i];
-		for (j = 0; j < 6; j++)
-			x[j] += d * V[6 * j + i];
-	}
-}
-
 /* Common first steps of SCoRE and SARA: the normal equations, the range
  * of motion and the eigen-decomposition (w increasing, sv decreasing). */
 static int score_system(double w[6], double V[36], double r6[6],
@@ -590,7 +554,7 @@ int bp_functional_score(struct bp_score *s, const struct bp_pose *p1,
 		return BP_EDEGEN;
 	if (!(w[5] > 0) || !(w[0] > SINGULAR * w[5]))
 		return BP_EDEGEN;
-	solve6(x, w, V, r6, 0);
+	bp_eig_solve(x, w, V, r6, 6, 0);
 	for (k = 0; k < n; k++) {
 		double e1[3], e2[3];
 		if (!pose_finite(p1 + k) || !pose_finite(p2 + k))
@@ -677,7 +641,7 @@ int bp_functional_sara(struct bp_sara *s, const struct bp_pose *p1,
 		return sara_refuse(s);
 	/* The minimum-norm solution, then the point of the line
 	 * x0 + t (a1; a2) whose segment-1 half is nearest ref. */
-	solve6(x0, w, V, r6, 1);
+	bp_eig_solve(x0, w, V, r6, 6, 1);
 	bp_vec_sub(d, opts->ref, x0);
 	t = bp_vec_dot(a1, d) / (n1 * n1);
 	bp_vec_axpy(s->c1, x0, t, a1);

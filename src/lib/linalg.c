@@ -12,11 +12,13 @@
  */
 #include "bonepose/error.h"
 #include "bonepose/estimate.h"
+#include "bonepose/geom.h"
 #include "linalg.h"
 
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 /* LAPACK, Fortran calling convention (gfortran: hidden string lengths). */
 extern void dgesvd_(const char *jobu, const char *jobvt, const int *m,
@@ -345,4 +347,141 @@ int bp_symn_eig(const double *A, int n, double *w, double *V)
 			for (j = 0; j < n; j++)
 				V[n * i + j] = a[i + n * j];
 	return BP_OK;
+}
+
+/* ---- small dense solves ------------------------------------------------ */
+
+int bp_chol(double *A, int n, int lda)
+{
+	int i, j, k;
+	for (j = 0; j < n; j++) {
+		double s = A[j * lda + j];
+		for (k = 0; k < j; k++)
+			s -= A[j * lda + k] * A[j * lda + k];
+		if (!(s > 0))
+			return -1;
+		s = sqrt(s);
+		A[j * lda + j] = s;
+		for (i = j + 1; i < n; i++) {
+			double t = A[i * lda + j];
+			for (k = 0; k < j; k++)
+				t -= A[i * lda + k] * A[j * lda + k];
+			A[i * lda + j] = t / s;
+		}
+	}
+	return 0;
+}
+
+void bp_chol_solve(const double *L, int n, int lda, double *b)
+{
+	int i, k;
+	for (i = 0; i < n; i++) {
+		double s = b[i];
+		for (k = 0; k < i; k++)
+			s -= L[i * lda + k] * b[k];
+		b[i] = s / L[i * lda + i];
+	}
+	for (i = n - 1; i >= 0; i--) {
+		double s = b[i];
+		for (k = i + 1; k < n; k++)
+			s -= L[k * lda + i] * b[k];
+		b[i] = s / L[i * lda + i];
+	}
+}
+
+/* The scales 1 / sqrt(H_ii) to unit diagonal: 0, or -1 for a diagonal
+ * entry that is not positive and finite or n out of range. */
+static int unit_scales(const double *H, int n, int lda, double *sc)
+{
+	int i;
+	if (n < 1 || n > BP_DENSE_MAX)
+		return -1;
+	for (i = 0; i < n; i++) {
+		double h = H[i * lda + i];
+		if (!(h > 0) || !isfinite(h))
+			return -1;
+		sc[i] = 1 / sqrt(h);
+	}
+	return 0;
+}
+
+int bp_solve_damped(const double *H, const double *g, int n, int lda,
+                    double lambda, double *x)
+{
+	double A[BP_DENSE_MAX * BP_DENSE_MAX], sc[BP_DENSE_MAX];
+	int i, j;
+	if (unit_scales(H, n, lda, sc) != 0)
+		return -1;
+	for (i = 0; i < n; i++) {
+		for (j = 0; j <= i; j++)
+			A[i * n + j] = H[i * lda + j] * sc[i] * sc[j];
+		A[i * n + i] = 1 + lambda;
+		x[i] = -g[i] * sc[i];
+	}
+	if (bp_chol(A, n, n) != 0)
+		return 1;
+	bp_chol_solve(A, n, n, x);
+	for (i = 0; i < n; i++)
+		x[i] *= sc[i];
+	return 0;
+}
+
+int bp_full_rank(const double *H, int n, int lda, double tol)
+{
+	double A[BP_DENSE_MAX * BP_DENSE_MAX], sc[BP_DENSE_MAX];
+	int i, j;
+	if (unit_scales(H, n, lda, sc) != 0)
+		return 0;
+	for (i = 0; i < n; i++)
+		for (j = 0; j <= i; j++)
+			A[i * n + j] = H[i * lda + j] * sc[i] * sc[j];
+	if (bp_chol(A, n, n) != 0)
+		return 0;
+	for (i = 0; i < n; i++)
+		if (!(A[i * n + i] >= tol))
+			return 0;
+	return 1;
+}
+
+void bp_reorthonormalize(double R[9])
+{
+	double P[9], Q[9];
+	int i;
+	bp_mat_tmul(P, R, R);
+	for (i = 0; i < 9; i++)
+		P[i] = ((i % 4 == 0) ? 1.5 : 0.0) - 0.5 * P[i];
+	bp_mat_mul(Q, R, P);
+	memcpy(R, Q, sizeof Q);
+}
+
+int bp_solve_spd3(double x[3], const double A[9], const double b[3],
+                  double eig[3], double singular)
+{
+	double V[9], y[3];
+	int i, st = bp_sym3_eig_jacobi(A, eig, V);
+	if (st != BP_OK)
+		return st;
+	if (!(eig[2] > 0) || !(eig[0] > singular * eig[2]))
+		return BP_EDEGEN;
+	bp_mat_tvec(y, V, b);
+	for (i = 0; i < 3; i++)
+		y[i] /= eig[i];
+	bp_mat_vec(x, V, y);
+	return BP_OK;
+}
+
+void bp_eig_solve(double *x, const double *w, const double *V,
+                  const double *r, int n, int from)
+{
+	int i, j;
+	for (j = 0; j < n; j++)
+		x[j] = 0;
+	for (i = from; i < n; i++) {
+		double d = 0;
+		for (j = 0; j < n; j++)
+			d += V[n * j + i] * r[j];
+		d /= w[i];
+		for (j = 0; j < n; j++)
+			x[j] += d * V[n * j + i];
+	}
 }

@@ -437,6 +437,140 @@ START_TEST(test_select)
 }
 END_TEST
 
+/* The small dense solves, against closed forms: a Cholesky factor known
+ * in advance, the solution of a system built from it, the damped step of
+ * a diagonal system, the rank test, a rotation put back, and the
+ * eigen-solves. */
+START_TEST(test_dense)
+{
+	/* L known, A = L L^T, b = A x for x known */
+	static const double L0[16] = {2, 0, 0, 0, 1, 3, 0, 0, -1, 0.5, 1.5, 0,
+	                              0.25, -2, 1, 0.5};
+	static const double x0[4] = {1, -2, 0.5, 3};
+	double A[16], L[16], b[4], x[4], g[4], H[16];
+	int i, j, k;
+	for (i = 0; i < 4; i++)
+		for (j = 0; j < 4; j++) {
+			A[4 * i + j] = 0;
+			for (k = 0; k < 4; k++)
+				A[4 * i + j] += L0[4 * i + k] * L0[4 * j + k];
+		}
+	memcpy(L, A, sizeof A);
+	ck_assert_int_eq(bp_chol(L, 4, 4), 0);
+	for (i = 0; i < 4; i++)
+		for (j = 0; j <= i; j++)
+			ck_assert_double_eq_tol(L[4 * i + j], L0[4 * i + j], 1e-14);
+	for (i = 0; i < 4; i++) {
+		b[i] = 0;
+		for (j = 0; j < 4; j++)
+			b[i] += A[4 * i + j] * x0[j];
+	}
+	bp_chol_solve(L, 4, 4, b);
+	for (i = 0; i < 4; i++)
+		ck_assert_double_eq_tol(b[i], x0[i], 1e-13);
+	/* the damped step solves (A + lambda diag A) x = -g */
+	for (i = 0; i < 4; i++) {
+		g[i] = 0;
+		for (j = 0; j < 4; j++)
+			g[i] -= (A[4 * i + j] + (i == j ? 0.5 * A[4 * i + j] : 0)) * x0[j];
+	}
+	ck_assert_int_eq(bp_solve_damped(A, g, 4, 4, 0.5, x), 0);
+	for (i = 0; i < 4; i++)
+		ck_assert_double_eq_tol(x[i], x0[i], 1e-12);
+	/* a diagonal system: x_i = -g_i / (h_i (1 + lambda)) */
+	memset(H, 0, sizeof H);
+	for (i = 0; i < 4; i++) {
+		H[5 * i] = i + 1.0;
+		g[i] = 2.0 * (i + 1);
+	}
+	ck_assert_int_eq(bp_solve_damped(H, g, 4, 4, 3, x), 0);
+	for (i = 0; i < 4; i++)
+		ck_assert_double_eq_tol(x[i], -0.5, 1e-15);
+	/* not positive definite: 1; an unknown nothing depends on: -1 */
+	memcpy(H, A, sizeof A);
+	H[1] = H[4] = 10 * sqrt(A[0] * A[5]);
+	ck_assert_int_eq(bp_solve_damped(H, g, 4, 4, 0, x), 1);
+	ck_assert_int_eq(bp_full_rank(H, 4, 4, 1e-6), 0);
+	ck_assert_int_eq(bp_chol(H, 4, 4), -1);
+	memcpy(H, A, sizeof A);
+	H[10] = 0;
+	ck_assert_int_eq(bp_solve_damped(H, g, 4, 4, 1, x), -1);
+	ck_assert_int_eq(bp_full_rank(A, 4, 4, 1e-6), 1);
+	ck_assert_int_eq(bp_full_rank(A, BP_DENSE_MAX + 1, 4, 1e-6), 0);
+	/* two columns 1e-8 from parallel: the second pivot is the sine of
+	 * their angle, sqrt(1 - (1 - 1e-8)^2) = 1.4e-4 */
+	{
+		double N[4] = {1, 1 - 1e-8, 1 - 1e-8, 1};
+		ck_assert_int_eq(bp_full_rank(N, 2, 2, 2e-4), 0);
+		ck_assert_int_eq(bp_full_rank(N, 2, 2, 1e-4), 1);
+	}
+}
+END_TEST
+
+START_TEST(test_reorthonormalize)
+{
+	/* a rotation about (1, 2, 3) by 0.7 rad, each entry off by up to 1e-4 */
+	double R[9], P[9], e0 = 0, e1 = 0;
+	double u[3] = {1, 2, 3}, c = cos(0.7), s = sin(0.7);
+	int i;
+	bp_vec_normalize(u);
+	for (i = 0; i < 9; i++) {
+		int a = i / 3, b = i % 3;
+		double cross = 0;
+		if (a != b) {
+			int k = 3 - a - b;
+			cross = ((b - a + 3) % 3 == 1 ? -1 : 1) * u[k];
+		}
+		R[i] = (a == b ? c : 0) + (1 - c) * u[a] * u[b] + s * cross;
+		R[i] += 1e-4 * sin(3.0 * i + 1);
+	}
+	bp_mat_tmul(P, R, R);
+	for (i = 0; i < 9; i++)
+		e0 = fmax(e0, fabs(P[i] - (i % 4 == 0)));
+	bp_reorthonormalize(R);
+	bp_mat_tmul(P, R, R);
+	for (i = 0; i < 9; i++)
+		e1 = fmax(e1, fabs(P[i] - (i % 4 == 0)));
+	ck_assert(e0 > 1e-5);
+	ck_assert_msg(e1 < 10 * e0 * e0, "%g -> %g", e0, e1);
+}
+END_TEST
+
+START_TEST(test_eig_solves)
+{
+	static const double A[9] = {4, 1, 0.5, 1, 3, 0.25, 0.5, 0.25, 2};
+	static const double x0[3] = {1, -1, 2};
+	double b[3], x[3], eig[3], w[3], V[9], S[9] = {1, 0, 0, 0, 1, 0, 0, 0, 0};
+	int i, j;
+	for (i = 0; i < 3; i++) {
+		b[i] = 0;
+		for (j = 0; j < 3; j++)
+			b[i] += A[3 * i + j] * x0[j];
+	}
+	ck_assert_int_eq(bp_solve_spd3(x, A, b, eig, 1e-12), BP_OK);
+	for (i = 0; i < 3; i++)
+		ck_assert_double_eq_tol(x[i], x0[i], 1e-13);
+	ck_assert(eig[0] <= eig[1] && eig[1] <= eig[2]);
+	ck_assert_int_eq(bp_solve_spd3(x, S, b, eig, 1e-12), BP_EDEGEN);
+	/* from 0: A^-1 r; from 1: without the smallest eigenpair */
+	ck_assert_int_eq(bp_sym3_eig_jacobi(A, w, V), BP_OK);
+	bp_eig_solve(x, w, V, b, 3, 0);
+	for (i = 0; i < 3; i++)
+		ck_assert_double_eq_tol(x[i], x0[i], 1e-13);
+	bp_eig_solve(x, w, V, b, 3, 1);
+	{
+		double d = 0, dx = 0;
+		for (i = 0; i < 3; i++) {
+			d += V[3 * i] * x[i];        /* along the first eigenvector */
+			dx += V[3 * i] * x0[i];
+		}
+		ck_assert_double_eq_tol(d, 0, 1e-13);
+		for (i = 0; i < 3; i++)
+			ck_assert_double_eq_tol(x[i], x0[i] - dx * V[3 * i], 1e-13);
+	}
+}
+END_TEST
+
 static Suite *linalg_suite(void)
 {
 	Suite *s = suite_create("linalg");
@@ -449,6 +583,9 @@ static Suite *linalg_suite(void)
 	tcase_add_test(tc, test_eig_special);
 	tcase_add_test(tc, test_pct_backends);
 	tcase_add_test(tc, test_select);
+	tcase_add_test(tc, test_dense);
+	tcase_add_test(tc, test_reorthonormalize);
+	tcase_add_test(tc, test_eig_solves);
 	suite_add_tcase(s, tc);
 	return s;
 }
