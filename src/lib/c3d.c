@@ -615,26 +615,29 @@ static int param_header_at(struct bp_c3d *c, long blk, int *proc, int *bare)
  * as a file's first word); its block count is the least it is: a section
  * whose records run on past it is read to its last record.
  */
-static int read_params(struct bp_c3d *c, int key, char *msg, size_t msgsize)
+/* The block of the parameter section (*blkp, the header's word at
+ * first), its processor type *proc and whether that byte was bare: the
+ * header's block, or block 2 where the header's holds no section (a
+ * note); the file is no C3D file when the key byte is wrong too. */
+static int section_block(struct bp_c3d *c, int key, long *blkp, int *proc,
+                         int *bare, char *msg, size_t msgsize)
 {
 	const unsigned char *h = c->hdr;
-	long blk = h[0], datablk;
-	int proc = 0, bare = 0, st;
-	size_t stated, limit;
 	long long at0 = c->base;
-	if (!param_header_at(c, blk, &proc, &bare)) {
+	int st;
+	if (!param_header_at(c, *blkp, proc, bare)) {
 		if (!key) {
 			say(msg, msgsize, "byte offset %lld: not a C3D file (key byte "
 			    "is 0x%02x, expected 0x50)", at0 + 1, h[1]);
 			return BP_EPARSE;
 		}
-		if (blk == 2 || !param_header_at(c, 2, &proc, &bare)) {
+		if (*blkp == 2 || !param_header_at(c, 2, proc, bare)) {
 			unsigned char b = 0;
-			long long off = at0 + (long long)(blk - 1) * BLOCK + 3;
-			if (blk < 2) {
+			long long off = at0 + (long long)(*blkp - 1) * BLOCK + 3;
+			if (*blkp < 2) {
 				say(msg, msgsize, "byte offset %lld: parameter section "
 				    "block %ld is impossible (at least 2), and block 2 "
-				    "holds no parameter section", at0, blk);
+				    "holds no parameter section", at0, *blkp);
 				return BP_EPARSE;
 			}
 			if ((st = read_at(c, off, &b, 1, "the parameter section "
@@ -646,15 +649,28 @@ static int read_params(struct bp_c3d *c, int key, char *msg, size_t msgsize)
 		}
 		NOTE_OR_FAIL((c, "byte offset %lld: the parameter section is said "
 		              "to start at block %ld, %s; block 2 holds one: read "
-		              "from there", at0, blk, blk < 2 ? "which is impossible"
-		              : "which holds none"));
-		blk = 2;
-	} else if (bare && !key) {
+		              "from there", at0, *blkp,
+		              *blkp < 2 ? "which is impossible" : "which holds none"));
+		*blkp = 2;
+	} else if (*bare && !key) {
 		/* A bad key byte and a bare processor byte: no C3D file. */
 		say(msg, msgsize, "byte offset %lld: not a C3D file (key byte is "
 		    "0x%02x, expected 0x50)", at0 + 1, h[1]);
 		return BP_EPARSE;
 	}
+	return BP_OK;
+}
+
+static int read_params(struct bp_c3d *c, int key, char *msg, size_t msgsize)
+{
+	const unsigned char *h = c->hdr;
+	long blk = h[0], datablk;
+	int proc = 0, bare = 0, st;
+	size_t stated, limit;
+	long long at0 = c->base;
+	if ((st = section_block(c, key, &blk, &proc, &bare, msg, msgsize)) !=
+	    BP_OK)
+		return st;
 	c->psoff = at0 + (long long)(blk - 1) * BLOCK;
 	c->info.processor = proc;
 	if (bare)
@@ -924,28 +940,14 @@ static int frames_from_size(struct bp_c3d *c, char *msg, size_t msgsize)
 	return BP_OK;
 }
 
-static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
+/* POINT:SCALE, RATE and UNITS (the header's scale and rate without
+ * them), checked. */
+static int point_params(struct bp_c3d *c, char *msg, size_t msgsize)
 {
 	const unsigned char *h = c->hdr;
 	struct bp_c3d_info *in = &c->info;
-	int proc, st, key;
-	long datablock;
+	int proc = in->processor;
 	double v;
-	long long need;
-
-	if ((st = read_header(c, &key, msg, msgsize)) != BP_OK)
-		return st;
-	if ((st = read_params(c, key, msg, msgsize)) != BP_OK) {
-		/* With a wrong key byte, a parameter section that cannot be
-		 * read means the file is no C3D file at all: say that, not
-		 * what its bytes happened to look like. */
-		if (!key && st == BP_EPARSE)
-			say(msg, msgsize, "byte offset %lld: not a C3D file (key "
-			    "byte is 0x%02x, expected 0x50)", c->base + 1, h[1]);
-		return st;
-	}
-	proc = in->processor;
-
 	in->scale = f32(proc, h + 12);
 	if (bp_c3d_param_number(c, "POINT", "SCALE", &v) >= 1)
 		in->scale = v;
@@ -976,14 +978,19 @@ static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
 		    "reader knows (mm, cm, m, in)", in->units);
 		return BP_EPARSE;
 	}
+	return BP_OK;
+}
 
-	if ((st = frames(c, msg, msgsize)) != BP_OK)
-		return st;
-
-	/* The data: the header's word 9, or POINT:DATA_START when that is 0
-	 * or points into the parameter section (some writers set only the
-	 * parameter). */
-	datablock = (long)u16(proc, h + 16);
+/* The data's first block: the header's word 9, or POINT:DATA_START when
+ * that is 0 or points into the parameter section (some writers set only
+ * the parameter). */
+static int data_block(struct bp_c3d *c, long *datablock, char *msg,
+                      size_t msgsize)
+{
+	const unsigned char *h = c->hdr;
+	int proc = c->info.processor;
+	double v;
+	*datablock = (long)u16(proc, h + 16);
 	{
 		long pblk = (long)((c->psoff - c->base) / BLOCK) + 1;
 		long end = pblk + (long)((c->psused + BLOCK - 1) / BLOCK);
@@ -991,19 +998,47 @@ static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
 		if (bp_c3d_param_number(c, "POINT", "DATA_START", &v) >= 1 &&
 		    isfinite(v))
 			pds = (long)(v < 0 ? v + 65536 : v);
-		if (datablock < end && pds >= end) {
+		if (*datablock < end && pds >= end) {
 			NOTE_OR_FAIL((c, "byte offset %lld: the header's data start "
 			              "block is %ld, %s: POINT:DATA_START's %ld is read",
-			              c->base + 16, datablock, datablock == 0 ?
+			              c->base + 16, *datablock, *datablock == 0 ?
 			              "not set" : "inside the parameter section", pds));
-			datablock = pds;
+			*datablock = pds;
 		}
 	}
-	if (datablock < 2) {
+	if (*datablock < 2) {
 		say(msg, msgsize, "byte offset %lld: data start block %ld is "
-		    "impossible", c->base + 16, datablock);
+		    "impossible", c->base + 16, *datablock);
 		return BP_EPARSE;
 	}
+	return BP_OK;
+}
+
+static int setup(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	const unsigned char *h = c->hdr;
+	struct bp_c3d_info *in = &c->info;
+	int st, key;
+	long datablock;
+	long long need;
+
+	if ((st = read_header(c, &key, msg, msgsize)) != BP_OK)
+		return st;
+	if ((st = read_params(c, key, msg, msgsize)) != BP_OK) {
+		/* With a wrong key byte, a parameter section that cannot be
+		 * read means the file is no C3D file at all: say that, not
+		 * what its bytes happened to look like. */
+		if (!key && st == BP_EPARSE)
+			say(msg, msgsize, "byte offset %lld: not a C3D file (key "
+			    "byte is 0x%02x, expected 0x50)", c->base + 1, h[1]);
+		return st;
+	}
+	if ((st = point_params(c, msg, msgsize)) != BP_OK)
+		return st;
+	if ((st = frames(c, msg, msgsize)) != BP_OK)
+		return st;
+	if ((st = data_block(c, &datablock, msg, msgsize)) != BP_OK)
+		return st;
 	in->data_offset = (long)(c->base + (datablock - 1) * BLOCK);
 	if ((st = counts(c, msg, msgsize)) != BP_OK)
 		return st;

@@ -373,6 +373,64 @@ static int in_fit(double g, const struct bp_residual_opts *o, double step)
 	return g >= o->fitlo - 1e-9 * step && g <= o->fithi + 1e-9 * step;
 }
 
+/* The options with their defaults filled in (opts NULL: all defaults) for
+ * a rate fs: BP_OK, or BP_EINVAL for options out of range. */
+static int residual_opts(struct bp_residual_opts *o,
+                         const struct bp_residual_opts *opts, double fs)
+{
+	if (opts)
+		*o = *opts;
+	else
+		bp_residual_opts_default(o);
+	if (o->order == 0)
+		o->order = 2;
+	if (o->ngrid == 0)
+		o->ngrid = 100;
+	if (o->fmin == 0)
+		o->fmin = fs / 200;
+	if (o->fmax == 0)
+		o->fmax = 0.45 * fs;
+	if (o->fitlo == 0)
+		o->fitlo = 0.25 * fs;
+	if (o->fithi == 0)
+		o->fithi = o->fmax;
+	if (o->order < 1 || o->order > BP_FILTER_MAXORDER || o->ngrid < 4 ||
+	    (o->flags & ~BP_FILTER_UNCORRECTED) || !isfinite(o->fmin) ||
+	    !isfinite(o->fmax) || o->fmin <= 0 || o->fmax <= o->fmin ||
+	    o->fmax >= fs / 2 || !(o->fitlo <= o->fithi))
+		return BP_EINVAL;
+	return BP_OK;
+}
+
+/* The least-squares line of the residuals R over the cutoffs G of the
+ * fitted range (r->nfit of them), in centred form: r's slope, intercept
+ * and RMS deviation (computed on residuals divided by rscale). */
+static void fit_line(struct bp_residual_result *r, const double *G,
+                     const double *R, const struct bp_residual_opts *o,
+                     double step, double rscale)
+{
+	double mf = 0, mr = 0, vff = 0, vfr = 0, ss = 0, nn = (double)r->nfit;
+	size_t k;
+	for (k = 0; k < o->ngrid; k++)
+		if (in_fit(G[k], o, step)) {
+			mf += G[k] / nn;
+			mr += R[k] / nn;
+		}
+	for (k = 0; k < o->ngrid; k++)
+		if (in_fit(G[k], o, step)) {
+			vff += (G[k] - mf) * (G[k] - mf);
+			vfr += (G[k] - mf) * (R[k] - mr);
+		}
+	r->slope = vfr / vff;
+	r->intercept = mr - r->slope * mf;
+	for (k = 0; k < o->ngrid; k++)
+		if (in_fit(G[k], o, step)) {
+			double e = (R[k] - (r->intercept + r->slope * G[k])) / rscale;
+			ss += e * e;
+		}
+	r->rfit = rscale * sqrt(ss / nn);
+}
+
 int bp_filter_residual(const double *x, size_t m, size_t stride, double fs,
                        const struct bp_residual_opts *opts,
                        struct bp_residual_result *res, double *curve_fc,
@@ -390,28 +448,8 @@ int bp_filter_residual(const double *x, size_t m, size_t stride, double fs,
 	r.fc = r.intercept = r.slope = r.rfit = NAN;
 	if (res)
 		*res = r;
-	if (opts)
-		o = *opts;
-	else
-		bp_residual_opts_default(&o);
-	if (!res || (!x && m > 0) || stride == 0 || !isfinite(fs) || fs <= 0)
-		return BP_EINVAL;
-	if (o.order == 0)
-		o.order = 2;
-	if (o.ngrid == 0)
-		o.ngrid = 100;
-	if (o.fmin == 0)
-		o.fmin = fs / 200;
-	if (o.fmax == 0)
-		o.fmax = 0.45 * fs;
-	if (o.fitlo == 0)
-		o.fitlo = 0.25 * fs;
-	if (o.fithi == 0)
-		o.fithi = o.fmax;
-	if (o.order < 1 || o.order > BP_FILTER_MAXORDER || o.ngrid < 4 ||
-	    (o.flags & ~BP_FILTER_UNCORRECTED) || !isfinite(o.fmin) ||
-	    !isfinite(o.fmax) || o.fmin <= 0 || o.fmax <= o.fmin ||
-	    o.fmax >= fs / 2 || !(o.fitlo <= o.fithi))
+	if (!res || (!x && m > 0) || stride == 0 || !isfinite(fs) || fs <= 0 ||
+	    residual_opts(&o, opts, fs) != BP_OK)
 		return BP_EINVAL;
 	for (i = 0; i < m; i++)
 		if (isfinite(x[i * stride]))
@@ -462,29 +500,7 @@ int bp_filter_residual(const double *x, size_t m, size_t stride, double fs,
 	}
 	r.nsamples = nfin;
 
-	/* The least-squares line over the fitted range, in centred form. */
-	{
-		double mf = 0, mr = 0, vff = 0, vfr = 0, ss = 0, nn = (double)r.nfit;
-		for (k = 0; k < o.ngrid; k++)
-			if (in_fit(G[k], &o, step)) {
-				mf += G[k] / nn;
-				mr += R[k] / nn;
-			}
-		for (k = 0; k < o.ngrid; k++)
-			if (in_fit(G[k], &o, step)) {
-				vff += (G[k] - mf) * (G[k] - mf);
-				vfr += (G[k] - mf) * (R[k] - mr);
-			}
-		r.slope = vfr / vff;
-		r.intercept = mr - r.slope * mf;
-		for (k = 0; k < o.ngrid; k++)
-			if (in_fit(G[k], &o, step)) {
-				double e = (R[k] - (r.intercept + r.slope * G[k])) /
-				           c.rscale;
-				ss += e * e;
-			}
-		r.rfit = c.rscale * sqrt(ss / nn);
-	}
+	fit_line(&r, G, R, &o, step, c.rscale);
 	if (!(r.slope < 0) || !(R[0] > r.intercept)) {
 		st = BP_EDEGEN;
 		goto done;

@@ -258,6 +258,128 @@ static double sphere_sigma2(const double *w, size_t nf, size_t m,
 	return den > 0 ? num / den : 0;
 }
 
+/* The sphere fit's sums over the markers seen in 2 frames or more (w: nf
+ * x m points about the overall mean, NaN missing; mean: each marker's sum
+ * of points, made its mean here; cnt: its count): A = sum C_p, C_p =
+ * sum d d^T, and h = sum of the right-hand sides 1/2 sum |w|^2 (w - wm) =
+ * 1/2 sum |d|^2 d + C_p wm (d = w - wm), W = sum cnt_p wm.  Returns the
+ * points in the sums. */
+static size_t sphere_sums(const double *w, size_t nf, size_t m,
+                          const size_t *cnt, double *mean, double A[9],
+                          double h[3], double W[3])
+{
+	size_t k, p, npoints = 0;
+	int a, b;
+	for (p = 0; p < m; p++) {
+		double Cp[9] = {0}, m3[3] = {0}, Cw[3], *wm = mean + 3 * p;
+		if (cnt[p] < 2)
+			continue;
+		bp_vec_scale(wm, wm, 1.0 / (double)cnt[p]);
+		for (k = 0; k < nf; k++) {
+			const double *r = w + 3 * (k * m + p);
+			double d[3];
+			if (!point_finite(r))
+				continue;
+			bp_vec_sub(d, r, wm);
+			bp_vec_axpy(m3, m3, bp_vec_dot(d, d), d);
+			for (a = 0; a < 3; a++)
+				for (b = 0; b < 3; b++)
+					Cp[3 * a + b] += d[a] * d[b];
+		}
+		bp_mat_vec(Cw, Cp, wm);
+		for (a = 0; a < 9; a++)
+			A[a] += Cp[a];
+		bp_vec_axpy(h, h, 0.5, m3);
+		bp_vec_add(h, h, Cw);
+		bp_vec_axpy(W, W, (double)cnt[p], wm);
+		npoints += cnt[p];
+	}
+	return npoints;
+}
+
+/* Each marker's radius about the centre cw (the mean distance; into
+ * radius, if not NULL, for the markers in the fit) and the sum of the
+ * squared deviations of the distances from it. */
+static double sphere_radii(const double *w, size_t nf, size_t m,
+                           const size_t *cnt, const double cw[3],
+                           double *radius)
+{
+	double ssq = 0;
+	size_t k, p;
+	for (p = 0; p < m; p++) {
+		double rp = 0;
+		if (cnt[p] < 2)
+			continue;
+		for (k = 0; k < nf; k++) {
+			const double *r = w + 3 * (k * m + p);
+			if (point_finite(r))
+				rp += bp_vec_dist(r, cw);
+		}
+		rp /= (double)cnt[p];
+		for (k = 0; k < nf; k++) {
+			const double *r = w + 3 * (k * m + p);
+			if (point_finite(r))
+				ssq += pow(bp_vec_dist(r, cw) - rp, 2);
+		}
+		if (radius)
+			radius[p] = rp;
+	}
+	return ssq;
+}
+
+/* Halvorsen's bias compensation of the centre cw (A, h, W, ntot: the
+ * sums of sphere_sums()): (A - s2 N I) c = h - s2 W, s2 given
+ * (opts->noise_sd) or re-estimated at each c until c settles; eig the
+ * last system's eigenvalues, *iterations its iterations. */
+static int sphere_bias(double cw[3], double eig[3], double *s2p,
+                       const double A[9], const double h[3],
+                       const double W[3], double ntot, const double *w,
+                       size_t nf, size_t m, const size_t *cnt,
+                       const struct bp_functional_opts *opts,
+                       int *iterations)
+{
+	int known = !isnan(opts->noise_sd), it, a, st;
+	for (it = 1;; it++) {
+		double Ac[9], hc[3], cn[3], step, s2;
+		s2 = known ? opts->noise_sd * opts->noise_sd
+		           : sphere_sigma2(w, nf, m, cnt, cw);
+		*s2p = s2;
+		memcpy(Ac, A, sizeof Ac);
+		for (a = 0; a < 3; a++)
+			Ac[4 * a] -= s2 * ntot;
+		bp_vec_axpy(hc, h, -s2, W);
+		st = bp_solve_spd3(cn, Ac, hc, eig, SINGULAR);
+		if (st != BP_OK)
+			return st;
+		step = bp_vec_dist(cn, cw);
+		bp_vec_copy(cw, cn);
+		*iterations = it;
+		if (known || step <= opts->tol)
+			return BP_OK;
+		if (it >= opts->maxiter)
+			return BP_ENOCONV;
+	}
+}
+
+/* The sum of the finite points of v (nf x m) added to o; the points, and
+ * the frames with one or more in *nframes. */
+static size_t points_sum(double o[3], const double *v, size_t nf, size_t m,
+                         size_t *nframes)
+{
+	size_t k, p, npts = 0;
+	for (k = 0; k < nf; k++) {
+		size_t seen = 0;
+		for (p = 0; p < m; p++)
+			if (point_finite(v + 3 * (k * m + p))) {
+				bp_vec_add(o, o, v + 3 * (k * m + p));
+				seen++;
+			}
+		npts += seen;
+		*nframes += seen > 0;
+	}
+	return npts;
+}
+
 int bp_functional_sphere(double c[3], double *radius, const double *v,
                          size_t nf, size_t m,
                          const struct bp_functional_opts *opts,
@@ -266,11 +388,11 @@ int bp_functional_sphere(double c[3], double *radius, const double *v,
 	struct bp_functional_opts def;
 	struct bp_sphere_info dummy;
 	double o[3] = {0, 0, 0}, A[9] = {0}, h[3] = {0}, W[3] = {0};
-	double cw[3], eig[3], s2 = 0, ntot, ssq = 0;
+	double cw[3], eig[3], s2 = 0, ntot;
 	double *w = NULL, *mean = NULL;
 	size_t *cnt = NULL;
 	size_t k, p, npts = 0, i;
-	int st = BP_OK, it, a, b;
+	int st = BP_OK, a;
 	if (!opts) {
 		bp_functional_opts_default(&def);
 		opts = &def;
@@ -293,16 +415,7 @@ int bp_functional_sphere(double c[3], double *radius, const double *v,
 	for (i = 0; i < 3 * nf * m; i++)
 		if (isinf(v[i]))
 			return BP_EINVAL;
-	for (k = 0; k < nf; k++) {
-		size_t seen = 0;
-		for (p = 0; p < m; p++)
-			if (point_finite(v + 3 * (k * m + p))) {
-				bp_vec_add(o, o, v + 3 * (k * m + p));
-				seen++;
-			}
-		npts += seen;
-		info->nframes += seen > 0;
-	}
+	npts = points_sum(o, v, nf, m, &info->nframes);
 	if (npts == 0)
 		return BP_EDEGEN;
 	bp_vec_scale(o, o, 1.0 / (double)npts);
@@ -332,32 +445,7 @@ int bp_functional_sphere(double c[3], double *radius, const double *v,
 			bp_vec_add(mean + 3 * p, mean + 3 * p, r);
 			cnt[p]++;
 		}
-	/* Each marker's C_p = sum d d^T and the right-hand side
-	 * 1/2 sum |w|^2 (w - wm) = 1/2 sum |d|^2 d + C_p wm, d = w - wm. */
-	for (p = 0; p < m; p++) {
-		double Cp[9] = {0}, m3[3] = {0}, Cw[3], *wm = mean + 3 * p;
-		if (cnt[p] < 2)
-			continue;
-		bp_vec_scale(wm, wm, 1.0 / (double)cnt[p]);
-		for (k = 0; k < nf; k++) {
-			const double *r = w + 3 * (k * m + p);
-			double d[3];
-			if (!point_finite(r))
-				continue;
-			bp_vec_sub(d, r, wm);
-			bp_vec_axpy(m3, m3, bp_vec_dot(d, d), d);
-			for (a = 0; a < 3; a++)
-				for (b = 0; b < 3; b++)
-					Cp[3 * a + b] += d[a] * d[b];
-		}
-		bp_mat_vec(Cw, Cp, wm);
-		for (a = 0; a < 9; a++)
-			A[a] += Cp[a];
-		bp_vec_axpy(h, h, 0.5, m3);
-		bp_vec_add(h, h, Cw);
-		bp_vec_axpy(W, W, (double)cnt[p], wm);
-		info->npoints += cnt[p];
-	}
+	info->npoints = sphere_sums(w, nf, m, cnt, mean, A, h, W);
 	ntot = (double)info->npoints;
 	if (info->npoints == 0) {
 		st = BP_EDEGEN;
@@ -368,56 +456,17 @@ int bp_functional_sphere(double c[3], double *radius, const double *v,
 	if (st != BP_OK)
 		goto out;
 	if (opts->bias) {
-		/* Halvorsen's compensation: (A - s2 N I) c = h - s2 W, s2
-		 * given or re-estimated at each c until c settles. */
-		int known = !isnan(opts->noise_sd);
-		for (it = 1;; it++) {
-			double Ac[9], hc[3], cn[3], step;
-			s2 = known ? opts->noise_sd * opts->noise_sd
-			           : sphere_sigma2(w, nf, m, cnt, cw);
-			memcpy(Ac, A, sizeof Ac);
-			for (a = 0; a < 3; a++)
-				Ac[4 * a] -= s2 * ntot;
-			bp_vec_axpy(hc, h, -s2, W);
-			st = bp_solve_spd3(cn, Ac, hc, eig, SINGULAR);
-			if (st != BP_OK)
-				goto out;
-			step = bp_vec_dist(cn, cw);
-			bp_vec_copy(cw, cn);
-			info->iterations = it;
-			if (known || step <= opts->tol)
-				break;
-			if (it >= opts->maxiter) {
-				st = BP_ENOCONV;
-				goto out;
-			}
-		}
+		st = sphere_bias(cw, eig, &s2, A, h, W, ntot, w, nf, m, cnt, opts,
+		                 &info->iterations);
+		if (st != BP_OK)
+			goto out;
 		info->sigma = sqrt(s2);
 	} else {
 		info->sigma = 0;
 	}
 	for (a = 0; a < 3; a++)
 		info->eig[a] = eig[a] / ntot;
-	/* Radii and residuals. */
-	for (p = 0; p < m; p++) {
-		double rp = 0;
-		if (cnt[p] < 2)
-			continue;
-		for (k = 0; k < nf; k++) {
-			const double *r = w + 3 * (k * m + p);
-			if (point_finite(r))
-				rp += bp_vec_dist(r, cw);
-		}
-		rp /= (double)cnt[p];
-		for (k = 0; k < nf; k++) {
-			const double *r = w + 3 * (k * m + p);
-			if (point_finite(r))
-				ssq += pow(bp_vec_dist(r, cw) - rp, 2);
-		}
-		if (radius)
-			radius[p] = rp;
-	}
-	info->rms = sqrt(ssq / ntot);
+	info->rms = sqrt(sphere_radii(w, nf, m, cnt, cw, radius) / ntot);
 	bp_vec_add(c, cw, o);
 out:
 	if (st != BP_OK && radius)

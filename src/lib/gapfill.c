@@ -243,45 +243,14 @@ static int fit_frame(struct rigid_work *w, size_t f, struct bp_pose *P)
 	return bp_pose_svd(P, w->X, w->Y, NULL, w->nd, NULL) == BP_OK;
 }
 
-/*
- * One gap of the target: returns the number of frames filled, or
- * (size_t)-1 when the gap has no usable context; *spread receives the
- * RMS spread of the target's cluster coordinates in the context.
- */
-static size_t rigid_gap(double *target, const struct bp_gap *g, size_t lo,
-                        size_t hi, size_t nref, struct rigid_work *w,
-                        double *spread)
+/* The cluster's poses in the nc context frames: against the reference
+ * configuration (that of context frame best), then against the mean
+ * configuration of the donors in those frames, into w->P and w->ok. */
+static void context_poses(struct rigid_work *w, size_t nc, size_t best)
 {
-	size_t nc = 0, c, j, k, i, n, best = 0, bestn = 0, nfill = 0;
-	size_t end = g->start + g->len, nb = 0, na = 0, nq = 0;
-	double qb[3] = {0, 0, 0}, qa[3] = {0, 0, 0}, ss = 0, tb = 0, ta = 0;
-	const size_t st = w->stride;
-
-	/* Context: up to nref seen frames on each side, within [lo, hi),
-	 * nearest the gap first. */
-	for (i = g->start, n = 0; i > lo && n < nref; i--, n++) {
-		w->ctx[nc] = i - 1;
-		w->side[nc++] = 0;
-	}
-	for (i = end, n = 0; i < hi && n < nref; i++, n++) {
-		w->ctx[nc] = i;
-		w->side[nc++] = 1;
-	}
-	/* The reference configuration: the context frame seeing the most
-	 * donors (the first such, nearest the gap before it). */
-	for (c = 0; c < nc; c++) {
-		n = gather(w, w->ctx[c]);
-		if (n > bestn) {
-			bestn = n;
-			best = c;
-		}
-	}
-	if (bestn < 3)
-		return (size_t)-1;
+	size_t c, j, k;
 	gather(w, w->ctx[best]);
 	memcpy(w->X, w->Y, 3 * w->nd * sizeof *w->X);
-	/* Poses against it, then the mean configuration, then the poses
-	 * again. */
 	for (c = 0; c < nc; c++)
 		w->ok[c] = fit_frame(w, w->ctx[c], &w->P[c]);
 	memset(w->Xs, 0, 3 * w->nd * sizeof *w->Xs);
@@ -307,6 +276,44 @@ static size_t rigid_gap(double *target, const struct bp_gap *g, size_t lo,
 	for (c = 0; c < nc; c++)
 		if (w->ok[c])
 			w->ok[c] = fit_frame(w, w->ctx[c], &w->P[c]);
+}
+
+/*
+ * One gap of the target: returns the number of frames filled, or
+ * (size_t)-1 when the gap has no usable context; *spread receives the
+ * RMS spread of the target's cluster coordinates in the context.
+ */
+static size_t rigid_gap(double *target, const struct bp_gap *g, size_t lo,
+                        size_t hi, size_t nref, struct rigid_work *w,
+                        double *spread)
+{
+	size_t nc = 0, c, k, i, n, best = 0, bestn = 0, nfill = 0;
+	size_t end = g->start + g->len, nb = 0, na = 0, nq = 0;
+	double qb[3] = {0, 0, 0}, qa[3] = {0, 0, 0}, ss = 0, tb = 0, ta = 0;
+	const size_t st = w->stride;
+
+	/* Context: up to nref seen frames on each side, within [lo, hi),
+	 * nearest the gap first. */
+	for (i = g->start, n = 0; i > lo && n < nref; i--, n++) {
+		w->ctx[nc] = i - 1;
+		w->side[nc++] = 0;
+	}
+	for (i = end, n = 0; i < hi && n < nref; i++, n++) {
+		w->ctx[nc] = i;
+		w->side[nc++] = 1;
+	}
+	/* The reference configuration: the context frame seeing the most
+	 * donors (the first such, nearest the gap before it). */
+	for (c = 0; c < nc; c++) {
+		n = gather(w, w->ctx[c]);
+		if (n > bestn) {
+			bestn = n;
+			best = c;
+		}
+	}
+	if (bestn < 3)
+		return (size_t)-1;
+	context_poses(w, nc, best);
 	/* The target in the cluster frame, before and after the gap. */
 	for (c = 0; c < nc; c++) {
 		double l[3];

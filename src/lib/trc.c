@@ -172,16 +172,11 @@ static int parse_num(const char *s, double *v)
 	return bp_num_parse(s, strlen(s), v);
 }
 
-static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
+/* Line 1, "PathFileType 4 (X/Y/Z) FILE": h->file. */
+static int path_line(struct bp_trc_reader *t, char *msg, size_t msgsize)
 {
 	struct bp_trc_header *h = &t->h;
-	char *keys[16];
-	size_t nkeys, i;
 	int st;
-	double rate = NAN, cam = NAN, orate = NAN, nf = NAN, nm = NAN,
-	       ostart = NAN, onf = NAN;
-	int have_units = 0;
-
 	if ((st = get_line_or(t, "the PathFileType line", msg, msgsize)))
 		return st;
 	if (strchr(t->line, '\r')) {
@@ -207,9 +202,25 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 			s++;
 		h->file = dup_str(s);
 	}
-	if (!h->file)
-		return BP_ENOMEM;
+	return h->file ? BP_OK : BP_ENOMEM;
+}
 
+/* The values of lines 2 (the keys) and 3 (their values) that the reader
+ * takes; NaN (and have_units 0) for a key absent. */
+struct trc_keys {
+	double rate, cam, orate, nf, nm, ostart, onf;
+	int have_units;
+};
+
+static int header_keys(struct bp_trc_reader *t, struct trc_keys *k,
+                       char *msg, size_t msgsize)
+{
+	struct bp_trc_header *h = &t->h;
+	char *keys[16];
+	size_t nkeys, i;
+	int st;
+	k->rate = k->cam = k->orate = k->nf = k->nm = k->ostart = k->onf = NAN;
+	k->have_units = 0;
 	if ((st = get_line_or(t, "the header keys", msg, msgsize)))
 		return st;
 	if ((st = split(t, 1)))
@@ -244,7 +255,7 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 			const char *val = t->fld[i];
 			if (ieq(keys[i], "Units")) {
 				snprintf(h->units, sizeof h->units, "%s", val);
-				have_units = 1;
+				k->have_units = 1;
 				continue;
 			}
 			if (parse_num(val, &v) != BP_OK || !isfinite(v)) {
@@ -254,52 +265,33 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 				return BP_EPARSE;
 			}
 			if (ieq(keys[i], "DataRate"))
-				rate = v;
+				k->rate = v;
 			else if (ieq(keys[i], "CameraRate"))
-				cam = v;
+				k->cam = v;
 			else if (ieq(keys[i], "NumFrames"))
-				nf = v;
+				k->nf = v;
 			else if (ieq(keys[i], "NumMarkers"))
-				nm = v;
+				k->nm = v;
 			else if (ieq(keys[i], "OrigDataRate"))
-				orate = v;
+				k->orate = v;
 			else if (ieq(keys[i], "OrigDataStartFrame"))
-				ostart = v;
+				k->ostart = v;
 			else if (ieq(keys[i], "OrigNumFrames"))
-				onf = v;
+				k->onf = v;
 		}
 		free(kb);
 	}
-	if (!(rate > 0)) {
-		say(msg, msgsize, "3: DataRate missing or not positive");
-		return BP_EPARSE;
-	}
-	if (!(nm >= 0 && nm <= 1e6 && nm == floor(nm))) {
-		say(msg, msgsize, "3: NumMarkers missing or not a count");
-		return BP_EPARSE;
-	}
-	if (!(nf >= 0 && nf < 1e12 && nf == floor(nf))) {
-		say(msg, msgsize, "3: NumFrames missing or not a count");
-		return BP_EPARSE;
-	}
-	if (!have_units) {
-		say(msg, msgsize, "3: Units missing");
-		return BP_EPARSE;
-	}
-	h->unit_mm = bp_trc_unit_mm(h->units);
-	if (h->unit_mm == 0) {
-		say(msg, msgsize, "3: Units '%s' unknown (mm, cm, m)", h->units);
-		return BP_EPARSE;
-	}
-	h->data_rate = rate;
-	h->camera_rate = cam > 0 ? cam : rate;
-	h->orig_data_rate = orate > 0 ? orate : rate;
-	h->nframes = (long)nf;
-	h->orig_start = ostart >= 0 && ostart < 1e12 ? (long)ostart : 1;
-	h->orig_nframes = onf >= 0 && onf < 1e12 ? (long)onf : h->nframes;
+	return BP_OK;
+}
 
-	/* Line 4: Frame#, Time, then the names (each followed by two empty
-	 * fields). */
+/* Line 4: Frame#, Time, then the nm names (each followed by two empty
+ * fields), into h->names. */
+static int marker_names(struct bp_trc_reader *t, double nm, char *msg,
+                        size_t msgsize)
+{
+	struct bp_trc_header *h = &t->h;
+	size_t i;
+	int st;
 	if ((st = get_line_or(t, "the marker names", msg, msgsize)))
 		return st;
 	if ((st = split(t, 0)))
@@ -344,6 +336,48 @@ static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
 			return BP_EPARSE;
 		}
 	}
+	return BP_OK;
+}
+
+static int read_header(struct bp_trc_reader *t, char *msg, size_t msgsize)
+{
+	struct bp_trc_header *h = &t->h;
+	struct trc_keys k;
+	int st;
+
+	if ((st = path_line(t, msg, msgsize)) ||
+	    (st = header_keys(t, &k, msg, msgsize)))
+		return st;
+	if (!(k.rate > 0)) {
+		say(msg, msgsize, "3: DataRate missing or not positive");
+		return BP_EPARSE;
+	}
+	if (!(k.nm >= 0 && k.nm <= 1e6 && k.nm == floor(k.nm))) {
+		say(msg, msgsize, "3: NumMarkers missing or not a count");
+		return BP_EPARSE;
+	}
+	if (!(k.nf >= 0 && k.nf < 1e12 && k.nf == floor(k.nf))) {
+		say(msg, msgsize, "3: NumFrames missing or not a count");
+		return BP_EPARSE;
+	}
+	if (!k.have_units) {
+		say(msg, msgsize, "3: Units missing");
+		return BP_EPARSE;
+	}
+	h->unit_mm = bp_trc_unit_mm(h->units);
+	if (h->unit_mm == 0) {
+		say(msg, msgsize, "3: Units '%s' unknown (mm, cm, m)", h->units);
+		return BP_EPARSE;
+	}
+	h->data_rate = k.rate;
+	h->camera_rate = k.cam > 0 ? k.cam : k.rate;
+	h->orig_data_rate = k.orate > 0 ? k.orate : k.rate;
+	h->nframes = (long)k.nf;
+	h->orig_start = k.ostart >= 0 && k.ostart < 1e12 ? (long)k.ostart : 1;
+	h->orig_nframes = k.onf >= 0 && k.onf < 1e12 ? (long)k.onf : h->nframes;
+
+	if ((st = marker_names(t, k.nm, msg, msgsize)))
+		return st;
 	/* Line 5: the X1 Y1 Z1 sub-headers. */
 	if ((st = get_line_or(t, "the X1 Y1 Z1 line", msg, msgsize)))
 		return st;

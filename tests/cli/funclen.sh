@@ -13,12 +13,6 @@ cat > "$T/known" <<'KNOWN'
 src/lib/chain.c bpi_chain_eval 218
 src/lib/chaincal.c bp_chain_calibrate 187
 src/lib/chaincal.c calib_reweight 184
-src/lib/trc.c read_header 182
-src/lib/functional.c bp_functional_sphere 168
-src/lib/filter.c bp_filter_residual 139
-src/lib/c3d.c setup 136
-src/lib/c3d.c read_params 125
-src/lib/gapfill.c rigid_gap 120
 KNOWN
 # FILE FUNCTION LINES of every function definition
 lengths() {
