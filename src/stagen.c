@@ -1,10 +1,12 @@
 /*
  * stagen - add soft tissue artifacts to the thigh markers of a marker
- * stream: per-marker displacements in the femoral anatomical frame whose
- * mean and SD over the table are those of an artifact table (the paper's
- * Table 2 by default), with waveforms driven by the knee and hip flexion;
- * and, for static (calibration) streams, the anatomical landmark
- * mislocation.  See stagen(1).
+ * stream: per-marker displacements in the femoral anatomical frame, with
+ * waveforms driven by the knee and hip flexion, drawn for every
+ * realisation (a subject) from a population whose mean cycle mean and SD
+ * are those of an artifact table (the paper's Table 2 by default), or
+ * with --fixed that table's means and SDs exactly; and, for static
+ * (calibration) streams, the anatomical landmark mislocation.  See
+ * stagen(1).
  */
 #include "bpprog.h"
 #include "bonepose/sta.h"
@@ -29,13 +31,23 @@ static void usage(void)
 "  -d, --drivers=KIND    shared (one waveform for all: a mostly rigid\n"
 "                        artifact) or marker (one per marker and axis: a\n"
 "                        deforming cluster) [shared]\n"
-"  -w, --weight=W        knee weight of the shared mix driver, 0..1 [0.5]\n"
+"  -f, --fixed           the table's means and SDs exactly, the same for\n"
+"                        every trial (the paper's single pattern) [a new\n"
+"                        realisation, a subject, drawn per realisation]\n"
+"  -R, --realisation-trials=T  trials k T to k T + T - 1 are realisation k\n"
+"                        (noise trials of one subject) [1]\n"
+"      --spread=LIST     the population's spreads, any of subject=S,\n"
+"                        coord=C (log-SDs of the amplitude), offset=F (in\n"
+"                        table SDs), shape=B [subject=0.3,coord=0.2,\n"
+"                        offset=0.5,shape=0.3]\n"
+"  -w, --weight=W        knee weight of the shared mix driver with --fixed,\n"
+"                        0..1 [0.5]\n"
 "  -k, --scale=K         multiply the artifacts (mean and SD) by K [1]\n"
 "  -t, --table=FILE      artifact table [" BP_STA_DEFAULT_TABLE
 " in the data directory]\n"
-"  -S, --seed=N          seed of the marker-specific drivers [chosen and\n"
-"                        reported]\n"
-"  -n, --trials=N        write N realisations of a single-table input [1]\n"
+"  -S, --seed=N          seed of the realisations (with --fixed, of the\n"
+"                        marker-specific drivers) [chosen and reported]\n"
+"  -n, --trials=N        write N trials of a single-table input [1]\n"
 "      --first-trial=K   number the trials from K [0]\n"
 "  -s, --static          a static (upright) stream: no artifact, the\n"
 "                        markers pass unchanged\n"
@@ -59,6 +71,9 @@ struct cmdline {
 	enum bp_sta_share share;
 	double weight;
 	double scale;
+	int fixed;                  /* the table's pattern, no population */
+	long per;                   /* trials per realisation */
+	struct bp_sta_spread spread;
 	const char *table;
 	int have_seed;
 	uint64_t seed;
@@ -75,12 +90,41 @@ struct cmdline {
 static const char *model_names[] = {"knee", "hip", "mix"};
 static const char *share_names[] = {"shared", "marker"};
 
+/* --spread=subject=S,coord=C,offset=F,shape=B, any of them. */
+static void parse_spread(struct bp_sta_spread *sp, const char *arg)
+{
+	static const char *const names[] = {"subject", "coord", "offset",
+	                                    "shape", NULL};
+	struct bp_strv nm = BP_STRV_INIT;
+	double *v;
+	size_t i;
+	bp_opt_weights_or_die("--spread", arg, &nm, &v);
+	for (i = 0; i < nm.n; i++) {
+		int k = bp_opt_choice_or_die("--spread", nm.v[i], names);
+		if (v[i] > 10)
+			bp_fatal_usage("--spread: %s=%g is beyond 10", nm.v[i], v[i]);
+		if (k == 0)
+			sp->subject = v[i];
+		else if (k == 1)
+			sp->coord = v[i];
+		else if (k == 2)
+			sp->offset = v[i];
+		else
+			sp->shape = v[i];
+	}
+	bp_strv_free(&nm);
+	free(v);
+}
+
 static void parse_args(struct cmdline *c, int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		{"artifacts", no_argument, NULL, 'a'},
 		{"drivers", required_argument, NULL, 'd'},
 		{"first-trial", required_argument, NULL, 'F'},
+		{"fixed", no_argument, NULL, 'f'},
+		{"realisation-trials", required_argument, NULL, 'R'},
+		{"spread", required_argument, NULL, 'P'},
 		{"mislocate", required_argument, NULL, 'l'},
 		{"model", required_argument, NULL, 'm'},
 		{"scale", required_argument, NULL, 'k'},
@@ -91,17 +135,34 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"weight", required_argument, NULL, 'w'},
 		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
-	int ch, have_weight = 0;
+	int ch, have_weight = 0, have_pop = 0;
 	memset(c, 0, sizeof *c);
 	c->model = BP_STA_KNEE;
 	c->share = BP_STA_SHARED;
 	c->weight = 0.5;
 	c->scale = 1;
-	while ((ch = getopt_long(argc, argv, "ad:hk:l:m:n:o:qsS:t:Vw:", longopts,
-	                         NULL)) != -1) {
+	c->per = 1;
+	c->spread.subject = BP_STA_SPREAD_SUBJECT;
+	c->spread.coord = BP_STA_SPREAD_COORD;
+	c->spread.offset = BP_STA_SPREAD_OFFSET;
+	c->spread.shape = BP_STA_SPREAD_SHAPE;
+	while ((ch = getopt_long(argc, argv, "ad:fhk:l:m:n:o:qR:sS:t:Vw:",
+	                         longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'a':
 			c->artifacts = 1;
+			break;
+		case 'f':
+			c->fixed = 1;
+			break;
+		case 'R':
+			c->per = bp_opt_long_or_die("--realisation-trials", optarg, 1,
+			                            1000000000L);
+			have_pop = 1;
+			break;
+		case 'P':
+			parse_spread(&c->spread, optarg);
+			have_pop = 1;
 			break;
 		case 'd':
 		{
@@ -157,8 +218,14 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		               "stream: give --static too");
 	if (c->artifacts && c->is_static)
 		bp_fatal_usage("--artifacts and --static exclude each other");
-	if (have_weight && !(c->model == BP_STA_MIX && c->share == BP_STA_SHARED))
-		bp_fatal_usage("--weight needs --model mix --drivers shared");
+	if (have_weight && !(c->model == BP_STA_MIX && c->share == BP_STA_SHARED &&
+	                     c->fixed))
+		bp_fatal_usage("--weight needs --fixed --model mix --drivers shared "
+		               "(a population draws the mix's phase per "
+		               "realisation)");
+	if (have_pop && c->fixed)
+		bp_fatal_usage("--realisation-trials and --spread describe the "
+		               "population of realisations: they exclude --fixed");
 }
 
 /* What a table's columns are to stagen. */
@@ -302,12 +369,24 @@ static void out_meta(struct bp_meta *meta, const struct cmdline *c,
 		bp_meta_set(meta, "stagen.table", tabpath);
 		bp_meta_set(meta, "stagen.model", model_names[c->model]);
 		bp_meta_set(meta, "stagen.drivers", share_names[c->share]);
-		if (c->model == BP_STA_MIX && c->share == BP_STA_SHARED)
+		if (c->fixed && c->model == BP_STA_MIX && c->share == BP_STA_SHARED)
 			bp_meta_setf(meta, "stagen.weight", "%.17g", c->weight);
 		bp_meta_setf(meta, "stagen.scale", "%.17g", c->scale);
-		if (c->share == BP_STA_MARKER)
+		if (c->share == BP_STA_MARKER || !c->fixed)
 			bp_meta_setf(meta, "stagen.seed", "%llu",
 			             (unsigned long long)c->seed);
+		if (c->fixed) {
+			bp_meta_set(meta, "stagen.pattern", "fixed: the table's "
+			            "means and SDs exactly");
+		} else {
+			bp_meta_setf(meta, "stagen.pattern", "population: amplitude "
+			             "log-SD %.9g (realisation), %.9g (coordinate); "
+			             "offset SD %.9g table SD; shape SD %.9g; %ld "
+			             "trial%s a realisation", c->spread.subject,
+			             c->spread.coord, c->spread.offset,
+			             c->spread.shape, c->per, c->per == 1 ? "" : "s");
+			bp_meta_setf(meta, "realisation", "%ld", trial / c->per);
+		}
 		bp_meta_set(meta, "stagen.sd-divisor", "n - 1");
 	}
 	if (c->artifacts)
@@ -421,29 +500,45 @@ static void no_wave_die(const struct cmdline *c, const struct bp_reader *r,
 	            "--model knee", st->n);
 }
 
-/* The waveforms of trial: every table marker draws its weights, present
- * or not, so that a marker's artifact does not depend on the others. */
+/* The waveforms of trial and its coordinates' means and SDs (co): every
+ * table marker draws its weights, present or not, so that a marker's
+ * artifact does not depend on the others.  With --fixed the table's
+ * means and SDs and the drivers' weights drawn per trial; else
+ * realisation trial / T of the population. */
 static struct bp_sta_wave *make_waves(const struct cmdline *c,
                                       const struct bp_reader *r,
                                       struct bp_rng *rng, long trial,
                                       const struct layout *L,
                                       const struct bp_sta_table *tab,
-                                      const struct bp_sta_stats *st)
+                                      const struct bp_sta_stats *st,
+                                      struct bp_sta_coord *co)
 {
 	struct bp_sta_wave *wave = malloc((tab->n * 3 + 1) * sizeof *wave);
 	size_t i;
 	if (!wave)
 		bp_fatal_nomem();
-	bp_rng_reseed(rng, bp_seed_derive(c->seed, "stagen", (uint64_t)trial));
-	for (i = 0; i < tab->n * 3; i++) {
-		double wk, wh;
-		bp_sta_weights(&wk, &wh, c->model, c->share, c->weight, rng);
-		if (bp_sta_wave_make(&wave[i], st, wk, wh) != BP_OK &&
-		    L->nmov > 0) {
+	if (c->fixed) {
+		bp_rng_reseed(rng, bp_seed_derive(c->seed, "stagen",
+		                                  (uint64_t)trial));
+		for (i = 0; i < tab->n * 3; i++) {
+			bp_sta_weights(&co[i].wk, &co[i].wh, c->model, c->share,
+			               c->weight, rng);
+			co[i].beta = 0;
+			co[i].mean = tab->m[i / 3].mean[i % 3];
+			co[i].sd = tab->m[i / 3].sd[i % 3];
+		}
+	} else {
+		bp_rng_reseed(rng, bp_seed_derive(c->seed, "stagen-realisation",
+		                                  (uint64_t)(trial / c->per)));
+		bp_sta_realise(co, tab, c->model, c->share, &c->spread, rng);
+	}
+	for (i = 0; i < tab->n * 3; i++)
+		if (bp_sta_wave_shaped(&wave[i], st, co[i].wk, co[i].wh,
+		                       co[i].beta) != BP_OK && L->nmov > 0) {
 			free(wave);   /* (a fatal path without leaks) */
+			free(co);
 			no_wave_die(c, r, st);
 		}
-	}
 	return wave;
 }
 
@@ -482,15 +577,15 @@ static void out_columns(const struct cmdline *c, const struct bp_reader *r,
 /* The artifact of marker i of the layout at the drivers k, h: in the
  * femur frame (NaN without a femur pose). */
 static void artifact(const struct cmdline *c, const struct layout *L,
-                     const struct bp_sta_table *tab,
+                     const struct bp_sta_coord *co,
                      const struct bp_sta_wave *wave, size_t i, int okf,
                      double k, double h, double mirror, double a[3])
 {
-	const struct bp_sta_marker *m = &tab->m[L->tab[i]];
 	size_t j;
 	for (j = 0; j < 3; j++) {
-		double z = bp_sta_wave_eval(&wave[3 * L->tab[i] + j], k, h);
-		a[j] = c->scale * (m->mean[j] + m->sd[j] * z);
+		size_t q = 3 * L->tab[i] + j;
+		double z = bp_sta_wave_eval(&wave[q], k, h);
+		a[j] = c->scale * (co[q].mean + co[q].sd * z);
 	}
 	a[2] *= mirror;
 	if (!okf)
@@ -502,6 +597,7 @@ static void artifact(const struct cmdline *c, const struct layout *L,
 static void displace_rows(const struct cmdline *c, struct bp_reader *r,
                           struct bp_writer *w, const struct layout *L,
                           const struct bp_sta_table *tab,
+                          const struct bp_sta_coord *co,
                           const struct bp_sta_wave *wave)
 {
 	size_t i, j, nc = bp_reader_ncols(r);
@@ -526,7 +622,7 @@ static void displace_rows(const struct cmdline *c, struct bp_reader *r,
 		}
 		for (i = 0; i < L->nmov; i++) {
 			double a[3], d[3];
-			artifact(c, L, tab, wave, i, okf, k, h, mirror, a);
+			artifact(c, L, co, wave, i, okf, k, h, mirror, a);
 			if (c->artifacts) {
 				for (j = 0; j < 3; j++)
 					bp_writer_num(w, a[j]);
@@ -554,18 +650,22 @@ static void artifact_table(const struct cmdline *c, struct bp_reader *r,
 	struct bp_meta meta;
 	struct bp_sta_stats st;
 	struct bp_sta_wave *wave;
+	struct bp_sta_coord *co = malloc((tab->n * 3 + 1) * sizeof *co);
 	struct bp_strv out = BP_STRV_INIT;
+	if (!co)
+		bp_fatal_nomem();
 	driver_stats(c, r, L, &st);
-	wave = make_waves(c, r, rng, trial, L, tab, &st);
+	wave = make_waves(c, r, rng, trial, L, tab, &st, co);
 	out_columns(c, r, L, tab, &out);
 	out_meta(&meta, c, r, prov, trial, tabpath);
 	bp_writer_begin(w, c->artifacts ? "artifacts" : bp_reader_kind(r), &meta,
 	                out.n, (const char *const *)out.v);
-	displace_rows(c, r, w, L, tab, wave);
+	displace_rows(c, r, w, L, tab, co, wave);
 	bp_writer_end(w);
 	bp_meta_free(&meta);
 	bp_strv_free(&out);
 	free(wave);
+	free(co);
 }
 
 int main(int argc, char **argv)
@@ -591,7 +691,7 @@ int main(int argc, char **argv)
 		bp_input_note_or_die(tabpath);
 		if (bp_sta_table_load(&tab, tabpath, &err) != BP_OK)
 			bp_fatal_error(&err);
-		if (c.share == BP_STA_MARKER && !c.have_seed) {
+		if ((c.share == BP_STA_MARKER || !c.fixed) && !c.have_seed) {
 			c.seed = bp_cli_seed_auto();
 		}
 	}

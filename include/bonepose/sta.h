@@ -13,6 +13,20 @@
  * zk, zh are the knee and hip flexion standardised over the frames of the
  * table (divisor n - 1) and rho their correlation: z has mean 0 and SD 1
  * over those frames exactly (up to rounding), so a has mean K m and SD K s.
+ *
+ * A population of realisations (stagen's default, bp_sta_realise()): each
+ * realisation (a subject) draws every coordinate's mean, SD and waveform,
+ *
+ *     a_ij(t) = K A_ij (m_ij + f s_ij e_ij) + K A_ij s_ij z_ij(t),
+ *     A_ij = exp(S g - S^2 / 2) exp(C c_ij - C^2 / 2),
+ *     z_ij = (u + b_ij u^2 - mean) / SD,   u = the waveform above,
+ *
+ * g, c_ij, e_ij and b_ij / B standard normal deviates (g one per
+ * realisation), S, C, f, B the spreads of struct bp_sta_spread: E A = 1,
+ * so over the population the mean of a coordinate's cycle mean is m and
+ * the mean of its cycle SD is s, Table 2's statistics.  With shared
+ * drivers the realisation draws one waveform (sign or phase, and b) for
+ * every coordinate; with marker drivers each coordinate its own.
  */
 #ifndef BONEPOSE_STA_H
 #define BONEPOSE_STA_H
@@ -77,16 +91,24 @@ struct bp_sta_stats {
 	double mk, mh;     /* means (deg) */
 	double m2k, m2h;   /* sums of squared deviations */
 	double ckh;        /* sum of the products of the deviations */
+	/* The same of the quadratic basis (k, h, k^2, k h, h^2), in deg and
+	 * deg^2: its means, and the co-moments, row-major upper triangle
+	 * (00 01 02 03 04 11 12 ... 44), for the shaped waveforms. */
+	double qm[5];
+	double qc[15];
 };
 
 void bp_sta_stats_init(struct bp_sta_stats *s);
 /* Add one frame (pass 0 for a driver the model does not use). */
 void bp_sta_stats_add(struct bp_sta_stats *s, double knee, double hip);
 
-/* A waveform z = ck (knee - mk) + ch (hip - mh). */
+/* A waveform z = ck (knee - mk) + ch (hip - mh), plus, for a shaped one,
+ * cq . (k^2, k h, h^2) - q0. */
 struct bp_sta_wave {
 	double ck, ch;   /* per degree */
 	double mk, mh;   /* the drivers' means */
+	double cq[3];    /* per degree^2 (0 for an unshaped waveform) */
+	double q0;       /* the constant that centres the quadratic part */
 };
 
 /*
@@ -97,6 +119,15 @@ struct bp_sta_wave {
  */
 int bp_sta_wave_make(struct bp_sta_wave *w, const struct bp_sta_stats *s,
                      double wk, double wh);
+/*
+ * The shaped waveform: u the unit-SD waveform of bp_sta_wave_make(), then
+ * u + beta u^2 standardised over the frames added (mean 0, SD 1 exactly,
+ * up to rounding).  beta 0 is bp_sta_wave_make() itself, bit for bit.
+ * BP_OK, or BP_EDEGEN as bp_sta_wave_make(), or when u + beta u^2 does not
+ * vary.
+ */
+int bp_sta_wave_shaped(struct bp_sta_wave *w, const struct bp_sta_stats *s,
+                       double wk, double wh, double beta);
 double bp_sta_wave_eval(const struct bp_sta_wave *w, double knee, double hip);
 
 /*
@@ -108,6 +139,40 @@ double bp_sta_wave_eval(const struct bp_sta_wave *w, double knee, double hip);
  */
 void bp_sta_weights(double *wk, double *wh, enum bp_sta_model model,
                     enum bp_sta_share share, double mixw, struct bp_rng *rng);
+
+/* The spreads of the population of realisations (see the top). */
+struct bp_sta_spread {
+	double subject;  /* S: log-SD of the realisation's amplitude factor */
+	double coord;    /* C: log-SD of each coordinate's own factor */
+	double offset;   /* f: SD of a coordinate's mean, in its table SDs */
+	double shape;    /* B: SD of a waveform's quadratic coefficient b */
+};
+/* The defaults (stagen(1), The population). */
+#define BP_STA_SPREAD_SUBJECT 0.3
+#define BP_STA_SPREAD_COORD 0.2
+#define BP_STA_SPREAD_OFFSET 0.5
+#define BP_STA_SPREAD_SHAPE 0.3
+
+/* One coordinate of one realisation. */
+struct bp_sta_coord {
+	double mean, sd;   /* its mean and SD over the cycle, mm (before K) */
+	double wk, wh;     /* the weights of its waveform's drivers */
+	double beta;       /* the quadratic coefficient of its waveform */
+};
+
+/*
+ * Draw one realisation of table t: c[3 i + j] for marker i (table order)
+ * and axis j.  The deviates, in this order whatever the spreads (so that
+ * a spread set to 0 changes no other draw): g (normal); with shared
+ * drivers the one waveform's weights (bp_sta_weights() as for marker
+ * drivers: one uniform) and b (normal); then for every marker in table
+ * order, X, Y, Z: with marker drivers its weights (one uniform) and b
+ * (normal), then c_ij and e_ij (normal).  Zero spreads and mixw give the
+ * fixed pattern's means and SDs with random signs (phases for the mix).
+ */
+void bp_sta_realise(struct bp_sta_coord *c, const struct bp_sta_table *t,
+                    enum bp_sta_model model, enum bp_sta_share share,
+                    const struct bp_sta_spread *sp, struct bp_rng *rng);
 
 /* Hip flexion as the femur's sagittal angle in the laboratory (deg): the
  * angle of Y_f from the vertical in the X-Y plane, positive when the knee is

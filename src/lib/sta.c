@@ -180,20 +180,41 @@ int bp_sta_default_table_path(char **path, struct bp_error *err)
 
 void bp_sta_stats_init(struct bp_sta_stats *s)
 {
+	size_t i;
 	s->n = 0;
 	s->mk = s->mh = s->m2k = s->m2h = s->ckh = 0;
+	for (i = 0; i < 5; i++)
+		s->qm[i] = 0;
+	for (i = 0; i < 15; i++)
+		s->qc[i] = 0;
+}
+
+/* The index of the co-moment (i, j), i <= j, in qc. */
+static size_t qidx(size_t i, size_t j)
+{
+	return i * 5 - i * (i - 1) / 2 + (j - i);
 }
 
 void bp_sta_stats_add(struct bp_sta_stats *s, double knee, double hip)
 {
 	/* Welford's update, with the co-moment of the two drivers. */
 	double dk = knee - s->mk, dh = hip - s->mh;
+	double b[5] = {knee, hip, knee * knee, knee * hip, hip * hip}, d[5];
+	size_t i, j;
 	s->n++;
 	s->mk += dk / (double)s->n;
 	s->mh += dh / (double)s->n;
 	s->m2k += dk * (knee - s->mk);
 	s->m2h += dh * (hip - s->mh);
 	s->ckh += dk * (hip - s->mh);
+	/* The same, multivariate, for the quadratic basis. */
+	for (i = 0; i < 5; i++) {
+		d[i] = b[i] - s->qm[i];
+		s->qm[i] += d[i] / (double)s->n;
+	}
+	for (i = 0; i < 5; i++)
+		for (j = i; j < 5; j++)
+			s->qc[qidx(i, j)] += d[i] * (b[j] - s->qm[j]);
 }
 
 int bp_sta_wave_make(struct bp_sta_wave *w, const struct bp_sta_stats *s,
@@ -203,6 +224,7 @@ int bp_sta_wave_make(struct bp_sta_wave *w, const struct bp_sta_stats *s,
 	w->ck = w->ch = 0;
 	w->mk = s->mk;
 	w->mh = s->mh;
+	w->cq[0] = w->cq[1] = w->cq[2] = w->q0 = 0;
 	if (s->n < 2)
 		return BP_EDEGEN;
 	sk = sqrt(s->m2k / (double)(s->n - 1));
@@ -223,6 +245,46 @@ int bp_sta_wave_make(struct bp_sta_wave *w, const struct bp_sta_stats *s,
 	return BP_OK;
 }
 
+int bp_sta_wave_shaped(struct bp_sta_wave *w, const struct bp_sta_stats *s,
+                       double wk, double wh, double beta)
+{
+	double a, h, c[5], var = 0, scale = 0, sd;
+	size_t i, j;
+	int st = bp_sta_wave_make(w, s, wk, wh);
+	if (st != BP_OK || beta == 0)
+		return st;
+	/* u = a (k - mk) + h (h - mh); u + beta u^2 in the basis (k, h,
+	 * k^2, k h, h^2), up to a constant. */
+	a = w->ck;
+	h = w->ch;
+	c[0] = a - beta * (2 * a * a * s->mk + 2 * a * h * s->mh);
+	c[1] = h - beta * (2 * h * h * s->mh + 2 * a * h * s->mk);
+	c[2] = beta * a * a;
+	c[3] = 2 * beta * a * h;
+	c[4] = beta * h * h;
+	for (i = 0; i < 5; i++)
+		for (j = 0; j < 5; j++) {
+			double q = s->qc[i <= j ? qidx(i, j) : qidx(j, i)];
+			var += c[i] * c[j] * q;
+			if (i == j)
+				scale += c[i] * c[i] * q;
+		}
+	var /= (double)(s->n - 1);
+	scale /= (double)(s->n - 1);
+	if (!(var > 1e-12 * scale) || !(var > 0))
+		return BP_EDEGEN;
+	sd = sqrt(var);
+	w->mk = s->qm[0];
+	w->mh = s->qm[1];
+	w->ck = c[0] / sd;
+	w->ch = c[1] / sd;
+	w->cq[0] = c[2] / sd;
+	w->cq[1] = c[3] / sd;
+	w->cq[2] = c[4] / sd;
+	w->q0 = w->cq[0] * s->qm[2] + w->cq[1] * s->qm[3] + w->cq[2] * s->qm[4];
+	return BP_OK;
+}
+
 double bp_sta_wave_eval(const struct bp_sta_wave *w, double knee, double hip)
 {
 	double z = 0;
@@ -230,7 +292,14 @@ double bp_sta_wave_eval(const struct bp_sta_wave *w, double knee, double hip)
 		z += w->ck * (knee - w->mk);
 	if (w->ch != 0)
 		z += w->ch * (hip - w->mh);
-	return z;
+	/* (a term of zero weight is left out: its driver may be NaN) */
+	if (w->cq[0] != 0)
+		z += w->cq[0] * knee * knee;
+	if (w->cq[1] != 0)
+		z += w->cq[1] * knee * hip;
+	if (w->cq[2] != 0)
+		z += w->cq[2] * hip * hip;
+	return z - w->q0;
 }
 
 void bp_sta_weights(double *wk, double *wh, enum bp_sta_model model,
@@ -257,6 +326,43 @@ void bp_sta_weights(double *wk, double *wh, enum bp_sta_model model,
 		*wh = sin(2 * PI * u);
 		break;
 	}
+}
+
+/* A log-normal factor of mean 1 and log-SD sd from the normal deviate z. */
+static double unit_lognormal(double sd, double z)
+{
+	return exp(sd * z - sd * sd / 2);
+}
+
+void bp_sta_realise(struct bp_sta_coord *c, const struct bp_sta_table *t,
+                    enum bp_sta_model model, enum bp_sta_share share,
+                    const struct bp_sta_spread *sp, struct bp_rng *rng)
+{
+	double g = unit_lognormal(sp->subject, bp_rng_gauss(rng, 1));
+	double swk = 0, swh = 0, sbeta = 0;
+	size_t i, j;
+	if (share == BP_STA_SHARED) {
+		bp_sta_weights(&swk, &swh, model, BP_STA_MARKER, 0.5, rng);
+		sbeta = sp->shape * bp_rng_gauss(rng, 1);
+	}
+	for (i = 0; i < t->n; i++)
+		for (j = 0; j < 3; j++) {
+			struct bp_sta_coord *x = &c[3 * i + j];
+			double a, e;
+			if (share == BP_STA_MARKER) {
+				bp_sta_weights(&x->wk, &x->wh, model, BP_STA_MARKER,
+				               0.5, rng);
+				x->beta = sp->shape * bp_rng_gauss(rng, 1);
+			} else {
+				x->wk = swk;
+				x->wh = swh;
+				x->beta = sbeta;
+			}
+			a = g * unit_lognormal(sp->coord, bp_rng_gauss(rng, 1));
+			e = bp_rng_gauss(rng, 1);
+			x->mean = a * (t->m[i].mean[j] + sp->offset * t->m[i].sd[j] * e);
+			x->sd = a * t->m[i].sd[j];
+		}
 }
 
 double bp_sta_hip_flexion(const struct bp_pose *f)

@@ -1,8 +1,8 @@
 #!/bin/bash
 # stagen in the paper's pipeline, on fblgen's model (skipped, exit 77, until
 # fblgen, poseest and gskin are built):
-#  - on a noise-free fblgen stream, every marker's artifact in the true
-#    femoral frame has Table 2's mean and SD (0.05 mm);
+#  - on a noise-free fblgen stream, with --fixed every marker's artifact
+#    in the true femoral frame has Table 2's mean and SD (0.05 mm);
 #  - the static frame carries no artifact; landmarks and shank untouched;
 #  - with --mislocate +5 and no other error, poseest calibrated on the
 #    mislocated static reproduces exactly the kinematics of a femoral frame
@@ -30,7 +30,7 @@ fblgen --static > static.tsv
 
 for drv in shared marker; do
 	for model in knee hip mix; do
-		stagen -q -S 3 -d $drv -m $model move.tsv > sta.tsv
+		stagen -q -S 3 --fixed -d $drv -m $model move.tsv > sta.tsv
 		set -- $(femstats move.tsv sta.tsv "$TABLE" 1)
 		echo "fblgen, $model/$drv: max |mean err| $1, max |SD err| $2 mm over $3 coordinates" >&2
 		assert_eq "$3" 36 "$model/$drv: twelve markers, three axes"
@@ -41,7 +41,7 @@ for drv in shared marker; do
 	done
 done
 # After addnoise (landmarks exact), the same.
-addnoise -S 4 move.tsv | stagen -q > noisy-sta.tsv
+addnoise -S 4 move.tsv | stagen -q --fixed > noisy-sta.tsv
 addnoise -S 4 move.tsv > noisy.tsv
 set -- $(femstats noisy.tsv noisy-sta.tsv "$TABLE" 1)
 assert_close "$1" 0 0.05 "after addnoise: means"

@@ -1,7 +1,8 @@
 /*
  * check_sta.c - unit tests of the soft tissue artifact module (sta.h):
  * table loading (the shipped Table 2 and malformed files), the exactness
- * of the unit-SD waveforms, the weights, the hip driver, and the landmark
+ * of the unit-SD waveforms (shaped or not), the population of
+ * realisations against Table 2, the weights, the hip driver, and the landmark
  * mislocation with its effect on the Grood & Suntay angles (closed forms of
  * a hinge knee seen through a femoral frame turned about its long axis).
  */
@@ -148,6 +149,145 @@ START_TEST(test_wave_exact)
 }
 END_TEST
 
+/* The shaped waveforms: mean 0 and SD 1 exactly over the frames for any
+ * weights and shape; shape 0 is the unshaped waveform bit for bit; a
+ * shape makes the waveform a non-linear function of the drivers. */
+START_TEST(test_wave_shaped)
+{
+	struct bp_sta_stats st;
+	struct bp_sta_wave w, w0;
+	struct bp_rng *rng = bp_rng_new(7);
+	double k[200], h[200];
+	int i, c;
+	bp_sta_stats_init(&st);
+	for (i = 0; i < 200; i++) {
+		double t = i / 200.0;
+		k[i] = 30 - 25 * cos(2 * PI * t) + 5 * sin(6 * PI * t);
+		h[i] = 10 + 25 * cos(2 * PI * t + 0.8);
+		bp_sta_stats_add(&st, k[i], h[i]);
+	}
+	for (c = 0; c < 50; c++) {
+		double wk, wh, beta = c == 0 ? 0 : bp_rng_gauss(rng, 0.5);
+		double s1 = 0, s2 = 0, sl = 0, sll = 0, szl = 0, mu, sd, r;
+		bp_sta_weights(&wk, &wh, BP_STA_MIX, BP_STA_MARKER, 0.5, rng);
+		ck_assert_int_eq(bp_sta_wave_shaped(&w, &st, wk, wh, beta), BP_OK);
+		ck_assert_int_eq(bp_sta_wave_make(&w0, &st, wk, wh), BP_OK);
+		if (c == 0)
+			ck_assert(memcmp(&w, &w0, sizeof w) == 0);
+		for (i = 0; i < 200; i++)
+			s1 += bp_sta_wave_eval(&w, k[i], h[i]);
+		mu = s1 / 200;
+		for (i = 0; i < 200; i++) {
+			double z = bp_sta_wave_eval(&w, k[i], h[i]);
+			double l = bp_sta_wave_eval(&w0, k[i], h[i]);
+			s2 += (z - mu) * (z - mu);
+			sl += l;
+			sll += l * l;
+			szl += z * l;
+		}
+		sd = sqrt(s2 / 199);
+		ck_assert_double_eq_tol(mu, 0, 1e-12);
+		ck_assert_double_eq_tol(sd, 1, 1e-12);
+		/* the correlation with the unshaped waveform: 1 for beta 0,
+		 * below for a shape of some size */
+		r = (szl - s1 * sl / 200) /
+		    sqrt(s2 * (sll - sl * sl / 200));
+		if (c == 0)
+			ck_assert_double_eq_tol(r, 1, 1e-12);
+		else if (fabs(beta) > 0.2)
+			ck_assert_double_lt(r, 0.999);
+	}
+	/* The knee alone with the hip NaN (a model without it). */
+	ck_assert_int_eq(bp_sta_wave_shaped(&w, &st, 1, 0, 0.4), BP_OK);
+	ck_assert(isfinite(bp_sta_wave_eval(&w, 20, NAN)));
+	bp_rng_free(rng);
+}
+END_TEST
+
+/* The population over many realisations of Table 2: the mean of every
+ * coordinate's mean and SD is the table's within 4.5 standard errors of
+ * the Monte Carlo; no spread gives the table exactly; shared drivers give
+ * every coordinate the same waveform, marker drivers not; a spread set to
+ * 0 changes no other draw. */
+START_TEST(test_realise)
+{
+	enum { NR = 20000 };
+	struct bp_sta_table t;
+	struct bp_error e;
+	struct bp_sta_spread sp = {BP_STA_SPREAD_SUBJECT, BP_STA_SPREAD_COORD,
+	                           BP_STA_SPREAD_OFFSET, BP_STA_SPREAD_SHAPE};
+	struct bp_sta_spread none = {0, 0, 0, 0}, noshape = sp;
+	struct bp_rng *rng = bp_rng_new(11), *rng2 = bp_rng_new(11);
+	struct bp_sta_coord *c, *c2;
+	double *sm, *smm, *ss, *sss;
+	char path[1024];
+	const char *src = getenv("BP_SRC");
+	size_t q, nq, r;
+	snprintf(path, sizeof path, "%s/data/stagen-table2.tsv", src ? src : ".");
+	ck_assert_int_eq(bp_sta_table_load(&t, path, &e), BP_OK);
+	nq = 3 * t.n;
+	c = malloc(nq * sizeof *c);
+	c2 = malloc(nq * sizeof *c2);
+	sm = calloc(nq, sizeof *sm);
+	smm = calloc(nq, sizeof *smm);
+	ss = calloc(nq, sizeof *ss);
+	sss = calloc(nq, sizeof *sss);
+	ck_assert(c && c2 && sm && smm && ss && sss);
+	for (r = 0; r < NR; r++) {
+		bp_sta_realise(c, &t, BP_STA_MIX, BP_STA_MARKER, &sp, rng);
+		for (q = 0; q < nq; q++) {
+			sm[q] += c[q].mean;
+			smm[q] += c[q].mean * c[q].mean;
+			ss[q] += c[q].sd;
+			sss[q] += c[q].sd * c[q].sd;
+		}
+	}
+	for (q = 0; q < nq; q++) {
+		double m = t.m[q / 3].mean[q % 3], s = t.m[q / 3].sd[q % 3];
+		double am = sm[q] / NR, as = ss[q] / NR;
+		double sem = sqrt((smm[q] / NR - am * am) / (NR - 1));
+		double ses = sqrt((sss[q] / NR - as * as) / (NR - 1));
+		ck_assert_double_le(fabs(am - m), 4.5 * sem);
+		ck_assert_double_le(fabs(as - s), 4.5 * ses);
+		/* the spread is there: a realisation's SD varies by ~37 % */
+		ck_assert_double_gt(ses * sqrt(NR - 1.0), 0.25 * s);
+	}
+	/* No spread: the table's means and SDs, random signs. */
+	bp_sta_realise(c, &t, BP_STA_KNEE, BP_STA_MARKER, &none, rng);
+	for (q = 0; q < nq; q++) {
+		ck_assert_double_eq(c[q].mean, t.m[q / 3].mean[q % 3]);
+		ck_assert_double_eq(c[q].sd, t.m[q / 3].sd[q % 3]);
+		ck_assert(fabs(c[q].wk) == 1 && c[q].wh == 0 && c[q].beta == 0);
+	}
+	/* Shared: one waveform for all; marker: one each. */
+	bp_sta_realise(c, &t, BP_STA_MIX, BP_STA_SHARED, &sp, rng);
+	for (q = 1; q < nq; q++)
+		ck_assert(c[q].wk == c[0].wk && c[q].wh == c[0].wh &&
+		          c[q].beta == c[0].beta);
+	bp_sta_realise(c, &t, BP_STA_MIX, BP_STA_MARKER, &sp, rng);
+	ck_assert(c[1].wk != c[0].wk && c[1].beta != c[0].beta);
+	/* The same deviates without a shape: only beta changes. */
+	noshape.shape = 0;
+	bp_rng_reseed(rng, 5);
+	bp_rng_reseed(rng2, 5);
+	bp_sta_realise(c, &t, BP_STA_MIX, BP_STA_MARKER, &sp, rng);
+	bp_sta_realise(c2, &t, BP_STA_MIX, BP_STA_MARKER, &noshape, rng2);
+	for (q = 0; q < nq; q++) {
+		ck_assert(c[q].mean == c2[q].mean && c[q].sd == c2[q].sd);
+		ck_assert(c[q].wk == c2[q].wk && c2[q].beta == 0);
+	}
+	free(c);
+	free(c2);
+	free(sm);
+	free(smm);
+	free(ss);
+	free(sss);
+	bp_rng_free(rng);
+	bp_rng_free(rng2);
+	bp_sta_table_free(&t);
+}
+END_TEST
+
 START_TEST(test_weights)
 {
 	struct bp_rng *rng = bp_rng_new(5);
@@ -287,6 +427,8 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_table2);
 	tcase_add_test(tc, test_table_bad);
 	tcase_add_test(tc, test_wave_exact);
+	tcase_add_test(tc, test_wave_shaped);
+	tcase_add_test(tc, test_realise);
 	tcase_add_test(tc, test_weights);
 	tcase_add_test(tc, test_hip);
 	tcase_add_test(tc, test_mislocate);
