@@ -17,6 +17,7 @@ static void usage(void)
 	printf(
 "Usage: errstats [OPTION]... --nominal=NOMINAL [ESTIMATED]\n"
 "       errstats [OPTION]... --merge STATS...\n"
+"       errstats [OPTION]... --realisations [FILE]...\n"
 "Compare an estimated stream (ESTIMATED or standard input) with the nominal\n"
 "one frame by frame (rows matched on 'frame') and write a stats stream: for\n"
 "every component C the error estimated - nominal as C.mean, C.sd (divisor\n"
@@ -25,6 +26,16 @@ static void usage(void)
 "\n"
 "  -r, --nominal=FILE    the nominal stream (one table, or one per trial)\n"
 "  -m, --merge           operands are stats streams: pool their trials\n"
+"  -R, --realisations    summarise stats streams (or values tables) over the\n"
+"                        realisations of their trials: per label and\n"
+"                        quantity the mean with its interval, SDs between\n"
+"                        and within, quantiles, shares\n"
+"      --reference=NAME  --realisations: ratios to the label DIR/NAME of\n"
+"                        each label DIR/ROW, paired on the realisations\n"
+"      --group=NAME=LIST  --realisations: a quantity NAME.rms, the RMS of\n"
+"                        the components of LIST (repeatable)\n"
+"      --each            --realisations: the realisations' values, a\n"
+"                        values table, instead of their summary\n"
 "  -l, --label=TEXT      the row label [metadata 'label', or 'estimate']\n"
 "  -c, --columns=LIST    components to compare [kinematics: flexion,\n"
 "                        abduction,internal,anterior,proximal,medial;\n"
@@ -56,6 +67,9 @@ static const char *const ci_names[4] = {"mean.lo", "mean.hi", "sd.lo",
 struct cmdline {
 	const char *nominal;
 	int merge, summary, table, digits;
+	int realisations, each;
+	const char *reference;
+	struct bp_strv groups;      /* NAME=LIST, as given */
 	const char *label, *columns, *angles, *output;
 	char **operands;
 	int noperands;
@@ -74,6 +88,9 @@ struct pool {
 	char *label;
 	size_t ncomp;
 	unsigned long trials, frames, skipped;
+	/* trials with a realisation number and without: a pool of the former
+	 * has its intervals over the realisations (state.rs) */
+	unsigned long tagged, untagged;
 	struct bp_acc *means, *sds, *maes;  /* per component, over trials */
 	/* per component: sum n rms^2 over the trials whose rms is a number
 	 * (also divided by rmsmax^2, for when the plain sum overflows), the
@@ -92,6 +109,9 @@ struct state {
 	struct bp_meta meta;
 	struct pool *pools;
 	size_t npools;
+	/* per label and realisation, per component: the trials' mean, sd and
+	 * mae (quantities 3 k, 3 k + 1, 3 k + 2) */
+	struct bp_rsum *rs;
 	char *prov;
 	/* The estimated stream failed after complete trials: they are
 	 * written, then its error is reported (exit 1). */
@@ -110,14 +130,40 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"summary", no_argument, NULL, 's'},
 		{"table", no_argument, NULL, 't'},
 		{"digits", required_argument, NULL, 'd'},
+		{"realisations", no_argument, NULL, 'R'},
+		{"reference", required_argument, NULL, 'F'},
+		{"group", required_argument, NULL, 'G'},
+		{"each", no_argument, NULL, 'E'},
 		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
 	int ch;
 	memset(c, 0, sizeof *c);
+	bp_strv_init(&c->groups);
 	c->digits = 1;
-	while ((ch = getopt_long(argc, argv, "r:ml:c:a:std:o:qhV", longopts,
+	while ((ch = getopt_long(argc, argv, "r:ml:c:a:std:o:qRhV", longopts,
 	                         NULL)) != -1) {
 		switch (ch) {
+		case 'R':
+			c->realisations = 1;
+			break;
+		case 'F':
+			if (!*optarg || strchr(optarg, '/'))
+				bp_fatal_usage("--reference '%s': a row's name, no '/'",
+				               optarg);
+			c->reference = optarg;
+			break;
+		case 'G':
+		{
+			const char *eq = strchr(optarg, '=');
+			if (!eq || eq == optarg || !eq[1])
+				bp_fatal_usage("--group '%s' is not NAME=C1,C2,...",
+				               optarg);
+			bp_nomem_or_die(bp_strv_push(&c->groups, optarg));
+			break;
+		}
+		case 'E':
+			c->each = 1;
+			break;
 		case 'a':
 			c->angles = optarg;
 			break;
@@ -152,7 +198,19 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	}
 	c->operands = argv + optind;
 	c->noperands = argc - optind;
-	if (c->merge) {
+	if ((c->reference || c->groups.n || c->each) && !c->realisations)
+		bp_fatal_usage("--reference, --group and --each need --realisations");
+	if (c->realisations) {
+		if (c->merge || c->nominal || c->table || c->summary || c->label ||
+		    c->angles)
+			bp_fatal_usage("--realisations reads stats streams (or "
+			               "values tables): it excludes --merge, "
+			               "--nominal, --table, --summary, --label and "
+			               "--angles");
+		if (c->each && c->reference)
+			bp_fatal_usage("--each writes the realisations' values: "
+			               "--reference adds nothing to it");
+	} else if (c->merge) {
 		if (c->nominal)
 			bp_fatal_usage("--merge and --nominal exclude each other");
 		if (c->noperands < 1)
@@ -237,7 +295,7 @@ static struct pool *get_pool(struct state *s, const char *label)
 
 static void write_header(struct state *s)
 {
-	size_t nc = 3 + 4 * s->comp.n + 2 + 5 * s->comp.n, i, k, j = 0;
+	size_t nc = 3 + 4 * s->comp.n + 2 + 5 * s->comp.n + 2, i, k, j = 0;
 	char **names = malloc(nc * sizeof *names);
 	if (!names)
 		bp_fatal("out of memory");
@@ -263,10 +321,13 @@ static void write_header(struct state *s)
 		names[j] = malloc(l);
 		snprintf(names[j++], l, "%s.mae", s->comp.v[i]);
 	}
+	names[j++] = strdup("realisation");
+	names[j++] = strdup("realisations");
 	bp_meta_set(&s->meta, "sd-divisor", "n-1");
 	bp_meta_set(&s->meta, "interval",
 	            "95% Student t interval across trials of the per-trial "
-	            "mean and sd");
+	            "mean and sd; when the trials carry realisation numbers, "
+	            "across realisations of their means");
 	bp_meta_add(&s->meta, "provenance", s->prov);
 	bp_writer_begin(s->w, "stats", &s->meta, nc,
 	                (const char *const *)names);
@@ -283,8 +344,9 @@ static void write_header(struct state *s)
  * row for the message when the (label, trial) was pooled already.
  */
 static void trial_row(struct state *s, const char *label, double trial,
-                      unsigned long frames, unsigned long skipped,
-                      const double *v, const char *where, long line)
+                      double realisation, unsigned long frames,
+                      unsigned long skipped, const double *v,
+                      const char *where, long line)
 {
 	struct pool *p = get_pool(s, label);
 	size_t k;
@@ -295,6 +357,25 @@ static void trial_row(struct state *s, const char *label, double trial,
 	p->trials++;
 	p->frames += frames;
 	p->skipped += skipped;
+	if (isnan(realisation)) {
+		p->untagged++;
+	} else {
+		double *q = malloc(3 * s->comp.n * sizeof *q + 1);
+		if (!q || (!s->rs && !(s->rs = bp_rsum_new(3 * s->comp.n))))
+			bp_fatal_nomem();
+		for (k = 0; k < s->comp.n; k++) {
+			q[3 * k] = v[NSTAT * k];
+			q[3 * k + 1] = v[NSTAT * k + 1];
+			q[3 * k + 2] = v[NSTAT * k + 4];
+		}
+		bp_nomem_or_die(bp_rsum_add(s->rs, label, realisation, q));
+		free(q);
+		p->tagged++;
+	}
+	if (p->tagged && p->untagged)
+		bp_fatal_at(where, line, "label '%s': trials with realisation "
+		            "numbers and trials without: give them labels of "
+		            "their own", label);
 	for (k = 0; k < s->comp.n; k++) {
 		const double *x = v + NSTAT * k;
 		bp_acc_add(&p->means[k], x[0]);
@@ -334,11 +415,26 @@ static void trial_row(struct state *s, const char *label, double trial,
 		bp_writer_num(s->w, NAN);
 	for (k = 0; k < s->comp.n; k++)
 		bp_writer_num(s->w, v[NSTAT * k + 4]);
+	bp_writer_num(s->w, realisation);
+	bp_writer_num(s->w, NAN);
 	bp_writer_endrow(s->w);
 }
 
-/* The pooled values of p: mean, sd, rms, maxabs, the intervals, mae. */
-static void pooled(const struct pool *p, size_t k, double out[9])
+/* The two-level summary of quantity q of pool p's realisations. */
+static void over_realisations(const struct state *s, const struct pool *p,
+                              size_t q, struct bp_twolevel *t)
+{
+	struct bp_rsummary r;
+	long li = bp_rsum_find(s->rs, p->label);
+	bp_nomem_or_die(bp_rsum_summary(s->rs, (size_t)li, q, -1, &r));
+	*t = r.tl;
+}
+
+/* The pooled values of p: mean, sd, rms, maxabs, the intervals, mae.
+ * Trials of realisations: the mean, sd and mae are the means of the
+ * realisations' means, the intervals from their spread. */
+static void pooled(const struct state *s, const struct pool *p, size_t k,
+                   double out[9])
 {
 	double m = bp_acc_mean(&p->means[k]), sd = bp_acc_mean(&p->sds[k]);
 	double hm = bp_ci95_halfwidth(bp_acc_sd(&p->means[k]), p->means[k].n);
@@ -359,6 +455,28 @@ static void pooled(const struct pool *p, size_t k, double out[9])
 	out[6] = sd - hs;
 	out[7] = sd + hs;
 	out[8] = bp_acc_mean(&p->maes[k]);
+	if (p->tagged) {
+		struct bp_twolevel t;
+		over_realisations(s, p, 3 * k, &t);
+		out[0] = t.mean;
+		out[4] = t.lo;
+		out[5] = t.hi;
+		over_realisations(s, p, 3 * k + 1, &t);
+		out[1] = t.mean;
+		out[6] = t.lo;
+		out[7] = t.hi;
+		over_realisations(s, p, 3 * k + 2, &t);
+		out[8] = t.mean;
+	}
+}
+
+/* The realisations of pool p's trials (0 when they carry none). */
+static unsigned long pool_realisations(const struct state *s,
+                                       const struct pool *p)
+{
+	return p->tagged ? bp_rsum_nreal(s->rs, (size_t)bp_rsum_find(s->rs,
+	                                                            p->label))
+	                 : 0;
 }
 
 /* The trials of a pooled row: those that entered the means (a trial of
@@ -386,7 +504,7 @@ static void finish_stream(struct state *s)
 		bp_writer_num(s->w, (double)p->frames);
 		for (k = 0; k < s->comp.n; k++) {
 			size_t j;
-			pooled(p, k, cv + 9 * k);
+			pooled(s, p, k, cv + 9 * k);
 			for (j = 0; j < 4; j++)
 				bp_writer_num(s->w, cv[9 * k + j]);
 		}
@@ -399,6 +517,8 @@ static void finish_stream(struct state *s)
 		}
 		for (k = 0; k < s->comp.n; k++)
 			bp_writer_num(s->w, cv[9 * k + 8]);
+		bp_writer_num(s->w, NAN);
+		bp_writer_num(s->w, (double)pool_realisations(s, p));
 		bp_writer_endrow(s->w);
 		if (cv != ci)
 			free(cv);
@@ -424,7 +544,7 @@ static void finish_table(struct state *s, FILE *out)
 		for (k = 0; k < s->comp.n; k++) {
 			double v[9];
 			char cell[64];
-			pooled(p, k, v);
+			pooled(s, p, k, v);
 			snprintf(cell, sizeof cell, "%.*f (%.*f)", s->c->digits,
 			         v[0] == 0 ? 0.0 : v[0], s->c->digits, v[1]);
 			fprintf(out, "  %-14s", cell);
@@ -534,6 +654,7 @@ static void open_streams(struct state *s, struct cmp *m)
 		                                   "flexion,abduction,internal"));
 	bp_meta_copy(&s->meta, bp_reader_meta(m->est));
 	bp_meta_remove(&s->meta, "trial");
+	bp_meta_remove(&s->meta, "realisation");
 	n = s->comp.n;
 	m->ie = malloc(n * sizeof *m->ie + 1);
 	m->in = malloc(n * sizeof *m->in + 1);
@@ -629,6 +750,27 @@ static int join_tables(const struct state *s, struct cmp *m, struct errs *e)
 	return st;
 }
 
+/* A count: a whole number from 0 to 2^53. */
+static int is_count(double v)
+{
+	return v >= 0 && v <= 9007199254740992.0 && v == floor(v);
+}
+
+/* The realisation of the estimated table, its '# realisation:' (stagen(1)),
+ * or NaN without one. */
+static double table_realisation(struct bp_reader *r)
+{
+	const char *t = bp_meta_get(bp_reader_meta(r), "realisation");
+	double v;
+	if (!t)
+		return NAN;
+	if (bp_num_parse(t, strlen(t), &v) != BP_OK || !is_count(v))
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "'# realisation: "
+		            "%s' is not a realisation number (a whole number from "
+		            "0)", t);
+	return v;
+}
+
 /* One estimated table against its nominal one: its trial row.  BP_OK, or
  * the estimated stream's error (the trial is then lost, the complete ones
  * before it are not: bonepose(7), FAULTS). */
@@ -639,6 +781,7 @@ static int compare_table(struct state *s, struct cmp *m)
 	double *v = malloc(NSTAT * n * sizeof *v + 1);
 	const char *label = s->c->label;
 	double trial = (double)bp_reader_trial_or_die(m->est, 0);
+	double real = table_realisation(m->est);
 	int st;
 	e.acc = malloc(n * sizeof *e.acc + 1);
 	e.sabs = calloc(n + 1, sizeof *e.sabs);
@@ -675,7 +818,7 @@ static int compare_table(struct state *s, struct cmp *m)
 				           "overflow: some of its statistics are NaN",
 				           trial, s->comp.v[k], x[3]);
 		}
-		trial_row(s, label, trial, n ? e.acc[0].n : 0, e.skipped, v,
+		trial_row(s, label, trial, real, n ? e.acc[0].n : 0, e.skipped, v,
 		          bp_reader_name(m->est), bp_reader_line(m->est));
 		s->ncomplete++;
 	}
@@ -767,7 +910,7 @@ static void compare(struct state *s)
 /* A count of a stats row read back: a whole number from 0 to 2^53. */
 static void check_count(const struct bp_reader *r, const char *col, double v)
 {
-	if (!(v >= 0 && v <= 9007199254740992.0 && v == floor(v)))
+	if (!is_count(v))
 		bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
 		            "column '%s': %g is not a count", col, v);
 }
@@ -783,6 +926,7 @@ static void merge(struct state *s)
 		int st;
 		while ((st = bp_reader_next_table(r)) == BP_OK) {
 			size_t il, it, ifr, itr, isk, k, j;
+			long ire;
 			/* (static: still reachable at a fatal exit inside the
 			 * row loop, which LeakSanitizer reported as leaks) */
 			static size_t *cols;
@@ -794,6 +938,8 @@ static void merge(struct state *s)
 			ifr = bp_reader_require_or_die(r, "frames");
 			itr = bp_reader_require_or_die(r, "trial");
 			isk = bp_reader_require_or_die(r, "skipped");
+			/* (a stream of errstats before realisations: none) */
+			ire = bp_reader_find(r, "realisation");
 			if (!s->comp_set) {
 				/* Components: every C with C.mean in the header. */
 				s->comp_set = 1;
@@ -846,9 +992,11 @@ static void merge(struct state *s)
 				 * that a merged stream merges again to itself */
 				for (k = 0; k < NSTAT * s->comp.n; k++)
 					v[k] = bp_num_quantize(x[cols[k]]);
-				trial_row(s, label, x[itr], (unsigned long)x[ifr],
-				          (unsigned long)x[isk], v, bp_reader_name(r),
-				          bp_reader_line(r));
+				if (ire >= 0 && !isnan(x[ire]))
+					check_count(r, "realisation", x[ire]);
+				trial_row(s, label, x[itr], ire >= 0 ? x[ire] : NAN,
+				          (unsigned long)x[ifr], (unsigned long)x[isk], v,
+				          bp_reader_name(r), bp_reader_line(r));
 				ntrial_rows++;
 				free(label);
 			}
@@ -866,6 +1014,360 @@ static void merge(struct state *s)
 	}
 }
 
+/* ---- --realisations: summaries over the realisations ------------------ */
+
+struct rmode {
+	const struct cmdline *c;
+	struct bp_strv comp;        /* stats: the components */
+	struct bp_strv q;           /* the quantities, fixed by the first table */
+	int have_q;
+	struct bp_strv *gmem;       /* each group's members */
+	struct bp_rsum *rs;
+	unsigned char *tag;         /* per label: 1 tagged, 2 untagged seen */
+	size_t ntag;
+	struct bp_meta meta;
+	int have_meta;
+};
+
+/* The groups' members, checked against what the first table offers. */
+static void rmode_groups(struct rmode *m)
+{
+	const struct bp_strv *g = &m->c->groups;
+	size_t i;
+	m->gmem = calloc(g->n + 1, sizeof *m->gmem);
+	if (!m->gmem)
+		bp_fatal_nomem();
+	for (i = 0; i < g->n; i++) {
+		const char *eq = strchr(g->v[i], '=');
+		int st = bp_strv_split_list(&m->gmem[i], eq + 1);
+		bp_nomem_or_die(st);
+		if (st != BP_OK)
+			bp_fatal_usage("--group '%s': an empty component", g->v[i]);
+	}
+}
+
+/* The quantities of a table and where each comes from: cols[q] the
+ * column of quantity q, or for a group (the last ngroups) unused, its
+ * members' '.rms' columns in gcols[g][...]. */
+static void rmode_columns(struct rmode *m, struct bp_reader *r, int stats,
+                          struct bp_strv *q, size_t **cols, size_t ***gcols)
+{
+	static const char *const keys[] = {"label", "realisation", "trials",
+	                                   "trial", "frames", "skipped", NULL};
+	const struct bp_strv *g = &m->c->groups;
+	size_t k, j, n = bp_reader_ncols(r);
+	*cols = malloc((n * 5 + g->n + 1) * sizeof **cols);
+	*gcols = calloc(g->n + 1, sizeof **gcols);
+	if (!*cols || !*gcols)
+		bp_fatal_nomem();
+	if (stats) {
+		struct bp_strv comp = BP_STRV_INIT;
+		for (k = 0; k < n; k++) {
+			const char *nm = bp_reader_colname(r, k);
+			size_t l = strlen(nm);
+			if (l > 5 && strcmp(nm + l - 5, ".mean") == 0)
+				bp_nomem_or_die(bp_strv_pushn(&comp, nm, l - 5));
+		}
+		if (m->c->columns) {
+			struct bp_strv want = BP_STRV_INIT;
+			bp_nomem_or_die(bp_strv_split_list(&want, m->c->columns));
+			for (k = 0; k < want.n; k++)
+				if (bp_strv_find(&comp, want.v[k]) < 0)
+					bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+					            "--columns: no component '%s' in the "
+					            "stats stream", want.v[k]);
+			bp_strv_free(&comp);
+			comp = want;
+		}
+		for (k = 0; k < comp.n; k++)
+			for (j = 0; j < NSTAT; j++) {
+				const char *st = j < 4 ? stat_names[j] : "mae";
+				char *nm = malloc(strlen(comp.v[k]) + 8);
+				if (!nm)
+					bp_fatal_nomem();
+				sprintf(nm, "%s.%s", comp.v[k], st);
+				(*cols)[q->n] = bp_reader_require_or_die(r, nm);
+				bp_nomem_or_die(bp_strv_push(q, nm));
+				free(nm);
+			}
+		bp_strv_free(&comp);
+	} else {
+		for (k = 0; k < n; k++) {
+			const char *nm = bp_reader_colname(r, k);
+			for (j = 0; keys[j] && strcmp(keys[j], nm); j++)
+				;
+			if (keys[j])
+				continue;
+			(*cols)[q->n] = k;
+			bp_nomem_or_die(bp_strv_push(q, nm));
+		}
+	}
+	for (k = 0; k < g->n; k++) {
+		const char *eq = strchr(g->v[k], '=');
+		char *nm = malloc((size_t)(eq - g->v[k]) + 8);
+		if (!nm)
+			bp_fatal_nomem();
+		(*gcols)[k] = malloc((m->gmem[k].n + 1) * sizeof ***gcols);
+		if (!(*gcols)[k])
+			bp_fatal_nomem();
+		for (j = 0; j < m->gmem[k].n; j++) {
+			char *c = malloc(strlen(m->gmem[k].v[j]) + 8);
+			if (!c)
+				bp_fatal_nomem();
+			sprintf(c, "%s.rms", m->gmem[k].v[j]);
+			(*gcols)[k][j] = bp_reader_require_or_die(r, c);
+			free(c);
+		}
+		sprintf(nm, "%.*s.rms", (int)(eq - g->v[k]), g->v[k]);
+		bp_nomem_or_die(bp_strv_push(q, nm));
+		free(nm);
+	}
+}
+
+/* The label's tagged (1) or untagged (2) trials: a label may not mix. */
+static void rmode_tag(struct rmode *m, const struct bp_reader *r,
+                      const char *label, int tag)
+{
+	long i = bp_rsum_find(m->rs, label);
+	if ((size_t)i >= m->ntag) {
+		size_t n = 2 * (size_t)i + 16;
+		unsigned char *t = realloc(m->tag, n);
+		if (!t)
+			bp_fatal_nomem();
+		memset(t + m->ntag, 0, n - m->ntag);
+		m->tag = t;
+		m->ntag = n;
+	}
+	m->tag[i] |= (unsigned char)tag;
+	if (m->tag[i] == 3)
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "label '%s': "
+		            "trials with realisation numbers and trials without: "
+		            "give them labels of their own", label);
+}
+
+static void rmode_table(struct rmode *m, struct bp_reader *r)
+{
+	int stats = strcmp(bp_reader_kind(r), "stats") == 0;
+	struct bp_strv q = BP_STRV_INIT;
+	size_t *cols, **gcols, k, j, ng = m->c->groups.n, nq, il;
+	long itr = -1, ire = bp_reader_find(r, "realisation");
+	double *v;
+	if (!stats && strcmp(bp_reader_kind(r), "values") != 0)
+		bp_fatal_at(bp_reader_name(r), 1, "expected a 'stats' stream or "
+		            "a 'values' table, got a '%s' stream", bp_reader_kind(r));
+	il = bp_reader_require_or_die(r, "label");
+	if (stats)
+		itr = (long)bp_reader_require_or_die(r, "trial");
+	else
+		ire = (long)bp_reader_require_or_die(r, "realisation");
+	bp_reader_set_text(r, il);
+	rmode_columns(m, r, stats, &q, &cols, &gcols);
+	if (!m->have_q) {
+		m->q = q;
+		m->have_q = 1;
+		if (!(m->rs = bp_rsum_new(q.n)))
+			bp_fatal_nomem();
+		bp_meta_copy(&m->meta, bp_reader_meta(r));
+		bp_meta_remove(&m->meta, "sd-divisor");
+		bp_meta_remove(&m->meta, "interval");
+		bp_meta_remove(&m->meta, "realisations");
+	} else {
+		int same = q.n == m->q.n;
+		for (k = 0; same && k < q.n; k++)
+			same = strcmp(q.v[k], m->q.v[k]) == 0;
+		if (!same)
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "its "
+			            "quantities are not those of the first table "
+			            "(%s, ...)", m->q.n ? m->q.v[0] : "none");
+		bp_strv_free(&q);
+	}
+	nq = m->q.n;
+	v = malloc((nq + 1) * sizeof *v);
+	if (!v)
+		bp_fatal_nomem();
+	while (bp_reader_row_or_die(r)) {
+		const double *x = bp_reader_values(r);
+		size_t ll;
+		const char *lt = bp_reader_field(r, il, &ll);
+		char *label;
+		double key;
+		int tag;
+		if (stats && isnan(x[itr]))
+			continue;   /* a pooled row */
+		if (ire >= 0 && !isnan(x[ire])) {
+			check_count(r, "realisation", x[ire]);
+			key = x[ire];
+			tag = 1;
+		} else if (stats) {
+			check_count(r, "trial", x[itr]);
+			key = x[itr];
+			tag = 2;
+		} else {
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+			            "a values row needs its realisation");
+		}
+		for (k = 0; k < nq - ng; k++)
+			v[k] = bp_num_quantize(x[cols[k]]);
+		for (k = 0; k < ng; k++) {
+			double ss = 0;
+			for (j = 0; j < m->gmem[k].n; j++) {
+				double y = bp_num_quantize(x[gcols[k][j]]);
+				ss += y * y;
+			}
+			v[nq - ng + k] = sqrt(ss / (double)m->gmem[k].n);
+		}
+		label = strndup(lt, ll);
+		if (!label)
+			bp_fatal_nomem();
+		bp_nomem_or_die(bp_rsum_add(m->rs, label, key, v));
+		rmode_tag(m, r, label, tag);
+		free(label);
+	}
+	for (k = 0; k < ng; k++)
+		free(gcols[k]);
+	free(gcols);
+	free(cols);
+	free(v);
+}
+
+/* The reference of label i: DIR/NAME for DIR/ROW, NAME for ROW; -1. */
+static long rmode_ref(const struct rmode *m, size_t i)
+{
+	const char *l = bp_rsum_label(m->rs, i), *sl = strrchr(l, '/');
+	size_t d = sl ? (size_t)(sl - l) + 1 : 0;
+	char *name;
+	long ref;
+	if (!m->c->reference)
+		return -1;
+	name = malloc(d + strlen(m->c->reference) + 1);
+	if (!name)
+		bp_fatal_nomem();
+	memcpy(name, l, d);
+	strcpy(name + d, m->c->reference);
+	ref = bp_rsum_find(m->rs, name);
+	free(name);
+	return ref;
+}
+
+static void rmode_write(struct rmode *m, char *prov)
+{
+	static const char *const sum_cols[] = {
+		"label", "quantity", "realisations", "values", "mean", "mean.lo",
+		"mean.hi", "sd.means", "sd.between", "sd.within", "p05", "p25",
+		"p50", "p75", "p95", "pos", "pos.lo", "pos.hi", "pairs",
+		"ratio.mean", "ratio.lo", "ratio.hi", "ratio.p05", "ratio.p25",
+		"ratio.p50", "ratio.p75", "ratio.p95", "beats", "beats.lo",
+		"beats.hi"};
+	struct bp_writer *w = bp_writer_open_or_die(m->c->output);
+	size_t i, j, k, nl = m->rs ? bp_rsum_nlabels(m->rs) : 0, nref = 0;
+	if (!m->have_q)
+		bp_fatal("no table to summarise");
+	bp_meta_add(&m->meta, "provenance", prov);
+	if (m->c->each) {
+		struct bp_strv h = BP_STRV_INIT;
+		bp_nomem_or_die(bp_strv_push(&h, "label"));
+		bp_nomem_or_die(bp_strv_push(&h, "realisation"));
+		bp_nomem_or_die(bp_strv_push(&h, "trials"));
+		for (k = 0; k < m->q.n; k++)
+			bp_nomem_or_die(bp_strv_push(&h, m->q.v[k]));
+		bp_meta_set(&m->meta, "values", "per label and realisation, the "
+		            "mean over its trials of each quantity");
+		bp_writer_begin(w, "values", &m->meta, h.n,
+		                (const char *const *)h.v);
+		for (i = 0; i < nl; i++)
+			for (j = 0; j < bp_rsum_nreal(m->rs, i); j++) {
+				bp_writer_text(w, bp_rsum_label(m->rs, i));
+				bp_writer_num(w, bp_rsum_key(m->rs, i, j));
+				bp_writer_num(w, (double)bp_rsum_trials(m->rs, i, j));
+				for (k = 0; k < m->q.n; k++)
+					bp_writer_num(w, bp_rsum_value(m->rs, i, j, k));
+				bp_writer_endrow(w);
+			}
+		bp_strv_free(&h);
+	} else {
+		bp_meta_set(&m->meta, "realisations", "per label and quantity, "
+		            "over its realisations (each the mean of its "
+		            "trials): the mean and its 95% Student t interval "
+		            "from their spread; SDs of the means, between (moment "
+		            "estimate) and within; quantiles (type 7); pos, the "
+		            "share above 0, beats, the share with ratio > 1, with "
+		            "95% Wilson intervals; ratio = reference / label, "
+		            "paired on the realisations");
+		if (m->c->reference)
+			bp_meta_set(&m->meta, "reference", m->c->reference);
+		bp_writer_begin(w, "realisations", &m->meta,
+		                sizeof sum_cols / sizeof sum_cols[0], sum_cols);
+		for (i = 0; i < nl; i++) {
+			long ref = rmode_ref(m, i);
+			nref += ref >= 0;
+			for (k = 0; k < m->q.n; k++) {
+				struct bp_rsummary r;
+				bp_nomem_or_die(bp_rsum_summary(m->rs, i, k, ref, &r));
+				bp_writer_text(w, bp_rsum_label(m->rs, i));
+				bp_writer_text(w, m->q.v[k]);
+				bp_writer_num(w, (double)r.tl.groups);
+				bp_writer_num(w, (double)r.tl.values);
+				bp_writer_num(w, r.tl.mean);
+				bp_writer_num(w, r.tl.lo);
+				bp_writer_num(w, r.tl.hi);
+				bp_writer_num(w, r.tl.sd_means);
+				bp_writer_num(w, r.tl.sd_between);
+				bp_writer_num(w, r.tl.sd_within);
+				for (j = 0; j < 5; j++)
+					bp_writer_num(w, r.q[j]);
+				bp_writer_num(w, r.pos);
+				bp_writer_num(w, r.pos_lo);
+				bp_writer_num(w, r.pos_hi);
+				bp_writer_num(w, (double)r.pairs);
+				bp_writer_num(w, r.ratio_mean);
+				bp_writer_num(w, r.ratio_lo);
+				bp_writer_num(w, r.ratio_hi);
+				for (j = 0; j < 5; j++)
+					bp_writer_num(w, r.ratio_q[j]);
+				bp_writer_num(w, r.beats);
+				bp_writer_num(w, r.beats_lo);
+				bp_writer_num(w, r.beats_hi);
+				bp_writer_endrow(w);
+			}
+		}
+		if (m->c->reference && nl && !nref)
+			bp_fatal("--reference %s: no label's reference (DIR/%s for "
+			         "DIR/ROW) is in the input", m->c->reference,
+			         m->c->reference);
+	}
+	bp_writer_end(w);
+	bp_writer_close_or_die(w);
+}
+
+static void realisations(const struct cmdline *c, char *prov)
+{
+	struct rmode m;
+	int f, nf = c->noperands ? c->noperands : 1;
+	size_t k;
+	memset(&m, 0, sizeof m);
+	m.c = c;
+	bp_meta_init(&m.meta);
+	rmode_groups(&m);
+	for (f = 0; f < nf; f++) {
+		struct bp_reader *r = bp_reader_open_or_die(
+		        c->noperands ? c->operands[f] : NULL, 0);
+		int st;
+		while ((st = bp_reader_next_table(r)) == BP_OK)
+			rmode_table(&m, r);
+		if (st != BP_EOF)
+			bp_reader_die(r);
+		bp_reader_close(r);
+	}
+	rmode_write(&m, prov);
+	for (k = 0; k < c->groups.n; k++)
+		bp_strv_free(&m.gmem[k]);
+	free(m.gmem);
+	free(m.tag);
+	bp_strv_free(&m.q);
+	bp_rsum_free(m.rs);
+	bp_meta_free(&m.meta);
+}
+
 int main(int argc, char **argv)
 {
 	struct cmdline c;
@@ -878,6 +1380,12 @@ int main(int argc, char **argv)
 	memset(&s, 0, sizeof s);
 	s.c = &c;
 	s.prov = bp_cli_provenance_or_die(argc, argv);
+	if (c.realisations) {
+		realisations(&c, s.prov);
+		free(s.prov);
+		bp_strv_free(&c.groups);
+		return BP_EXIT_OK;
+	}
 	bp_meta_init(&s.meta);
 	if (!c.table)
 		s.w = bp_writer_open_or_die(c.output);
@@ -913,7 +1421,9 @@ int main(int argc, char **argv)
 		free(s.pools[i].seen.used);
 	}
 	free(s.pools);
+	bp_rsum_free(s.rs);
 	bp_strv_free(&s.comp);
+	bp_strv_free(&c.groups);
 	bp_meta_free(&s.meta);
 	free(s.prov);
 	return rc;
