@@ -5,9 +5,10 @@
 #   make check SANITIZE=1   the same under AddressSanitizer and UBSan
 #   make check-slurm  tools/sweep on a real single-node Slurm (root; ~20 s)
 #   make check-ssh    tools/sweep over real ssh logins to this machine (root)
-#   make paper        the paper's study, end to end (see README.md)
-#   make paper-frequencies  the findings over 50 artifact seeds per driver
-#                     model (about 10 minutes on 2 cores)
+#   make paper        the paper's study, end to end, with 10 artifact
+#                     realisations per driver model (see README.md)
+#   make paper-full   the same with 400 realisations per driver model,
+#                     through tools/sweep (hours on 2 cores: bonepose(7))
 #   make install      install (PREFIX=/usr/local by default; DESTDIR=...)
 #   make bench        benchmarks (not part of check)
 #   make check-valgrind   the end-to-end tests under valgrind memcheck
@@ -46,7 +47,7 @@ FUZZ ?=
 FUZZ_JOBS ?= 1
 
 .PHONY: all deps deps-test deps-plot configure build check \
-	check-slurm check-ssh check-valgrind test paper paper-frequencies install bench fuzz \
+	check-slurm check-ssh check-valgrind test paper paper-full paper-frequencies install bench fuzz \
 	fuzz-smoke clean distclean
 
 all: build
@@ -98,11 +99,16 @@ check-valgrind: deps-test build
 
 paper: deps-plot build
 	tools/paper-study --bindir "$(BIN)" $(PAPER_FLAGS)
-	tools/paper-frequencies --bindir "$(BIN)" --seeds 4 --trials 5 --out out/paper/frequencies --quiet
 
-# The paper's findings as frequencies over artifact realisations, in full.
-paper-frequencies: build
-	tools/paper-frequencies --bindir "$(BIN)" $(FREQ_FLAGS)
+# The full realisation study: every frequency known to +-0.05 (400
+# realisations per driver model), as tools/sweep tasks on GNU parallel
+# (PAPER_FLAGS='--sweep slurm' for a Slurm cluster), progress on standard
+# error; an interrupted run goes on where it stopped.
+paper-full: deps-plot deps-test build
+	tools/paper-study --bindir "$(BIN)" --realisations 400 --sweep local --out out/paper-full $(PAPER_FLAGS)
+
+# (its former name)
+paper-frequencies: paper-full
 
 install: build
 	DESTDIR="$(DESTDIR)" cmake --install $(BUILD)

@@ -58,8 +58,11 @@ done; ok
 for g in "$BP_SRC"/tools/grids/*.grid; do
 	cmp -s "$g" "$P/share/bonepose/grids/$(basename "$g")" || fail "grid $(basename "$g") not installed"
 done; ok
-for h in paper-report paper-figures plot-artifacts; do
+for h in paper-report paper-chain-report paper-figures plot-artifacts; do
 	[ -x "$P/libexec/bonepose/$h" ] || fail "helper $h not installed"
+done; ok
+for h in paper-report.awk paper-chain-rows.tsv; do
+	cmp -s "$BP_SRC/tools/$h" "$P/libexec/bonepose/$h" || fail "helper file $h not installed"
 done; ok
 for f in README.md sweeps.md real-subject.md conventions.md; do
 	[ -f "$P/share/doc/bonepose/$f" ] || fail "doc $f not installed"
@@ -169,9 +172,10 @@ grep -q "^# provenance: poseest $version " sw/serial/method=svd,scale=1.tsv \
 	|| fail "bonepose-sweep ran other programs than the installed ones"; ok
 PATH=$IPATH bonepose-sweep tasks artifact-scale --dir ready -q
 [ -s ready/tasks.tsv ] || fail "bonepose-sweep: the ready grid by name"; ok
-PATH=$IPATH bonepose-paper-study --trials 1 --seed 5 --out study --no-figures -q
+PATH=$IPATH bonepose-paper-study --trials 1 --realisations 1 --models knee-marker --seed 5 --out study --no-figures -q
 grep -q '^2. Table 3' study/report.txt || fail "bonepose-paper-study: no report"; ok
 grep -q 'paper' study/report.txt || fail "bonepose-paper-study: the paper's numbers"; ok
+grep -q '^3b.2 ' study/report.txt || fail "bonepose-paper-study: section 3b (its rows' table)"; ok
 
 printf '# bonepose markers 1\nframe\ttime\tA.x\tA.y\tA.z\n0\t0\t1.5\t0\t0\n1\t0.01\t2\tNaN\t0\n2\t0.02\t4\t1\t1\n# end 3\n' > in.tsv
 run=(env "LD_LIBRARY_PATH=$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" "$P/bin/bpcount")

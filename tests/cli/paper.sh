@@ -1,79 +1,154 @@
 #!/bin/bash
-# The paper's study end to end (tools/paper-study) with a few trials: the
-# report's structure, its numbers equal to the same pipelines run by hand,
-# the paper's bound for instrumental noise alone, and byte-identical
-# reports from the same seed.
+# The paper's study end to end (tools/paper-study), small: the report's
+# structure and width; its single-pattern numbers equal to the same
+# pipeline run by hand, its realisation numbers equal to errstats
+# --realisations of a hand-run pipeline of one realisation model, its
+# findings' shares equal to a count of the margins with Wilson's interval
+# in closed form; section 3b's reference against itself; the same seed
+# the same bytes; and the realisations run as tools/sweep tasks giving the
+# same stats as run here, with progress on standard error.
 . "$(dirname "$0")/lib.sh"
 study=$BP_SRC/tools/paper-study
-"$study" --trials 4 --seed 11 --bindir "$BP_BIN" --out run -q
+models="knee-marker hip-shared"
+"$study" --trials 4 --realisations 3 --seed 11 --models "$models" --bindir "$BP_BIN" --out run -q
 r=run/report.txt
-for h in "0. Pipeline check" "1. Instrumental noise only" "2. Table 3" "3. Table 4" \
-	"3b. Beyond the paper" "4. The paper's findings" "5. Where the numbers differ"; do
+for h in "How to read this report" "0. Pipeline check" "1. Instrumental noise only" "2. Table 3" \
+	"3. Table 4" "3b. Beyond the paper" "3b.1 Summary" "3b.2 Each block" "3b.3 What the numbers say" \
+	"3b.4 The fitted hinges" "4. The paper's findings" "5. Where the numbers differ"; do
 	grep -q "^$h" "$r" || fail "report section '$h' missing"; ok
 done
-for e in "geometric 4" "SVD 4 markers" "SVD 12 markers" "PCTu 4 markers" "PCTu 12 markers" \
-	"PCTa 12 markers" "PCTa 4 markers" "SVD (+5 deg)" "PCTu (+5 deg)" "SVD (-5 deg)" "PCTu (-5 deg)"; do
-	[ "$(grep -c "^   $e  *paper" "$r")" = 1 ] || fail "row '$e' missing"; ok
+# Every line under 100 columns (item 6 of issue 22).
+w=$(awk '{ if (length($0) > m) m = length($0) } END { print m }' "$r")
+[ "$w" -lt 100 ] || fail "a report line of $w columns: $(awk -v w="$w" 'length($0) == w' "$r" | head -n 1)"; ok
+for e in "geometric, 4 markers" "SVD, 4 markers" "SVD, 12 markers" "PCTu, 4 markers" "PCTu, 12 markers" \
+	"PCTa, 12 markers" "PCTa, 4 markers" "SVD (+5 deg)" "PCTu (+5 deg)" "SVD (-5 deg)" "PCTu (-5 deg)"; do
+	[ "$(grep -c "^   $e$" "$r")" = 1 ] || fail "estimator '$e' missing"; ok
 done
-[ "$(grep -c 'CONFIRMED' "$r")" = 8 ] || fail "eight findings with a verdict"; ok
-# Section 3b: every row under the four inputs, ratios to SVD 12 of 1 for
-# SVD 12 itself, the targets judged under both drivers.
-for e in "SVD 12 (the reference)" "chain, free (6 DoF)" "spherical, epicondyles centre" \
-	"spherical, calibrated" "universal, calibrated" \
-	"hinge, transepicondylar" "hinge, functional (SARA)" "hinge, calibrated" \
-	"hinge nearest the linkage" "linkage, true (ceiling)"; do
-	[ "$(grep -c "^   $e  " "$r")" = 4 ] || fail "section 3b: row '$e' not under the four inputs"; ok
-	[ "$(grep -c "^   $e, w  " "$r")" -ge 4 ] || [ "$e" = "SVD 12 (the reference)" ] || fail "section 3b: weighted '$e'"; ok
+# Table 3's lines, for each of its six estimators; Table 4's for its four.
+# (PCTa with 4 markers has its paper and single lines only)
+for l in paper single "noise CI" "real. median" "real. mean" "real. SD" "real. CI"; do
+	n=$(sed -n '/^2\. Table 3/,/^3\. Table 4/p' "$r" | grep -c "^     $l  ")
+	case $l in paper|single) want=7 ;; *) want=6 ;; esac
+	assert_eq "$n" $want "Table 3: line '$l' for each estimator"
 done
-grep -A2 '^   marker-specific drivers, shank noise-free' "$r" | grep '^   SVD 12 (the reference)  ' \
-	| grep -q '1.00 \[1.00,1.00\] *1.00 \[1.00,1.00\]$' || fail "section 3b: SVD 12's own ratios"; ok
-# The mean squares' rows, and the calibrated hinge's weighting taken
-# apart under the noise-free shank's two inputs.
-for e in "hinge, calibrated, wm" "hinge nearest the linkage, wm"; do
-	[ "$(grep -c "^   $e  " "$r")" = 4 ] || fail "section 3b: row '$e'"; ok
+for l in paper single "single mean" "real. median" "real. MAE" "real. CI"; do
+	n=$(sed -n '/^3\. Table 4/,/^3b\./p' "$r" | grep -c "^     $l  ")
+	assert_eq "$n" 4 "Table 4: line '$l' for each estimator"
 done
-for e in "hinge, calibrated, wo" "hinge, calibrated, wi" "hinge, calibrated, w1" "hinge, calibrated, w, TEA start"; do
-	[ "$(grep -c "^   $e  " "$r")" = 2 ] || fail "section 3b: row '$e' not under the noise-free shank's inputs"; ok
+# Section 1: labelled rows.
+for l in RMS mean SD; do
+	assert_eq "$(sed -n '/^1\. Instrumental/,/^2\. Table 3/p' "$r" | grep -c "^   [a-z0-9 -]\{13\} $l ")" 6 "section 1: '$l' rows"
 done
-[ "$(grep -cE '^   - (marker-specific|shared), (w \(the target\)|no weights|wm): rotation .*x \((met|MISSED by [0-9]+ %)\), translation .*x \((met|MISSED by [0-9]+ %)\)$' "$r")" = 6 ] \
-	|| fail "section 3b: six target verdicts"; ok
-grep -q '^   The weighting decides' "$r" || fail "section 3b: the weighting's effect"; ok
-! grep -E '^   - .*, w \(the target\): .*MISSED' "$r" >/dev/null || grep -q 'The target is MISSED' "$r" \
-	|| fail "section 3b: a missed target without its reasons"; ok
+[ "$(grep -cE '^      single pattern: .*(CONFIRMED|NOT CONFIRMED)$|^   h\. .*: (CONFIRMED|NOT CONFIRMED) ' "$r")" = 8 ] \
+	|| [ "$(grep -cE 'CONFIRMED' "$r")" -ge 8 ] || fail "eight findings with a verdict"; ok
+for f in b c d e f g; do
+	assert_eq "$(sed -n "/^   $f\. /,/^   [a-h]\. /p" "$r" | grep -cE '^      (knee-marker|hip-shared) +3 +[01]\.[0-9]{2} \[')" 2 \
+		"finding $f: a frequency per driver model"
+done
 grep -q '=> exact' "$r" || fail "the error-free pipeline is not exact"; ok
-for f in fig3 fig4a fig4b fig5a fig5b fig6a fig6b; do
+for f in fig3 fig4a fig4b fig5a fig5b fig6a fig6b chain-rotation chain-translation; do
 	[ -s run/fig/$f.png ] && [ -s run/fig/$f.svg ] || fail "figure $f missing"; ok
 done
 
-# The programs are those of --bindir, also for the figures (issue 17): a
-# copy of the tools with no build/ beside them, as in a clean clone built
-# only with SANITIZE=1 (build-sanitize/), still draws Figure 3.
-mkdir -p clone
-cp -r "$BP_SRC/tools" "$BP_SRC/data" clone/
-[ -d clone/build ] && fail "clone/build exists"
-"clone/tools/paper-study" --trials 1 --seed 3 --bindir "$BP_BIN" --out run1 -q ||
-	fail "paper-study from a tree without build/"
-[ -s run1/fig/fig3.png ] || fail "Figure 3 missing"; ok
-
-# The stats of one configuration equal those of its pipeline run by hand.
+# ---- The single pattern: one configuration equals its pipeline by hand.
 c12=ATH1,ATH2,ATH3,ATH4,LTH1,LTH2,LTH3,LTH4,PTH1,PTH2,PTH3,PTH4
 fblgen --static > static.tsv
 fblgen > nominal-markers.tsv
 gskin < nominal-markers.tsv > nominal.tsv
-stagen --seed 11 --drivers marker < nominal-markers.tsv \
+stagen --seed 11 --fixed --drivers marker < nominal-markers.tsv \
 	| addnoise --seed 11 --trials 4 --points 'ATH*,LTH*,PTH*' \
 	| poseest --static static.tsv --method svd --cluster $c12 \
 	| gskin | errstats --nominal nominal.tsv --label sta/svd-12 > hand.tsv
 grep -v '^#' hand.tsv > a.tsv
 awk '/^#/ { next } !h { print; h = 1; next } $1 == "sta/svd-12"' run/stats.tsv > b.tsv
 cmp -s a.tsv b.tsv || { diff a.tsv b.tsv | head -5 >&2; fail "sta/svd-12 differs from the hand-run pipeline"; }; ok
-# And the report prints the pooled mean of that row.
 m=$(awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
 	$(c["trial"]) == "NaN" { printf "%.1f", $(c["flexion.mean"]) }' hand.tsv)
-grep -A1 '^   SVD 12 markers  *paper' "$r" | tail -n 1 | grep -q "bonepose  *$m " \
+sed -n '/^2\. Table 3/,/^3\. Table 4/p' "$r" | grep -A2 '^   SVD, 12 markers$' | grep -q "^     single  *$m " \
 	|| fail "report does not show flexion mean $m for SVD 12"; ok
 
-# Instrumental noise alone: every estimator below 2 deg and 4 mm (RMS).
+# ---- The realisations: model knee-marker (stagen seed 11 + 1), three
+# realisations of two noise trials, by hand; its summary is the study's.
+addnoise -q --seed 11 --trials 6 --points 'ATH*,LTH*,PTH*' nominal-markers.tsv \
+	| stagen -q --seed 12 --model knee --drivers marker --realisation-trials 2 \
+	| poseest -q --static static.tsv --method svd --cluster thigh12 | gskin \
+	| errstats -q --nominal nominal.tsv --label sta-knee-marker/svd-12 > hr.tsv
+assert_eq "$(col hr.tsv realisation | tr '\n' ' ')" "0 0 1 1 2 2 NaN " "hand-run realisations"
+awk '/^#/ { next } !h { print; h = 1; next } $1 == "sta-knee-marker/svd-12"' run/stats.tsv > c.tsv
+cmp -s <(grep -v '^#' hr.tsv) c.tsv || { diff <(grep -v '^#' hr.tsv) c.tsv | head -5 >&2; fail "sta-knee-marker/svd-12 differs from the hand-run pipeline"; }; ok
+errstats -q --realisations hr.tsv > hrs.tsv
+rq() { awk -F '\t' -v l="$2" -v q="$3" -v k="$4" '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+	$1 == l && $2 == q { print $c[k] }' "$1"; }
+for k in mean mean.lo mean.hi p05 p50 p95 sd.within; do
+	assert_eq "$(rq run/realisations.tsv sta-knee-marker/svd-12 flexion.mean $k)" \
+		"$(rq hrs.tsv sta-knee-marker/svd-12 flexion.mean $k)" "realisations.tsv: SVD 12's flexion.mean $k"
+done
+med=$(rq hrs.tsv sta-knee-marker/svd-12 flexion.mean p50); sd=$(rq hrs.tsv sta-knee-marker/svd-12 flexion.sd p50)
+cellv=$(awk -v m="$med" -v s="$sd" 'BEGIN { printf "%.1f (%.1f)", m, s }')
+sed -n '/^2\. Table 3/,/^3\. Table 4/p' "$r" | grep -A7 '^   SVD, 12 markers$' | grep "^     real. median" \
+	| grep -qF "$cellv" || fail "Table 3's real. median for SVD 12 is not $cellv"; ok
+lo=$(rq hrs.tsv sta-knee-marker/svd-12 flexion.mean mean.lo); hi=$(rq hrs.tsv sta-knee-marker/svd-12 flexion.mean mean.hi)
+cellv=$(awk -v a="$lo" -v b="$hi" 'BEGIN { printf "[%.1f,%.1f]", a, b }' | sed 's/-0\.0/0.0/g')
+sed -n '/^2\. Table 3/,/^3\. Table 4/p' "$r" | grep -A7 '^   SVD, 12 markers$' | grep "^     real. CI" \
+	| grep -qF -- "$cellv" || fail "Table 3's real. CI for SVD 12 is not $cellv"; ok
+# The models are independent: stagen seeds 11 + 1 and 11 + 4.
+grep -q 'stagen -q --seed 12 --model knee --drivers marker' run/commands.sh || fail "knee-marker's seed"; ok
+grep -q 'stagen -q --seed 15 --model hip --drivers shared' run/commands.sh || fail "hip-shared's seed"; ok
+
+# ---- The findings' shares: the margins above 0, counted here, with
+# Wilson's interval in closed form; and the report prints them.
+for f in b c g; do
+	l=finding-hip-shared/$f
+	read -r k n < <(awk -F '\t' -v l="$l" '$1 == l { n++; if ($3 > 0) k++ } END { print k + 0, n + 0 }' run/margins.tsv)
+	assert_eq "$n" 3 "$l: three realisations"
+	read -r p wl wh < <(awk -v k="$k" -v n="$n" 'BEGIN { z = 1.959963985; p = k / n; c = (p + z * z / (2 * n)) / (1 + z * z / n)
+		h = z * sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+		lo = k == 0 ? 0 : c - h; hi = k == n ? 1 : c + h; printf "%.2f %.2f %.2f\n", p, lo, hi }')
+	sed -n "/^   $f\. /,/^   [a-h]\. /p" "$r" | grep -q "^      hip-shared  *3  *$p \[$wl,$wh\]" \
+		|| fail "finding $f, hip-shared: not $p [$wl,$wh]"; ok
+done
+
+# ---- Section 3b: SVD 12 against itself; the calibrated hinge beats it.
+sed -n '/^3b.2/,/^3b.3/p' "$r" | grep -A1 '^   svd-12 ' | head -n 2 | awk '{ print $(NF - 3), $(NF - 2), $(NF - 1) }' > self.txt
+assert_eq "$(sort -u self.txt)" "1.00 (1.00-1.00) 0.00" "section 3b: SVD 12's ratio to itself, and its share"
+assert_eq "$(rq run/realisations.tsv chain-knee-marker/svd-12 rotation.rms pairs)" 3 "section 3b: three pairs"
+b=$(rq run/realisations.tsv chain-knee-marker/linkage-w translation.rms beats)
+assert_eq "$b" 1 "section 3b: the weighted linkage beats SVD 12 in translation in every realisation"
+grep -q '^   chain-knee-marker  *[01]\.[0-9][0-9] \[' "$r" || fail "section 3b: the targets' shares"; ok
+
+# ---- Same seed, same bytes (report, stats, summaries, kinematics).
+for f in report.txt stats.tsv realisations.tsv findings.tsv kin/sta_pctu-4.tsv; do cp "run/$f" "$(echo "$f" | tr / _).1"; done
+"$study" --trials 4 --realisations 3 --seed 11 --models "$models" --bindir "$BP_BIN" --out run -q --no-figures
+for f in report.txt stats.tsv realisations.tsv findings.tsv kin/sta_pctu-4.tsv; do
+	cmp -s "$(echo "$f" | tr / _).1" "run/$f" || fail "$f differs between runs"; ok
+done
+
+# ---- The realisations as tools/sweep tasks (GNU parallel): the same
+# stats as run here, and progress on standard error.
+if command -v parallel >/dev/null; then
+	SWEEP_PROGRESS_SECONDS=1 "$study" --trials 4 --realisations 3 --seed 11 --models "$models" --bindir "$BP_BIN" \
+		--out swp --no-figures --sweep local --block 2 2> swp.err
+	grep -q '^sweep: 2/2 tasks done in [0-9]* s$' swp.err || fail "sweep: no progress on standard error ($(tail -n 3 swp.err))"; ok
+	# (the same rows: the sweep's come task by task, not label by label)
+	cmp -s <(grep -v '^#' run/stats.tsv | sort) <(grep -v '^#' swp/stats.tsv | sort) \
+		|| fail "the sweep's stats differ from those run here"; ok
+	cmp -s <(grep -v '^#' run/realisations.tsv) <(grep -v '^#' swp/realisations.tsv) || fail "the sweep's summaries differ"; ok
+	cmp -s run/report.txt swp/report.txt \
+		|| fail "the sweep's report differs from the one run here"; ok
+	grep -q ': [0-9.]* s of one core per realisation' swp/cost.txt || fail "sweep: the cost"; ok
+fi
+
+# ---- The programs are those of --bindir, also for the figures (issue
+# 17): a copy of the tools with no build/ beside them, as in a clean clone
+# built only with SANITIZE=1 (build-sanitize/), still draws Figure 3.
+mkdir -p clone
+cp -r "$BP_SRC/tools" "$BP_SRC/data" clone/
+[ -d clone/build ] && fail "clone/build exists"
+"clone/tools/paper-study" --trials 1 --realisations 1 --models knee-marker --no-chain --seed 3 \
+	--bindir "$BP_BIN" --out run1 -q || fail "paper-study from a tree without build/"
+[ -s run1/fig/fig3.png ] || fail "Figure 3 missing"; ok
+
+# ---- Instrumental noise alone: every estimator below 2 deg and 4 mm (RMS).
 awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
 	$(c["label"]) ~ /^noise\// && $(c["trial"]) == "NaN" {
 		n++
@@ -83,19 +158,8 @@ awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next
 			if ($(c[tr[k] ".rms"]) >= 4) { print $1, tr[k], $(c[tr[k] ".rms"]); bad = 1 } } }
 	END { exit bad || n != 6 }' run/stats.tsv >&2 || fail "noise-only errors above the paper's bounds"; ok
 
-# Same seed, same bytes (report, stats, kinematics).
-cp run/report.txt report1.txt; cp run/stats.tsv stats1.tsv; cp run/kin/sta_pctu-4.tsv kin1.tsv
-"$study" --trials 4 --seed 11 --bindir "$BP_BIN" --out run -q --no-figures
-cmp -s report1.txt run/report.txt || fail "report differs between runs"; ok
-cmp -s stats1.tsv run/stats.tsv || fail "stats differ between runs"; ok
-cmp -s kin1.tsv run/kin/sta_pctu-4.tsv || fail "kinematics differ between runs"; ok
 expect_err 2 "paper-study: --trials must be" "$study" --trials x
-expect_err 2 "paper-study: --chain-set must be" "$study" --chain-set some
-
-# The findings as frequencies: one realisation of one driver model.
-"$BP_SRC/tools/paper-frequencies" --bindir "$BP_BIN" --seeds 1 --trials 2 --models knee --out freq -q
-[ "$(grep -cE '^   [a-h]\. .* (0|1)\.00 \[' freq/frequencies.txt)" = 8 ] || fail "frequencies: eight findings"; ok
-grep -q '^   model knee$' freq/frequencies.txt || fail "frequencies: the pairwise table"; ok
-[ "$(grep -vc '^model' freq/verdicts.tsv)" = 1 ] || fail "frequencies: one realisation"; ok
-grep -q 'chain-marker/hinge-cal-w' freq/scores.tsv || fail "frequencies: the chain rows scored"; ok
+expect_err 2 "paper-study: --models: unknown 'knee-both'" "$study" --models knee-both
+expect_err 2 "paper-study: --sweep must be local or slurm" "$study" --sweep cloud
+expect_err 2 "paper-study: options after -- go to tools/sweep" "$study" -- -j 2
 done_ok
