@@ -46,6 +46,8 @@ for f in b c d e f g; do
 		"finding $f: a frequency per driver model"
 done
 grep -q '=> exact' "$r" || fail "the error-free pipeline is not exact"; ok
+grep -q '^   Checks of this run: pipeline exact; noise bounds hold\.$' "$r" || fail "the run's checks"; ok
+[ "$(ls)" = run ] || fail "files left beside the run: $(ls)"; ok
 for f in fig3 fig4a fig4b fig5a fig5b fig6a fig6b chain-rotation chain-translation; do
 	[ -s run/fig/$f.png ] && [ -s run/fig/$f.svg ] || fail "figure $f missing"; ok
 done

@@ -31,8 +31,13 @@ assert_eq "$(awk -F '\t' '$1 ~ /^[0-9]/ { print $5 }' par/tasks.tsv | sort -u)" 
 grep -q -- "--first-trial 4 " par/tasks.sh || fail "tasks.sh: the second block starts at trial 4"; ok
 
 # ---- GNU parallel (2 jobs) against the serial reference ----
-sw run-local small.grid --dir par -j 2
+# (with --progress: done/total lines on standard error, then the last one)
+SWEEP_PROGRESS_SECONDS=1 sw run-local small.grid --dir par -j 2 --progress 2> prog.err
 [ "$(grep -c . par/joblog)" = 9 ] || fail "joblog: 8 tasks"; ok
+grep -q '^sweep: 8/8 tasks done in [0-9]* s$' prog.err || fail "--progress: the last line ($(tail -n 2 prog.err))"; ok
+! grep -v '^sweep: [0-9]/8 tasks done\|^sweep: 8 tasks\|^sweep: done' prog.err | grep . >&2 || fail "--progress: other lines"; ok
+expect_err 2 "sweep: --progress needs --wait" "$SW" slurm small.grid --dir sl --no-submit --progress
+expect_err 2 "sweep: option '--progress' is not one of 'merge'" "$SW" merge small.grid --dir par --progress
 awk -F '\t' 'NR > 1 && $7 != 0 { exit 1 }' par/joblog || fail "a task failed"; ok
 sw merge small.grid --dir par
 sw serial small.grid --dir par
