@@ -94,6 +94,19 @@ START_TEST(test_table_bad)
 }
 END_TEST
 
+/* 200 frames of correlated knee and hip drivers, and their statistics. */
+static void drivers(struct bp_sta_stats *st, double k[200], double h[200])
+{
+	int i;
+	bp_sta_stats_init(st);
+	for (i = 0; i < 200; i++) {
+		double t = i / 200.0;
+		k[i] = 30 - 25 * cos(2 * PI * t) + 5 * sin(6 * PI * t);
+		h[i] = 10 + 25 * cos(2 * PI * t + 0.8);  /* correlated with k */
+		bp_sta_stats_add(st, k[i], h[i]);
+	}
+}
+
 /* Mean and SD (n - 1) of m + s z over a set of correlated drivers. */
 START_TEST(test_wave_exact)
 {
@@ -102,13 +115,7 @@ START_TEST(test_wave_exact)
 	struct bp_rng *rng = bp_rng_new(3);
 	double k[200], h[200];
 	int i, c;
-	bp_sta_stats_init(&st);
-	for (i = 0; i < 200; i++) {
-		double t = i / 200.0;
-		k[i] = 30 - 25 * cos(2 * PI * t) + 5 * sin(6 * PI * t);
-		h[i] = 10 + 25 * cos(2 * PI * t + 0.8);  /* correlated with k */
-		bp_sta_stats_add(&st, k[i], h[i]);
-	}
+	drivers(&st, k, h);
 	for (c = 0; c < 50; c++) {
 		double wk, wh, s1 = 0, s2 = 0, mu, sd;
 		bp_sta_weights(&wk, &wh, BP_STA_MIX, BP_STA_MARKER, 0.5, rng);
@@ -159,13 +166,7 @@ START_TEST(test_wave_shaped)
 	struct bp_rng *rng = bp_rng_new(7);
 	double k[200], h[200];
 	int i, c;
-	bp_sta_stats_init(&st);
-	for (i = 0; i < 200; i++) {
-		double t = i / 200.0;
-		k[i] = 30 - 25 * cos(2 * PI * t) + 5 * sin(6 * PI * t);
-		h[i] = 10 + 25 * cos(2 * PI * t + 0.8);
-		bp_sta_stats_add(&st, k[i], h[i]);
-	}
+	drivers(&st, k, h);
 	for (c = 0; c < 50; c++) {
 		double wk, wh, beta = c == 0 ? 0 : bp_rng_gauss(rng, 0.5);
 		double s1 = 0, s2 = 0, sl = 0, sll = 0, szl = 0, mu, sd, r;
