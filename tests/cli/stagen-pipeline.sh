@@ -79,4 +79,12 @@ poseest --static static-mlm.tsv --method svd --cluster "$C12" < move.tsv | gskin
 inm=$(paste <(col nom.tsv internal) <(col estm.tsv internal) | awk '{ s += $2 - $1; n++ } END { printf "%.4f", s / n }')
 echo "mislocate -5: internal error mean $inm deg" >&2
 assert_close "$inm" 4.5 0.6 "-5 deg: offset about +5 deg"
+# The EXAMPLES of stagen(1), as written in the page, in order.
+sed -n '/^\.Sh EXAMPLES/,/^\.Sh SEE/p' "$BP_SRC/man/man1/stagen.1" | sed -n '/^\.Bd/,/^\.Ed/p' \
+	| grep -v '^\.' | sed 's/\\e$/\\/' > examples.sh
+assert_eq "$(grep -c . examples.sh)" 7 "stagen(1): seven example lines"
+mkdir ex && (cd ex && bash -e -o pipefail ../examples.sh > out.txt) || fail "an example of stagen(1) failed"; ok
+grep -q '^estimate ' ex/out.txt || fail "stagen(1) example: the errstats table"; ok
+assert_eq "$(grep -c '^# realisation:' ex/subject3.tsv)" 1 "stagen(1) example: one subject"
+grep -q '^# stagen.pattern: fixed' ex/art.tsv || fail "stagen(1) example: the fixed pattern"; ok
 done_ok
