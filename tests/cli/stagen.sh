@@ -134,8 +134,10 @@ diff <(grep -v '^# trial' t2.tsv) t2b.tsv > /dev/null || fail "trial 1 from '# t
 # single realisation's SDs range over a factor of several; with no spread
 # every realisation has the table's statistics exactly.
 popstats() { awk -F '\t' -f "$BP_SRC/tests/cli/stagen-popstats.awk" "$TABLE" "$1"; }
+# (these two runs are statistics: under BP_VALGRIND the program itself,
+# not its wrapper; the runs below check the same code's memory)
 for dm in marker/mix shared/knee; do
-	stagen -q -S 21 -d ${dm%/*} -m ${dm#*/} -a -n 1000 in.tsv > pop.tsv
+	"$BP_BIN/stagen" -q -S 21 -d ${dm%/*} -m ${dm#*/} -a -n 1000 in.tsv > pop.tsv
 	read -r nt nc z rel rmin rmax < <(popstats pop.tsv)
 	assert_eq "$nt $nc" "1000 36" "$dm population: trials, coordinates"
 	assert_close "$z" 0 4.5 "$dm population: largest |z| of the means and SDs against Table 2"
