@@ -137,7 +137,7 @@ if command -v parallel >/dev/null; then
 	cmp -s <(grep -v '^#' run/realisations.tsv) <(grep -v '^#' swp/realisations.tsv) || fail "the sweep's summaries differ"; ok
 	cmp -s run/report.txt swp/report.txt \
 		|| fail "the sweep's report differs from the one run here"; ok
-	grep -q ': [0-9.]* s of one core per realisation' swp/cost.txt || fail "sweep: the cost"; ok
+	grep -q ': [0-9.]* CPU s per realisation ([0-9]* CPU s in 2 tasks); [0-9.]* s of one core per realisation' swp/cost.txt || fail "sweep: the cost ($(cat swp/cost.txt))"; ok
 fi
 
 # ---- The programs are those of --bindir, also for the figures (issue
