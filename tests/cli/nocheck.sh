@@ -2,11 +2,12 @@
 # Check is for the unit tests only: a fresh copy of the tree, configured
 # with the Check library hidden from pkg-config (a pkg-config directory
 # holding every other module of the system), runs make paper (a small
-# study: 1 trial, no figures, no chain models; a frequencies run of 1
-# seed x 2 trials) and make install; its configure says that the unit
-# tests are off and why, and its ctest does not pass without them (one
-# test stands in for them and fails, naming the package).  Configured
-# again with Check visible, the same build has its unit tests back.
+# study: 1 trial of the single pattern, 1 artifact realisation of one
+# driver model, no figures, no chain models) and make install; its
+# configure says that the unit tests are off and why, and its ctest does
+# not pass without them (one test stands in for them and fails, naming the
+# package).  Configured again with Check visible, the same build has its
+# unit tests back.
 # (About 30 s on 2 cores, most of it compiling the copy at -O0.)
 . "$(dirname "$0")/lib.sh"
 # Nothing here runs the programs of BP_BIN: the copy builds its own.
@@ -51,16 +52,16 @@ hide=(env -u MAKEFLAGS -u MAKELEVEL -u MFLAGS PKG_CONFIG_LIBDIR="$T/pc" PKG_CONF
 old=()
 "$BP_SRC/tools/install-deps" --check --plot > /dev/null 2>&1 || old=(-o deps-plot)
 t0=$SECONDS
-"${hide[@]}" make -C clone "${old[@]}" paper PAPER_FLAGS='--trials 1 --no-figures --no-chain -q' \
-	PAPER_FREQ_FLAGS='--seeds 1 --trials 2 --models knee' > paper.log 2>&1 ||
+"${hide[@]}" make -C clone "${old[@]}" paper \
+	PAPER_FLAGS='--trials 1 --realisations 1 --models knee-marker --no-figures --no-chain -q' > paper.log 2>&1 ||
 	{ tail -n 30 paper.log >&2; fail "make paper without Check"; }
 ok
 echo "make paper without Check: $((SECONDS - t0)) s"
 grep -q '^-- bonepose: the unit tests are off: the Check library (Debian package: check) was not found' paper.log ||
 	fail "configure does not say that the unit tests are off: $(grep -i check paper.log | head -n 5)"; ok
 grep -q '^2\. Table 3' clone/out/paper/report.txt || fail "make paper: no report"; ok
-[ "$(grep -c '^knee	1	' clone/out/paper/frequencies/verdicts.tsv)" = 1 ] ||
-	fail "make paper: no frequencies run ($(head -n 3 clone/out/paper/frequencies/verdicts.tsv))"; ok
+[ "$(grep -c '^finding-knee-marker/b	margin	1	' clone/out/paper/findings.tsv)" = 1 ] ||
+	fail "make paper: no findings over the realisation ($(grep -v '^#' clone/out/paper/findings.tsv | head -n 3))"; ok
 "${hide[@]}" make -C clone install DESTDIR="$T/stage" > install.log 2>&1 ||
 	{ tail -n 30 install.log >&2; fail "make install without Check"; }
 ok

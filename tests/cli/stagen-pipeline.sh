@@ -1,8 +1,8 @@
 #!/bin/bash
 # stagen in the paper's pipeline, on fblgen's model (skipped, exit 77, until
 # fblgen, poseest and gskin are built):
-#  - on a noise-free fblgen stream, every marker's artifact in the true
-#    femoral frame has Table 2's mean and SD (0.05 mm);
+#  - on a noise-free fblgen stream, with --fixed every marker's artifact
+#    in the true femoral frame has Table 2's mean and SD (0.05 mm);
 #  - the static frame carries no artifact; landmarks and shank untouched;
 #  - with --mislocate +5 and no other error, poseest calibrated on the
 #    mislocated static reproduces exactly the kinematics of a femoral frame
@@ -30,7 +30,7 @@ fblgen --static > static.tsv
 
 for drv in shared marker; do
 	for model in knee hip mix; do
-		stagen -q -S 3 -d $drv -m $model move.tsv > sta.tsv
+		stagen -q -S 3 --fixed -d $drv -m $model move.tsv > sta.tsv
 		set -- $(femstats move.tsv sta.tsv "$TABLE" 1)
 		echo "fblgen, $model/$drv: max |mean err| $1, max |SD err| $2 mm over $3 coordinates" >&2
 		assert_eq "$3" 36 "$model/$drv: twelve markers, three axes"
@@ -41,7 +41,7 @@ for drv in shared marker; do
 	done
 done
 # After addnoise (landmarks exact), the same.
-addnoise -S 4 move.tsv | stagen -q > noisy-sta.tsv
+addnoise -S 4 move.tsv | stagen -q --fixed > noisy-sta.tsv
 addnoise -S 4 move.tsv > noisy.tsv
 set -- $(femstats noisy.tsv noisy-sta.tsv "$TABLE" 1)
 assert_close "$1" 0 0.05 "after addnoise: means"
@@ -79,4 +79,12 @@ poseest --static static-mlm.tsv --method svd --cluster "$C12" < move.tsv | gskin
 inm=$(paste <(col nom.tsv internal) <(col estm.tsv internal) | awk '{ s += $2 - $1; n++ } END { printf "%.4f", s / n }')
 echo "mislocate -5: internal error mean $inm deg" >&2
 assert_close "$inm" 4.5 0.6 "-5 deg: offset about +5 deg"
+# The EXAMPLES of stagen(1), as written in the page, in order.
+sed -n '/^\.Sh EXAMPLES/,/^\.Sh SEE/p' "$BP_SRC/man/man1/stagen.1" | sed -n '/^\.Bd/,/^\.Ed/p' \
+	| grep -v '^\.' | sed 's/\\e$/\\/' > examples.sh
+assert_eq "$(grep -c . examples.sh)" 7 "stagen(1): seven example lines"
+mkdir ex && (cd ex && bash -e -o pipefail ../examples.sh > out.txt) || fail "an example of stagen(1) failed"; ok
+grep -q '^estimate ' ex/out.txt || fail "stagen(1) example: the errstats table"; ok
+assert_eq "$(grep -c '^# realisation:' ex/subject3.tsv)" 1 "stagen(1) example: one subject"
+grep -q '^# stagen.pattern: fixed' ex/art.tsv || fail "stagen(1) example: the fixed pattern"; ok
 done_ok
