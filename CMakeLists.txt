@@ -222,7 +222,7 @@ endforeach()
 install(PROGRAMS tools/paper-report tools/paper-chain-report tools/paper-figures tools/plot-artifacts
   tools/synth-markers
   DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/bonepose)
-install(FILES tools/paper-report.awk tools/paper-chain-rows.tsv
+install(FILES tools/paper-report.awk tools/paper-chain-rows.tsv tools/sta-wrong-table.awk
   DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/bonepose)
 install(DIRECTORY tools/grids/ DESTINATION ${CMAKE_INSTALL_DATADIR}/bonepose/grids)
 install(DIRECTORY doc/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
