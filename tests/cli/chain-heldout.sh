@@ -18,6 +18,12 @@ for r in self default-old best; do
 	[ "$(grep -c "^  $r  " ho/summary.txt)" = 5 ] || fail "row $r not under the five groups"; ok
 	grep -q "^$r: chainest " ho/commands.sh || fail "row $r: no command line"; ok
 done
+# Its wrong tables are tools/sta-wrong-table.awk's (tests/cli/paper.sh
+# checks what they hold).
+for w in perm1 perm2 perm3 cycled reversed; do
+	awk -F '\t' -v OFS='\t' -v how=$w -f "$BP_SRC/tools/sta-wrong-table.awk" "$BP_SRC/data/stagen-table2.tsv" \
+		| cmp -s - ho/work/$w.tsv || fail "wrong table $w"; ok
+done
 # The hinge nearest the linkage beats SVD 12 in every realisation.
 awk -F '\t' '$5 == "best" && ($10 < 1 || $11 < 1) { exit 1 }' ho/ratios.tsv ||
 	fail "the nearest hinge worse than SVD 12"; ok

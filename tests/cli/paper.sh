@@ -117,6 +117,54 @@ assert_eq "$(rq run/realisations.tsv chain-knee-marker/svd-12 rotation.rms pairs
 b=$(rq run/realisations.tsv chain-knee-marker/linkage-w translation.rms beats)
 assert_eq "$b" 1 "section 3b: the weighted linkage beats SVD 12 in translation in every realisation"
 grep -q '^   chain-knee-marker  *[01]\.[0-9][0-9] \[' "$r" || fail "section 3b: the targets' shares"; ok
+# The trial's own weights (hinge-cal: no weighting option), every weight 1
+# (hinge-cal-1), a table as the prior: the study's command lines.
+cmdof() { grep -F "'chain-knee-marker/$1'" run/commands.sh | sed 's/ --save-params .*//'; }
+case $(cmdof hinge-cal) in *--sta-*|*--weights*|*--shank-weight*|*--trial-weights*) fail "hinge-cal: not chainest's default: $(cmdof hinge-cal)" ;; esac; ok
+case $(cmdof hinge-cal-1) in *' --trial-weights off') ;; *) fail "hinge-cal-1: $(cmdof hinge-cal-1)" ;; esac; ok
+case $(cmdof hinge-cal-p) in *' --sta-prior '*stagen-table2.tsv) ;; *) fail "hinge-cal-p: $(cmdof hinge-cal-p)" ;; esac; ok
+# The wrong tables the study gives (prior -pp/-pc/-pr, weights -wp/-wc/-wr)
+# are those of tools/sta-wrong-table.awk, and that script's tables are what
+# they say: perm1's ATH1 row is Table 2's 5th row (LTH1), cycled's x
+# columns Table 2's y columns, reversed the same 36 SDs in reverse rank.
+t2=$BP_SRC/data/stagen-table2.tsv
+for w in perm1:pp cycled:pc reversed:pr; do
+	f=$(cmdof "hinge-cal-${w#*:}" | sed -n 's/.* --sta-prior \([^ ]*\).*/\1/p')
+	[ -n "$f" ] && awk -F '\t' -v OFS='\t' -v how="${w%:*}" -f "$BP_SRC/tools/sta-wrong-table.awk" "$t2" | cmp -s - "$f" \
+		|| fail "hinge-cal-${w#*:}: its table is not sta-wrong-table.awk's ${w%:*} ($f)"; ok
+	cmdof "hinge-cal-w${w#*:?}" | grep -qF -- "--sta-weights $f " || fail "hinge-cal-w${w#*:?}: not the ${w%:*} table"; ok
+done
+body() { grep -v '^#' "$1" | grep -v '^marker'; }
+f=$(cmdof hinge-cal-pp | sed -n 's/.* --sta-prior \([^ ]*\).*/\1/p')
+assert_eq "$(body "$f" | head -n 1 | cut -f 2-)" "$(body "$t2" | sed -n 5p | cut -f 2-)" "perm1: ATH1 has LTH1's row"
+assert_eq "$(body "$f" | cut -f 1)" "$(body "$t2" | cut -f 1)" "perm1: the markers' names in place"
+f=$(cmdof hinge-cal-pc | sed -n 's/.* --sta-prior \([^ ]*\).*/\1/p')
+assert_eq "$(body "$f" | cut -f 2,3)" "$(body "$t2" | cut -f 4,5)" "cycled: x from y"
+assert_eq "$(body "$f" | cut -f 6,7)" "$(body "$t2" | cut -f 2,3)" "cycled: z from x"
+f=$(cmdof hinge-cal-pr | sed -n 's/.* --sta-prior \([^ ]*\).*/\1/p')
+sds() { body "$1" | awk -F '\t' '{ print $3; print $5; print $7 }'; }
+assert_eq "$(sds "$f" | sort -g | tr '\n' ' ')" "$(sds "$t2" | sort -g | tr '\n' ' ')" "reversed: the same SDs"
+assert_eq "$(body "$f" | cut -f 2,4,6)" "$(body "$t2" | cut -f 2,4,6)" "reversed: the means kept"
+# (rank reversal: the cell of Table 2's largest SD gets its smallest)
+read -r big small < <(sds "$t2" | sort -g | sed -n '1p;$p' | tr '\n' ' ' | awk '{ print $2, $1 }')
+assert_eq "$(paste <(sds "$t2") <(sds "$f") | awk -v b="$big" '$1 == b { print $2; exit }')" "$small" "reversed: largest to smallest"
+# A table against none: its margins counted again here from values.tsv
+# (hinge-cal's RMS over the row's, minus 1, paired on realisations), the
+# share above 0 with Wilson's interval, as the report prints it.
+read -r k n < <(awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+	$1 == "chain-knee-marker/hinge-cal" { a[$2] = $(c["rotation.rms"]) }
+	$1 == "chain-knee-marker/hinge-cal-pc" { b[$2] = $(c["rotation.rms"]) }
+	END { for (r in b) { n++; if (a[r] / b[r] - 1 > 0) k++ }; print k + 0, n + 0 }' run/values.tsv)
+assert_eq "$n" 3 "hinge-cal-pc against hinge-cal: three pairs"
+read -r p wl wh < <(awk -v k="$k" -v n="$n" 'BEGIN { z = 1.959963985; p = k / n; c = (p + z * z / (2 * n)) / (1 + z * z / n)
+	h = z * sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+	lo = k == 0 ? 0 : c - h; hi = k == n ? 1 : c + h; printf "%.2f %.2f %.2f\n", p, lo, hi }')
+sed -n '/^   A table given against none/,/^   [A-Z]/p' "$r" | grep -q "^   kn-mk  *hinge-cal-pc  *rot $p \[$wl,$wh\] " \
+	|| fail "the report's share of hinge-cal-pc against none is not $p [$wl,$wh]"; ok
+# The self-weighted hinge against its aims: the report's median ratio is
+# errstats'.
+m=$(rq run/realisations.tsv chain-knee-marker/hinge-cal rotation.rms ratio.p50 | awk '{ printf "%.2f", $1 }')
+grep -q "^   chain-knee-marker  *$m  " "$r" || fail "the self-weighted hinge's median ratio $m not in the report"; ok
 
 # ---- Same seed, same bytes (report, stats, summaries, kinematics).
 for f in report.txt stats.tsv realisations.tsv findings.tsv kin/sta_pctu-4.tsv; do cp "run/$f" "$(echo "$f" | tr / _).1"; done
