@@ -247,7 +247,7 @@ enum bp_chain_calib_method {
 	                        frame refitted to convergence at each theta
 	                        (the same reduced normal equations); the
 	                        joint method falls back to it when it does
-	                        not converge */
+	                        not converge or has 5 steps refused */
 };
 
 /* Where a calibration's weights come from. */
@@ -319,10 +319,11 @@ struct bp_chain_calib_info {
 	                     rms at the trial's) */
 	int iter;         /* outer iterations (both methods' with the
 	                     fallback) */
-	int fallback;     /* 1: the joint method did not converge within
-	                     max_iter and the nested one went on from its
-	                     best point (a stiff trial: the shank weighted
-	                     far above the thigh), for max_iter more */
+	int fallback;     /* 1: the joint method did not converge (within
+	                     max_iter, or it had 5 steps refused) and the
+	                     nested one went on from its best point (a
+	                     stiff trial: the shank weighted far above the
+	                     thigh), for max_iter more */
 	long inner;       /* per-frame iterations in all, start fits
 	                     included */
 	size_t nframes;   /* frames in the calibration */

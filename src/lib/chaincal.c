@@ -273,6 +273,21 @@ static void calib_swap(struct calib *cb)
 	cb->q2 = u;
 }
 
+/*
+ * The joint method gives up (BP_ENOCONV, and calib_fit() goes on with the
+ * nested one from its best point) after this many refused steps: on a
+ * stiff trial its steps, which keep the frames on the stiff joint to
+ * first order only, are refused and accepted in turn, each accepted one
+ * a small fraction of the way (measured on the paper study's spherical
+ * calibrations: 100 iterations, 49 refused, without converging; the
+ * nested method then converges in 5).  A well-conditioned calibration
+ * converges with fewer refusals (most of the study's hinge fits: 0 to 2)
+ * and is not changed; where the nested method takes over, the result
+ * agrees to the tolerance (the study's statistics within 1e-5 mm or deg)
+ * at about three quarters of the cost.
+ */
+#define JOINT_REFUSALS 5
+
 /* One method's iterations from the start fits; BP_OK, BP_ENOCONV,
  * BP_EDEGEN. */
 static int calib_run(struct calib *cb, struct bp_knee *k,
@@ -285,7 +300,7 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 	       dth[BP_KNEE_MAXTHETA], delta[NP_MAX], lambda = LM_LAMBDA0;
 	struct bp_knee k2;
 	size_t f;
-	int it = 0, have_blocks = 0;
+	int it = 0, have_blocks = 0, refused = 0;
 	const int nested = o->method == BP_CALIB_NESTED;
 	*iter = 0;
 	while (it < o->max_iter) {
@@ -316,6 +331,8 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 		} else {
 			if (calib_schur(cb, lambda, lambda, S, rhs) != 0) {
 				lambda *= 10;
+				if (!nested && ++refused >= JOINT_REFUSALS)
+					return BP_ENOCONV;
 				if (lambda > LM_LAMBDA_MAX)
 					return BP_ENOCONV;
 				continue;
@@ -329,6 +346,8 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 		k2 = *k;
 		if (st > 0 || bp_knee_theta_step(&k2, dth) != BP_OK) {
 			lambda *= 10;
+			if (!nested && ++refused >= JOINT_REFUSALS)
+				return BP_ENOCONV;
 			if (lambda > LM_LAMBDA_MAX)
 				return BP_ENOCONV;
 			continue;
@@ -380,6 +399,8 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			have_blocks = 0;
 		} else {
 			lambda *= 10;
+			if (!nested && ++refused >= JOINT_REFUSALS)
+				return BP_ENOCONV;
 			if (lambda > LM_LAMBDA_MAX)
 				return BP_ENOCONV;
 		}

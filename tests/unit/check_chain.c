@@ -1012,8 +1012,9 @@ END_TEST
 /* A stiff trial: the true knee a linkage, the model a hinge, 1 mm of
  * noise on the thigh, the shank noise-free and weighted 1e6 times a
  * thigh marker (a noise SD of 0.001 mm against 1 mm).  The joint method
- * alone does not converge in its iterations (measured: the steps that
- * keep the frames on the stiff joint to first order only are refused);
+ * alone does not converge (measured: the steps that keep the frames on
+ * the stiff joint to first order only are refused, and it gives up after
+ * a few refusals);
  * with the fallback the calibration ends BP_OK at the nested method's
  * solution (axis within 1e-6 rad, point within 1e-4 mm), and at the
  * same cost. */
@@ -1046,7 +1047,9 @@ START_TEST(test_calibrate_stiff)
 		       in.iter, ij.cost, in.cost);
 	ck_assert_int_eq(ij.fallback, 1);
 	ck_assert_int_eq(in.fallback, 0);
-	ck_assert_int_gt(ij.iter, o.max_iter);
+	/* (the joint method gives up after a few refused steps, not at
+	 * max_iter: both methods' iterations together fewer than it) */
+	ck_assert_int_lt(ij.iter, o.max_iter);
 	axis_errors(&kn.par, &kj.par, &ang, &d);
 	ck_assert_double_le(ang * RAD, 1e-6);
 	ck_assert_double_le(d, 1e-4);
