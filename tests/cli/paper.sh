@@ -198,6 +198,14 @@ cp -r "$BP_SRC/tools" "$BP_SRC/data" clone/
 	--bindir "$BP_BIN" --out run1 -q || fail "paper-study from a tree without build/"
 [ -s run1/fig/fig3.png ] || fail "Figure 3 missing"; ok
 
+# ---- --rows: section 3b's rows from another file, and only those.
+printf 'svd-12\t*\tthe reference\tsvd\nhinge-cal-1\tchain-knee-*\tevery weight 1\t--joint hinge --axis calibrate --trial-weights off\n' > rows.tsv
+"$study" --trials 1 --realisations 1 --models knee-marker --seed 3 --rows rows.tsv --no-figures \
+	--bindir "$BP_BIN" --out run2 -q || fail "paper-study --rows"
+assert_eq "$(sed -n '/^3b.1/,/^3b.2/p' run2/report.txt | awk '$1 ~ /^(svd|hinge|free|linkage|spherical|universal)/ { print $1 }' | sort -u | tr '\n' ' ')" \
+	"hinge-cal-1 svd-12 " "--rows: the report's rows"
+expect_err 2 "paper-study: --rows: no file 'nothere.tsv'" "$study" --rows nothere.tsv --out run3 -q
+
 # ---- Instrumental noise alone: every estimator below 2 deg and 4 mm (RMS).
 awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
 	$(c["label"]) ~ /^noise\// && $(c["trial"]) == "NaN" {
