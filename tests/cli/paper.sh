@@ -99,13 +99,15 @@ grep -q 'stagen -q --seed 15 --model hip --drivers shared' run/commands.sh || fa
 
 # ---- The findings' shares: the margins above 0, counted here, with
 # Wilson's interval in closed form; and the report prints them.
+# wilson K N: the share K / N and its 95 % Wilson interval, two decimals.
+wilson() { awk -v k="$1" -v n="$2" 'BEGIN { z = 1.959963985; p = k / n; c = (p + z * z / (2 * n)) / (1 + z * z / n)
+	h = z * sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+	lo = k == 0 ? 0 : c - h; hi = k == n ? 1 : c + h; printf "%.2f %.2f %.2f\n", p, lo, hi }'; }
 for f in b c g; do
 	l=finding-hip-shared/$f
 	read -r k n < <(awk -F '\t' -v l="$l" '$1 == l { n++; if ($3 > 0) k++ } END { print k + 0, n + 0 }' run/margins.tsv)
 	assert_eq "$n" 3 "$l: three realisations"
-	read -r p wl wh < <(awk -v k="$k" -v n="$n" 'BEGIN { z = 1.959963985; p = k / n; c = (p + z * z / (2 * n)) / (1 + z * z / n)
-		h = z * sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-		lo = k == 0 ? 0 : c - h; hi = k == n ? 1 : c + h; printf "%.2f %.2f %.2f\n", p, lo, hi }')
+	read -r p wl wh < <(wilson "$k" "$n")
 	sed -n "/^   $f\. /,/^   [a-h]\. /p" "$r" | grep -q "^      hip-shared  *3  *$p \[$wl,$wh\]" \
 		|| fail "finding $f, hip-shared: not $p [$wl,$wh]"; ok
 done
@@ -156,9 +158,7 @@ read -r k n < <(awk -F '\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] 
 	$1 == "chain-knee-marker/hinge-cal-pc" { b[$2] = $(c["rotation.rms"]) }
 	END { for (r in b) { n++; if (a[r] / b[r] - 1 > 0) k++ }; print k + 0, n + 0 }' run/values.tsv)
 assert_eq "$n" 3 "hinge-cal-pc against hinge-cal: three pairs"
-read -r p wl wh < <(awk -v k="$k" -v n="$n" 'BEGIN { z = 1.959963985; p = k / n; c = (p + z * z / (2 * n)) / (1 + z * z / n)
-	h = z * sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-	lo = k == 0 ? 0 : c - h; hi = k == n ? 1 : c + h; printf "%.2f %.2f %.2f\n", p, lo, hi }')
+read -r p wl wh < <(wilson "$k" "$n")
 sed -n '/^   A table given against none/,/^   [A-Z]/p' "$r" | grep -q "^   kn-mk  *hinge-cal-pc  *rot $p \[$wl,$wh\] " \
 	|| fail "the report's share of hinge-cal-pc against none is not $p [$wl,$wh]"; ok
 # The self-weighted hinge against its aims: the report's median ratio is
