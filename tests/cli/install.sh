@@ -64,7 +64,7 @@ done; ok
 for h in paper-report paper-chain-report paper-figures plot-artifacts; do
 	[ -x "$P/libexec/bonepose/$h" ] || fail "helper $h not installed"
 done; ok
-for h in paper-report.awk paper-chain-rows.tsv; do
+for h in paper-report.awk paper-chain-rows.tsv sta-wrong-table.awk; do
 	cmp -s "$BP_SRC/tools/$h" "$P/libexec/bonepose/$h" || fail "helper file $h not installed"
 done; ok
 for f in README.md sweeps.md real-subject.md conventions.md; do
