@@ -62,8 +62,11 @@ done; ok
 for g in "$BP_SRC"/tools/grids/*.grid; do
 	cmp -s "$g" "$P/share/bonepose/grids/$(basename "$g")" || fail "grid $(basename "$g") not installed"
 done; ok
-for h in paper-report paper-figures plot-artifacts; do
+for h in paper-report paper-chain-report paper-figures plot-artifacts; do
 	[ -x "$P/libexec/bonepose/$h" ] || fail "helper $h not installed"
+done; ok
+for h in paper-report.awk paper-chain-rows.tsv sta-wrong-table.awk; do
+	cmp -s "$BP_SRC/tools/$h" "$P/libexec/bonepose/$h" || fail "helper file $h not installed"
 done; ok
 for f in README.md sweeps.md real-subject.md conventions.md; do
 	[ -f "$P/share/doc/bonepose/$f" ] || fail "doc $f not installed"
@@ -211,11 +214,13 @@ PATH=$IPATH run bonepose-sweep 'head -n 3 scale/tasks.tsv' > scale.txt
 grep -q "^# bonepose sweep tasks: grid $P/.*/share/bonepose/grids/artifact-scale.grid, 30 configurations" scale.txt ||
 	fail "bonepose-sweep: the ready grid by name: $(head -n 1 scale.txt)"; ok
 assert_eq "$(sed -n '3p' scale.txt | cut -f 1-3)" "1	estimator=geometric-4,scale=1	geometric-4" "bonepose-sweep: the first task"
-PATH=$IPATH run bonepose-paper-study 'bonepose-paper-study --trials 1 --seed 5 --out study --no-figures -q'
+PATH=$IPATH run bonepose-paper-study 'bonepose-paper-study --trials 1 --realisations 1 --models knee-marker --seed 5 --out study --no-figures -q'
 grep -q '^2. Table 3' study/report.txt || fail "bonepose-paper-study: no report"; ok
 grep -q 'paper' study/report.txt || fail "bonepose-paper-study: the paper's numbers"; ok
+grep -q '^3b.2 ' study/report.txt || fail "bonepose-paper-study: section 3b (its rows' table)"; ok
 PATH=$IPATH run bonepose-paper-study "sed -n '/^2. Table 3/,/^3. Table 4/p' study/report.txt" > t3.txt
-[ "$(grep -c '^   SVD 12 markers  *paper' t3.txt)" = 1 ] && [ "$(tail -n 1 t3.txt | cut -c 1-10)" = "3. Table 4" ] ||
+[ "$(grep -c '^   SVD, 12 markers$' t3.txt)" = 1 ] && [ "$(tail -n 1 t3.txt | cut -c 1-10)" = "3. Table 4" ] &&
+	grep -A 1 '^   SVD, 12 markers$' t3.txt | tail -n 1 | grep -q '^     paper  ' ||
 	fail "bonepose-paper-study: Table 3 $(head -n 3 t3.txt)"; ok
 # The tools installed call themselves by their installed names, and say
 # their version.
@@ -230,7 +235,7 @@ assert_eq "$(tail -n 1 "$T/.err")" "Try 'bonepose-sweep --help'." "bonepose-swee
 expect_err 1 "bonepose-sweep: cannot read grid 'nosuch'" env PATH="$IPATH" bonepose-sweep tasks nosuch
 expect_err 2 "bonepose-paper-study: unknown argument '--frobnicate'" env PATH="$IPATH" bonepose-paper-study --frobnicate
 expect_err 2 "bonepose-paper-study: --trials must be" env PATH="$IPATH" bonepose-paper-study --trials x
-PATH=$IPATH bonepose-paper-study --trials 1 --seed 5 --out study2 --no-figures --no-chain 2> log.txt
+PATH=$IPATH bonepose-paper-study --trials 1 --realisations 1 --models knee-marker --seed 5 --out study2 --no-figures --no-chain 2> log.txt
 grep -q '^bonepose-paper-study: done in [0-9]* s: ' log.txt && ! grep -v '^bonepose-paper-study: ' log.txt ||
 	fail "bonepose-paper-study's messages: $(head -n 3 log.txt)"; ok
 
