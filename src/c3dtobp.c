@@ -6,6 +6,7 @@
 #include "bonepose/axes.h"
 #include "bonepose/c3d.h"
 #include "bonepose/events.h"
+#include "bonepose/forceplate.h"
 
 #include <getopt.h>
 #include <math.h>
@@ -289,20 +290,273 @@ static unsigned char *model_outputs(const struct bp_c3d *f,
 	return kind;
 }
 
+/* The file's warnings from index *from on (those that reading the analog
+ * channels or the platforms added), said once. */
+static void warn_new(const struct bp_c3d *f, const char *fname, size_t *from)
+{
+	const struct bp_c3d_info *in = bp_c3d_info(f);
+	for (; *from < in->nwarnings; (*from)++)
+		bp_warn_at(fname, 0, "%s", in->warnings[*from]);
+}
+
+static const struct bp_c3d_analog *analog_or_die(struct bp_c3d *f,
+                                                 const char *fname,
+                                                 size_t *warned)
+{
+	const struct bp_c3d_analog *a;
+	if (bp_c3d_analog(f, &a) != BP_OK)
+		bp_fatal("%s", bp_c3d_error(f));
+	warn_new(f, fname, warned);
+	if (a->nchannels == 0)
+		bp_fatal_at(fname, 0, "the file has no analog channels "
+		            "(ANALOG:USED is 0 or absent)");
+	return a;
+}
+
+/* A channel's label as a column name: itself, or "A<n>" when it is empty,
+ * holds a TAB, a line break or a character a column cannot begin with,
+ * or is a label an earlier channel has (warned). */
+static void analog_columns_or_die(const struct bp_c3d_analog *a,
+                                  const char *fname, struct bp_strv *cols)
+{
+	size_t i;
+	char b[64], sl[128];
+	bp_nomem_or_die(bp_strv_push(cols, "frame"));
+	bp_nomem_or_die(bp_strv_push(cols, "time"));
+	for (i = 0; i < a->nchannels; i++) {
+		const char *l = a->labels[i];
+		int bad = strpbrk(l, "\t\r\n") != NULL || l[0] == '#';
+		if (bad || bp_strv_find(cols, l) >= 0) {
+			snprintf(b, sizeof b, "A%zu", i + 1);
+			shown(sl, sizeof sl, l);
+			bp_warn_at(fname, 0, "analog channel %zu's label '%s' %s: "
+			           "written as %s", i + 1, sl, bad ? "cannot be a "
+			           "column name" : "is an earlier channel's", b);
+			l = b;
+		}
+		bp_nomem_or_die(bp_strv_push(cols, l));
+	}
+}
+
+/* The units of the channels, in column order, for '# analog.units:':
+ * blanks as '_', none as '-'. */
+static void analog_units_meta_or_die(const struct bp_c3d_analog *a,
+                                     struct bp_meta *meta)
+{
+	struct bp_strv u = BP_STRV_INIT;
+	char b[256], *v;
+	size_t i, k;
+	for (i = 0; i < a->nchannels; i++) {
+		shown(b, sizeof b, a->units[i][0] ? a->units[i] : "-");
+		for (k = 0; b[k]; k++)
+			if (b[k] == ' ')
+				b[k] = '_';
+		bp_nomem_or_die(bp_strv_push(&u, b));
+	}
+	if (!(v = bp_strv_join(&u, " ")))
+		bp_fatal_nomem();
+	bp_meta_add(meta, "analog.units", v);
+	free(v);
+	bp_strv_free(&u);
+}
+
+/* --analog: every channel, one row per sample. */
+static void write_analog(struct bp_import *c, struct bp_c3d *f,
+                         const char *fname, struct bp_meta *meta,
+                         size_t *warned)
+{
+	const struct bp_c3d_info *in = bp_c3d_info(f);
+	const struct bp_c3d_analog *a = analog_or_die(f, fname, warned);
+	struct bp_strv cols = BP_STRV_INIT;
+	struct bp_writer *w;
+	size_t n = a->nchannels * a->per_frame, s, i;
+	double *v = malloc((n + 1) * sizeof *v), *row;
+	unsigned long k;
+	row = malloc((a->nchannels + 2) * sizeof *row);
+	if (!v || !row)
+		bp_fatal_nomem();
+	analog_columns_or_die(a, fname, &cols);
+	bp_meta_setf(meta, "rate", "%.17g", a->rate);
+	bp_meta_setf(meta, "analog.channels", "%zu (%zu samples a frame of "
+	             "the points, at %.9g samples/s)", a->nchannels,
+	             a->per_frame, a->rate);
+	analog_units_meta_or_die(a, meta);
+	w = bp_writer_open_or_die(c->output);
+	bp_writer_begin(w, "analog", meta, cols.n,
+	                (const char *const *)cols.v);
+	for (k = 0; k < in->nframes; k++) {
+		if (bp_c3d_read_analog(f, k, v) != BP_OK)
+			bp_fatal("%s", bp_c3d_error(f));
+		for (s = 0; s < a->per_frame; s++) {
+			double j = (double)k * (double)a->per_frame + (double)s;
+			row[0] = j;
+			row[1] = bp_num_quantize(j / a->rate);
+			for (i = 0; i < a->nchannels; i++)
+				row[2 + i] = v[s * a->nchannels + i];
+			bp_writer_row(w, row, a->nchannels + 2);
+		}
+	}
+	bp_writer_end(w);
+	bp_writer_close_or_die(w);
+	bp_strv_free(&cols);
+	free(v);
+	free(row);
+}
+
+/* The platforms' description as metadata. */
+static void forces_meta_or_die(const struct bp_forceplate *fp, size_t np,
+                               const struct bp_c3d_analog *a,
+                               const struct bp_import *c,
+                               struct bp_meta *meta)
+{
+	size_t k, j;
+	bp_meta_setf(meta, "forces.platforms", "%zu", np);
+	for (k = 0; k < np; k++) {
+		char key[64], chans[1024], lab[128];
+		size_t len = 0;
+		chans[0] = '\0';
+		for (j = 0; j < fp[k].nch && len < sizeof chans - 200; j++) {
+			shown(lab, sizeof lab, a->labels[fp[k].channel[j]]);
+			len += (size_t)snprintf(chans + len, sizeof chans - len,
+			                        "%s%zu (%s)", j ? " " : "",
+			                        fp[k].channel[j] + 1, lab);
+		}
+		snprintf(key, sizeof key, "forces.FP%zu", k + 1);
+		bp_meta_setf(meta, key, "type %d; channels %s; centre %.6g %.6g "
+		             "%.6g mm, the file's axes", fp[k].type, chans,
+		             fp[k].centre[0], fp[k].centre[1], fp[k].centre[2]);
+	}
+	bp_meta_setf(meta, "forces.cop-min", "%.9g N (below it, no centre of "
+	             "pressure nor free moment: NaN)", c->cop_min);
+	if (c->point_rate)
+		bp_meta_setf(meta, "forces.rate", "point (the mean of the "
+		             "wrench over one frame's %zu samples, centred on the "
+		             "frame)", a->per_frame);
+	else
+		bp_meta_setf(meta, "forces.rate", "analog (%.9g samples/s)",
+		             a->rate);
+}
+
+/* One row of the forces stream: each platform's force, centre of
+ * pressure and free moment from its wrench fm (6 values a platform), in
+ * bonepose axes. */
+static void forces_row(const struct bp_import *c,
+                       const struct bp_forceplate *fp, size_t np,
+                       const double *fm, double *row)
+{
+	size_t k, j;
+	for (k = 0; k < np; k++) {
+		double v[3][3], *out = row + 9 * k;
+		bp_forceplate_reaction(&fp[k], fm + 6 * k, c->cop_min, v[0],
+		                       v[1], v[2]);
+		for (j = 0; j < 3; j++)
+			bp_axes_to_bp(&c->axes, v[j], out + 3 * j);
+	}
+}
+
+/* --forces: each platform's reaction, at the analog rate or the points'. */
+static void write_forces(struct bp_import *c, struct bp_c3d *f,
+                         const char *fname, struct bp_meta *meta,
+                         size_t *warned)
+{
+	static const char *const part[] = {"force", "cop", "moment"};
+	const struct bp_c3d_info *in = bp_c3d_info(f);
+	const struct bp_c3d_analog *a = analog_or_die(f, fname, warned);
+	struct bp_strv cols = BP_STRV_INIT, notes = BP_STRV_INIT;
+	struct bp_forceplate *fp;
+	struct bp_writer *w;
+	struct bp_error err;
+	size_t np, r = a->per_frame, nv, s, k, j, q;
+	double *v, *wr[2], *fm, *row;
+	unsigned long fr;
+	char name[64];
+	int st = bp_forceplates_read(f, &fp, &np, &notes, &err);
+	bp_nomem_or_die(st == BP_ENOMEM ? st : BP_OK);
+	if (st != BP_OK)
+		bp_fatal_error(&err);
+	if (np == 0)
+		bp_fatal_at(fname, 0, "the file has no force platforms "
+		            "(FORCE_PLATFORM:USED is 0 or absent)");
+	for (k = 0; k < notes.n; k++)
+		bp_warn_at(fname, 0, "%s", notes.v[k]);
+	bp_nomem_or_die(bp_strv_push(&cols, "frame"));
+	bp_nomem_or_die(bp_strv_push(&cols, "time"));
+	for (k = 0; k < np; k++)
+		for (q = 0; q < 3; q++)
+			for (j = 0; j < 3; j++) {
+				snprintf(name, sizeof name, "FP%zu.%s.%c", k + 1, part[q],
+				         "xyz"[j]);
+				bp_nomem_or_die(bp_strv_push(&cols, name));
+			}
+	nv = a->nchannels * r;
+	v = malloc(nv * sizeof *v);
+	fm = malloc(6 * np * sizeof *fm);
+	row = malloc((2 + 9 * np) * sizeof *row);
+	for (q = 0; q < 2; q++)
+		wr[q] = malloc(6 * np * r * sizeof *wr[q]);
+	if (!v || !fm || !row || !wr[0] || !wr[1])
+		bp_fatal_nomem();
+	bp_meta_setf(meta, "rate", "%.17g", c->point_rate ? in->rate : a->rate);
+	forces_meta_or_die(fp, np, a, c, meta);
+	w = bp_writer_open_or_die(c->output);
+	bp_writer_begin(w, "forces", meta, cols.n, (const char *const *)cols.v);
+	/* wr[1] holds frame fr's wrenches (platform k, sample s at
+	 * 6 (k r + s)), wr[0] the frame before. */
+	for (fr = 0; fr < in->nframes; fr++) {
+		double *t = wr[0];
+		wr[0] = wr[1];
+		wr[1] = t;
+		if (bp_c3d_read_analog(f, fr, v) != BP_OK)
+			bp_fatal("%s", bp_c3d_error(f));
+		for (s = 0; s < r; s++)
+			for (k = 0; k < np; k++)
+				bp_forceplate_wrench(&fp[k], v + s * a->nchannels,
+				                     wr[1] + 6 * (k * r + s));
+		for (s = 0; s < (c->point_rate ? 1 : r); s++) {
+			double j0 = c->point_rate ? (double)fr
+			            : (double)fr * (double)r + (double)s;
+			for (k = 0; k < np; k++) {
+				if (c->point_rate)
+					bp_forceplate_frame_mean(
+					        fr ? wr[0] + 6 * k * r : NULL,
+					        wr[1] + 6 * k * r, r, fm + 6 * k);
+				else
+					memcpy(fm + 6 * k, wr[1] + 6 * (k * r + s),
+					       6 * sizeof *fm);
+			}
+			row[0] = j0;
+			row[1] = bp_num_quantize(j0 / (c->point_rate ? in->rate
+			                                             : a->rate));
+			forces_row(c, fp, np, fm, row + 2);
+			bp_writer_row(w, row, 2 + 9 * np);
+		}
+	}
+	bp_writer_end(w);
+	bp_writer_close_or_die(w);
+	for (q = 0; q < 2; q++)
+		free(wr[q]);
+	free(v);
+	free(fm);
+	free(row);
+	free(fp);
+	bp_strv_free(&cols);
+	bp_strv_free(&notes);
+}
+
 int main(int argc, char **argv)
 {
 	struct bp_import c;
 	struct bp_c3d *f;
 	const struct bp_c3d_info *in;
 	struct bp_event_map map;
-	unsigned char *kind;
+	unsigned char *kind = NULL;
 	struct bp_meta meta;
 	struct bp_error err;
 	char *prov;
 	const char *fname;
 	double *xyz;
 	unsigned long k;
-	size_t i;
+	size_t i, warned;
 
 	bp_cli_init(argv[0]);
 	bp_import_args_or_exit(&c, argc, argv, usage, 0, "C3D", BP_IMPORT_C3D);
@@ -322,15 +576,15 @@ int main(int argc, char **argv)
 	in = bp_c3d_info(f);
 	for (i = 0; i < in->nwarnings; i++)
 		bp_warn_at(fname, 0, "%s", in->warnings[i]);
+	warned = in->nwarnings;
 	bp_meta_init(&meta);
 	bp_import_meta_or_die(&c, &meta, fname, in->rate);
-	kind = model_outputs(f, &c, &meta);
-	c.raw_scale = 1 / in->unit_mm;
-	bp_import_select_or_die(&c, fname, in->labels, in->npoints, kind);
-	xyz = malloc((3 * in->npoints + 1) * sizeof *xyz);
-	if (!xyz)
-		bp_fatal("out of memory");
-
+	if (c.what == BP_IMPORT_POINTS) {
+		kind = model_outputs(f, &c, &meta);
+		c.raw_scale = 1 / in->unit_mm;
+		bp_import_select_or_die(&c, fname, in->labels, in->npoints,
+		                        kind);
+	}
 	bp_meta_add(&meta, "c3d.processor", proc_name(in->processor));
 	bp_meta_add(&meta, "c3d.storage", in->is_float ? "float" : "integer");
 	bp_meta_setf(&meta, "c3d.scale", "%.9g", in->scale);
@@ -342,14 +596,22 @@ int main(int argc, char **argv)
 	events_meta_or_die(f, fname, &map, &meta);
 	bp_meta_add(&meta, "provenance", prov);
 
+	if (c.what == BP_IMPORT_ANALOG)
+		write_analog(&c, f, fname, &meta, &warned);
+	else if (c.what == BP_IMPORT_FORCES)
+		write_forces(&c, f, fname, &meta, &warned);
+	if (c.what != BP_IMPORT_POINTS)
+		goto done;
+	if (!(xyz = malloc((3 * in->npoints + 1) * sizeof *xyz)))
+		bp_fatal_nomem();
 	for (k = 0; k < in->nframes; k++) {
 		if (bp_c3d_read_frame(f, k, xyz) != BP_OK)
 			bp_import_flush_and_die(&c, &meta, bp_c3d_error(f));
 		bp_import_row_or_die(&c, (double)k, (double)k / in->rate, xyz);
 	}
 	bp_import_write_or_die(&c, &meta);
-
 	free(xyz);
+done:
 	bp_meta_free(&meta);
 	bp_event_map_free(&map);
 	bp_import_free(&c);

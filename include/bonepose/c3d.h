@@ -18,8 +18,9 @@
  *     65535, else TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD (the 32-bit
  *     convention for more than 65535 frames), else POINT:LONG_FRAMES,
  *     else POINT:FRAMES, else the header;
- *   - gives invalid points (a negative residual word) as NaN and skips the
- *     analog data;
+ *   - gives invalid points (a negative residual word) as NaN; reads the
+ *     analog channels on request (bp_c3d_read_analog), and the force
+ *     platforms from them (forceplate.h);
  *   - reads the events of the EVENT group and of the header's event block;
  *   - holds the parameter section and one frame record (memory is
  *     constant in the number of frames: frames are read by seeking);
@@ -61,7 +62,7 @@ struct bp_c3d_info {
 	unsigned long first_frame;/* number of the first frame (from 1) */
 	unsigned long nframes;    /* frames in the file */
 	const char *frames_source;/* where nframes came from, for messages */
-	size_t analog_per_frame;  /* analog samples per 3D frame (skipped) */
+	size_t analog_per_frame;  /* analog samples per 3D frame, all channels */
 	long data_offset;         /* byte offset of the first frame record */
 	size_t frame_bytes;       /* bytes per frame record */
 	/* What the file gets wrong that the reader read past, one message
@@ -94,6 +95,8 @@ const struct bp_c3d_info *bp_c3d_info(const struct bp_c3d *c);
  * ("FILE: what") bp_c3d_error() gives. */
 int bp_c3d_read_frame(struct bp_c3d *c, unsigned long k, double *xyz);
 const char *bp_c3d_error(const struct bp_c3d *c);
+/* The file's name as messages give it ("<stdin>" for standard input). */
+const char *bp_c3d_name(const struct bp_c3d *c);
 
 /* Parameter look-up (group and name case-insensitive).  Number of
  * elements, or -1 if absent; the first element as a double in *v.  For
@@ -111,6 +114,51 @@ long bp_c3d_param_string(const struct bp_c3d *c, const char *group,
 long bp_c3d_param_row(const struct bp_c3d *c, const char *group,
                       const char *name, size_t row, char *buf,
                       size_t bufsize);
+/* A numeric parameter as an array: its first min(n, elements) elements
+ * into v (v may be NULL), in the file's order (the first dimension
+ * varying fastest); the number of elements, or -1 when the parameter is
+ * absent or of characters. */
+long bp_c3d_param_numbers(const struct bp_c3d *c, const char *group,
+                          const char *name, double *v, size_t n);
+/* A parameter's dimensions into dims (0 past the last); their number (0
+ * for a scalar), or -1 when the parameter is absent. */
+int bp_c3d_param_dims(const struct bp_c3d *c, const char *group,
+                      const char *name, int dims[7]);
+
+/*
+ * The analog channels (ANALOG group).  A frame record holds per_frame
+ * samples of each of nchannels channels after its points, sample by
+ * sample; sample s of frame k is at (k + s / per_frame) / rate of the
+ * points.  A sample's value is (raw - OFFSET) x SCALE x GEN_SCALE, raw
+ * the stored integer (signed, or unsigned when ANALOG:FORMAT is
+ * UNSIGNED) or real; the units are ANALOG:UNITS as written.  SCALE,
+ * OFFSET, LABELS and UNITS are read from their continuations (SCALE2,
+ * ...) past 255 channels; a channel without a label is "A1", "A2", ...
+ */
+struct bp_c3d_analog {
+	size_t nchannels;   /* ANALOG:USED (0: none) */
+	size_t per_frame;   /* samples of each channel per 3D frame */
+	double rate;        /* samples per second: per_frame x the point rate
+	                       (ANALOG:RATE, when it disagrees, is warned
+	                       about) */
+	char **labels;      /* nchannels labels, trimmed */
+	char **units;       /* nchannels units, trimmed ("" if none) */
+	double *scale;      /* SCALE x GEN_SCALE, per channel */
+	double *offset;     /* OFFSET, per channel */
+	int is_unsigned;    /* ANALOG:FORMAT UNSIGNED (integer files) */
+};
+
+/* The analog channels, read from the parameters on the first call:
+ * BP_OK and *a (owned by c); BP_EPARSE when the ANALOG group does not
+ * describe the frames' samples (bp_c3d_error() says why); BP_ENOMEM.
+ * What the group gets wrong that can be read past (ANALOG:RATE against
+ * the samples a frame holds) is added to info->warnings. */
+int bp_c3d_analog(struct bp_c3d *c, const struct bp_c3d_analog **a);
+/* Frame k's analog samples into v (per_frame x nchannels values, sample
+ * by sample: v[s * nchannels + channel]), in the channels' units; a value
+ * that is not finite is NaN.  Returns BP_OK or an error (bp_c3d_error()). */
+int bp_c3d_read_analog(struct bp_c3d *c, unsigned long k, double *v);
+
 /* One event of the EVENT group (as Vicon Nexus, Qualisys and others
  * write it) or of the header's event block.  A row of a character
  * parameter has at most 255 bytes: labels are kept whole. */

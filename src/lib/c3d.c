@@ -64,6 +64,10 @@ struct bp_c3d {
 	struct group *grp;
 	size_t ngrp;
 	unsigned char *rec;  /* one frame's point data */
+	unsigned char *arec; /* one frame's analog data (bp_c3d_read_analog) */
+	struct bp_c3d_analog an; /* the ANALOG group, once bp_c3d_analog()
+	                            has read it (an_state 1; -1 failed) */
+	int an_state;
 	unsigned char hdr[BLOCK]; /* the header block */
 	struct bp_c3d_info info;
 	char *name;          /* the file's name in messages */
@@ -1154,6 +1158,22 @@ int bp_c3d_openf(struct bp_c3d **cp, const char *path, unsigned flags,
 
 const char *bp_c3d_error(const struct bp_c3d *c) { return c->err.msg; }
 
+const char *bp_c3d_name(const struct bp_c3d *c) { return c->name; }
+
+static void analog_free(struct bp_c3d_analog *a)
+{
+	size_t i;
+	for (i = 0; a->labels && i < a->nchannels; i++)
+		free(a->labels[i]);
+	for (i = 0; a->units && i < a->nchannels; i++)
+		free(a->units[i]);
+	free(a->labels);
+	free(a->units);
+	free(a->scale);
+	free(a->offset);
+	memset(a, 0, sizeof *a);
+}
+
 void bp_c3d_close(struct bp_c3d *c)
 {
 	size_t i;
@@ -1169,6 +1189,8 @@ void bp_c3d_close(struct bp_c3d *c)
 	free(c->par);
 	free(c->grp);
 	free(c->rec);
+	free(c->arec);
+	analog_free(&c->an);
 	free(c->name);
 	free(c->trunc);
 	bp_strv_free(&c->warn);
@@ -1230,6 +1252,232 @@ int bp_c3d_read_frame(struct bp_c3d *c, unsigned long k, double *xyz)
 	if (st != BP_OK)
 		bp_error_at(&c->err, st, c->name, 0, "%s", msg);
 	return st;
+}
+
+/* ---- numeric parameters as arrays --------------------------------------- */
+
+long bp_c3d_param_numbers(const struct bp_c3d *c, const char *group,
+                          const char *name, double *v, size_t n)
+{
+	const struct param *p = find_param(c, group, name);
+	size_t i;
+	if (!p || p->type < 0)
+		return -1;
+	for (i = 0; v && i < n && i < p->nelem; i++)
+		v[i] = pnum(c, p, i);
+	return (long)p->nelem;
+}
+
+int bp_c3d_param_dims(const struct bp_c3d *c, const char *group,
+                      const char *name, int dims[7])
+{
+	const struct param *p = find_param(c, group, name);
+	int i;
+	if (!p)
+		return -1;
+	for (i = 0; i < 7; i++)
+		dims[i] = i < p->ndim ? p->dims[i] : 0;
+	return p->ndim;
+}
+
+/* ---- analog channels ------------------------------------------------------ */
+
+/* Row i of the character parameter ANALOG:name (or of its continuations
+ * name2, name3, ... of 255 rows each, for more than 255 channels) into a
+ * malloc'd string; "" when no parameter holds that row; NULL when out of
+ * memory. */
+static char *analog_row(const struct bp_c3d *c, const char *name, size_t i)
+{
+	char pname[64], buf[256];
+	const struct param *p = find_param(c, "ANALOG", name);
+	size_t w, rows, k = 1;
+	buf[0] = '\0';
+	while (p && p->type == -1) {
+		w = p->ndim ? (size_t)p->dims[0] : 1;
+		rows = w ? p->nelem / w : 0;
+		if (i < rows) {
+			prow(c, p, i, buf, sizeof buf);
+			break;
+		}
+		if (rows == 0)
+			break;
+		i -= rows;
+		snprintf(pname, sizeof pname, "%s%zu", name, ++k);
+		p = find_param(c, "ANALOG", pname);
+	}
+	return strdup(buf);
+}
+
+/* Element i of the numeric parameter ANALOG:name or its continuations;
+ * dflt when no parameter holds it. */
+static double analog_num(const struct bp_c3d *c, const char *name, size_t i,
+                         double dflt)
+{
+	char pname[64];
+	const struct param *p = find_param(c, "ANALOG", name);
+	size_t k = 1;
+	while (p && p->type > 0) {
+		if (i < p->nelem)
+			return pnum(c, p, i);
+		if (p->nelem == 0)
+			break;
+		i -= p->nelem;
+		snprintf(pname, sizeof pname, "%s%zu", name, ++k);
+		p = find_param(c, "ANALOG", pname);
+	}
+	return dflt;
+}
+
+static int analog_setup(struct bp_c3d *c, char *msg, size_t msgsize)
+{
+	struct bp_c3d_analog *a = &c->an;
+	const struct bp_c3d_info *in = &c->info;
+	double used = NAN, rate = NAN, gen = 1, v;
+	char fmt[32];
+	size_t i;
+	if (bp_c3d_param_number(c, "ANALOG", "USED", &used) < 1) {
+		/* No ANALOG:USED: channels only when the header says there
+		 * are analog samples, which cannot be split without it. */
+		if (in->analog_per_frame == 0)
+			return BP_OK;
+		say(msg, msgsize, "the frames hold %zu analog samples, but "
+		    "ANALOG:USED (the number of channels) is missing",
+		    in->analog_per_frame);
+		return BP_EPARSE;
+	}
+	if (!isfinite(used) || used < 0 || used > 65535) {
+		say(msg, msgsize, "ANALOG:USED is %g", used);
+		return BP_EPARSE;
+	}
+	a->nchannels = (size_t)used;
+	if (a->nchannels == 0)
+		return BP_OK;
+	if (in->analog_per_frame % a->nchannels) {
+		say(msg, msgsize, "ANALOG:USED is %zu, but a frame holds %zu "
+		    "analog samples, not a whole number of samples a channel",
+		    a->nchannels, in->analog_per_frame);
+		return BP_EPARSE;
+	}
+	a->per_frame = in->analog_per_frame / a->nchannels;
+	if (a->per_frame == 0) {
+		say(msg, msgsize, "ANALOG:USED is %zu, but the frames hold no "
+		    "analog samples", a->nchannels);
+		return BP_EPARSE;
+	}
+	a->rate = in->rate * (double)a->per_frame;
+	if (bp_c3d_param_number(c, "ANALOG", "RATE", &rate) >= 1 &&
+	    !(isfinite(rate) && fabs(rate - a->rate) <= 1e-6 * a->rate))
+		NOTE_OR_FAIL((c, "ANALOG:RATE is %g, but the frames hold %zu "
+		              "samples a channel at %g frames/s: %g samples/s "
+		              "read", rate, a->per_frame, in->rate, a->rate));
+	if (bp_c3d_param_number(c, "ANALOG", "GEN_SCALE", &v) >= 1) {
+		if (!isfinite(v) || v == 0) {
+			say(msg, msgsize, "ANALOG:GEN_SCALE is %g", v);
+			return BP_EPARSE;
+		}
+		gen = v;
+	}
+	a->is_unsigned = bp_c3d_param_string(c, "ANALOG", "FORMAT", fmt,
+	                                     sizeof fmt) > 0 &&
+	                 strcmp(fmt, "UNSIGNED") == 0;
+	a->labels = calloc(a->nchannels, sizeof *a->labels);
+	a->units = calloc(a->nchannels, sizeof *a->units);
+	a->scale = malloc(a->nchannels * sizeof *a->scale);
+	a->offset = malloc(a->nchannels * sizeof *a->offset);
+	c->arec = malloc(in->analog_per_frame * 4);
+	if (!a->labels || !a->units || !a->scale || !a->offset || !c->arec)
+		goto nomem;
+	for (i = 0; i < a->nchannels; i++) {
+		double sc = analog_num(c, "SCALE", i, 1);
+		double off = analog_num(c, "OFFSET", i, 0);
+		if (!isfinite(sc) || !isfinite(off)) {
+			say(msg, msgsize, "ANALOG:SCALE or OFFSET of channel %zu "
+			    "is not finite", i + 1);
+			return BP_EPARSE;
+		}
+		a->scale[i] = sc * gen;
+		a->offset[i] = off;
+		if (!(a->labels[i] = analog_row(c, "LABELS", i)) ||
+		    !(a->units[i] = analog_row(c, "UNITS", i)))
+			goto nomem;
+		if (!a->labels[i][0]) {
+			char b[32];
+			free(a->labels[i]);
+			snprintf(b, sizeof b, "A%zu", i + 1);
+			if (!(a->labels[i] = strdup(b)))
+				goto nomem;
+		}
+	}
+	return BP_OK;
+nomem:
+	say(msg, msgsize, "out of memory");
+	return BP_ENOMEM;
+}
+
+int bp_c3d_analog(struct bp_c3d *c, const struct bp_c3d_analog **a)
+{
+	char msg[BP_ERROR_MAX];
+	int st;
+	*a = NULL;
+	if (c->an_state == 0) {
+		size_t nw = c->warn.n;
+		st = analog_setup(c, msg, sizeof msg);
+		if (st != BP_OK) {
+			analog_free(&c->an);
+			c->an_state = -1;
+			bp_error_at(&c->err, st, c->name, 0, "%s", msg);
+			return st;
+		}
+		c->an_state = 1;
+		if (c->warn.n != nw) {
+			c->info.warnings = (const char *const *)c->warn.v;
+			c->info.nwarnings = c->warn.n;
+		}
+	}
+	if (c->an_state < 0)
+		return BP_EPARSE;
+	*a = &c->an;
+	return BP_OK;
+}
+
+int bp_c3d_read_analog(struct bp_c3d *c, unsigned long k, double *v)
+{
+	const struct bp_c3d_info *in = &c->info;
+	const struct bp_c3d_analog *a;
+	size_t ws = in->is_float ? 4 : 2, n, i, ch;
+	long long off;
+	char msg[BP_ERROR_MAX], what[64];
+	int st, proc = in->processor;
+	if ((st = bp_c3d_analog(c, &a)) != BP_OK)
+		return st;
+	n = a->nchannels * a->per_frame;
+	if (k >= in->nframes || k >= c->complete) {
+		/* the same messages as for the points */
+		st = read_frame(c, k, NULL, msg, sizeof msg);
+		bp_error_at(&c->err, st, c->name, 0, "%s", msg);
+		return st;
+	}
+	if (n == 0)
+		return BP_OK;
+	off = (long long)in->data_offset + (long long)k *
+	      (long long)in->frame_bytes + (long long)(in->npoints * 4 * ws);
+	snprintf(what, sizeof what, "frame %lu's analog samples", k);
+	if ((st = read_at(c, off, c->arec, n * ws, what, msg, sizeof msg)) !=
+	    BP_OK) {
+		bp_error_at(&c->err, st, c->name, 0, "%s", msg);
+		return st;
+	}
+	for (i = 0; i < n; i++) {
+		const unsigned char *b = c->arec + i * ws;
+		double raw = in->is_float ? f32(proc, b) :
+		             a->is_unsigned ? (double)u16(proc, b) :
+		             (double)i16(proc, b);
+		ch = i % a->nchannels;
+		v[i] = (raw - a->offset[ch]) * a->scale[ch];
+		if (!isfinite(v[i]))
+			v[i] = NAN;
+	}
+	return BP_OK;
 }
 
 /* ---- events ---------------------------------------------------------- */

@@ -67,7 +67,8 @@ static const char *const known_kinds[] = {"markers", "kinematics", "pose",
                                           "artifacts-table", "subject",
                                           "pattern", "fblparams",
                                           "kneeparams", "chain-coordinates",
-                                          "residuals", NULL};
+                                          "residuals", "analog", "forces",
+                                          NULL};
 
 int bpi_stream_kind_known(const char *kind)
 {

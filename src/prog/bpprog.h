@@ -308,6 +308,10 @@ struct bp_import {
 	int model_outputs;        /* --model-outputs (BP_IMPORT_C3D only) */
 	struct bp_strv event_map; /* the --event-map values, in order
 	                             (BP_IMPORT_C3D only) */
+	int what;                 /* BP_IMPORT_POINTS, or --analog or
+	                             --forces (BP_IMPORT_C3D only) */
+	int point_rate;           /* --forces-rate point */
+	double cop_min;           /* --cop-min, N [10] */
 	/* the points written, after bp_import_select_or_die() */
 	size_t npick;             /* how many */
 	size_t *pick;             /* their index among the file's labels */
@@ -327,6 +331,11 @@ struct bp_import {
 
 /* bp_import_args_or_exit() flags: the C3D importer's own options. */
 #define BP_IMPORT_C3D 1u
+/* What c3dtobp writes: the points, the analog channels or the force
+ * platforms' reactions. */
+#define BP_IMPORT_POINTS 0
+#define BP_IMPORT_ANALOG 1
+#define BP_IMPORT_FORCES 2
 
 /* A label's kind for bp_import_select_or_die(): a marker (0), a model
  * output left out (1), a model output kept, in its own units (2). */

@@ -14,6 +14,10 @@
 /* The long options of c3dtobp that have no short form. */
 #define OPT_MODEL_OUTPUTS 256
 #define OPT_EVENT_MAP 257
+#define OPT_ANALOG 258
+#define OPT_FORCES 259
+#define OPT_FORCES_RATE 260
+#define OPT_COP_MIN 261
 /* The new names of --rename or --alias must be column names of a stream
  * (bonepose-stream(5)): not empty, no TAB or line break. */
 static void check_to_or_die(const char *opt, const struct bp_rename *r)
@@ -48,8 +52,12 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 		{NULL, 0, NULL, 0}};
 	static const struct option c3dopts[] = {
 		{"alias", required_argument, NULL, 'A'},
+		{"analog", no_argument, NULL, OPT_ANALOG},
 		{"axes", required_argument, NULL, 'a'},
+		{"cop-min", required_argument, NULL, OPT_COP_MIN},
 		{"event-map", required_argument, NULL, OPT_EVENT_MAP},
+		{"forces", no_argument, NULL, OPT_FORCES},
+		{"forces-rate", required_argument, NULL, OPT_FORCES_RATE},
 		{"keep-zeros", no_argument, NULL, 'z'},
 		{"landmarks", required_argument, NULL, 'l'},
 		{"model-outputs", no_argument, NULL, OPT_MODEL_OUTPUTS},
@@ -57,8 +65,11 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 		{"rename", required_argument, NULL, 'r'},
 		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
+	static const char *const rates[] = {"analog", "point", NULL};
+	const char *point_only = NULL, *forces_only = NULL;
 	int ch, st;
 	memset(c, 0, sizeof *c);
+	c->cop_min = 10;
 	bp_strv_init(&c->event_map);
 	bp_axes_identity(&c->axes);
 	c->axes_spec = "X,Y,Z";
@@ -67,16 +78,38 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 	                         flags & BP_IMPORT_C3D ? c3dopts : longopts,
 	                         NULL)) != -1) {
 		switch (ch) {
+		case OPT_ANALOG:
+		case OPT_FORCES:
+			if (c->what && c->what != (ch == OPT_ANALOG ?
+			                           BP_IMPORT_ANALOG : BP_IMPORT_FORCES))
+				bp_fatal_usage("--analog and --forces: one stream "
+				               "at a time");
+			c->what = ch == OPT_ANALOG ? BP_IMPORT_ANALOG
+			                           : BP_IMPORT_FORCES;
+			break;
+		case OPT_FORCES_RATE:
+			c->point_rate = bp_opt_choice_or_die("--forces-rate", optarg,
+			                                     rates);
+			forces_only = "--forces-rate";
+			break;
+		case OPT_COP_MIN:
+			c->cop_min = bp_opt_double_or_die("--cop-min", optarg, 0,
+			                                  1e6);
+			forces_only = "--cop-min";
+			break;
 		case OPT_MODEL_OUTPUTS:
 			c->model_outputs = 1;
+			point_only = "--model-outputs";
 			break;
 		case OPT_EVENT_MAP:
 			bp_nomem_or_die(bp_strv_push(&c->event_map, optarg));
 			break;
 		case 'z':
+			point_only = "--keep-zeros";
 			c->keep_zeros = 1;
 			break;
 		case 'A':
+			point_only = "--alias";
 			bp_rename_free(&c->alias);
 			if (bp_rename_parse(&c->alias, optarg) != BP_OK)
 				bp_fatal_usage("invalid --alias '%s' (OLD=NEW,...)",
@@ -88,12 +121,15 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 			c->axes_spec = optarg;
 			break;
 		case 'l':
+			point_only = "--landmarks";
 			c->landmarks = optarg;
 			break;
 		case 'p':
+			point_only = "--points";
 			c->points = optarg;
 			break;
 		case 'r':
+			point_only = "--rename";
 			bp_rename_free(&c->ren);
 			if (bp_rename_parse(&c->ren, optarg) != BP_OK)
 				bp_fatal_usage("invalid --rename '%s' (OLD=NEW,...)",
@@ -114,6 +150,15 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 			                             usage);
 		}
 	}
+	if (c->what && point_only)
+		bp_fatal_usage("%s is for the points: not with --%s", point_only,
+		               c->what == BP_IMPORT_ANALOG ? "analog" : "forces");
+	if (c->what != BP_IMPORT_FORCES && forces_only)
+		bp_fatal_usage("%s is for --forces", forces_only);
+	if (c->what == BP_IMPORT_ANALOG && !bp_axes_is_identity(&c->axes))
+		bp_fatal_usage("--axes: the analog channels are written as the "
+		               "file holds them (--forces maps the platforms' "
+		               "forces)");
 	if (optind < argc)
 		c->input = argv[optind++];
 	if (need_file && !c->input)

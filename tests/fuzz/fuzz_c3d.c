@@ -4,7 +4,9 @@
  * real file is, with BP_C3D_PARTIAL as c3dtobp opens it); the header,
  * the parameter look-ups and every frame are read, the warnings, and the
  * events of the EVENT group and of the header's event block, each mapped
- * to a side and kind as c3dtobp maps them.  A failure must come with a
+ * to a side and kind as c3dtobp maps them; the analog channels of the
+ * first frames and the force platforms' reactions from them.  A failure
+ * must come with a
  * message; every value read (an event's time included) must be finite or
  * NaN (never Inf); a mapped side and kind are never empty.  Any crash,
  * leak, hang or UB report is a bug.
@@ -16,6 +18,7 @@
 #include "fuzz_memfile.h"
 #include "bonepose/c3d.h"
 #include "bonepose/events.h"
+#include "bonepose/forceplate.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -107,6 +110,46 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	    !bp_c3d_error(c)[0])
 		abort();
 	free(xyz);
+	{
+		const struct bp_c3d_analog *a;
+		struct bp_forceplate *fp = NULL;
+		struct bp_strv notes = BP_STRV_INIT;
+		size_t np = 0, n, s, j;
+		double *an, fm[6], f[3], cop[3], m[3];
+		int st = bp_c3d_analog(c, &a);
+		if (st != BP_OK) {
+			if (!bp_c3d_error(c)[0])
+				abort();
+			bp_c3d_close(c);
+			return 0;
+		}
+		st = bp_forceplates_read(c, &fp, &np, &notes, &err);
+		if (st != BP_OK && (fp != NULL || np != 0 || !err.msg[0]))
+			abort();
+		n = a->nchannels * a->per_frame;
+		an = malloc((n + 1) * sizeof *an);
+		if (an == NULL)
+			abort();
+		for (k = 0; k < nf && k < 20; k++) {
+			if (bp_c3d_read_analog(c, k, an) != BP_OK) {
+				if (!bp_c3d_error(c)[0])
+					abort();
+				break;
+			}
+			for (i = 0; i < n; i++)
+				if (isinf(an[i]))
+					abort();
+			for (j = 0; j < np; j++)
+				for (s = 0; s < a->per_frame; s++) {
+					bp_forceplate_wrench(&fp[j], an + s * a->nchannels,
+					                     fm);
+					bp_forceplate_reaction(&fp[j], fm, 10, f, cop, m);
+				}
+		}
+		free(an);
+		free(fp);
+		bp_strv_free(&notes);
+	}
 	bp_c3d_close(c);
 	return 0;
 }
