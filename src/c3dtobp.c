@@ -18,11 +18,14 @@ static void usage(void)
 {
 	printf(
 "Usage: c3dtobp [OPTION]... [FILE]\n"
+"  or:  c3dtobp --analog [-o FILE] [FILE]\n"
+"  or:  c3dtobp --forces [-a MAP] [--forces-rate=analog|point] [FILE]\n"
 "Write the 3D points of the C3D file FILE (or standard input) as a\n"
-"bonepose marker stream (millimetres; invalid points as NaN; analog data\n"
-"are skipped).  Model outputs stored as points (POINT:ANGLES, FORCES,\n"
-"MOMENTS, POWERS, ...) are left out.  The events of the file's EVENT\n"
-"group and of its header's event block become metadata lines\n"
+"bonepose marker stream (millimetres; invalid points as NaN), or its\n"
+"analog channels, or its force platforms' reactions.  Model outputs\n"
+"stored as points (POINT:ANGLES, FORCES, MOMENTS, POWERS, ...) are left\n"
+"out.  The events of the file's EVENT group and of its header's event\n"
+"block become metadata lines\n"
 "'# events.SIDE.KIND: T1 T2 ...' (seconds on the stream's time axis), the\n"
 "usual labels mapped to a side and a kind (RHS, Right Foot Strike, and\n"
 "Foot Strike of context Right: events.right.foot-strike).\n"
@@ -32,6 +35,15 @@ static void usage(void)
 "                        built-in mapping off (see c3dtobp(1))\n"
 "      --model-outputs   keep the model outputs, in their own units and the\n"
 "                        file's axes (see c3dtobp(1))\n"
+"      --analog          write the analog channels (an 'analog' stream, one\n"
+"                        row per sample, each channel in its units)\n"
+"      --forces          write each force platform's reaction (a 'forces'\n"
+"                        stream: FPn.force N, FPn.cop mm, FPn.moment N mm;\n"
+"                        platform types 1 to 4)\n"
+"      --forces-rate=R   analog: every sample; point: one row per frame,\n"
+"                        the wrench's mean over the frame [analog]\n"
+"      --cop-min=N       no centre of pressure below a normal force of N\n"
+"                        newtons (NaN) [10]\n"
 BP_IMPORT_OPTIONS_HELP
 "See c3dtobp(1), bonepose(7).\n");
 	exit(BP_EXIT_OK);

@@ -45,6 +45,20 @@ run c3dtobp "c3dtobp Sample01-Eb015pi.c3d | grep '^# events'" > ev.txt
 assert_eq "$(paste -s -d ' ' ev.txt)" "# events.right.foot-off: 7.32 # events.right.foot-strike: 2.72 5.4" "the header's events"
 run c3dtobp "c3dtobp --event-map RIC=right.initial-contact Sample01-Eb015pi.c3d | grep '^# events'" > ev.txt
 assert_eq "$(paste -s -d ' ' ev.txt)" "# events.right.foot-off: 7.32 # events.right.foot-strike: 5.4 # events.right.initial-contact: 2.72" "--event-map"
+run c3dtobp 'c3dtobp --forces --forces-rate point --axes Y,Z,X walk.c3d > grf.tsv'
+# The right foot on platform 4 near its first force peak (frame 30: 793
+# N, 1.10 body weights of the 73.4 kg subject), the left not yet on
+# platform 2.
+assert_close "$(col grf.tsv FP4.force.y | sed -n 31p)" 793.14 0.01 "grf.tsv: the right foot's load"
+assert_eq "$(col grf.tsv FP2.force.y | sed -n 31p)" 0 "grf.tsv: the left foot in the air"
+run c3dtobp 'c3dtobp --forces walk.c3d > grf-2000.tsv'
+assert_eq "$(grep '^# rate:' grf-2000.tsv)" "# rate: 2000" "grf-2000.tsv: the analog rate"
+run c3dtobp 'c3dtobp --analog walk.c3d > analog.tsv'
+assert_eq "$(grep -vc '^#' analog.tsv)" 4421 "analog.tsv: 221 frames x 20 samples and a header"
+if [ $have_gp = 1 ]; then
+	run c3dtobp 'bpplot -y FP4.force.y,FP2.force.y -o grf.png grf.tsv'
+	[ -s grf.png ] || fail "grf.png"; ok
+fi
 run gapfill 'gapfill walk.tsv > filled.tsv' 2> /dev/null
 run gapfill 'gapfill -m rigid -c LASI,RASI,LPSI,RPSI -f spline -g 0.2s walk.tsv > filled.tsv' 2> /dev/null
 grep -q '^# gapfill.max-gap: 20 frames (0.2 s at 100 Hz)$' filled.tsv || fail "0.2 s"; ok
