@@ -434,9 +434,17 @@ static void forces_meta_or_die(const struct bp_forceplate *fp, size_t np,
 			                        fp[k].channel[j] + 1, lab);
 		}
 		snprintf(key, sizeof key, "forces.FP%zu", k + 1);
-		bp_meta_setf(meta, key, "type %d; channels %s; centre %.6g %.6g "
-		             "%.6g mm, the file's axes", fp[k].type, chans,
-		             fp[k].centre[0], fp[k].centre[1], fp[k].centre[2]);
+		bp_meta_setf(meta, key, "type %d; channels %s", fp[k].type, chans);
+		{
+			double q[4][3];
+			for (j = 0; j < 4; j++)
+				bp_axes_to_bp(&c->axes, fp[k].corner[j], q[j]);
+			snprintf(key, sizeof key, "forces.FP%zu.corners", k + 1);
+			bp_meta_setf(meta, key, "%.9g %.9g %.9g %.9g %.9g %.9g %.9g "
+			             "%.9g %.9g %.9g %.9g %.9g", q[0][0], q[0][1],
+			             q[0][2], q[1][0], q[1][1], q[1][2], q[2][0],
+			             q[2][1], q[2][2], q[3][0], q[3][1], q[3][2]);
+		}
 	}
 	bp_meta_setf(meta, "forces.cop-min", "%.9g N (below it, no centre of "
 	             "pressure nor free moment: NaN)", c->cop_min);

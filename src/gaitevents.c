@@ -46,6 +46,13 @@ static void usage(void)
 "  -F, --frames          --event values are (fractional) frame indices\n"
 "  -k, --compare         compare the events found with those of the input's\n"
 "                        metadata (from c3dtobp): differences in frames\n"
+"  -f, --forces=FILE     the trial's force platforms (c3dtobp --forces): their\n"
+"                        foot strikes and foot offs replace the markers'\n"
+"      --plate-threshold=ON[,OFF]  a contact begins at ON newtons of\n"
+"                        normal force and ends below OFF; both are timed\n"
+"                        where the force crosses OFF [20,10]\n"
+"      --plate-margin=MM a heel this far outside a platform's outline still\n"
+"                        counts as on it [50]\n"
 "  -l, --list            write a table of the events instead of the stream\n"
 "  -o, --output=FILE     write to FILE instead of standard output\n"
 "  -q, --quiet           no summary or warnings on standard error\n"
@@ -68,9 +75,12 @@ struct cmdline {
 	struct bp_strv given;       /* --event, as given */
 	int frames, compare, list;
 	const char *output, *input;
+	const char *forces;         /* --forces */
+	double fon, foff;           /* --plate-threshold, N */
+	double margin;              /* --plate-margin, mm */
 };
 
-enum { O_PROMINENCE = 256 };
+enum { O_PROMINENCE = 256, O_PLATE_THRESHOLD, O_PLATE_MARGIN };
 
 static void parse_pair(const char *opt, const char *arg, const char *out[2],
                        char **keep)
@@ -93,11 +103,14 @@ static void parse_args(struct cmdline *c, int argc, char **argv, char **keep)
 		{"compare", no_argument, NULL, 'k'},
 		{"direction", required_argument, NULL, 'd'},
 		{"event", required_argument, NULL, 'e'},
+		{"forces", required_argument, NULL, 'f'},
 		{"frames", no_argument, NULL, 'F'},
 		{"left", required_argument, NULL, 'L'},
 		{"list", no_argument, NULL, 'l'},
 		{"min-interval", required_argument, NULL, 'm'},
 		{"pelvis", required_argument, NULL, 'P'},
+		{"plate-margin", required_argument, NULL, O_PLATE_MARGIN},
+		{"plate-threshold", required_argument, NULL, O_PLATE_THRESHOLD},
 		{"prominence", required_argument, NULL, O_PROMINENCE},
 		{"right", required_argument, NULL, 'R'},
 		{"side", required_argument, NULL, 's'},
@@ -112,8 +125,11 @@ static void parse_args(struct cmdline *c, int argc, char **argv, char **keep)
 	c->foot[SIDE_LEFT][0] = "LHEE";
 	c->foot[SIDE_LEFT][1] = "LTOE";
 	c->minsep = 0.5;
+	c->fon = 20;
+	c->foff = 10;
+	c->margin = 50;
 	bp_strv_init(&c->given);
-	while ((ch = getopt_long(argc, argv, "d:e:FhkL:lm:o:P:qR:s:V", longopts,
+	while ((ch = getopt_long(argc, argv, "d:e:f:FhkL:lm:o:P:qR:s:V", longopts,
 	                         NULL)) != -1) {
 		switch (ch) {
 		case 'd': {
@@ -135,6 +151,30 @@ static void parse_args(struct cmdline *c, int argc, char **argv, char **keep)
 			break;
 		case 'F':
 			c->frames = 1;
+			break;
+		case 'f':
+			c->forces = optarg;
+			break;
+		case O_PLATE_THRESHOLD: {
+			struct bp_strv w = BP_STRV_INIT;
+			if (bp_strv_split_list(&w, optarg) != BP_OK || w.n < 1 ||
+			    w.n > 2)
+				bp_fatal_usage("--plate-threshold: '%s' is not ON or "
+				               "ON,OFF", optarg);
+			c->fon = bp_opt_double_or_die("--plate-threshold", w.v[0],
+			                              0.001, 1e6);
+			c->foff = w.n == 2 ? bp_opt_double_or_die("--plate-threshold",
+			                                          w.v[1], 0, 1e6)
+			                   : c->fon / 2;
+			bp_strv_free(&w);
+			if (c->foff > c->fon)
+				bp_fatal_usage("--plate-threshold: OFF %g N is above ON "
+				               "%g N", c->foff, c->fon);
+			break;
+		}
+		case O_PLATE_MARGIN:
+			c->margin = bp_opt_double_or_die("--plate-margin", optarg, 0,
+			                                 1e4);
 			break;
 		case 'k':
 			c->compare = 1;
@@ -172,6 +212,9 @@ static void parse_args(struct cmdline *c, int argc, char **argv, char **keep)
 	if (c->compare && c->given.n)
 		bp_fatal_usage("--compare compares detected events: not with "
 		               "--event");
+	if (c->forces && c->given.n)
+		bp_fatal_usage("--forces combines the platforms' events with "
+		               "detected ones: not with --event");
 }
 
 /* ---- the trial in memory ------------------------------------------------ */
@@ -765,8 +808,340 @@ static void copy_table(struct bp_reader *r, struct bp_writer *w,
 	free(names);
 }
 
+/* ---- events from force platforms ---------------------------------- */
+
+/* The column of side's heel (j 0) or toe (j 1) in the trial's table. */
+static size_t foot_col(const struct cmdline *c, int side, size_t j)
+{
+	size_t k = side == SIDE_LEFT && (c->sides & SIDE_RIGHT) ? 2 : 0;
+	return 1 + 3 * (k + j);
+}
+
+/* A foot marker of the trial at time tt (mm; NaN outside the trial). */
+static void marker_at(const struct trial *tr, size_t col, double tt,
+                      double p[3])
+{
+	double x = bp_table_row_at(&tr->t, 0, tt);
+	size_t i;
+	for (i = 0; i < 3; i++)
+		p[i] = bp_table_value_at(&tr->t, col + i, x);
+}
+
+struct plate {
+	char name[32];
+	size_t fy, cx, cz;      /* columns in the forces table read */
+	double corners[4][3];
+};
+
+/* The platforms of the forces table (FP1, FP2, ... while FPn.force.y is
+ * a column) with their corners from '# forces.FPn.corners:'; the columns
+ * to read into cols (time first). */
+static size_t plates_or_die(struct bp_reader *fr, struct plate **pl,
+                            size_t **cols)
+{
+	const char *file = bp_reader_name(fr);
+	size_t n = 0, k, j;
+	char name[64];
+	long idx;
+	*pl = NULL;
+	for (;;) {
+		snprintf(name, sizeof name, "FP%zu.force.y", n + 1);
+		if (bp_reader_find(fr, name) < 0)
+			break;
+		n++;
+	}
+	if (!n)
+		bp_fatal_at(file, bp_reader_header_line(fr), "no force platform "
+		            "(columns FP1.force.y, FP1.cop.x, ... of c3dtobp "
+		            "--forces)");
+	*pl = calloc(n, sizeof **pl);
+	*cols = malloc((1 + 3 * n) * sizeof **cols);
+	if (!*pl || !*cols)
+		bp_fatal_nomem();
+	(*cols)[0] = bp_reader_require_or_die(fr, "time");
+	for (k = 0; k < n; k++) {
+		struct plate *p = &(*pl)[k];
+		const char *v;
+		char key[64], *end;
+		snprintf(p->name, sizeof p->name, "FP%zu", k + 1);
+		snprintf(name, sizeof name, "%s.force.y", p->name);
+		(*cols)[1 + 3 * k] = bp_reader_require_or_die(fr, name);
+		snprintf(name, sizeof name, "%s.cop.x", p->name);
+		(*cols)[2 + 3 * k] = bp_reader_require_or_die(fr, name);
+		snprintf(name, sizeof name, "%s.cop.z", p->name);
+		(*cols)[3 + 3 * k] = bp_reader_require_or_die(fr, name);
+		p->fy = 1 + 3 * k;
+		p->cx = 2 + 3 * k;
+		p->cz = 3 + 3 * k;
+		snprintf(key, sizeof key, "forces.%s.corners", p->name);
+		v = bp_meta_get(bp_reader_meta(fr), key);
+		idx = bp_reader_meta_line(fr, key);
+		if (!v)
+			bp_fatal_at(file, bp_reader_header_line(fr), "no '# %s:' (the "
+			            "platform's outline, which c3dtobp --forces writes)",
+			            key);
+		for (j = 0; j < 12; j++) {
+			double x = strtod(v, &end);
+			if (end == v || !isfinite(x))
+				bp_fatal_at(file, idx, "'# %s:' is not 12 numbers", key);
+			p->corners[j / 3][j % 3] = x;
+			v = end;
+		}
+		while (*v == ' ' || *v == '\t')
+			v++;
+		if (*v)
+			bp_fatal_at(file, idx, "'# %s:' is not 12 numbers", key);
+	}
+	return n;
+}
+
+/* One platform event before it is combined. */
+struct pevent {
+	int side;
+	int off;         /* 0 foot strike, 1 foot off */
+	double t;
+	size_t plate;
+};
+
+/* The foot of a strike on platform p at time t: the side whose heel is
+ * within --plate-margin of the outline, the nearer to the centre of
+ * pressure cop when both are; 0 when none is (warned). */
+static int strike_side(const struct cmdline *c, const struct trial *tr,
+                       const struct plate *p, double t, const double cop[3])
+{
+	double d[3] = {NAN, NAN, NAN}, h[3][3];
+	int side, best = 0;
+	char why[200];
+	size_t len = 0;
+	for (side = SIDE_RIGHT; side <= SIDE_LEFT; side++) {
+		if (!(c->sides & side))
+			continue;
+		marker_at(tr, foot_col(c, side, 0), t, h[side]);
+		d[side] = bp_gait_outline_distance(p->corners, h[side]);
+		if (d[side] <= c->margin &&
+		    (!best || hypot(h[side][0] - cop[0], h[side][2] - cop[2]) <
+		              hypot(h[best][0] - cop[0], h[best][2] - cop[2])))
+			best = side;
+		len += (size_t)snprintf(why + len, sizeof why - len, "%s%s heel %s",
+		                        len ? ", " : "", side_slug[side],
+		                        isnan(d[side]) ? "not seen" : "");
+		if (!isnan(d[side]))
+			len += (size_t)snprintf(why + len, sizeof why - len, "%.0f mm "
+			                        "%s", fabs(d[side]), d[side] < 0 ?
+			                        "inside" : "outside");
+	}
+	if (!best)
+		bp_warn_at(tr->file, 0, "%s: a foot strike at %.4f s with no heel "
+		           "within --plate-margin %g mm of the platform (%s): left "
+		           "out", p->name, t, c->margin, why);
+	return best;
+}
+
+/* Whether side's foot is in stance at t by the markers' events e: after
+ * a foot strike with no foot off between, or before a first foot off
+ * with no strike before it. */
+static int in_stance(const struct bp_events *e, int side, double t)
+{
+	double last_fs = -INFINITY, last_fo = -INFINITY, first_fo = INFINITY;
+	size_t j;
+	for (j = 0; j < e->n; j++) {
+		const struct bp_event *v = &e->v[j];
+		if (strcmp(v->side, side_slug[side]) != 0)
+			continue;
+		if (strcmp(v->label, "foot-strike") == 0 && v->time <= t &&
+		    v->time > last_fs)
+			last_fs = v->time;
+		if (strcmp(v->label, "foot-off") == 0) {
+			if (v->time <= t && v->time > last_fo)
+				last_fo = v->time;
+			if (v->time < first_fo)
+				first_fo = v->time;
+		}
+	}
+	if (last_fs > -INFINITY)
+		return last_fs > last_fo;
+	return t < first_fo;
+}
+
+/* Whether the other foot stands on platform p at a frame of the contact
+ * [on, off]: in stance by the markers' events e, and its heel or toe
+ * inside the outline by more than --plate-margin (a foot swinging over
+ * the platform does not count, nor one landing on the next platform, its
+ * heel over this one's edge while the markers' strike, early, already
+ * counts it in stance). */
+static int other_foot_on(const struct cmdline *c, const struct trial *tr,
+                         const struct bp_events *e, const struct plate *p,
+                         int side, double on, double off)
+{
+	int other = side == SIDE_RIGHT ? SIDE_LEFT : SIDE_RIGHT;
+	double q[3], t, step = 1 / tr->rate;
+	size_t j;
+	if (!(c->sides & other))
+		return 0;
+	for (t = on; t <= off; t += step) {
+		if (!in_stance(e, other, t))
+			continue;
+		for (j = 0; j < 2; j++) {
+			marker_at(tr, foot_col(c, other, j), t, q);
+			if (bp_gait_outline_distance(p->corners, q) < -c->margin)
+				return 1;
+		}
+	}
+	return 0;
+}
+
+/* The platforms' events of the forces table read from fr. */
+static size_t platform_events_or_die(const struct cmdline *c,
+                                     struct bp_reader *fr,
+                                     const struct trial *tr,
+                                     const struct bp_events *e,
+                                     struct pevent **pe)
+{
+	struct bp_table ft;
+	struct plate *pl;
+	size_t *cols, np, k, i, n = 0, cap = 0, nc;
+	struct bp_gait_contact *ct = NULL;
+	int st;
+	np = plates_or_die(fr, &pl, &cols);
+	bp_table_init(&ft);
+	st = bp_table_read(&ft, fr, cols, 1 + 3 * np);
+	bp_nomem_or_die(st);
+	if (st != BP_OK)
+		bp_reader_die(fr);
+	*pe = NULL;
+	for (k = 0; k < np; k++) {
+		const struct plate *p = &pl[k];
+		if (bp_gait_plate_contacts(NULL, 0, &nc, ft.v + p->fy, ft.ncols,
+		                           ft.v, ft.ncols, ft.nrows, c->fon,
+		                           c->foff) != BP_OK)
+			bp_fatal("%s: the force table is empty", p->name);
+		ct = realloc(ct, (nc + 1) * sizeof *ct);
+		if (!ct)
+			bp_fatal_nomem();
+		bp_gait_plate_contacts(ct, nc, &nc, ft.v + p->fy, ft.ncols, ft.v,
+		                       ft.ncols, ft.nrows, c->fon, c->foff);
+		for (i = 0; i < nc; i++) {
+			double cop[3];
+			int side;
+			if (isnan(ct[i].on))
+				continue; /* loaded from the start: whose foot? */
+			cop[0] = ft.v[ct[i].first * ft.ncols + p->cx];
+			cop[1] = 0;
+			cop[2] = ft.v[ct[i].first * ft.ncols + p->cz];
+			side = strike_side(c, tr, p, ct[i].on, cop);
+			if (!side)
+				continue;
+			if (n + 2 > cap) {
+				cap = 2 * cap + 8;
+				*pe = realloc(*pe, cap * sizeof **pe);
+				if (!*pe)
+					bp_fatal_nomem();
+			}
+			(*pe)[n++] = (struct pevent){side, 0, ct[i].on, k};
+			if (isnan(ct[i].off))
+				continue;
+			if (other_foot_on(c, tr, e, p, side, ct[i].on, ct[i].off)) {
+				bp_warn_at(tr->file, 0, "%s: both feet on it between %.4f "
+				           "and %.4f s: its foot off is left out", p->name,
+				           ct[i].on, ct[i].off);
+				continue;
+			}
+			(*pe)[n++] = (struct pevent){side, 1, ct[i].off, k};
+		}
+	}
+	free(ct);
+	free(cols);
+	free(pl);
+	bp_table_free(&ft);
+	return n;
+}
+
+/*
+ * --forces: the platforms' events replace the detected event of the same
+ * side and kind nearest to each (within half --min-interval), or are
+ * added; '# gaitevents.plates:' lists them with the difference from the
+ * markers' event, and a note sums the differences up.
+ */
+static void combine_plates_or_die(const struct cmdline *c,
+                                  struct bp_reader *fr,
+                                  const struct trial *tr, struct bp_events *e,
+                                  struct bp_meta *meta, size_t index)
+{
+	struct pevent *pe;
+	struct bp_strv items = BP_STRV_INIT;
+	size_t n = platform_events_or_die(c, fr, tr, e, &pe), i, j;
+	size_t nrep[2] = {0, 0}, nadd = 0;
+	double sum[2] = {0, 0}, lo[2] = {INFINITY, INFINITY};
+	double hi[2] = {-INFINITY, -INFINITY};
+	char item[256];
+	for (i = 0; i < n; i++) {
+		const char *label = pe[i].off ? "foot-off" : "foot-strike";
+		size_t best = e->n;
+		double bd = INFINITY;
+		for (j = 0; j < e->n; j++)
+			if (strcmp(e->v[j].side, side_slug[pe[i].side]) == 0 &&
+			    strcmp(e->v[j].label, label) == 0 &&
+			    fabs(e->v[j].time - pe[i].t) < bd) {
+				bd = fabs(e->v[j].time - pe[i].t);
+				best = j;
+			}
+		if (best < e->n && bd <= c->minsep / 2) {
+			double d = (pe[i].t - e->v[best].time) * 1000;
+			snprintf(item, sizeof item, "%s.%s %.4f (markers %.4f: "
+			         "%+.1f ms)", side_slug[pe[i].side], label, pe[i].t,
+			         e->v[best].time, d);
+			e->v[best].time = bp_num_quantize(pe[i].t);
+			sum[pe[i].off] += d;
+			lo[pe[i].off] = d < lo[pe[i].off] ? d : lo[pe[i].off];
+			hi[pe[i].off] = d > hi[pe[i].off] ? d : hi[pe[i].off];
+			nrep[pe[i].off]++;
+		} else {
+			snprintf(item, sizeof item, "%s.%s %.4f (no markers' event "
+			         "within %g s: added)", side_slug[pe[i].side], label,
+			         pe[i].t, c->minsep / 2);
+			bp_nomem_or_die(bp_events_add(e, side_slug[pe[i].side], label,
+			                              bp_num_quantize(pe[i].t)));
+			nadd++;
+		}
+		{
+			char full[300];
+			snprintf(full, sizeof full, "FP%zu %s", pe[i].plate + 1, item);
+			bp_nomem_or_die(bp_strv_push(&items, full));
+		}
+	}
+	bp_events_sort(e);
+	bp_meta_setf(meta, "gaitevents.plate-threshold", "%g N up, %g N down "
+	             "(events where the normal force crosses %g N); heels "
+	             "within %g mm of a platform", c->fon, c->foff, c->foff,
+	             c->margin);
+	if (items.n) {
+		char *v = bp_strv_join(&items, "; ");
+		if (!v)
+			bp_fatal_nomem();
+		bp_meta_set(meta, "gaitevents.plates", v);
+		free(v);
+	} else {
+		bp_meta_set(meta, "gaitevents.plates", "none (no foot strike on a "
+		            "platform)");
+	}
+	for (j = 0; j < 2; j++)
+		if (nrep[j])
+			bp_note_at(tr->file, 0, "table %zu: %zu foot %s%s from the "
+			           "platforms instead of the markers': platform - "
+			           "markers %+.1f ms on average (%+.1f to %+.1f)", index,
+			           nrep[j], j ? "off" : "strike", plural(nrep[j]),
+			           sum[j] / (double)nrep[j], lo[j], hi[j]);
+	if (nadd)
+		bp_note_at(tr->file, 0, "table %zu: %zu event%s from the platforms "
+		           "added (no markers' event near)", index, nadd,
+		           plural(nadd));
+	bp_strv_free(&items);
+	free(pe);
+}
+
 static void process_table(const struct cmdline *c, struct bp_reader *r,
-                          struct bp_writer *w, const char *prov, int first)
+                          struct bp_reader *fr, struct bp_writer *w,
+                          const char *prov, int first)
 {
 	struct bp_strv pts = BP_STRV_INIT, hint = BP_STRV_INIT;
 	struct bp_events e, ref;
@@ -800,6 +1175,17 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	bp_meta_init(&meta);
 	bp_meta_copy(&meta, bp_reader_meta(r));
 	method_meta(c, &pts, npelvis, dir, &meta);
+	if (fr) {
+		if (first)
+			bp_reader_next_table_or_die(fr);
+		else if (!bp_reader_another_table_or_die(fr, 0))
+			bp_fatal_at(bp_reader_name(fr), 0, "%zu table%s, fewer than "
+			            "the markers' (one forces table a trial)",
+			            bp_reader_table_index(fr) + 1,
+			            plural(bp_reader_table_index(fr) + 1));
+		combine_plates_or_die(c, fr, &tr, &e, &meta,
+		                      bp_reader_table_index(r));
+	}
 	if (c->compare) {
 		cref = malloc((e.n + 1) * sizeof *cref);
 		cdiff = malloc((e.n + 1) * sizeof *cdiff);
@@ -827,7 +1213,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 int main(int argc, char **argv)
 {
 	struct cmdline c;
-	struct bp_reader *r;
+	struct bp_reader *r, *fr = NULL;
 	struct bp_writer *w;
 	char *prov, *keep[2] = {NULL, NULL};
 	int first = 1;
@@ -836,12 +1222,16 @@ int main(int argc, char **argv)
 	parse_args(&c, argc, argv, keep);
 	prov = bp_cli_provenance_or_die(argc, argv);
 	r = bp_reader_open_or_die(c.input, c.list ? 0 : BP_READ_REWINDABLE);
+	if (c.forces)
+		fr = bp_reader_open_or_die(c.forces, 0);
 	w = bp_writer_open_or_die(c.output);
 	bp_reader_next_table_or_die(r);
 	do {
-		process_table(&c, r, w, prov, first);
+		process_table(&c, r, fr, w, prov, first);
 		first = 0;
 	} while (bp_reader_another_table_or_die(r, 0));
+	if (fr)
+		bp_reader_close(fr);
 	if (c.list)
 		bp_writer_end(w);
 	bp_reader_close(r);

@@ -190,4 +190,37 @@ int bp_gait_cycles(double *out, size_t cap, size_t *ncycles, const double *x,
                    size_t m, size_t stride, const double *hs, size_t nhs,
                    size_t *nmissing);
 
+/* ---- events from a force platform ---------------------------------- */
+
+/*
+ * The contacts of a foot with a force platform, from its normal force fz
+ * (N, n samples at fz[i fstride], their times t[i tstride], s, increasing)
+ * by a threshold with hysteresis: a contact begins where the force reaches
+ * on N, having been below off N (off <= on), and ends where it falls below
+ * off again.  Both events are timed where the force crosses off, linearly
+ * between the two samples around it, so that the upper threshold makes
+ * the detection robust to noise without delaying the strike.  A contact
+ * loaded at the first sample has no strike (on NaN), one still loaded at
+ * the last no foot off (off NaN); a missing sample (NaN) ends a contact
+ * without a foot off and starts nothing until the force is seen below off.
+ */
+struct bp_gait_contact {
+	double on;     /* s, the foot strike, or NaN */
+	double off;    /* s, the foot off, or NaN */
+	size_t first;  /* the first sample at or above on */
+};
+
+/* The contacts into c (the first cap; cap 0 and c NULL to count), their
+ * number in *nc.  BP_OK; BP_EINVAL for bad arguments (off > on, off < 0,
+ * n 0, NULL pointers, a stride of 0). */
+int bp_gait_plate_contacts(struct bp_gait_contact *c, size_t cap, size_t *nc,
+                           const double *fz, size_t fstride, const double *t,
+                           size_t tstride, size_t n, double on, double off);
+
+/* The horizontal distance (mm; x and z, Y up) from p to the outline of the
+ * quadrilateral corners c[0..3] (a force platform's surface, its corners
+ * in order around it): negative inside, positive outside; NaN when p or a
+ * corner is not finite. */
+double bp_gait_outline_distance(const double c[4][3], const double p[3]);
+
 #endif

@@ -423,3 +423,110 @@ int bp_gait_cycles(double *out, size_t cap, size_t *ncycles, const double *x,
 		*nmissing = miss;
 	return BP_OK;
 }
+
+/* ---- events from a force platform ---------------------------------- */
+
+/* The time where the force crosses level between samples i and i + 1. */
+static double crossing(const double *fz, size_t fs, const double *t,
+                       size_t ts, size_t i, double level)
+{
+	double a = fz[i * fs], b = fz[(i + 1) * fs];
+	double ta = t[i * ts], tb = t[(i + 1) * ts];
+	if (b == a)
+		return tb;
+	return ta + (tb - ta) * (level - a) / (b - a);
+}
+
+int bp_gait_plate_contacts(struct bp_gait_contact *c, size_t cap, size_t *nc,
+                           const double *fz, size_t fstride, const double *t,
+                           size_t tstride, size_t n, double on, double off)
+{
+	/* 0: unloaded, 1: rising (above off, not yet on), 2: in a contact,
+	 * 3: not known (at the start, or after a missing sample) */
+	int state = 3;
+	size_t i, k = 0, below = 0;
+	if (!nc || (!c && cap > 0) || !fz || !t || !fstride || !tstride ||
+	    n == 0 || !(off >= 0) || !(on >= off))
+		return BP_EINVAL;
+	for (i = 0; i < n; i++) {
+		double f = fz[i * fstride];
+		if (isnan(f)) {
+			if (state == 2 && k < cap)
+				c[k].off = NAN;
+			k += state == 2;
+			state = 3;
+			continue;
+		}
+		if (state == 3) {
+			if (f < off) {
+				state = 0;
+				below = i;
+			} else if (f >= on && i == 0) {
+				/* loaded from the first sample: no strike */
+				if (k < cap) {
+					c[k].on = NAN;
+					c[k].first = 0;
+				}
+				state = 2;
+			}
+			continue;
+		}
+		if (state == 2) {
+			if (f < off) {
+				if (k < cap)
+					c[k].off = crossing(fz, fstride, t, tstride, i - 1,
+					                    off);
+				k++;
+				state = 0;
+				below = i;
+			}
+			continue;
+		}
+		if (f < off) {
+			state = 0;
+			below = i;
+		} else if (f >= on) {
+			if (k < cap) {
+				c[k].on = crossing(fz, fstride, t, tstride, below, off);
+				c[k].first = i;
+			}
+			state = 2;
+		} else {
+			state = 1;
+		}
+	}
+	if (state == 2) {
+		if (k < cap)
+			c[k].off = NAN;
+		k++;
+	}
+	*nc = k;
+	return BP_OK;
+}
+
+double bp_gait_outline_distance(const double c[4][3], const double p[3])
+{
+	double d = INFINITY;
+	int inside = 0;
+	size_t i;
+	if (!isfinite(p[0]) || !isfinite(p[2]))
+		return NAN;
+	for (i = 0; i < 4; i++) {
+		const double *a = c[i], *b = c[(i + 1) % 4];
+		double ex = b[0] - a[0], ez = b[2] - a[2], l2 = ex * ex + ez * ez;
+		double u, dx, dz;
+		if (!isfinite(a[0]) || !isfinite(a[2]))
+			return NAN;
+		/* the crossing count of a ray along +x */
+		if ((a[2] > p[2]) != (b[2] > p[2]) &&
+		    p[0] < a[0] + (p[2] - a[2]) * ex / ez)
+			inside = !inside;
+		u = l2 > 0 ? ((p[0] - a[0]) * ex + (p[2] - a[2]) * ez) / l2 : 0;
+		u = u < 0 ? 0 : u > 1 ? 1 : u;
+		dx = p[0] - (a[0] + u * ex);
+		dz = p[2] - (a[2] + u * ez);
+		if (sqrt(dx * dx + dz * dz) < d)
+			d = sqrt(dx * dx + dz * dz);
+	}
+	return inside ? -d : d;
+}

@@ -76,7 +76,9 @@ c3dtobp --forces fp.c3d > fp.tsv
 assert_eq "$(head -n 1 fp.tsv)" "# bonepose forces 1" "forces: kind"
 assert_eq "$(grep '^# rate:' fp.tsv)" "# rate: 400" "forces: the analog rate"
 assert_eq "$(grep -v '^#' fp.tsv | head -n 1)" "$(printf 'frame\ttime\tFP1.force.x\tFP1.force.y\tFP1.force.z\tFP1.cop.x\tFP1.cop.y\tFP1.cop.z\tFP1.moment.x\tFP1.moment.y\tFP1.moment.z')" "forces: columns"
-grep -q '^# forces.FP1: type 3; channels 1 (Fx12) 2 (Fx34) 3 (Fy14) 4 (Fy23) 5 (Fz1) 6 (Fz2) 7 (Fz3) 8 (Fz4); centre 1000 500 0 mm' fp.tsv || fail "forces: the platform's line"; ok
+grep -q '^# forces.FP1: type 3; channels 1 (Fx12) 2 (Fx34) 3 (Fy14) 4 (Fy23) 5 (Fz1) 6 (Fz2) 7 (Fz3) 8 (Fz4)$' fp.tsv || fail "forces: the platform's line"; ok
+assert_eq "$(grep '^# forces.FP1.corners:' fp.tsv)" "# forces.FP1.corners: 700 700 0 1300 700 0 1300 300 0 700 300 0" "forces: the corners, file axes"
+c3dtobp --forces --axes Y,Z,X fp.c3d | grep -q '^# forces.FP1.corners: 700 0 700 700 0 1300 300 0 1300 300 0 700$' || fail "forces: the corners, bonepose axes"; ok
 c3dtobp --forces --forces-rate point fp.c3d | grep -q '^# rate: 100$' || fail "forces: the point rate"; ok
 # --axes maps every vector: a Z-up laboratory walking along -X with its
 # right at +Y (bonepose x from -X, y from Z, z from Y).
@@ -147,6 +149,43 @@ c3dtobp -q --forces "$D/Sample01-Eb015pi.c3d" | awk -F '\t' '
 read n bad < cop.txt
 [ "$n" -gt 100 ] || fail "Sample01: only $n loaded samples on platform 1"; ok
 assert_eq "$bad" 0 "Sample01: the centre of pressure on platform 1"
+
+# gaitevents --forces on walk.c3d: the platforms' strikes and foot offs
+# replace the markers' (Zeni's, from the filtered markers); against the
+# file's own events (Vicon's, from its platforms: 0.1405, 0.7035 s foot
+# strikes, 0.844, 1.372 s foot offs) within 1 ms; the right foot's second
+# strike, on platform 1 (the file's 1.22 s), within 10 ms.
+c3dtobp -q --axes Y,Z,X "$W" | lowpass -q -f 6 > wm.tsv
+c3dtobp -q --forces --axes Y,Z,X "$W" > wfb.tsv
+gaitevents -f wfb.tsv wm.tsv > ge.tsv 2> ge.err
+ev() { grep "^# events.$1:" ge.tsv | cut -d ' ' -f "$2"; }
+assert_close "$(ev right.foot-strike 3)" 0.1405 0.001 "plates: right foot strike on FP4"
+assert_close "$(ev left.foot-strike 3)" 0.7035 0.001 "plates: left foot strike on FP2"
+assert_close "$(ev right.foot-off 3)" 0.844 0.001 "plates: right foot off FP4"
+assert_close "$(ev left.foot-off 4)" 1.372 0.001 "plates: left foot off FP2"
+assert_close "$(ev right.foot-strike 4)" 1.22 0.01 "plates: right foot strike on FP1"
+# The left foot's first foot off (before any platform) stays the markers'.
+gaitevents -q wm.tsv > gk.tsv
+assert_eq "$(grep '^# events.left.foot-off:' gk.tsv | cut -d ' ' -f 3)" "$(ev left.foot-off 3)" "plates: a markers' event kept"
+grep -q '^# gaitevents.plates: FP1 right.foot-strike 1.2261 (markers 1.1844: +41.7 ms); FP2 left.foot-strike 0.7031' ge.tsv || fail "plates: the metadata"; ok
+grep -q 'table 0: 3 foot strikes from the platforms instead of the markers' ge.err || fail "plates: the note"; ok
+# Only the right foot: the left foot's strike on FP2 has no right heel
+# near it, and is left out with a warning.
+gaitevents -s right -f wfb.tsv wm.tsv > /dev/null 2> ge1.err
+grep -q 'warning: FP2: a foot strike at 0.7031 s with no heel within --plate-margin 50 mm of the platform (right heel' ge1.err || fail "plates: no heel on FP2"; ok
+# A higher threshold finds the same strikes (timed at the lower one).
+gaitevents -q --plate-threshold 100,10 -f wfb.tsv wm.tsv > ge2.tsv
+assert_eq "$(grep '^# events' ge2.tsv)" "$(grep '^# events' ge.tsv)" "plates: --plate-threshold 100,10"
+# Refused.
+expect_err 2 "gaitevents: --forces combines the platforms' events with detected ones: not with --event" gaitevents -f wfb.tsv -e right.foot-strike=0.1 wm.tsv
+expect_err 2 "gaitevents: --plate-threshold: OFF 30 N is above ON 20 N" gaitevents -f wfb.tsv --plate-threshold 20,30 wm.tsv
+expect_err 2 "gaitevents: invalid number 'x' for --plate-threshold" gaitevents -f wfb.tsv --plate-threshold x wm.tsv
+expect_err 1 "gaitevents: wm.tsv:" gaitevents -f wm.tsv wm.tsv
+grep -v '^# forces.FP3.corners' wfb.tsv > nocorner.tsv
+expect_err 1 "gaitevents: nocorner.tsv:" gaitevents -f nocorner.tsv wm.tsv
+grep -q "no '# forces.FP3.corners:'" "$T/.err" || fail "plates: the missing outline named"; ok
+cat wm.tsv wm.tsv > wm2.tsv
+expect_err 1 "gaitevents: wfb.tsv: 1 table, fewer than the markers'" gaitevents -q -f wfb.tsv wm2.tsv
 
 # Refused: what is not there, and options that do not go together.
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" nofp.c3d A,B 3

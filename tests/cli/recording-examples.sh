@@ -82,4 +82,10 @@ fi
 mkdir n51 && cp events.tsv n51/ && cd n51
 run gaitcycles 'gaitcycles -n 51 -g 5 events.tsv > right.tsv' 2> /dev/null
 assert_eq "$(grep -c '^# end 51$' right.tsv) $(col right.tsv percent | sed -n 2p)" "1 2" "51 points, 2 % apart"
+cd ..
+# (after the examples that take events.tsv from the markers alone)
+run gaitevents 'c3dtobp --forces --axes Y,Z,X walk.c3d > grf.tsv'
+run gaitevents 'lowpass -f 6 walk.tsv | gaitevents -f grf.tsv > events.tsv' 2> plates.txt
+assert_eq "$(grep -c 'from the platforms instead of the markers' plates.txt)" 2 "platforms: strikes and offs"
+assert_eq "$(grep '^# events.right.foot-strike:' events.tsv)" "# events.right.foot-strike: 0.140034518 1.226140814" "platforms: the right foot's strikes"
 done_ok

@@ -580,6 +580,90 @@ START_TEST(test_resample_errors)
 }
 END_TEST
 
+/*
+ * Contacts with a platform: a trapezoid of force 0 -> 800 N (samples at
+ * 1 ms, rising 4 N a sample from t = 0.1 s, 800 N from 0.3 s to 0.6 s,
+ * falling 4 N a sample to 0 at 0.8 s) crosses 10 N at 0.1025 s and
+ * 0.7975 s exactly: the events, whatever the upper threshold.  Noise of
+ * +-6 N about 12 N before it (crossing 10 N but never 20 N) starts no
+ * contact; a second foot loaded at the first sample has no strike, one
+ * still loaded at the end no foot off, and a NaN ends a contact unseen.
+ */
+START_TEST(test_plate_contacts)
+{
+	enum { N = 1200 };
+	static double f[N], t[N];
+	struct bp_gait_contact c[4];
+	size_t i, n;
+	for (i = 0; i < N; i++) {
+		double u = (double)i / 1000;
+		t[i] = u;
+		f[i] = u < 0.1 ? 12 + ((i % 2) ? 6 : -6)
+		     : u < 0.3 ? 4 * (double)(i - 100) : u <= 0.6 ? 800
+		     : u < 0.8 ? 800 - 4 * (double)(i - 600) : 0;
+	}
+	/* the noise at the start: below 10 N every other sample */
+	ck_assert_int_eq(bp_gait_plate_contacts(c, 4, &n, f, 1, t, 1, N, 20, 10),
+	                 BP_OK);
+	ck_assert_uint_eq(n, 1);
+	ck_assert_double_eq_tol(c[0].on, 0.1025, 1e-12);
+	ck_assert_double_eq_tol(c[0].off, 0.7975, 1e-12);
+	ck_assert_uint_eq(c[0].first, 105);
+	/* A higher upper threshold finds the same events, later. */
+	ck_assert_int_eq(bp_gait_plate_contacts(c, 4, &n, f, 1, t, 1, N, 200, 10),
+	                 BP_OK);
+	ck_assert_uint_eq(n, 1);
+	ck_assert_double_eq_tol(c[0].on, 0.1025, 1e-12);
+	ck_assert_uint_eq(c[0].first, 150);
+	/* Without hysteresis (on = off = 10 N) the noise is contacts. */
+	ck_assert_int_eq(bp_gait_plate_contacts(NULL, 0, &n, f, 1, t, 1, N, 10,
+	                                        10), BP_OK);
+	ck_assert_uint_gt(n, 10);
+	/* Loaded at the first sample and at the last. */
+	ck_assert_int_eq(bp_gait_plate_contacts(c, 4, &n, f + 300, 1, t + 300, 1,
+	                                        200, 20, 10), BP_OK);
+	ck_assert_uint_eq(n, 1);
+	ck_assert(isnan(c[0].on) && isnan(c[0].off));
+	ck_assert_int_eq(bp_gait_plate_contacts(c, 4, &n, f + 300, 1, t + 300, 1,
+	                                        800, 20, 10), BP_OK);
+	ck_assert(isnan(c[0].on));
+	ck_assert_double_eq_tol(c[0].off, 0.7975, 1e-12);
+	/* A NaN in the contact: no foot off, nothing until below 10 N. */
+	f[400] = NAN;
+	ck_assert_int_eq(bp_gait_plate_contacts(c, 4, &n, f, 1, t, 1, N, 20, 10),
+	                 BP_OK);
+	ck_assert_uint_eq(n, 1);
+	ck_assert(isnan(c[0].off));
+	f[400] = 800;
+	/* Bad arguments. */
+	ck_assert_int_eq(bp_gait_plate_contacts(c, 4, &n, f, 1, t, 1, N, 10, 20),
+	                 BP_EINVAL);
+	ck_assert_int_eq(bp_gait_plate_contacts(c, 4, &n, f, 1, t, 1, 0, 20, 10),
+	                 BP_EINVAL);
+	ck_assert_int_eq(bp_gait_plate_contacts(NULL, 4, &n, f, 1, t, 1, N, 20,
+	                                        10), BP_EINVAL);
+}
+END_TEST
+
+/* The outline of a 400 x 600 mm platform (x 0..400, z 0..600; Y up): a
+ * point inside is minus its distance to the nearest edge; outside, its
+ * distance to the outline (to a corner beyond one); the height is
+ * ignored. */
+START_TEST(test_outline)
+{
+	const double c[4][3] = {{400, 0, 600}, {0, 0, 600}, {0, 0, 0},
+	                        {400, 0, 0}};
+	const double in[3] = {100, 50, 300}, edge[3] = {390, -20, 10};
+	const double out[3] = {-30, 0, 300}, corner[3] = {430, 0, 640};
+	const double nan3[3] = {NAN, 0, 0};
+	ck_assert_double_eq_tol(bp_gait_outline_distance(c, in), -100, 1e-12);
+	ck_assert_double_eq_tol(bp_gait_outline_distance(c, edge), -10, 1e-12);
+	ck_assert_double_eq_tol(bp_gait_outline_distance(c, out), 30, 1e-12);
+	ck_assert_double_eq_tol(bp_gait_outline_distance(c, corner), 50, 1e-12);
+	ck_assert(isnan(bp_gait_outline_distance(c, nan3)));
+}
+END_TEST
+
 static Suite *gait_suite(void)
 {
 	Suite *s = suite_create("gait");
@@ -593,6 +677,8 @@ static Suite *gait_suite(void)
 	tcase_add_test(tc, test_cycles_errors);
 	tcase_add_test(tc, test_resample);
 	tcase_add_test(tc, test_resample_errors);
+	tcase_add_test(tc, test_plate_contacts);
+	tcase_add_test(tc, test_outline);
 	suite_add_tcase(s, tc);
 	return s;
 }
