@@ -32,6 +32,7 @@ static void usage(void)
 {
 	printf(
 "Usage: bpplot [OPTION]... --output=FIG.png|FIG.svg [FILE]...\n"
+"  or:  bpplot --mean --mean-out=FILE [OPTION]... [FILE]\n"
 "Plot columns of bonepose streams (the FILEs, or standard input) with\n"
 "gnuplot: one panel per column, one curve per table, or with --mean the\n"
 "mean +- SD band over the tables; several FILEs are groups drawn in\n"
@@ -49,7 +50,14 @@ static void usage(void)
 "  -m, --mean            the mean +- SD over the tables of each FILE (rows\n"
 "                        matched by position: tables of equal length, as\n"
 "                        gait cycles are)\n"
-"      --sd=K            the band: mean +- K SD [1]\n"
+"      --sd=K            the band: mean +- K SD [1]; also the normative\n"
+"                        band's\n"
+"  -N, --normative=FILE  a reference mean +- SD (a 'normative' stream, from\n"
+"                        --mean-out or written by hand): a grey band behind\n"
+"                        each panel whose column C it has as C.mean, C.sd\n"
+"      --mean-out=FILE   with --mean, write the mean and SD of each column\n"
+"                        as a 'normative' stream (one FILE; --output is then\n"
+"                        optional)\n"
 "  -e, --events          vertical lines at the mean percent of each\n"
 "                        '# cycle.events.*' event of the tables\n"
 "  -t, --title=TEXT      the figure's title [the input's name]\n"
@@ -71,7 +79,7 @@ static void usage(void)
 
 struct cmdline {
 	const char *output, *terminal, *xcol, *ylist, *title, *xlabel, *ylabel;
-	const char *script;
+	const char *script, *normative, *mean_out;
 	struct bp_strv legend;
 	int mean, events;
 	double sdk;
@@ -80,7 +88,7 @@ struct cmdline {
 	int ninputs;
 };
 
-enum { O_SD = 256, O_XLABEL, O_YLABEL, O_SCRIPT };
+enum { O_SD = 256, O_XLABEL, O_YLABEL, O_SCRIPT, O_MEAN_OUT };
 
 static void parse_pair(const char *opt, const char *arg, char sep, long lo,
                        long hi, long *a, long *b)
@@ -100,6 +108,8 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		{"layout", required_argument, NULL, 'l'},
 		{"legend", required_argument, NULL, 'L'},
 		{"mean", no_argument, NULL, 'm'},
+		{"mean-out", required_argument, NULL, O_MEAN_OUT},
+		{"normative", required_argument, NULL, 'N'},
 		{"script", required_argument, NULL, O_SCRIPT},
 		{"sd", required_argument, NULL, O_SD},
 		{"size", required_argument, NULL, 's'},
@@ -116,7 +126,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	memset(c, 0, sizeof *c);
 	c->sdk = 1;
 	bp_strv_init(&c->legend);
-	while ((ch = getopt_long(argc, argv, "ehL:l:mo:qs:T:t:Vx:y:", longopts,
+	while ((ch = getopt_long(argc, argv, "ehL:l:mN:o:qs:T:t:Vx:y:", longopts,
 	                         NULL)) != -1) {
 		switch (ch) {
 		case 'e':
@@ -132,6 +142,12 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 			break;
 		case 'm':
 			c->mean = 1;
+			break;
+		case O_MEAN_OUT:
+			c->mean_out = optarg;
+			break;
+		case 'N':
+			c->normative = optarg;
 			break;
 		case O_SCRIPT:
 			c->script = optarg;
@@ -168,6 +184,17 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	}
 	c->inputs = argv + optind;
 	c->ninputs = argc - optind;
+	if (c->mean_out && !c->mean)
+		bp_fatal_usage("--mean-out writes the mean of --mean: give -m");
+	if (c->mean_out && c->ninputs > 1)
+		bp_fatal_usage("--mean-out: one group, one FILE (cat the tables of "
+		               "several into one)");
+	if (!c->output && c->mean_out) {
+		if (c->script)
+			bp_fatal_usage("--script writes a figure's script: give "
+			               "--output");
+		return;
+	}
 	if (!c->output)
 		bp_fatal_usage("--output=FIG.png or FIG.svg is required");
 	if (!c->terminal) {
@@ -208,8 +235,18 @@ struct group {
 	struct evsum ev;
 };
 
+/* The reference band of --normative: its table (the abscissa, then per
+ * plotted column its mean and SD, NaN where the file has none). */
+struct normative {
+	const char *name;
+	struct bp_table t;
+	unsigned char *has;     /* per plotted column: 1 if the file has it */
+	char n[64];             /* '# normative.n:', for the legend, or "" */
+};
+
 struct plot {
 	struct bp_strv cols;    /* the plotted columns, panel by panel */
+	struct normative *norm; /* --normative, or NULL */
 	struct panel *pan;
 	size_t npan;
 	char *xname;
@@ -439,6 +476,104 @@ static void read_group(const struct cmdline *c, struct plot *p, const char *path
 	free(cols);
 }
 
+/* --normative: the reference file's abscissa and, for each plotted
+ * column C, C.mean and C.sd (a column it lacks has no band: warned). */
+static void read_normative(const struct cmdline *c, struct plot *p)
+{
+	struct bp_reader *r = bp_reader_open_or_die(c->normative, 0);
+	struct normative *nm = calloc(1, sizeof *nm);
+	size_t k, n = 0, nc = p->cols.n, *cols = malloc((2 * nc + 1) *
+	                                                 sizeof *cols);
+	const char *v;
+	char name[1100];
+	long x;
+	int st;
+	if (!nm || !cols || !(nm->has = calloc(nc + 1, 1)))
+		bp_fatal_nomem();
+	nm->name = c->normative;
+	bp_reader_next_table_or_die(r);
+	if ((x = bp_reader_find(r, p->xname)) < 0)
+		bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r), "the "
+		            "abscissa '%s' is not a column of the normative file",
+		            p->xname);
+	cols[n++] = (size_t)x;
+	for (k = 0; k < nc; k++) {
+		long m, sd;
+		snprintf(name, sizeof name, "%s.mean", p->cols.v[k]);
+		m = bp_reader_find(r, name);
+		snprintf(name, sizeof name, "%s.sd", p->cols.v[k]);
+		sd = bp_reader_find(r, name);
+		if (m < 0 || sd < 0) {
+			bp_warn_at(bp_reader_name(r), bp_reader_header_line(r), "no "
+			           "'%s.mean' and '%s.sd': no normative band for '%s'",
+			           p->cols.v[k], p->cols.v[k], p->cols.v[k]);
+			continue;
+		}
+		nm->has[k] = 1;
+		cols[n++] = (size_t)m;
+		cols[n++] = (size_t)sd;
+	}
+	if ((v = bp_meta_get(bp_reader_meta(r), "normative.n")))
+		snprintf(nm->n, sizeof nm->n, "%.60s", v);
+	bp_table_init(&nm->t);
+	st = bp_table_read(&nm->t, r, cols, n);
+	bp_nomem_or_die(st);
+	if (st != BP_OK)
+		bp_reader_die(r);
+	bp_reader_close(r);
+	free(cols);
+	p->norm = nm;
+}
+
+/* --mean-out: the group's mean and SD (divisor n - 1) per row and
+ * column, as a 'normative' stream. */
+static void write_mean(const struct cmdline *c, const struct plot *p,
+                       const char *prov)
+{
+	const struct group *G = &p->g[0];
+	struct bp_strv names = BP_STRV_INIT;
+	struct bp_meta meta;
+	struct bp_writer *w;
+	size_t i, k, t, nc = p->cols.n;
+	double *row = malloc((2 * nc + 1) * sizeof *row);
+	char name[1100];
+	if (!row)
+		bp_fatal_nomem();
+	bp_nomem_or_die(bp_strv_push(&names, p->xname));
+	for (k = 0; k < nc; k++) {
+		snprintf(name, sizeof name, "%s.mean", p->cols.v[k]);
+		bp_nomem_or_die(bp_strv_push(&names, name));
+		snprintf(name, sizeof name, "%s.sd", p->cols.v[k]);
+		bp_nomem_or_die(bp_strv_push(&names, name));
+	}
+	bp_meta_init(&meta);
+	bp_meta_add(&meta, "source", G->name);
+	bp_meta_setf(&meta, "normative.n", "%zu", G->ntab);
+	bp_meta_set(&meta, "normative.sd", "n - 1 (the sample standard "
+	            "deviation over the tables, row by row)");
+	bp_meta_add(&meta, "provenance", prov);
+	w = bp_writer_open_or_die(c->mean_out);
+	bp_writer_begin(w, "normative", &meta, names.n,
+	                (const char *const *)names.v);
+	for (i = 0; i < G->tab[0].nrows; i++) {
+		row[0] = G->tab[0].v[i * G->tab[0].ncols];
+		for (k = 0; k < nc; k++) {
+			struct bp_acc a;
+			bp_acc_init(&a);
+			for (t = 0; t < G->ntab; t++)
+				bp_acc_add(&a, G->tab[t].v[i * G->tab[t].ncols + k + 1]);
+			row[1 + 2 * k] = bp_acc_mean(&a);
+			row[2 + 2 * k] = bp_acc_sd(&a);
+		}
+		bp_writer_row(w, row, 2 * nc + 1);
+	}
+	bp_writer_end(w);
+	bp_writer_close_or_die(w);
+	bp_meta_free(&meta);
+	bp_strv_free(&names);
+	free(row);
+}
+
 /* ---- the script --------------------------------------------------------- */
 
 static const char *const palette[] = {"#1f77b4", "#d62728", "#2ca02c",
@@ -560,6 +695,30 @@ static void put_num(FILE *f, double v)
 static void data_blocks(const struct cmdline *c, const struct plot *p, FILE *f)
 {
 	size_t g, t, i, k, nc = p->cols.n;
+	if (p->norm) {
+		/* $N: x, then per column mean - K SD, mean + K SD */
+		const struct bp_table *T = &p->norm->t;
+		fputs("$N << EOD\n", f);
+		for (i = 0; i < T->nrows; i++) {
+			const double *v = T->v + i * T->ncols;
+			size_t j = 1;
+			put_num(f, v[0]);
+			for (k = 0; k < nc; k++) {
+				double m = NAN, s = NAN;
+				if (p->norm->has[k]) {
+					m = v[j];
+					s = v[j + 1];
+					j += 2;
+				}
+				fputc('\t', f);
+				put_num(f, m - c->sdk * s);
+				fputc('\t', f);
+				put_num(f, m + c->sdk * s);
+			}
+			fputc('\n', f);
+		}
+		fputs("EOD\n", f);
+	}
 	for (g = 0; g < p->ng; g++) {
 		const struct group *G = &p->g[g];
 		if (!c->mean) {
@@ -686,6 +845,20 @@ static void plot_panel(const struct cmdline *c, const struct plot *p,
 {
 	size_t g, k, t, n = 0;
 	fputs("plot ", f);
+	/* The reference band first: behind the curves. */
+	for (k = 0; p->norm && k < pn->n; k++) {
+		size_t col = pn->first + k;
+		char title[600];
+		if (!p->norm->has[col])
+			continue;
+		snprintf(title, sizeof title, "%s%s%s%s", p->norm->name,
+		         p->norm->n[0] ? " (n = " : "", p->norm->n,
+		         p->norm->n[0] ? ")" : "");
+		fprintf(f, "%s$N using 1:%zu:%zu with filledcurves fc rgb "
+		        "\"#b0b0b0\" fs transparent solid 0.35 noborder title ",
+		        n++ ? ", \\\n  " : "", 2 + 2 * col, 3 + 2 * col);
+		gp_string(f, keyed && k == 0 ? title : "");
+	}
 	for (g = 0; g < p->ng; g++) {
 		const struct group *G = &p->g[g];
 		for (k = 0; k < pn->n; k++) {
@@ -840,7 +1013,7 @@ static void script(const struct cmdline *c, const struct plot *p,
 		/* A legend in the first panel (groups, tables), and in every
 		 * panel of several columns; only when readable. */
 		keyed = (i == 0 || pn->n > 1) && nentries(c, p, pn) <= 12 &&
-		        (c->mean || p->ng > 1 || pn->n > 1 || ntab > 1);
+		        (c->mean || p->ng > 1 || pn->n > 1 || ntab > 1 || p->norm);
 		fputs(keyed ? "set key\n" : "unset key\n", f);
 		ylabel(c, p, pn, f);
 		plot_panel(c, p, pn, keyed, f);
@@ -1115,6 +1288,15 @@ int main(int argc, char **argv)
 	check_drawable(&p);
 	if (c.mean)
 		check_mean(&p);
+	if (c.normative)
+		read_normative(&c, &p);
+	if (c.mean_out) {
+		char *prov = bp_cli_provenance_or_die(argc, argv);
+		write_mean(&c, &p, prov);
+		free(prov);
+	}
+	if (!c.output)
+		goto done;
 	layout_or_die(&c, &p);
 	if (c.script) {
 		FILE *f = bp_output_open_or_die(c.script);
@@ -1126,6 +1308,12 @@ int main(int argc, char **argv)
 		bp_output_check_or_die(c.output);
 		run_gnuplot(&c, &p, &fig);
 		write_figure(c.output, &fig);
+	}
+done:
+	if (p.norm) {
+		bp_table_free(&p.norm->t);
+		free(p.norm->has);
+		free(p.norm);
 	}
 	for (g = 0; g < p.ng; g++) {
 		for (t = 0; t < p.g[g].ntab; t++) {

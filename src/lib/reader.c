@@ -68,6 +68,7 @@ static const char *const known_kinds[] = {"markers", "kinematics", "pose",
                                           "pattern", "fblparams",
                                           "kneeparams", "chain-coordinates",
                                           "residuals", "analog", "forces",
+                                          "normative",
                                           NULL};
 
 int bpi_stream_kind_known(const char *kind)

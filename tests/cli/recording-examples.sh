@@ -18,6 +18,8 @@ run gaitevents 'fblgen --cycles 2 | gskin | gaitevents -F -e right.foot-strike=0
 grep -q '^# events.right.foot-strike: 0 1.1$' kin.tsv || fail "given events"; ok
 run gaitcycles 'gaitcycles kin.tsv | bptidy > kin-cycle.tsv'
 assert_eq "$(grep -vc '^#' kin-cycle.tsv)" 102 "one cycle of 101 points and a header"
+run bpplot 'fblgen | addnoise -S 1 -n 6 | poseest -q -s static.tsv | gskin | bpplot -m -y flexion,abduction --mean-out normal.tsv'
+assert_eq "$(grep '^# normative.n:' normal.tsv)" "# normative.n: 6" "normal.tsv: six trials"
 run bptidy 'fblgen | addnoise -S 1 -n 3 | gskin | bptidy > trials.tsv'
 assert_eq "$(col trials.tsv trial | sort -u | tr '\n' ' ')" "0 1 2 " "three trials"
 run bptidy 'fblgen | addnoise -S 1 -n 3 | gskin | bptidy -b > blocks.tsv'
@@ -31,6 +33,8 @@ if [ $have_gp = 1 ]; then
 	run bpplot 'fblgen | gskin | bpplot -o nominal.png'
 	run bpplot 'fblgen | addnoise -S 1 -n 5 | poseest -q -s static.tsv | gskin | bpplot -y flexion,abduction -o trials.svg'
 	grep -q '<svg' trials.svg || fail "trials.svg"; ok
+	run bpplot 'fblgen | addnoise -S 7 | poseest -q -s static.tsv | gskin | bpplot -N normal.tsv --sd 2 -y flexion,abduction -o patient.png'
+	[ -s patient.png ] || fail "patient.png"; ok
 	run bpplot 'fblgen | gskin | bpplot -T svg -o - > nominal.svg'
 	tail -n 2 nominal.svg | grep -qx '</svg>' || fail "nominal.svg on standard output"; ok
 fi
