@@ -190,6 +190,46 @@ int bp_gait_cycles(double *out, size_t cap, size_t *ncycles, const double *x,
                    size_t m, size_t stride, const double *hs, size_t nhs,
                    size_t *nmissing);
 
+/* ---- spatio-temporal parameters ------------------------------------- */
+
+/*
+ * The spatio-temporal parameters of one gait cycle of a side (the
+ * ipsilateral foot), from its foot strike fs0 to the next, fs1 (s), with
+ * the events within it: the ipsilateral foot off fo, the contralateral
+ * foot off cfo and foot strike cfs (NaN when not known), and the heels'
+ * positions (mm, laboratory frame, Y up): the ipsilateral heel at fs0 and
+ * at fs1, the contralateral heel at fs1.  Definitions (Perry & Burnfield
+ * 2010; Whittle 2007; the Vicon and pyCGM2 conventions):
+ *
+ *   stride time     fs1 - fs0 (s); cadence 120 / stride time (steps/min)
+ *   stride length   the heel's horizontal displacement from fs0 to fs1
+ *                   (mm); it gives the direction of progression d
+ *   speed           stride length / stride time (mm/s)
+ *   step time       fs1 - cfs (s): from the contralateral foot strike
+ *   step length     (heel - contralateral heel) . d at fs1 (mm)
+ *   step width      the horizontal distance across d between the heels at
+ *                   fs1 (mm)
+ *   stance          (fo - fs0) / stride time (%); swing 100 - stance
+ *   double support  ((cfo - fs0) + (fo - cfs)) / stride time (%): the two
+ *                   periods with both feet down
+ *   single support  (cfs - cfo) / stride time (%): the contralateral swing
+ *
+ * A parameter whose events or positions are not known is NaN, and so are
+ * those of an order of events that is not a cycle's (fs0 < cfo < cfs < fo
+ * < fs1), and the spatial ones when the stride is shorter than min_stride
+ * mm (walking in place: no direction of progression).
+ */
+struct bp_gait_params {
+	double stride_time, cadence, stride_length, speed;
+	double step_time, step_length, step_width;
+	double stance, swing, double_support, single_support;
+};
+
+void bp_gait_params(struct bp_gait_params *p, double fs0, double fs1,
+                    double fo, double cfo, double cfs, const double heel0[3],
+                    const double heel1[3], const double cheel1[3],
+                    double min_stride);
+
 /* ---- events from a force platform ---------------------------------- */
 
 /*

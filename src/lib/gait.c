@@ -530,3 +530,49 @@ double bp_gait_outline_distance(const double c[4][3], const double p[3])
 	}
 	return inside ? -d : d;
 }
+
+/* ---- spatio-temporal parameters ------------------------------------- */
+
+void bp_gait_params(struct bp_gait_params *p, double fs0, double fs1,
+                    double fo, double cfo, double cfs, const double heel0[3],
+                    const double heel1[3], const double cheel1[3],
+                    double min_stride)
+{
+	double T = fs1 - fs0, dx, dz, L, d[2], sx, sz;
+	p->stride_time = p->cadence = p->stride_length = p->speed = NAN;
+	p->step_time = p->step_length = p->step_width = NAN;
+	p->stance = p->swing = p->double_support = p->single_support = NAN;
+	if (!(T > 0))
+		return;
+	p->stride_time = T;
+	p->cadence = 120 / T;
+	/* the events within the cycle, in a cycle's order */
+	if (!(fo > fs0 && fo < fs1))
+		fo = NAN;
+	if (!(cfo > fs0 && cfo < fs1))
+		cfo = NAN;
+	if (!(cfs > fs0 && cfs < fs1))
+		cfs = NAN;
+	if (!isnan(cfo) && !isnan(cfs) && !(cfo < cfs))
+		cfo = cfs = NAN;
+	if (!isnan(cfs) && !isnan(fo) && !(cfs < fo))
+		cfs = fo = NAN;
+	p->stance = (fo - fs0) / T * 100;
+	p->swing = 100 - p->stance;
+	p->double_support = ((cfo - fs0) + (fo - cfs)) / T * 100;
+	p->single_support = (cfs - cfo) / T * 100;
+	p->step_time = fs1 - cfs;
+	dx = heel1[0] - heel0[0];
+	dz = heel1[2] - heel0[2];
+	L = sqrt(dx * dx + dz * dz);
+	if (!(L >= min_stride))
+		return;
+	p->stride_length = L;
+	p->speed = L / T;
+	d[0] = dx / L;
+	d[1] = dz / L;
+	sx = heel1[0] - cheel1[0];
+	sz = heel1[2] - cheel1[2];
+	p->step_length = sx * d[0] + sz * d[1];
+	p->step_width = fabs(sx * d[1] - sz * d[0]);
+}

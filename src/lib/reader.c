@@ -68,7 +68,7 @@ static const char *const known_kinds[] = {"markers", "kinematics", "pose",
                                           "pattern", "fblparams",
                                           "kneeparams", "chain-coordinates",
                                           "residuals", "analog", "forces",
-                                          "normative",
+                                          "normative", "gaitparams",
                                           NULL};
 
 int bpi_stream_kind_known(const char *kind)
@@ -87,6 +87,7 @@ int bp_stream_text_column(const char *kind, const char *name)
 		"stats", "label", NULL,
 		"artifacts-table", "marker", NULL,
 		"subject", "point", "segment", "role", NULL,
+		"gaitparams", "side", NULL,
 		NULL};
 	size_t i = 0;
 	while (text[i]) {

@@ -92,4 +92,7 @@ run gaitevents 'c3dtobp --forces --axes Y,Z,X walk.c3d > grf.tsv'
 run gaitevents 'lowpass -f 6 walk.tsv | gaitevents -f grf.tsv > events.tsv' 2> plates.txt
 assert_eq "$(grep -c 'from the platforms instead of the markers' plates.txt)" 2 "platforms: strikes and offs"
 assert_eq "$(grep '^# events.right.foot-strike:' events.tsv)" "# events.right.foot-strike: 0.140034518 1.226140814" "platforms: the right foot's strikes"
+run gaitparams 'c3dtobp --forces --axes Y,Z,X walk.c3d > grf.tsv'
+run gaitparams 'c3dtobp --axes Y,Z,X walk.c3d | lowpass -f 6 | gaitevents -f grf.tsv | gaitparams > params.tsv' 2> /dev/null
+assert_eq "$(awk -F '\t' '!/^#/ && $3 == "right" { printf "%.3f %.1f %.0f %.0f %.0f %.1f %.1f", $6, $7, $8, $9, $11, $13, $15 }' params.tsv)" "1.086 110.5 921 1000 479 64.8 24.4" "params.tsv: the right cycle as gaitparams(1) quotes it"
 done_ok

@@ -664,6 +664,57 @@ START_TEST(test_outline)
 }
 END_TEST
 
+/* A cycle worked by hand: strikes 0.1 and 1.2 s, foot off 0.8, the other
+ * foot off at 0.25 and down at 0.65; the heel from (50, 0, 100) to
+ * (1150, 0, 100) mm, the other at (900, 0, -80) at the second strike. */
+START_TEST(test_params)
+{
+	const double h0[3] = {50, 0, 100}, h1[3] = {1150, 0, 100};
+	const double c1[3] = {900, 0, -80}, still[3] = {1100, 0, 100};
+	struct bp_gait_params p;
+	bp_gait_params(&p, 0.1, 1.2, 0.8, 0.25, 0.65, h0, h1, c1, 100);
+	ck_assert_double_eq_tol(p.stride_time, 1.1, 1e-12);
+	ck_assert_double_eq_tol(p.cadence, 120 / 1.1, 1e-12);
+	ck_assert_double_eq_tol(p.stride_length, 1100, 1e-9);
+	ck_assert_double_eq_tol(p.speed, 1000, 1e-9);
+	ck_assert_double_eq_tol(p.step_time, 0.55, 1e-12);
+	ck_assert_double_eq_tol(p.step_length, 250, 1e-9);
+	ck_assert_double_eq_tol(p.step_width, 180, 1e-9);
+	ck_assert_double_eq_tol(p.stance, 0.7 / 1.1 * 100, 1e-9);
+	ck_assert_double_eq_tol(p.swing, 100 - 0.7 / 1.1 * 100, 1e-9);
+	ck_assert_double_eq_tol(p.double_support, 0.3 / 1.1 * 100, 1e-9);
+	ck_assert_double_eq_tol(p.single_support, 0.4 / 1.1 * 100, 1e-9);
+	/* A walk along -x at 45 degrees: lengths are along the stride. */
+	{
+		double a0[3] = {0, 0, 0}, a1[3] = {-300, 0, -400}, b1[3];
+		/* the other heel 100 back along the stride, 60 to its side */
+		b1[0] = -300 + 100 * 0.6 + 60 * 0.8;
+		b1[1] = 0;
+		b1[2] = -400 + 100 * 0.8 - 60 * 0.6;
+		bp_gait_params(&p, 0, 1, NAN, NAN, NAN, a0, a1, b1, 100);
+		ck_assert_double_eq_tol(p.stride_length, 500, 1e-9);
+		ck_assert_double_eq_tol(p.step_length, 100, 1e-9);
+		ck_assert_double_eq_tol(p.step_width, 60, 1e-9);
+		ck_assert(isnan(p.stance) && isnan(p.double_support) &&
+		          isnan(p.step_time));
+	}
+	/* Events out of a cycle's order, or outside it, are not used. */
+	bp_gait_params(&p, 0.1, 1.2, 0.8, 0.7, 0.65, h0, h1, c1, 100);
+	ck_assert(isnan(p.double_support) && isnan(p.single_support));
+	ck_assert_double_eq_tol(p.stance, 0.7 / 1.1 * 100, 1e-9);
+	bp_gait_params(&p, 0.1, 1.2, 1.3, 0.25, 0.65, h0, h1, c1, 100);
+	ck_assert(isnan(p.stance) && isnan(p.swing));
+	/* A stride below min_stride: no spatial parameters. */
+	bp_gait_params(&p, 0.1, 1.2, 0.8, 0.25, 0.65, still, h1, c1, 100);
+	ck_assert(isnan(p.stride_length) && isnan(p.speed) &&
+	          isnan(p.step_length) && isnan(p.step_width));
+	ck_assert_double_eq_tol(p.cadence, 120 / 1.1, 1e-12);
+	/* Not a cycle. */
+	bp_gait_params(&p, 1.2, 1.2, 0.8, 0.25, 0.65, h0, h1, c1, 100);
+	ck_assert(isnan(p.stride_time) && isnan(p.cadence));
+}
+END_TEST
+
 static Suite *gait_suite(void)
 {
 	Suite *s = suite_create("gait");
@@ -679,6 +730,7 @@ static Suite *gait_suite(void)
 	tcase_add_test(tc, test_resample_errors);
 	tcase_add_test(tc, test_plate_contacts);
 	tcase_add_test(tc, test_outline);
+	tcase_add_test(tc, test_params);
 	suite_add_tcase(s, tc);
 	return s;
 }
