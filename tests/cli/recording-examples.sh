@@ -92,6 +92,12 @@ run gaitevents 'c3dtobp --forces --axes Y,Z,X walk.c3d > grf.tsv'
 run gaitevents 'lowpass -f 6 walk.tsv | gaitevents -f grf.tsv > events.tsv' 2> plates.txt
 assert_eq "$(grep -c 'from the platforms instead of the markers' plates.txt)" 2 "platforms: strikes and offs"
 assert_eq "$(grep '^# events.right.foot-strike:' events.tsv)" "# events.right.foot-strike: 0.140034518 1.226140814" "platforms: the right foot's strikes"
+run bpslice 'bpslice --from right.foot-strike#1 --to right.foot-strike#2 events.tsv > cycle.tsv' 2> /dev/null
+assert_eq "$(col cycle.tsv frame | sed -n '1p;$p' | tr '\n' ' ')" "14 123 " "cycle.tsv: the frames around the strikes"
+run bpslice 'bpslice --at 0f walk.tsv > static.tsv' 2> /dev/null
+assert_eq "$(grep -vc '^#' static.tsv)" 2 "static.tsv: one row"
+run bpslice 'bpslice --to 0.1 --mean walk.tsv > mean.tsv' 2> /dev/null
+assert_eq "$(col mean.tsv frame) $(col mean.tsv time)" "0 0.05" "mean.tsv: the first 11 rows' mean"
 run gaitparams 'c3dtobp --forces --axes Y,Z,X walk.c3d > grf.tsv'
 run gaitparams 'c3dtobp --axes Y,Z,X walk.c3d | lowpass -f 6 | gaitevents -f grf.tsv | gaitparams > params.tsv' 2> /dev/null
 assert_eq "$(awk -F '\t' '!/^#/ && $3 == "right" { printf "%.3f %.1f %.0f %.0f %.0f %.1f %.1f", $6, $7, $8, $9, $11, $13, $15 }' params.tsv)" "1.086 110.5 921 1000 479 64.8 24.4" "params.tsv: the right cycle as gaitparams(1) quotes it"
