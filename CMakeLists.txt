@@ -207,7 +207,7 @@ install(FILES "${PROJECT_BINARY_DIR}/bonepose.pc"
 file(RELATIVE_PATH bp_bin_to_libexec "${CMAKE_INSTALL_FULL_BINDIR}"
      "${CMAKE_INSTALL_FULL_LIBEXECDIR}/bonepose")
 set(BP_LAYOUT_INSTALLED "BP_LAYOUT=installed BP_LIBEXEC_REL=${bp_bin_to_libexec} BP_DATA_REL=${BP_DATADIR_REL} BP_VERSION=${PROJECT_VERSION}")
-foreach(tool sweep paper-study)
+foreach(tool sweep paper-study session)
   file(READ tools/${tool} bp_text)
   string(FIND "${bp_text}" "\nBP_LAYOUT=source\n" bp_at)
   if(bp_at EQUAL -1)

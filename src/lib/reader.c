@@ -87,7 +87,7 @@ int bp_stream_text_column(const char *kind, const char *name)
 		"stats", "label", NULL,
 		"artifacts-table", "marker", NULL,
 		"subject", "point", "segment", "role", NULL,
-		"gaitparams", "side", NULL,
+		"gaitparams", "side", "source", NULL,
 		NULL};
 	size_t i = 0;
 	while (text[i]) {

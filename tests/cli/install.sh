@@ -45,7 +45,7 @@ for p in "$BP_SRC"/src/*.c; do
 	[ -x "$P/bin/$p" ] || fail "program $p not installed"
 	[ -f "$P/share/man/man1/$p.1" ] || fail "man page of $p not installed"
 done; ok
-for t in bonepose-sweep bonepose-paper-study; do
+for t in bonepose-sweep bonepose-paper-study bonepose-session; do
 	[ -x "$P/bin/$t" ] || fail "tool $t not installed"
 	[ -f "$P/share/man/man1/$t.1" ] || fail "man page of $t not installed"
 done; ok
@@ -179,6 +179,12 @@ PATH=$IPATH bonepose-sweep serial "$BP_SRC/tests/cli/data/sweep-small.grid" --di
 assert_eq "$(grep -vc '^#' sw/serial/method=svd,scale=1.tsv)" 8 "bonepose-sweep: a header, 6 trials, the pooled row"
 grep -q "^# provenance: poseest $version " sw/serial/method=svd,scale=1.tsv \
 	|| fail "bonepose-sweep ran other programs than the installed ones"; ok
+# bonepose-session(1)'s example, on the installed programs.
+cp "$BP_SRC/tests/data/walk.c3d" .
+PATH=$IPATH run bonepose-session 'mkdir lab && for i in $(seq -w 1 10); do ln -s "$PWD/walk.c3d" lab/walk$i.c3d; done'
+PATH=$IPATH run bonepose-session 'bonepose-session -a Y,Z,X -o lab-out lab' 2> session.err
+tail -n 1 session.err | grep -q '^bonepose-session: 10 of 10 walks done: .*/lab-out/cycles.tsv (20 cycles), .*/lab-out/params.tsv$' ||
+	fail "bonepose-session: the summary: $(tail -n 1 session.err)"; ok
 PATH=$IPATH run bonepose-sweep 'bonepose-sweep tasks artifact-scale --dir scale -q'
 PATH=$IPATH run bonepose-sweep 'head -n 3 scale/tasks.tsv' > scale.txt
 grep -q "^# bonepose sweep tasks: grid $P/.*/share/bonepose/grids/artifact-scale.grid, 30 configurations" scale.txt ||
@@ -192,7 +198,7 @@ PATH=$IPATH run bonepose-paper-study "sed -n '/^2. Table 3/,/^3. Table 4/p' stud
 	fail "bonepose-paper-study: Table 3 $(head -n 3 t3.txt)"; ok
 # The tools installed call themselves by their installed names, and say
 # their version.
-for t in bonepose-sweep bonepose-paper-study; do
+for t in bonepose-sweep bonepose-paper-study bonepose-session; do
 	assert_eq "$(PATH=$IPATH $t --version)" "$t (bonepose) $version" "$t --version"
 	PATH=$IPATH $t --help > help.txt
 	head -n 1 help.txt | grep -q "^$t: " || fail "$t --help: $(head -n 1 help.txt)"; ok

@@ -3,7 +3,7 @@
 # make install installs), renders without warnings (groff -ww, mandoc
 # -Tlint) and carries the project's version; every program has a man page
 # and answers --help and --version with that version, and so do the
-# installed tools (bonepose-sweep, bonepose-paper-study).
+# installed tools (bonepose-sweep, bonepose-paper-study, bonepose-session).
 . "$(dirname "$0")/lib.sh"
 BP_BUILD=${BP_BUILD:?BP_BUILD must name the build tree}
 version=$(sed -n 's/^#define BP_VERSION "\(.*\)"$/\1/p' "$BP_BUILD/include/bonepose/version.h")
@@ -59,7 +59,7 @@ for src in "$BP_SRC"/src/*.c; do
 done
 # The installed tools (shell scripts, no main()): a page each, and in the
 # source tree their own names (install.sh checks the installed ones).
-for t in sweep paper-study; do
+for t in sweep paper-study session; do
 	[ -f "$BP_BUILD/share/man/man1/bonepose-$t.1" ] || fail "bonepose-$t has no man page"; ok
 	"$BP_SRC/tools/$t" --help | head -n 1 | grep -q "^$t: " || fail "tools/$t --help"; ok
 	assert_eq "$("$BP_SRC/tools/$t" --version)" "$t (bonepose) $version" "tools/$t --version"

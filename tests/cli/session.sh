@@ -1,0 +1,90 @@
+#!/bin/bash
+# tools/session on a directory of C3D files: the walks (one with a blank
+# and one with a hostile name), a static left out, a broken file that
+# fails alone; the tables against the same programs run by hand; a
+# second run that does only what failed; --fresh; one at a time and two
+# at a time give the same tables; the options refused.
+. "$(dirname "$0")/lib.sh"
+
+S=$BP_SRC/tools/session
+D=$BP_SRC/tests/data
+mkdir in
+cp "$D/walk.c3d" in/walk.c3d
+cp "$D/walk.c3d" "in/walk 2.c3d"
+hostile='w$(touch pwned)'\''q`touch pwned2`.c3d'
+cp "$D/walk.c3d" "in/$hostile"
+cp "$D/Sample01-Eb015pi.c3d" in/static1.c3d
+head -c 20000 "$D/walk.c3d" > in/broken.c3d
+set +e
+"$S" --bindir "$BP_BIN" -a Y,Z,X -o out in > run1.out 2> run1.err
+rc=$?
+set -e
+assert_eq "$rc" 1 "a walk failed: exit 1"
+[ ! -e pwned ] && [ ! -e pwned2 ] && [ ! -e in/pwned ] || fail "a file name ran as a command"; ok
+grep -q '^session: 4 walks, 4 to do' run1.err || fail "the count: $(head -n 1 run1.err)"; ok
+grep -q '^session: [1-4]/4 broken.c3d FAILED, about' run1.err || fail "the failure in the progress"; ok
+assert_eq "$(grep -c '^session: [1-4]/4 ' run1.err)" 4 "progress: one line a walk"
+grep -q 'session: 3 of 4 walks done, 1 failed' run1.err || fail "the summary: $(tail -n 1 run1.err)"; ok
+grep -q '^broken.c3d: session: in/broken.c3d: failed (exit 1): c3dtobp: in/broken.c3d: ' out/session.log || fail "the log names the failure"; ok
+# The tables: 3 walks x (1 right + 1 left cycle), 101 points each.
+assert_eq "$(awk -F '\t' '!/^#/ && $1 != "trial" { k[$3 FS $2 FS $4] = 1 } END { print length(k) }' out/cycles.tsv)" 6 "cycles.tsv: six cycles"
+assert_eq "$(grep -vc '^#' out/cycles.tsv)" 607 "cycles.tsv: 6 x 101 rows and a header"
+assert_eq "$(awk -F '\t' '!/^#/ && $1 != "source" { print $1 }' out/params.tsv | sort | uniq -c | awk '{ print $1 }' | tr '\n' ' ')" "2 2 2 " "params.tsv: two cycles a walk"
+grep -qF "in/$hostile" out/params.tsv || fail "params.tsv: the hostile name as its source"; ok
+# The same as the programs by hand.
+c3dtobp -q --axes Y,Z,X in/walk.c3d | gapfill -q -g 10 | lowpass -q -f 6 > m.tsv
+c3dtobp -q --forces --axes Y,Z,X in/walk.c3d > f.tsv
+gaitevents -q -f f.tsv m.tsv > e.tsv
+gaitparams -q e.tsv | grep -v '^#' | tail -n +2 > p.txt
+awk -F '\t' '!/^#/ && $1 == "in/walk.c3d"' out/params.tsv | cut -f 2- > q.txt
+cmp -s p.txt q.txt || fail "params.tsv: not the programs' own"; ok
+jointfit -q --hip harrington e.tsv | gskin -q --side right --femur RHJC,RKNE,RKJC --tibia RKJC,RKNE,RAJC,RANK |
+	gaitcycles -q | grep -v '^#' | tail -n +2 | cut -f 3- > k.txt
+awk -F '\t' '!/^#/ && $3 == "in/walk.c3d" && $4 == "right"' out/cycles.tsv | cut -f 7- > l.txt
+cmp -s k.txt l.txt || fail "cycles.tsv: not the programs' own right knee"; ok
+if command -v gnuplot > /dev/null; then
+	[ -s out/session.png ] || fail "session.png"; ok
+fi
+# Again, the broken walk mended: only it is done.
+cp "$D/walk.c3d" in/broken.c3d
+"$S" --bindir "$BP_BIN" -a Y,Z,X -o out in 2> run2.err
+grep -q '^session: 4 walks, 1 to do' run2.err || fail "resumed: $(head -n 1 run2.err)"; ok
+grep -q 'session: 4 of 4 walks done' run2.err || fail "resumed: the summary"; ok
+assert_eq "$(awk -F '\t' '!/^#/ && $1 != "source"' out/params.tsv | wc -l)" 8 "resumed: eight cycles"
+# Nothing to do, then --fresh; and two at a time against one at a time.
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X -o out in
+cp out/params.tsv params-1.tsv; cp out/cycles.tsv cycles-1.tsv
+"$S" --bindir "$BP_BIN" -a Y,Z,X -o out --fresh -j 2 in 2> run3.err
+grep -q '^session: 4 walks, 4 to do, 2 at a time' run3.err || fail "--fresh: $(head -n 1 run3.err)"; ok
+cmp -s <(grep -v '^#' params-1.tsv) <(grep -v '^#' out/params.tsv) || fail "-j 2: other parameters"; ok
+cmp -s <(grep -v '^#' cycles-1.tsv) <(grep -v '^#' out/cycles.tsv) || fail "-j 2: other cycles"; ok
+# The statics and walks by pattern: the static named so is left out above;
+# a pattern matching none.
+expect_err 1 "session: in: no walk matches 'x*.c3d'" "$S" --bindir "$BP_BIN" --walks 'x*.c3d' -o o2 in
+expect_err 1 "session: --out is the directory of the walks" "$S" --bindir "$BP_BIN" -o in in
+expect_err 2 "session: --jobs: 'many' is not a number of jobs" "$S" -j many in
+expect_err 2 "session: --cutoff: 'fast' is not a cutoff in Hz" "$S" --cutoff fast in
+expect_err 2 "session: --axes: 'X,X,Y'" "$S" -a X,X,Y in
+expect_err 2 "session: no DIR of C3D files given" "$S"
+expect_err 1 "session: nodir: not a directory" "$S" nodir
+"$S" --version | grep -q '^session (bonepose) ' || fail "--version"; ok
+"$S" --help | grep -q '^  tools/session \[OPTION\]... DIR' || fail "--help"; ok
+# bonepose(7)'s block (Force platforms, parameters, slices and a
+# session) runs after the block before it, whose files it takes.
+mkdir man7 && cd man7
+cp "$D/walk.c3d" .
+c3dtobp --axes Y,Z,X -p '?ASI,?PSI,?THI,?KNE,?TIB,?ANK,?HEE,?TOE,?KJC,?AJC' walk.c3d > walk.tsv
+gapfill -q walk.tsv | lowpass -q -f 6 > smooth.tsv
+gaitevents -q smooth.tsv > ev.tsv
+jointfit -q --hip davis --leg-length 884,886 --pelvic-width 227 --x-dis 65.3,65.6 ev.tsv |
+	gskin -q --side right --femur RHJC,RKNE,RKJC --tibia RKJC,RKNE,RAJC,RANK > rknee.tsv
+sed -n '/^\.Ss Force platforms, parameters, slices and a session/,/^\.Ed/p' "$BP_SRC/man/man7/bonepose.7" |
+	sed -n '/^\.Bd -literal/,/^\.Ed/p' | sed '1d;$d; s/\\e$/\\/' |
+	sed 's|^bonepose-session |"$S" --bindir "$BP_BIN" |' > block.sh
+assert_eq "$(grep -c '^[a-z"]' block.sh)" 8 "bonepose(7): the block's commands"
+S=$S bash -eu -o pipefail block.sh 2> log.txt || fail "bonepose(7) block: $(tail -n 3 log.txt)"; ok
+assert_eq "$(awk -F '\t' '!/^#/ && $3 == "right" { printf "%.3f %.1f %.0f %.0f %.1f", $6, $7, $8, $9, $13 }' params.tsv)" "1.086 110.5 921 1000 64.8" "bonepose(7): the right cycle's parameters"
+assert_eq "$(grep -vc '^#' static.tsv)" 2 "bonepose(7): the static"
+assert_eq "$(awk -F '\t' '!/^#/ && $1 != "source"' lab-out/params.tsv | wc -l)" 4 "bonepose(7): the session's parameters"
+cd ..
+done_ok
