@@ -100,9 +100,13 @@ static void parse_when(const char *opt, const char *arg, struct when *w)
 	hash = strchr(arg, '#');
 	{
 		const char *end = hash ? hash : arg + n, *sign = NULL, *p;
-		if (!hash)
-			for (p = dot ? dot : arg; *p; p++)
-				if ((*p == '+' || *p == '-') && p > dot + 1)
+		double off;
+		/* An offset is a sign and a number that end the bound: the
+		 * kind may hold dashes (foot-strike). */
+		if (!hash && dot)
+			for (p = dot + 2; *p && !sign; p++)
+				if ((*p == '+' || *p == '-') &&
+				    number(p, strlen(p), &off))
 					sign = p;
 		if (sign && !hash)
 			end = sign;
@@ -270,7 +274,7 @@ static struct slice find_rows(const struct cmdline *c, struct bp_reader *r,
 	struct slice s = {0, 0, 0, NAN, NAN, -INFINITY, INFINITY};
 	struct bound from = {-1, 0}, to = {-1, 0}, at = {-1, 0};
 	unsigned long i;
-	double best = INFINITY, tlast = NAN;
+	double best = INFINITY, tlast = NAN, tfirst = NAN;
 	int has_first = 0, has_last = 0;
 	if (c->has_at) {
 		at = resolve(r, e, &c->at, fcol);
@@ -287,6 +291,8 @@ static struct slice find_rows(const struct cmdline *c, struct bp_reader *r,
 		const double *v = bp_reader_values(r);
 		double t = v[tcol], f = fcol >= 0 ? v[fcol] : NAN;
 		tlast = t;
+		if (i == 0)
+			tfirst = t;
 		if (c->has_at) {
 			double d = fabs((at.col == 0 ? t : f) - at.v);
 			if (d < best) {
@@ -323,6 +329,10 @@ static struct slice find_rows(const struct cmdline *c, struct bp_reader *r,
 	}
 	s.n = has_first && i && s.last >= s.first &&
 	      !(to.col == 1 && !(s.t1 == s.t1)) ? s.last - s.first + 1 : 0;
+	/* A time bound beyond the table's times leaves nothing. */
+	if ((from.col == 0 && from.v > tlast + TIME_TOL) ||
+	    (to.col == 0 && to.v < tfirst - TIME_TOL))
+		s.n = 0;
 	if (from.col == 0)
 		s.e0 = from.v;
 	if (to.col == 0)

@@ -34,6 +34,14 @@ assert_eq "$(span s.tsv)" "230 400 " "the last strike, 50 ms before"
 assert_eq "$(grep '^# events' s.tsv | tr '\n' '|')" "# events.right.foot-strike: 1.2|" "after the last strike"
 bpslice -q --from right.foot-strike+0.01 ev.tsv > s.tsv
 assert_eq "$(span s.tsv)" "22 400 " "#1 by default, an offset"
+# (a kind with a dash and no offset was once read as an offset '-strike')
+bpslice -q --from right.foot-strike ev.tsv > s.tsv
+assert_eq "$(span s.tsv)" "20 400 " "#1 by default, no offset"
+bpslice -q --from right.foot-strike-0.025 ev.tsv > s.tsv
+assert_eq "$(span s.tsv)" "15 400 " "a negative offset"
+# (a bound after the last row once took the last row)
+expect_err 1 "bpslice: ev.tsv:" bpslice --from 3 ev.tsv
+expect_err 1 "bpslice: ev.tsv:" bpslice --to -1 ev.tsv
 # One row: the nearest.
 bpslice -q --at 0.5026 ev.tsv > s.tsv
 assert_eq "$(span s.tsv)" "101 101 " "--at a time"
