@@ -101,6 +101,8 @@ static void parse_pair(const char *opt, const char *arg, char sep, long lo,
 	*b = bp_opt_long_or_die(opt, x + 1, lo, hi);
 }
 
+static void check_args(struct cmdline *c);
+
 static void parse_args(struct cmdline *c, int argc, char **argv)
 {
 	static const struct option longopts[] = {
@@ -184,6 +186,13 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	}
 	c->inputs = argv + optind;
 	c->ninputs = argc - optind;
+	check_args(c);
+}
+
+/* What the options say together: --mean-out's needs, the output and its
+ * terminal, the legend's length. */
+static void check_args(struct cmdline *c)
+{
 	if (c->mean_out && !c->mean)
 		bp_fatal_usage("--mean-out writes the mean of --mean: give -m");
 	if (c->mean_out && c->ninputs > 1)

@@ -97,6 +97,37 @@ static void parse_pair(const char *opt, const char *arg, const char *out[2],
 	*keep = s;
 }
 
+/* --direction X,Y,Z: a direction with a horizontal part. */
+static void parse_direction(struct cmdline *c, const char *arg)
+{
+	struct bp_strv w = BP_STRV_INIT;
+	size_t k;
+	if (bp_strv_split_list(&w, arg) != BP_OK || w.n != 3)
+		bp_fatal_usage("--direction: '%s' is not X,Y,Z", arg);
+	for (k = 0; k < 3; k++)
+		c->dir[k] = bp_opt_double_or_die("--direction", w.v[k], -1e6, 1e6);
+	bp_strv_free(&w);
+	if (c->dir[0] == 0 && c->dir[2] == 0)
+		bp_fatal_usage("--direction: '%s' has no horizontal part (X, Z)",
+		               arg);
+}
+
+/* --plate-threshold ON[,OFF]: OFF half of ON when not given, at most ON. */
+static void parse_threshold(struct cmdline *c, const char *arg)
+{
+	struct bp_strv w = BP_STRV_INIT;
+	if (bp_strv_split_list(&w, arg) != BP_OK || w.n < 1 || w.n > 2)
+		bp_fatal_usage("--plate-threshold: '%s' is not ON or ON,OFF", arg);
+	c->fon = bp_opt_double_or_die("--plate-threshold", w.v[0], 0.001, 1e6);
+	c->foff = w.n == 2 ? bp_opt_double_or_die("--plate-threshold", w.v[1], 0,
+	                                          1e6)
+	                   : c->fon / 2;
+	bp_strv_free(&w);
+	if (c->foff > c->fon)
+		bp_fatal_usage("--plate-threshold: OFF %g N is above ON %g N",
+		               c->foff, c->fon);
+}
+
 static void parse_args(struct cmdline *c, int argc, char **argv, char **keep)
 {
 	static const struct option longopts[] = {
@@ -132,20 +163,9 @@ static void parse_args(struct cmdline *c, int argc, char **argv, char **keep)
 	while ((ch = getopt_long(argc, argv, "d:e:f:FhkL:lm:o:P:qR:s:V", longopts,
 	                         NULL)) != -1) {
 		switch (ch) {
-		case 'd': {
-			struct bp_strv w = BP_STRV_INIT;
-			size_t k;
-			if (bp_strv_split_list(&w, optarg) != BP_OK || w.n != 3)
-				bp_fatal_usage("--direction: '%s' is not X,Y,Z", optarg);
-			for (k = 0; k < 3; k++)
-				c->dir[k] = bp_opt_double_or_die("--direction", w.v[k],
-				                                 -1e6, 1e6);
-			bp_strv_free(&w);
-			if (c->dir[0] == 0 && c->dir[2] == 0)
-				bp_fatal_usage("--direction: '%s' has no horizontal part "
-				               "(X, Z)", optarg);
+		case 'd':
+			parse_direction(c, optarg);
 			break;
-		}
 		case 'e':
 			bp_nomem_or_die(bp_strv_push(&c->given, optarg));
 			break;
@@ -155,23 +175,9 @@ static void parse_args(struct cmdline *c, int argc, char **argv, char **keep)
 		case 'f':
 			c->forces = optarg;
 			break;
-		case O_PLATE_THRESHOLD: {
-			struct bp_strv w = BP_STRV_INIT;
-			if (bp_strv_split_list(&w, optarg) != BP_OK || w.n < 1 ||
-			    w.n > 2)
-				bp_fatal_usage("--plate-threshold: '%s' is not ON or "
-				               "ON,OFF", optarg);
-			c->fon = bp_opt_double_or_die("--plate-threshold", w.v[0],
-			                              0.001, 1e6);
-			c->foff = w.n == 2 ? bp_opt_double_or_die("--plate-threshold",
-			                                          w.v[1], 0, 1e6)
-			                   : c->fon / 2;
-			bp_strv_free(&w);
-			if (c->foff > c->fon)
-				bp_fatal_usage("--plate-threshold: OFF %g N is above ON "
-				               "%g N", c->foff, c->fon);
+		case O_PLATE_THRESHOLD:
+			parse_threshold(c, optarg);
 			break;
-		}
 		case O_PLATE_MARGIN:
 			c->margin = bp_opt_double_or_die("--plate-margin", optarg, 0,
 			                                 1e4);

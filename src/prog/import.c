@@ -37,6 +37,62 @@ static void check_to_or_die(const char *opt, const struct bp_rename *r)
 		}
 }
 
+/* --rename OLD=NEW,...: each OLD once. */
+static void rename_option_or_die(struct bp_import *c, const char *arg)
+{
+	const char *d;
+	int st;
+	bp_rename_free(&c->ren);
+	if (bp_rename_parse(&c->ren, arg) != BP_OK)
+		bp_fatal_usage("invalid --rename '%s' (OLD=NEW,...)", arg);
+	check_to_or_die("--rename", &c->ren);
+	d = bp_names_dup((const char *const *)c->ren.from.v, c->ren.from.n, &st);
+	bp_nomem_or_die(st);
+	if (d)
+		bp_fatal_usage("--rename renames '%s' twice", d);
+}
+
+/* c3dtobp's --analog, --forces and the options of --forces; *forces_only
+ * names the last of these given. */
+static void stream_option(struct bp_import *c, int ch, const char *arg,
+                          const char **forces_only)
+{
+	static const char *const rates[] = {"analog", "point", NULL};
+	switch (ch) {
+	case OPT_ANALOG:
+	case OPT_FORCES:
+		if (c->what && c->what != (ch == OPT_ANALOG ? BP_IMPORT_ANALOG
+		                                            : BP_IMPORT_FORCES))
+			bp_fatal_usage("--analog and --forces: one stream at a time");
+		c->what = ch == OPT_ANALOG ? BP_IMPORT_ANALOG : BP_IMPORT_FORCES;
+		break;
+	case OPT_FORCES_RATE:
+		c->point_rate = bp_opt_choice_or_die("--forces-rate", arg, rates);
+		*forces_only = "--forces-rate";
+		break;
+	default: /* OPT_COP_MIN */
+		c->cop_min = bp_opt_double_or_die("--cop-min", arg, 0, 1e6);
+		*forces_only = "--cop-min";
+		break;
+	}
+}
+
+/* The stream chosen and the options that go with it. */
+static void check_stream_options(const struct bp_import *c,
+                                 const char *point_only,
+                                 const char *forces_only)
+{
+	if (c->what && point_only)
+		bp_fatal_usage("%s is for the points: not with --%s", point_only,
+		               c->what == BP_IMPORT_ANALOG ? "analog" : "forces");
+	if (c->what != BP_IMPORT_FORCES && forces_only)
+		bp_fatal_usage("%s is for --forces", forces_only);
+	if (c->what == BP_IMPORT_ANALOG && !bp_axes_is_identity(&c->axes))
+		bp_fatal_usage("--axes: the analog channels are written as the "
+		               "file holds them (--forces maps the platforms' "
+		               "forces)");
+}
+
 void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
                             void (*usage)(void), int need_file,
                             const char *what, unsigned flags)
@@ -65,9 +121,8 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 		{"rename", required_argument, NULL, 'r'},
 		BP_CLI_COMMON_LONGOPTS,
 		{NULL, 0, NULL, 0}};
-	static const char *const rates[] = {"analog", "point", NULL};
 	const char *point_only = NULL, *forces_only = NULL;
-	int ch, st;
+	int ch;
 	memset(c, 0, sizeof *c);
 	c->cop_min = 10;
 	bp_strv_init(&c->event_map);
@@ -80,22 +135,9 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 		switch (ch) {
 		case OPT_ANALOG:
 		case OPT_FORCES:
-			if (c->what && c->what != (ch == OPT_ANALOG ?
-			                           BP_IMPORT_ANALOG : BP_IMPORT_FORCES))
-				bp_fatal_usage("--analog and --forces: one stream "
-				               "at a time");
-			c->what = ch == OPT_ANALOG ? BP_IMPORT_ANALOG
-			                           : BP_IMPORT_FORCES;
-			break;
 		case OPT_FORCES_RATE:
-			c->point_rate = bp_opt_choice_or_die("--forces-rate", optarg,
-			                                     rates);
-			forces_only = "--forces-rate";
-			break;
 		case OPT_COP_MIN:
-			c->cop_min = bp_opt_double_or_die("--cop-min", optarg, 0,
-			                                  1e6);
-			forces_only = "--cop-min";
+			stream_option(c, ch, optarg, &forces_only);
 			break;
 		case OPT_MODEL_OUTPUTS:
 			c->model_outputs = 1;
@@ -130,35 +172,14 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 			break;
 		case 'r':
 			point_only = "--rename";
-			bp_rename_free(&c->ren);
-			if (bp_rename_parse(&c->ren, optarg) != BP_OK)
-				bp_fatal_usage("invalid --rename '%s' (OLD=NEW,...)",
-				               optarg);
-			check_to_or_die("--rename", &c->ren);
-			{
-				const char *d = bp_names_dup(
-				        (const char *const *)c->ren.from.v,
-				        c->ren.from.n, &st);
-				bp_nomem_or_die(st);
-				if (d)
-					bp_fatal_usage("--rename renames '%s' "
-					               "twice", d);
-			}
+			rename_option_or_die(c, optarg);
 			break;
 		default:
 			bp_cli_common_option_or_exit(ch, optarg, &c->output,
 			                             usage);
 		}
 	}
-	if (c->what && point_only)
-		bp_fatal_usage("%s is for the points: not with --%s", point_only,
-		               c->what == BP_IMPORT_ANALOG ? "analog" : "forces");
-	if (c->what != BP_IMPORT_FORCES && forces_only)
-		bp_fatal_usage("%s is for --forces", forces_only);
-	if (c->what == BP_IMPORT_ANALOG && !bp_axes_is_identity(&c->axes))
-		bp_fatal_usage("--axes: the analog channels are written as the "
-		               "file holds them (--forces maps the platforms' "
-		               "forces)");
+	check_stream_options(c, point_only, forces_only);
 	if (optind < argc)
 		c->input = argv[optind++];
 	if (need_file && !c->input)
