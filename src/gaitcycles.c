@@ -244,75 +244,28 @@ static void out_names(const struct cmdline *c, const struct bp_reader *r,
 
 /* ---- the cycles of the trial --------------------------------------------- */
 
-/* A cycle of either side: from one event of the kind to the next. */
-struct cycle {
-	double start, end;  /* s */
-	int left;           /* 0 right, 1 left */
-	long number;        /* within the trial, both sides */
-};
-
-static int cmp_cycle(const void *a, const void *b)
-{
-	const struct cycle *x = a, *y = b;
-	if (x->start != y->start)
-		return (x->start > y->start) - (x->start < y->start);
-	return x->left - y->left;
-}
-
-/* The distinct events of side and c->event within the table's times,
- * increasing, into ts (returns how many; *outside counts the others). */
-static size_t side_events(const struct cmdline *c, const struct bp_events *e,
-                          const struct trial *tr, const char *side,
-                          double *ts, size_t *outside)
-{
-	size_t n = bp_events_times(e, side, c->event, ts, e->n), i, k = 0;
-	double t0 = tr->t.v[0], t1 = tr->t.v[(tr->t.nrows - 1) * tr->t.ncols];
-	*outside = 0;
-	for (i = 0; i < n; i++)
-		if (!(ts[i] >= t0 && ts[i] <= t1))
-			(*outside)++;
-		else if (k == 0 || ts[i] > ts[k - 1])
-			ts[k++] = ts[i];
-	return k;
-}
-
 /* Every cycle of the trial, both sides, into cy (room for e->n), sorted
- * and numbered in the order they start; returns how many.  *nown, *nin
- * and *nout: the chosen side's cycles and its events within the table
- * and outside. */
+ * and numbered in the order they start (bp_gait_trial_cycles()); returns
+ * how many.  *nown, *nin and *nout: the chosen side's cycles and its
+ * events within the table and outside. */
 static size_t trial_cycles(const struct cmdline *c, const struct bp_events *e,
-                           const struct trial *tr, struct cycle *cy,
+                           const struct trial *tr, struct bp_gait_cycle *cy,
                            size_t *nown, size_t *nin, size_t *nout)
 {
-	static const char *const sides[2] = {"right", "left"};
-	double *ts = malloc((e->n + 1) * sizeof *ts);
-	size_t n = 0, i, k, outside;
-	int s;
-	if (!ts)
+	size_t in[2], out[2], s = strcmp(c->side, "left") == 0;
+	size_t n = bp_gait_trial_cycles(e, c->event, tr->t.v[0],
+	                                tr->t.v[(tr->t.nrows - 1) * tr->t.ncols],
+	                                cy, in, out);
+	if (n == (size_t)-1)
 		bp_fatal_nomem();
-	*nown = *nin = *nout = 0;
-	for (s = 0; s < 2; s++) {
-		k = side_events(c, e, tr, sides[s], ts, &outside);
-		if (strcmp(sides[s], c->side) == 0) {
-			*nin = k;
-			*nout = outside;
-			*nown = k > 1 ? k - 1 : 0;
-		}
-		for (i = 0; i + 1 < k; i++) {
-			cy[n].start = ts[i];
-			cy[n].end = ts[i + 1];
-			cy[n++].left = s;
-		}
-	}
-	free(ts);
-	qsort(cy, n, sizeof *cy, cmp_cycle);
-	for (i = 0; i < n; i++)
-		cy[i].number = (long)i;
+	*nin = in[s];
+	*nout = out[s];
+	*nown = in[s] > 1 ? in[s] - 1 : 0;
 	return n;
 }
 
 /* The median duration of the trial's cycles. */
-static double median_duration(const struct cycle *cy, size_t n)
+static double median_duration(const struct bp_gait_cycle *cy, size_t n)
 {
 	double *d = malloc((n + 1) * sizeof *d), m;
 	size_t i;
@@ -441,7 +394,7 @@ static double frame_at(const struct trial *tr, double s)
  * checked and written as one table; returns 1 if written. */
 static int write_cycle(const struct cmdline *c, const struct bp_reader *r,
                        struct bp_writer *w, const char *prov, struct cut *cu,
-                       const struct cycle *cy, size_t k, double *out,
+                       const struct bp_gait_cycle *cy, size_t k, double *out,
                        double *res)
 {
 	const struct trial *tr = cu->tr;
@@ -553,7 +506,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	struct bp_error err;
 	struct trial tr;
 	struct cut cu;
-	struct cycle *cy;
+	struct bp_gait_cycle *cy;
 	double *out, *res;
 	long tc = bp_reader_find(r, "time"), fc = bp_reader_find(r, "frame");
 	if (!cols || !keep || !names)
@@ -612,7 +565,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	                 BP_WARN_CAP);
 	bp_warn_cap_init(&cu.wnan, "cycles with NaN values", BP_WARN_CAP);
 	for (i = 0, k = 0; i < ncy; i++)
-		if (strcmp(cy[i].left ? "left" : "right", c->side) == 0)
+		if (strcmp(cy[i].side ? "left" : "right", c->side) == 0)
 			nwritten += (size_t)write_cycle(c, r, w, prov, &cu, &cy[i], k++,
 			                                out, res);
 	bp_warn_cap_report(&cu.wshort, file, hl);

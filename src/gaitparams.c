@@ -102,20 +102,6 @@ static const char *const param_names[] = {
 	"double.support", "single.support"};
 #define NPARAM (sizeof param_names / sizeof param_names[0])
 
-/* A cycle of either side. */
-struct cycle {
-	double start, end;
-	int side;            /* 0 right, 1 left */
-};
-
-static int cmp_cycle(const void *a, const void *b)
-{
-	const struct cycle *x = a, *y = b;
-	if (x->start != y->start)
-		return (x->start > y->start) - (x->start < y->start);
-	return x->side - y->side;
-}
-
 /* The table: time, then the right and the left heel. */
 struct trial {
 	struct bp_table t;
@@ -187,38 +173,25 @@ static double first_between(const struct bp_events *e, const char *side,
 	return best;
 }
 
-/* Every cycle of the trial, both sides: consecutive distinct foot strikes
- * within the table's times, sorted by their start (right first at a
- * tie). */
+/* Every cycle of the trial, both sides (bp_gait_trial_cycles(): the
+ * numbers of gaitcycles); nside[s] the cycles of side s. */
 static size_t trial_cycles(const struct bp_events *e, const struct trial *tr,
-                           struct cycle *cy, size_t nside[2])
+                           struct bp_gait_cycle *cy, size_t nside[2])
 {
-	double t0 = tr->t.v[0], t1 = tr->t.v[(tr->t.nrows - 1) * tr->t.ncols];
-	double *ts = malloc((e->n + 1) * sizeof *ts);
-	size_t n = 0, i, k, m;
-	int s;
-	if (!ts)
+	size_t in[2], n, s;
+	n = bp_gait_trial_cycles(e, "foot-strike", tr->t.v[0],
+	                         tr->t.v[(tr->t.nrows - 1) * tr->t.ncols], cy, in,
+	                         NULL);
+	if (n == (size_t)-1)
 		bp_fatal_nomem();
-	for (s = 0; s < 2; s++) {
-		m = bp_events_times(e, side_name[s], "foot-strike", ts, e->n);
-		for (i = 0, k = 0; i < m; i++)
-			if (ts[i] >= t0 && ts[i] <= t1 && (k == 0 || ts[i] > ts[k - 1]))
-				ts[k++] = ts[i];
-		nside[s] = k > 1 ? k - 1 : 0;
-		for (i = 0; i + 1 < k; i++) {
-			cy[n].start = ts[i];
-			cy[n].end = ts[i + 1];
-			cy[n++].side = s;
-		}
-	}
-	free(ts);
-	qsort(cy, n, sizeof *cy, cmp_cycle);
+	for (s = 0; s < 2; s++)
+		nside[s] = in[s] > 1 ? in[s] - 1 : 0;
 	return n;
 }
 
 /* The row of one cycle. */
 static void cycle_row(const struct cmdline *c, const struct trial *tr,
-                      const struct bp_events *e, const struct cycle *cy,
+                      const struct bp_events *e, const struct bp_gait_cycle *cy,
                       double *v)
 {
 	int s = cy->side, o = 1 - s;
@@ -258,7 +231,7 @@ static size_t process_table(const struct cmdline *c, struct bp_reader *r,
 	struct bp_events e;
 	struct bp_error err;
 	struct trial tr;
-	struct cycle *cy;
+	struct bp_gait_cycle *cy;
 	size_t n, i, j, nside[2];
 	double v[NPARAM], mean[2][2] = {{0, 0}, {0, 0}};
 	size_t nm[2][2] = {{0, 0}, {0, 0}};
@@ -300,7 +273,7 @@ static size_t process_table(const struct cmdline *c, struct bp_reader *r,
 	for (i = 0; i < n; i++) {
 		cycle_row(c, &tr, &e, &cy[i], v);
 		bp_writer_num(w, (double)trial);
-		bp_writer_num(w, (double)i);
+		bp_writer_num(w, (double)cy[i].number);
 		bp_writer_text(w, side_name[cy[i].side]);
 		for (j = 0; j < NPARAM; j++)
 			bp_writer_num(w, v[j]);

@@ -190,6 +190,31 @@ int bp_gait_cycles(double *out, size_t cap, size_t *ncycles, const double *x,
                    size_t m, size_t stride, const double *hs, size_t nhs,
                    size_t *nmissing);
 
+/* ---- the cycles of a trial ------------------------------------------ */
+
+/* A gait cycle of a trial: from an event of its side to the next. */
+struct bp_gait_cycle {
+	double start, end;  /* s */
+	int side;           /* 0 right, 1 left */
+	long number;        /* within the trial, both sides */
+};
+
+struct bp_events;
+
+/*
+ * The cycles of both sides of a trial: from each event 'events.SIDE.
+ * label' to the next distinct one of its side, for the events within the
+ * trial's times [t0, t1]; sorted by their start (the right side first at
+ * a tie) and numbered from 0 in that order, so that every program that
+ * numbers cycles (gaitcycles, gaitparams) gives a cycle the same number.
+ * out has room for e->n cycles; nin[s] and nout[s] receive the events of
+ * side s (0 right, 1 left) within and outside [t0, t1] (either may be
+ * NULL).  Returns the number of cycles; (size_t)-1 when out of memory.
+ */
+size_t bp_gait_trial_cycles(const struct bp_events *e, const char *label,
+                            double t0, double t1, struct bp_gait_cycle *out,
+                            size_t nin[2], size_t nout[2]);
+
 /* ---- spatio-temporal parameters ------------------------------------- */
 
 /*

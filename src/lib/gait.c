@@ -6,6 +6,7 @@
  * natural cubic spline resampling (GSL).
  */
 #include "bonepose/bonepose.h"
+#include "bonepose/events.h"
 #include "bonepose/gait.h"
 #include "bonepose/geom.h"
 
@@ -575,4 +576,48 @@ void bp_gait_params(struct bp_gait_params *p, double fs0, double fs1,
 	sz = heel1[2] - cheel1[2];
 	p->step_length = sx * d[0] + sz * d[1];
 	p->step_width = fabs(sx * d[1] - sz * d[0]);
+}
+
+/* ---- the cycles of a trial ------------------------------------------ */
+
+static int cmp_gait_cycle(const void *a, const void *b)
+{
+	const struct bp_gait_cycle *x = a, *y = b;
+	if (x->start != y->start)
+		return (x->start > y->start) - (x->start < y->start);
+	return x->side - y->side;
+}
+
+size_t bp_gait_trial_cycles(const struct bp_events *e, const char *label,
+                            double t0, double t1, struct bp_gait_cycle *out,
+                            size_t nin[2], size_t nout[2])
+{
+	static const char *const sides[2] = {"right", "left"};
+	double *ts = malloc((e->n + 1) * sizeof *ts);
+	size_t n = 0, i, k, m, outside;
+	int s;
+	if (!ts)
+		return (size_t)-1;
+	for (s = 0; s < 2; s++) {
+		m = bp_events_times(e, sides[s], label, ts, e->n);
+		for (i = 0, k = 0, outside = 0; i < m; i++)
+			if (!(ts[i] >= t0 && ts[i] <= t1))
+				outside++;
+			else if (k == 0 || ts[i] > ts[k - 1])
+				ts[k++] = ts[i];
+		if (nin)
+			nin[s] = k;
+		if (nout)
+			nout[s] = outside;
+		for (i = 0; i + 1 < k; i++) {
+			out[n].start = ts[i];
+			out[n].end = ts[i + 1];
+			out[n++].side = s;
+		}
+	}
+	free(ts);
+	qsort(out, n, sizeof *out, cmp_gait_cycle);
+	for (i = 0; i < n; i++)
+		out[i].number = (long)i;
+	return n;
 }
