@@ -6,6 +6,7 @@
  * natural cubic spline resampling (GSL).
  */
 #include "bonepose/error.h"
+#include "events.h"
 #include "gait.h"
 #include "bonepose/geom.h"
 
@@ -440,4 +441,201 @@ int bp_gait_cycles(double *out, size_t cap, size_t *ncycles, const double *x,
 	if (nmissing)
 		*nmissing = miss;
 	return BP_OK;
+}
+
+/* ---- events from a force platform ---------------------------------- */
+
+/* The time where the force crosses level between samples i and i + 1. */
+static double crossing(const double *fz, size_t fs, const double *t,
+                       size_t ts, size_t i, double level)
+{
+	double a = fz[i * fs], b = fz[(i + 1) * fs];
+	double ta = t[i * ts], tb = t[(i + 1) * ts];
+	if (b == a)
+		return tb;
+	return ta + (tb - ta) * (level - a) / (b - a);
+}
+
+int bp_gait_plate_contacts(struct bp_gait_contact *c, size_t cap, size_t *nc,
+                           const double *fz, size_t fstride, const double *t,
+                           size_t tstride, size_t n, double on, double off)
+{
+	/* 0: unloaded, 1: rising (above off, not yet on), 2: in a contact,
+	 * 3: not known (at the start, or after a missing sample) */
+	int state = 3;
+	size_t i, k = 0, below = 0;
+	if (!nc || (!c && cap > 0) || !fz || !t || !fstride || !tstride ||
+	    n == 0 || !(off >= 0) || !(on >= off))
+		return BP_EINVAL;
+	for (i = 0; i < n; i++) {
+		double f = fz[i * fstride];
+		if (isnan(f)) {
+			if (state == 2 && k < cap)
+				c[k].off = NAN;
+			k += state == 2;
+			state = 3;
+			continue;
+		}
+		if (state == 3) {
+			if (f < off) {
+				state = 0;
+				below = i;
+			} else if (f >= on && i == 0) {
+				/* loaded from the first sample: no strike */
+				if (k < cap) {
+					c[k].on = NAN;
+					c[k].first = 0;
+				}
+				state = 2;
+			}
+			continue;
+		}
+		if (state == 2) {
+			if (f < off) {
+				if (k < cap)
+					c[k].off = crossing(fz, fstride, t, tstride, i - 1,
+					                    off);
+				k++;
+				state = 0;
+				below = i;
+			}
+			continue;
+		}
+		if (f < off) {
+			state = 0;
+			below = i;
+		} else if (f >= on) {
+			if (k < cap) {
+				c[k].on = crossing(fz, fstride, t, tstride, below, off);
+				c[k].first = i;
+			}
+			state = 2;
+		} else {
+			state = 1;
+		}
+	}
+	if (state == 2) {
+		if (k < cap)
+			c[k].off = NAN;
+		k++;
+	}
+	*nc = k;
+	return BP_OK;
+}
+
+double bp_gait_outline_distance(const double c[4][3], const double p[3])
+{
+	double d = INFINITY;
+	int inside = 0;
+	size_t i;
+	if (!isfinite(p[0]) || !isfinite(p[2]))
+		return NAN;
+	for (i = 0; i < 4; i++) {
+		const double *a = c[i], *b = c[(i + 1) % 4];
+		double ex = b[0] - a[0], ez = b[2] - a[2], l2 = ex * ex + ez * ez;
+		double u, dx, dz;
+		if (!isfinite(a[0]) || !isfinite(a[2]))
+			return NAN;
+		/* the crossing count of a ray along +x */
+		if ((a[2] > p[2]) != (b[2] > p[2]) &&
+		    p[0] < a[0] + (p[2] - a[2]) * ex / ez)
+			inside = !inside;
+		u = l2 > 0 ? ((p[0] - a[0]) * ex + (p[2] - a[2]) * ez) / l2 : 0;
+		u = u < 0 ? 0 : u > 1 ? 1 : u;
+		dx = p[0] - (a[0] + u * ex);
+		dz = p[2] - (a[2] + u * ez);
+		if (sqrt(dx * dx + dz * dz) < d)
+			d = sqrt(dx * dx + dz * dz);
+	}
+	return inside ? -d : d;
+}
+
+/* ---- spatio-temporal parameters ------------------------------------- */
+
+void bp_gait_params(struct bp_gait_params *p, double fs0, double fs1,
+                    double fo, double cfo, double cfs, const double heel0[3],
+                    const double heel1[3], const double cheel1[3],
+                    double min_stride)
+{
+	double T = fs1 - fs0, dx, dz, L, d[2], sx, sz;
+	p->stride_time = p->cadence = p->stride_length = p->speed = NAN;
+	p->step_time = p->step_length = p->step_width = NAN;
+	p->stance = p->swing = p->double_support = p->single_support = NAN;
+	if (!(T > 0))
+		return;
+	p->stride_time = T;
+	p->cadence = 120 / T;
+	/* the events within the cycle, in a cycle's order */
+	if (!(fo > fs0 && fo < fs1))
+		fo = NAN;
+	if (!(cfo > fs0 && cfo < fs1))
+		cfo = NAN;
+	if (!(cfs > fs0 && cfs < fs1))
+		cfs = NAN;
+	if (!isnan(cfo) && !isnan(cfs) && !(cfo < cfs))
+		cfo = cfs = NAN;
+	if (!isnan(cfs) && !isnan(fo) && !(cfs < fo))
+		cfs = fo = NAN;
+	p->stance = (fo - fs0) / T * 100;
+	p->swing = 100 - p->stance;
+	p->double_support = ((cfo - fs0) + (fo - cfs)) / T * 100;
+	p->single_support = (cfs - cfo) / T * 100;
+	p->step_time = fs1 - cfs;
+	dx = heel1[0] - heel0[0];
+	dz = heel1[2] - heel0[2];
+	L = sqrt(dx * dx + dz * dz);
+	if (!(L >= min_stride))
+		return;
+	p->stride_length = L;
+	p->speed = L / T;
+	d[0] = dx / L;
+	d[1] = dz / L;
+	sx = heel1[0] - cheel1[0];
+	sz = heel1[2] - cheel1[2];
+	p->step_length = sx * d[0] + sz * d[1];
+	p->step_width = fabs(sx * d[1] - sz * d[0]);
+}
+
+/* ---- the cycles of a trial ------------------------------------------ */
+
+static int cmp_gait_cycle(const void *a, const void *b)
+{
+	const struct bp_gait_cycle *x = a, *y = b;
+	if (x->start != y->start)
+		return (x->start > y->start) - (x->start < y->start);
+	return x->side - y->side;
+}
+
+size_t bp_gait_trial_cycles(const struct bp_events *e, const char *label,
+                            double t0, double t1, struct bp_gait_cycle *out,
+                            size_t nin[2], size_t nout[2])
+{
+	static const char *const sides[2] = {"right", "left"};
+	double *ts = malloc((e->n + 1) * sizeof *ts);
+	size_t n = 0, i, k, m, outside;
+	int s;
+	if (!ts)
+		return (size_t)-1;
+	for (s = 0; s < 2; s++) {
+		m = bp_events_times(e, sides[s], label, ts, e->n);
+		for (i = 0, k = 0, outside = 0; i < m; i++)
+			if (!(ts[i] >= t0 && ts[i] <= t1))
+				outside++;
+			else if (k == 0 || ts[i] > ts[k - 1])
+				ts[k++] = ts[i];
+		if (nin)
+			nin[s] = k;
+		if (nout)
+			nout[s] = outside;
+		for (i = 0; i + 1 < k; i++) {
+			out[n].start = ts[i];
+			out[n].end = ts[i + 1];
+			out[n++].side = s;
+		}
+	}
+	free(ts);
+	qsort(out, n, sizeof *out, cmp_gait_cycle);
+	for (i = 0; i < n; i++)
+		out[i].number = (long)i;
+	return n;
 }

@@ -190,4 +190,102 @@ int bp_gait_cycles(double *out, size_t cap, size_t *ncycles, const double *x,
                    size_t m, size_t stride, const double *hs, size_t nhs,
                    size_t *nmissing);
 
+/* ---- the cycles of a trial ------------------------------------------ */
+
+/* A gait cycle of a trial: from an event of its side to the next. */
+struct bp_gait_cycle {
+	double start, end;  /* s */
+	int side;           /* 0 right, 1 left */
+	long number;        /* within the trial, both sides */
+};
+
+struct bp_events;
+
+/*
+ * The cycles of both sides of a trial: from each event 'events.SIDE.
+ * label' to the next distinct one of its side, for the events within the
+ * trial's times [t0, t1]; sorted by their start (the right side first at
+ * a tie) and numbered from 0 in that order, so that every program that
+ * numbers cycles (gaitcycles, gaitparams) gives a cycle the same number.
+ * out has room for e->n cycles; nin[s] and nout[s] receive the events of
+ * side s (0 right, 1 left) within and outside [t0, t1] (either may be
+ * NULL).  Returns the number of cycles; (size_t)-1 when out of memory.
+ */
+size_t bp_gait_trial_cycles(const struct bp_events *e, const char *label,
+                            double t0, double t1, struct bp_gait_cycle *out,
+                            size_t nin[2], size_t nout[2]);
+
+/* ---- spatio-temporal parameters ------------------------------------- */
+
+/*
+ * The spatio-temporal parameters of one gait cycle of a side (the
+ * ipsilateral foot), from its foot strike fs0 to the next, fs1 (s), with
+ * the events within it: the ipsilateral foot off fo, the contralateral
+ * foot off cfo and foot strike cfs (NaN when not known), and the heels'
+ * positions (mm, laboratory frame, Y up): the ipsilateral heel at fs0 and
+ * at fs1, the contralateral heel at fs1.  Definitions (Perry & Burnfield
+ * 2010; Whittle 2007; the Vicon and pyCGM2 conventions):
+ *
+ *   stride time     fs1 - fs0 (s); cadence 120 / stride time (steps/min)
+ *   stride length   the heel's horizontal displacement from fs0 to fs1
+ *                   (mm); it gives the direction of progression d
+ *   speed           stride length / stride time (mm/s)
+ *   step time       fs1 - cfs (s): from the contralateral foot strike
+ *   step length     (heel - contralateral heel) . d at fs1 (mm)
+ *   step width      the horizontal distance across d between the heels at
+ *                   fs1 (mm)
+ *   stance          (fo - fs0) / stride time (%); swing 100 - stance
+ *   double support  ((cfo - fs0) + (fo - cfs)) / stride time (%): the two
+ *                   periods with both feet down
+ *   single support  (cfs - cfo) / stride time (%): the contralateral swing
+ *
+ * A parameter whose events or positions are not known is NaN, and so are
+ * those of an order of events that is not a cycle's (fs0 < cfo < cfs < fo
+ * < fs1), and the spatial ones when the stride is shorter than min_stride
+ * mm (walking in place: no direction of progression).
+ */
+struct bp_gait_params {
+	double stride_time, cadence, stride_length, speed;
+	double step_time, step_length, step_width;
+	double stance, swing, double_support, single_support;
+};
+
+void bp_gait_params(struct bp_gait_params *p, double fs0, double fs1,
+                    double fo, double cfo, double cfs, const double heel0[3],
+                    const double heel1[3], const double cheel1[3],
+                    double min_stride);
+
+/* ---- events from a force platform ---------------------------------- */
+
+/*
+ * The contacts of a foot with a force platform, from its normal force fz
+ * (N, n samples at fz[i fstride], their times t[i tstride], s, increasing)
+ * by a threshold with hysteresis: a contact begins where the force reaches
+ * on N, having been below off N (off <= on), and ends where it falls below
+ * off again.  Both events are timed where the force crosses off, linearly
+ * between the two samples around it, so that the upper threshold makes
+ * the detection robust to noise without delaying the strike.  A contact
+ * loaded at the first sample has no strike (on NaN), one still loaded at
+ * the last no foot off (off NaN); a missing sample (NaN) ends a contact
+ * without a foot off and starts nothing until the force is seen below off.
+ */
+struct bp_gait_contact {
+	double on;     /* s, the foot strike, or NaN */
+	double off;    /* s, the foot off, or NaN */
+	size_t first;  /* the first sample at or above on */
+};
+
+/* The contacts into c (the first cap; cap 0 and c NULL to count), their
+ * number in *nc.  BP_OK; BP_EINVAL for bad arguments (off > on, off < 0,
+ * n 0, NULL pointers, a stride of 0). */
+int bp_gait_plate_contacts(struct bp_gait_contact *c, size_t cap, size_t *nc,
+                           const double *fz, size_t fstride, const double *t,
+                           size_t tstride, size_t n, double on, double off);
+
+/* The horizontal distance (mm; x and z, Y up) from p to the outline of the
+ * quadrilateral corners c[0..3] (a force platform's surface, its corners
+ * in order around it): negative inside, positive outside; NaN when p or a
+ * corner is not finite. */
+double bp_gait_outline_distance(const double c[4][3], const double p[3]);
+
 #endif

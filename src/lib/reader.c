@@ -72,7 +72,8 @@ static const char *const known_kinds[] = {"markers", "kinematics", "pose",
                                           "pattern", "fblparams",
                                           "kneeparams", "chain-coordinates",
                                           "residuals", "values",
-                                          "realisations", NULL};
+                                          "realisations", "analog", "forces",
+                                          "normative", "gaitparams", NULL};
 
 int bpi_stream_kind_known(const char *kind)
 {
@@ -90,6 +91,7 @@ int bp_stream_text_column(const char *kind, const char *name)
 		"stats", "label", NULL,
 		"artifacts-table", "marker", NULL,
 		"subject", "point", "segment", "role", NULL,
+		"gaitparams", "side", "source", NULL,
 		NULL};
 	size_t i = 0;
 	while (text[i]) {

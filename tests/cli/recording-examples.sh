@@ -18,6 +18,8 @@ run gaitevents 'fblgen --cycles 2 | gskin | gaitevents -F -e right.foot-strike=0
 grep -q '^# events.right.foot-strike: 0 1.1$' kin.tsv || fail "given events"; ok
 run gaitcycles 'gaitcycles kin.tsv | bptidy > kin-cycle.tsv'
 assert_eq "$(grep -vc '^#' kin-cycle.tsv)" 102 "one cycle of 101 points and a header"
+run bpplot 'fblgen | addnoise -S 1 -n 6 | poseest -q -s static.tsv | gskin | bpplot -m -y flexion,abduction --mean-out normal.tsv'
+assert_eq "$(grep '^# normative.n:' normal.tsv)" "# normative.n: 6" "normal.tsv: six trials"
 run bptidy 'fblgen | addnoise -S 1 -n 3 | gskin | bptidy > trials.tsv'
 assert_eq "$(col trials.tsv trial | sort -u | tr '\n' ' ')" "0 1 2 " "three trials"
 run bptidy 'fblgen | addnoise -S 1 -n 3 | gskin | bptidy -b > blocks.tsv'
@@ -31,6 +33,8 @@ if [ $have_gp = 1 ]; then
 	run bpplot 'fblgen | gskin | bpplot -o nominal.png'
 	run bpplot 'fblgen | addnoise -S 1 -n 5 | poseest -q -s static.tsv | gskin | bpplot -y flexion,abduction -o trials.svg'
 	grep -q '<svg' trials.svg || fail "trials.svg"; ok
+	run bpplot 'fblgen | addnoise -S 7 | poseest -q -s static.tsv | gskin | bpplot -N normal.tsv --sd 2 -y flexion,abduction -o patient.png'
+	[ -s patient.png ] || fail "patient.png"; ok
 	run bpplot 'fblgen | gskin | bpplot -T svg -o - > nominal.svg'
 	tail -n 2 nominal.svg | grep -qx '</svg>' || fail "nominal.svg on standard output"; ok
 fi
@@ -45,6 +49,20 @@ run c3dtobp "c3dtobp Sample01-Eb015pi.c3d | grep '^# events'" > ev.txt
 assert_eq "$(paste -s -d ' ' ev.txt)" "# events.right.foot-off: 7.32 # events.right.foot-strike: 2.72 5.4" "the header's events"
 run c3dtobp "c3dtobp --event-map RIC=right.initial-contact Sample01-Eb015pi.c3d | grep '^# events'" > ev.txt
 assert_eq "$(paste -s -d ' ' ev.txt)" "# events.right.foot-off: 7.32 # events.right.foot-strike: 5.4 # events.right.initial-contact: 2.72" "--event-map"
+run c3dtobp 'c3dtobp --forces --forces-rate point --axes Y,Z,X walk.c3d > grf.tsv'
+# The right foot on platform 4 near its first force peak (frame 30: 793
+# N, 1.10 body weights of the 73.4 kg subject), the left not yet on
+# platform 2.
+assert_close "$(col grf.tsv FP4.force.y | sed -n 31p)" 793.14 0.01 "grf.tsv: the right foot's load"
+assert_eq "$(col grf.tsv FP2.force.y | sed -n 31p)" 0 "grf.tsv: the left foot in the air"
+run c3dtobp 'c3dtobp --forces walk.c3d > grf-2000.tsv'
+assert_eq "$(grep '^# rate:' grf-2000.tsv)" "# rate: 2000" "grf-2000.tsv: the analog rate"
+run c3dtobp 'c3dtobp --analog walk.c3d > analog.tsv'
+assert_eq "$(grep -vc '^#' analog.tsv)" 4421 "analog.tsv: 221 frames x 20 samples and a header"
+if [ $have_gp = 1 ]; then
+	run c3dtobp 'bpplot -y FP4.force.y,FP2.force.y -o grf.png grf.tsv'
+	[ -s grf.png ] || fail "grf.png"; ok
+fi
 run gapfill 'gapfill walk.tsv > filled.tsv' 2> /dev/null
 run gapfill 'gapfill -m rigid -c LASI,RASI,LPSI,RPSI -f spline -g 0.2s walk.tsv > filled.tsv' 2> /dev/null
 grep -q '^# gapfill.max-gap: 20 frames (0.2 s at 100 Hz)$' filled.tsv || fail "0.2 s"; ok
@@ -68,4 +86,19 @@ fi
 mkdir n51 && cp events.tsv n51/ && cd n51
 run gaitcycles 'gaitcycles -n 51 -g 5 events.tsv > right.tsv' 2> /dev/null
 assert_eq "$(grep -c '^# end 51$' right.tsv) $(col right.tsv percent | sed -n 2p)" "1 2" "51 points, 2 % apart"
+cd ..
+# (after the examples that take events.tsv from the markers alone)
+run gaitevents 'c3dtobp --forces --axes Y,Z,X walk.c3d > grf.tsv'
+run gaitevents 'lowpass -f 6 walk.tsv | gaitevents -f grf.tsv > events.tsv' 2> plates.txt
+assert_eq "$(grep -c 'from the platforms instead of the markers' plates.txt)" 2 "platforms: strikes and offs"
+assert_eq "$(grep '^# events.right.foot-strike:' events.tsv)" "# events.right.foot-strike: 0.140034518 1.226140814" "platforms: the right foot's strikes"
+run bpslice 'bpslice --from right.foot-strike#1 --to right.foot-strike#2 events.tsv > cycle.tsv' 2> /dev/null
+assert_eq "$(col cycle.tsv frame | sed -n '1p;$p' | tr '\n' ' ')" "14 123 " "cycle.tsv: the frames around the strikes"
+run bpslice 'bpslice --at 0f walk.tsv > static.tsv' 2> /dev/null
+assert_eq "$(grep -vc '^#' static.tsv)" 2 "static.tsv: one row"
+run bpslice 'bpslice --to 0.1 --mean walk.tsv > mean.tsv' 2> /dev/null
+assert_eq "$(col mean.tsv frame) $(col mean.tsv time)" "0 0.05" "mean.tsv: the first 11 rows' mean"
+run gaitparams 'c3dtobp --forces --axes Y,Z,X walk.c3d > grf.tsv'
+run gaitparams 'c3dtobp --axes Y,Z,X walk.c3d | lowpass -f 6 | gaitevents -f grf.tsv | gaitparams > params.tsv' 2> /dev/null
+assert_eq "$(awk -F '\t' '!/^#/ && $3 == "right" { printf "%.3f %.1f %.0f %.0f %.0f %.1f %.1f", $6, $7, $8, $9, $11, $13, $15 }' params.tsv)" "1.086 110.5 921 1000 479 64.8 24.4" "params.tsv: the right cycle as gaitparams(1) quotes it"
 done_ok
