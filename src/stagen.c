@@ -115,6 +115,25 @@ static void parse_spread(struct bp_sta_spread *sp, const char *arg)
 	free(v);
 }
 
+/* What the options say together. */
+static void check_args_or_die(const struct cmdline *c, int have_weight,
+                              int have_pop)
+{
+	if (c->have_mislocate && !c->is_static)
+		bp_fatal_usage("--mislocate applies to the static (calibration) "
+		               "stream: give --static too");
+	if (c->artifacts && c->is_static)
+		bp_fatal_usage("--artifacts and --static exclude each other");
+	if (have_weight && !(c->model == BP_STA_MIX && c->share == BP_STA_SHARED &&
+	                     c->fixed))
+		bp_fatal_usage("--weight needs --fixed --model mix --drivers shared "
+		               "(a population draws the mix's phase per "
+		               "realisation)");
+	if (have_pop && c->fixed)
+		bp_fatal_usage("--realisation-trials and --spread describe the "
+		               "population of realisations: they exclude --fixed");
+}
+
 static void parse_args(struct cmdline *c, int argc, char **argv)
 {
 	static const struct option longopts[] = {
@@ -212,19 +231,7 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		}
 	}
 	bp_cli_operand_or_die(argc, argv, optind, &c->input);
-	if (c->have_mislocate && !c->is_static)
-		bp_fatal_usage("--mislocate applies to the static (calibration) "
-		               "stream: give --static too");
-	if (c->artifacts && c->is_static)
-		bp_fatal_usage("--artifacts and --static exclude each other");
-	if (have_weight && !(c->model == BP_STA_MIX && c->share == BP_STA_SHARED &&
-	                     c->fixed))
-		bp_fatal_usage("--weight needs --fixed --model mix --drivers shared "
-		               "(a population draws the mix's phase per "
-		               "realisation)");
-	if (have_pop && c->fixed)
-		bp_fatal_usage("--realisation-trials and --spread describe the "
-		               "population of realisations: they exclude --fixed");
+	check_args_or_die(c, have_weight, have_pop);
 }
 
 /* What a table's columns are to stagen. */

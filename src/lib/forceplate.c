@@ -2,9 +2,11 @@
  * forceplate.c - the force platforms of forceplate.h: their description
  * from the FORCE_PLATFORM group, and the reaction from one sample.
  */
+#include "bonepose/c3d.h"
 #include "bonepose/error.h"
 #include "bonepose/forceplate.h"
 #include "bonepose/geom.h"
+#include "bonepose/strv.h"
 
 #include <ctype.h>
 #include <math.h>

@@ -59,7 +59,7 @@ static void rename_option_or_die(struct bp_import *c, const char *arg)
 
 /* c3dtobp's --analog, --forces and the options of --forces; *forces_only
  * names the last of these given. */
-static void stream_option(struct bp_import *c, int ch, const char *arg,
+static void stream_option_or_die(struct bp_import *c, int ch, const char *arg,
                           const char **forces_only)
 {
 	static const char *const rates[] = {"analog", "point", NULL};
@@ -83,7 +83,7 @@ static void stream_option(struct bp_import *c, int ch, const char *arg,
 }
 
 /* The stream chosen and the options that go with it. */
-static void check_stream_options(const struct bp_import *c,
+static void check_stream_options_or_die(const struct bp_import *c,
                                  const char *point_only,
                                  const char *forces_only)
 {
@@ -142,7 +142,7 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 		case OPT_FORCES:
 		case OPT_FORCES_RATE:
 		case OPT_COP_MIN:
-			stream_option(c, ch, optarg, &forces_only);
+			stream_option_or_die(c, ch, optarg, &forces_only);
 			break;
 		case OPT_MODEL_OUTPUTS:
 			c->model_outputs = 1;
@@ -184,7 +184,7 @@ void bp_import_args_or_exit(struct bp_import *c, int argc, char **argv,
 			                             usage);
 		}
 	}
-	check_stream_options(c, point_only, forces_only);
+	check_stream_options_or_die(c, point_only, forces_only);
 	if (optind < argc)
 		c->input = argv[optind++];
 	if (need_file && !c->input)
