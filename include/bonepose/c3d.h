@@ -125,6 +125,30 @@ long bp_c3d_param_numbers(const struct bp_c3d *c, const char *group,
 int bp_c3d_param_dims(const struct bp_c3d *c, const char *group,
                       const char *name, int dims[7]);
 
+/* One parameter as the file stores it, for copying it (c3dwrite.h). */
+struct bp_c3d_param {
+	const char *group;       /* its group's name ("" for none) */
+	const char *group_desc;  /* the group's description, not terminated */
+	size_t group_desclen;
+	const char *name;
+	const char *desc;        /* not terminated */
+	size_t desclen;
+	int type;                /* -1 characters, 1 bytes, 2 16-bit integers,
+	                            4 reals */
+	int ndim;
+	int dims[7];
+	size_t nelem;            /* elements (the dimensions' product) */
+	const unsigned char *data; /* nelem x |type| bytes in the processor
+	                              format of the file */
+	int processor;
+};
+
+/* The number of parameters of the file, and parameter i (from 0, in file
+ * order) into *p (pointing into c: valid until it is closed): BP_OK, or
+ * BP_EINVAL for i out of range. */
+size_t bp_c3d_nparams(const struct bp_c3d *c);
+int bp_c3d_param_at(const struct bp_c3d *c, size_t i, struct bp_c3d_param *p);
+
 /*
  * The analog channels (ANALOG group).  A frame record holds per_frame
  * samples of each of nchannels channels after its points, sample by
@@ -158,6 +182,11 @@ int bp_c3d_analog(struct bp_c3d *c, const struct bp_c3d_analog **a);
  * by sample: v[s * nchannels + channel]), in the channels' units; a value
  * that is not finite is NaN.  Returns BP_OK or an error (bp_c3d_error()). */
 int bp_c3d_read_analog(struct bp_c3d *c, unsigned long k, double *v);
+
+/* Frame k's analog samples as stored (the integers, or the reals, before
+ * OFFSET and SCALE; unsigned when ANALOG:FORMAT is UNSIGNED), as for
+ * bp_c3d_read_analog(). */
+int bp_c3d_read_analog_raw(struct bp_c3d *c, unsigned long k, double *v);
 
 /* One event of the EVENT group (as Vicon Nexus, Qualisys and others
  * write it) or of the header's event block.  A row of a character

@@ -36,11 +36,13 @@ struct param {
 	int dims[7];
 	size_t nelem;        /* product of the dimensions (1 for a scalar) */
 	size_t data;         /* offset of the data in the section buffer */
+	size_t desc, desclen;/* its description's offset and length */
 };
 
 struct group {
 	char name[128];
 	int id;
+	size_t desc, desclen;
 };
 
 struct bp_c3d {
@@ -185,6 +187,17 @@ static void copy_name(char *dst, const unsigned char *src, size_t n)
 	dst[n] = '\0';
 }
 
+/* The description whose length byte is at at (none when it runs past
+ * the section). */
+static void describe(const unsigned char *b, size_t size, size_t at,
+                     size_t *desc, size_t *len)
+{
+	*desc = at + 1;
+	*len = at < size ? b[at] : 0;
+	if (at >= size || *len > size - *desc)
+		*len = 0;
+}
+
 static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
 {
 	size_t p = 4, cap = 0, gcap = 0;
@@ -217,6 +230,8 @@ static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
 			}
 			copy_name(c->grp[c->ngrp].name, b + p + 2, alen);
 			c->grp[c->ngrp].id = -id;
+			describe(b, c->pssize, q + 2, &c->grp[c->ngrp].desc,
+			         &c->grp[c->ngrp].desclen);
 			c->ngrp++;
 			if (q + 2 > c->psused)
 				c->psused = q + 2;
@@ -277,6 +292,7 @@ static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
 			}
 			if (pr->data + d > c->psused)
 				c->psused = pr->data + d;
+			describe(b, c->pssize, pr->data + d, &pr->desc, &pr->desclen);
 			c->npar++;
 		}
 		if (off == 0)
@@ -1440,7 +1456,8 @@ int bp_c3d_analog(struct bp_c3d *c, const struct bp_c3d_analog **a)
 	return BP_OK;
 }
 
-int bp_c3d_read_analog(struct bp_c3d *c, unsigned long k, double *v)
+static int read_analog(struct bp_c3d *c, unsigned long k, double *v,
+                       int raw_only)
 {
 	const struct bp_c3d_info *in = &c->info;
 	const struct bp_c3d_analog *a;
@@ -1473,10 +1490,58 @@ int bp_c3d_read_analog(struct bp_c3d *c, unsigned long k, double *v)
 		             a->is_unsigned ? (double)u16(proc, b) :
 		             (double)i16(proc, b);
 		ch = i % a->nchannels;
-		v[i] = (raw - a->offset[ch]) * a->scale[ch];
+		v[i] = raw_only ? raw : (raw - a->offset[ch]) * a->scale[ch];
 		if (!isfinite(v[i]))
 			v[i] = NAN;
 	}
+	return BP_OK;
+}
+
+int bp_c3d_read_analog(struct bp_c3d *c, unsigned long k, double *v)
+{
+	return read_analog(c, k, v, 0);
+}
+
+int bp_c3d_read_analog_raw(struct bp_c3d *c, unsigned long k, double *v)
+{
+	return read_analog(c, k, v, 1);
+}
+
+/* ---- the parameters as stored ---------------------------------------- */
+
+size_t bp_c3d_nparams(const struct bp_c3d *c)
+{
+	return c->npar;
+}
+
+int bp_c3d_param_at(const struct bp_c3d *c, size_t i, struct bp_c3d_param *p)
+{
+	const struct param *q;
+	size_t g;
+	int k;
+	if (i >= c->npar)
+		return BP_EINVAL;
+	q = &c->par[i];
+	memset(p, 0, sizeof *p);
+	p->group = "";
+	p->group_desc = "";
+	for (g = 0; g < c->ngrp; g++)
+		if (c->grp[g].id == q->group) {
+			p->group = c->grp[g].name;
+			p->group_desc = (const char *)c->ps + c->grp[g].desc;
+			p->group_desclen = c->grp[g].desclen;
+			break;
+		}
+	p->name = q->name;
+	p->desc = (const char *)c->ps + q->desc;
+	p->desclen = q->desclen;
+	p->type = q->type;
+	p->ndim = q->ndim;
+	for (k = 0; k < q->ndim; k++)
+		p->dims[k] = q->dims[k];
+	p->nelem = q->nelem;
+	p->data = c->ps + q->data;
+	p->processor = c->info.processor;
 	return BP_OK;
 }
 
