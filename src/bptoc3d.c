@@ -9,6 +9,7 @@
 #include "bonepose/c3dwrite.h"
 #include "bonepose/events.h"
 
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -258,6 +259,18 @@ static void kin_open(struct cmdline *c, const struct pass *p)
 			            p->nrows);
 		bp_reader_rewind_or_die(k->r);
 	}
+}
+
+/* A write that failed: the output's own message ("write error: No space
+ * left on device"), said once. */
+static void write_failed(FILE *out)
+{
+	int e = errno;
+	if (out == stdout)
+		(void)bp_cli_close_stdout();
+	else
+		(void)fclose(out);
+	bp_fatal("write error%s%s", e ? ": " : "", e ? strerror(e) : "");
 }
 
 /* Set a parameter, a failure being fatal. */
@@ -597,7 +610,7 @@ int main(int argc, char **argv)
 		            "%lu to %lu at %g Hz: not a C3D file's", L.first_frame,
 		            L.first_frame + L.nframes - 1, L.rate);
 	else if (st != BP_OK)
-		bp_fatal("write error");
+		write_failed(out);
 	bp_reader_rewind_or_die(r);
 	{
 		unsigned long k = 0;
@@ -618,12 +631,12 @@ int main(int argc, char **argv)
 				            "value does not fit a 16-bit integer "
 				            "(--integer)");
 			if (st != BP_OK)
-				bp_fatal("write error");
+				write_failed(out);
 			k++;
 		}
 	}
 	if (bp_c3dw_end(w, out) != BP_OK)
-		bp_fatal("write error");
+		write_failed(out);
 	bp_output_close_or_die(out);
 
 	bp_c3dw_free(w);
