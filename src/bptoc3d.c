@@ -158,16 +158,6 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 	bp_cli_operand_or_die(argc, argv, optind, &c->input);
 }
 
-/* A metadata value as a number, or def. */
-static double meta_num(const struct bp_reader *r, const char *key, double def)
-{
-	const char *v = bp_meta_get(bp_reader_meta(r), key);
-	double x;
-	if (!v || bp_num_parse(v, strlen(v), &x) != BP_OK || !isfinite(x))
-		return def;
-	return x;
-}
-
 /* What the first pass learns. */
 struct pass {
 	unsigned long nrows;
@@ -455,6 +445,10 @@ int main(int argc, char **argv)
 			bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r),
 			            "point '%s': a C3D label's blanks at either end "
 			            "are not read back", pts.v[i]);
+		if (strchr(pts.v[i], ' ') && !bp_quiet())
+			bp_warn_at(bp_reader_name(r), bp_reader_header_line(r),
+			           "point '%s': written as it is; c3dtobp reads the "
+			           "blanks of a label as '_'", pts.v[i]);
 	}
 	idx = malloc((npts + 1) * sizeof *idx);
 	xyz = malloc((3 * (npts + c.nkin) + 1) * sizeof *xyz);
@@ -466,14 +460,14 @@ int main(int argc, char **argv)
 	kin_open(&c, &p);
 
 	memset(&L, 0, sizeof L);
-	L.rate = c.rate > 0 ? c.rate : meta_num(r, "rate", NAN);
+	L.rate = c.rate > 0 ? c.rate : bp_reader_meta_number(r, "rate", NAN);
 	if (!(L.rate > 0) && p.t1 > p.t0)
 		L.rate = 1.0 / (p.t1 - p.t0);
 	if (!(L.rate > 0) || !isfinite(L.rate))
 		bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r), "no "
 		            "'# rate:' and no time step to take POINT:RATE from: "
 		            "give --rate");
-	first_meta = meta_num(r, "c3d.first-frame", 1);
+	first_meta = bp_reader_meta_number(r, "c3d.first-frame", 1);
 	if (!(first_meta >= 1 && first_meta <= 4294967295.0) ||
 	    first_meta != floor(first_meta))
 		bp_fatal_at(bp_reader_name(r), bp_reader_meta_line(r,
@@ -508,7 +502,7 @@ int main(int argc, char **argv)
 		 * coordinates fit: they are then whole multiples of it, and are
 		 * written back as they were. */
 		{
-			double s = meta_num(r, "c3d.scale", NAN);
+			double s = bp_reader_meta_number(r, "c3d.scale", NAN);
 			const char *sto = bp_meta_get(bp_reader_meta(r), "c3d.storage");
 			const char *u = bp_meta_get(bp_reader_meta(r), "c3d.units");
 			if (sto && strcmp(sto, "integer") == 0 && s > 0 && u &&

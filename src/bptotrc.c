@@ -96,16 +96,6 @@ static void parse_args(struct cmdline *c, int argc, char **argv)
 		               "line) cannot carry");
 }
 
-/* A metadata value as a number, or def. */
-static double meta_num(const struct bp_reader *r, const char *key, double def)
-{
-	const char *v = bp_meta_get(bp_reader_meta(r), key);
-	double x;
-	if (!v || bp_num_parse(v, strlen(v), &x) != BP_OK || !isfinite(x))
-		return def;
-	return x;
-}
-
 /* A whole-number metadata value (a frame number or count), def when
  * absent; anything else is an error, not a conversion out of range. */
 static long meta_int(const struct bp_reader *r, const char *key, long def)
@@ -172,15 +162,18 @@ static long make_header(const struct cmdline *c, const struct bp_reader *r,
 {
 	long first;
 	memset(h, 0, sizeof *h);
-	h->data_rate = c->rate > 0 ? c->rate : meta_num(r, "rate", NAN);
+	h->data_rate = c->rate > 0 ? c->rate
+	                            : bp_reader_meta_number(r, "rate", NAN);
 	if (!(h->data_rate > 0) && t1 > t0)
 		h->data_rate = 1.0 / (t1 - t0);
 	if (!(h->data_rate > 0) || !isfinite(h->data_rate))
 		bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r), "no "
 		            "'# rate:' and no time step to take DataRate from: "
 		            "give --rate");
-	h->camera_rate = meta_num(r, "trc.camera-rate", h->data_rate);
-	h->orig_data_rate = meta_num(r, "trc.orig-data-rate", h->data_rate);
+	h->camera_rate = bp_reader_meta_number(r, "trc.camera-rate",
+	                                       h->data_rate);
+	h->orig_data_rate = bp_reader_meta_number(r, "trc.orig-data-rate",
+	                                          h->data_rate);
 	first = meta_int(r, "trc.first-frame", 1);
 	h->orig_start = meta_int(r, "trc.orig-data-start-frame", first);
 	h->nframes = nrows;

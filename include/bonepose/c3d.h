@@ -235,6 +235,11 @@ int bp_c3d_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
 int bp_c3d_header_events(const struct bp_c3d *c, struct bp_c3d_event **ev,
                          size_t *n, struct bp_error *err);
 
+/* Decode a 4-byte real, and a 16-bit unsigned word, of the processor
+ * format processor (BP_C3D_INTEL, BP_C3D_DEC, BP_C3D_MIPS). */
+double bp_c3d_real(int processor, const unsigned char b[4]);
+unsigned bp_c3d_word(int processor, const unsigned char b[2]);
+
 /* Decode a 4-byte VAX F-floating number as stored in a DEC C3D file
  * (exactly; the reserved operand, sign with exponent 0, gives NaN). */
 double bp_c3d_dec_float(const unsigned char b[4]);

@@ -133,6 +133,16 @@ static double f32(int proc, const unsigned char *b)
 	return (double)f;
 }
 
+double bp_c3d_real(int processor, const unsigned char b[4])
+{
+	return f32(processor, b);
+}
+
+unsigned bp_c3d_word(int processor, const unsigned char b[2])
+{
+	return u16(processor, b);
+}
+
 /* ---- file access ----------------------------------------------------- */
 
 static int read_at(struct bp_c3d *c, long long off, void *buf, size_t n,

@@ -138,30 +138,6 @@ void bp_c3dw_float(int proc, double x, unsigned char b[4])
 	}
 }
 
-/* The same decoding as the reader's (c3d.c), for copying parameters. */
-static unsigned get16(int proc, const unsigned char *b)
-{
-	if (proc == BP_C3D_MIPS)
-		return ((unsigned)b[0] << 8) | b[1];
-	return ((unsigned)b[1] << 8) | b[0];
-}
-
-static double getf(int proc, const unsigned char *b)
-{
-	uint32_t bits;
-	float f;
-	if (proc == BP_C3D_DEC)
-		return bp_c3d_dec_float(b);
-	if (proc == BP_C3D_MIPS)
-		bits = ((uint32_t)b[0] << 24) | ((uint32_t)b[1] << 16) |
-		       ((uint32_t)b[2] << 8) | (uint32_t)b[3];
-	else
-		bits = ((uint32_t)b[3] << 24) | ((uint32_t)b[2] << 16) |
-		       ((uint32_t)b[1] << 8) | (uint32_t)b[0];
-	memcpy(&f, &bits, sizeof f);
-	return (double)f;
-}
-
 /* ---- the parameter set ----------------------------------------------- */
 
 static int name_eq(const char *a, const char *b)
@@ -239,6 +215,18 @@ int bp_c3dw_group(struct bp_c3dw *w, const char *group, const char *desc)
 	return group_n(w, group, desc, desc ? strlen(desc) : 0, &gi);
 }
 
+/* Dimensions the format can hold: at most 7, each at most 255. */
+static int dims_ok(int ndim, const int *dims)
+{
+	int k;
+	if (ndim < 0 || ndim > 7 || (ndim && !dims))
+		return 0;
+	for (k = 0; k < ndim; k++)
+		if (dims[k] < 0 || dims[k] > 255)
+			return 0;
+	return 1;
+}
+
 /* Add (or replace) a parameter whose data, size bytes in the writer's
  * format, are taken over (freed on failure). */
 static int add(struct bp_c3dw *w, const char *group, const char *name,
@@ -248,15 +236,10 @@ static int add(struct bp_c3dw *w, const char *group, const char *name,
 	long gi, pi;
 	int st, k;
 	struct wparam *p;
-	if (!name_ok(name) || ndim < 0 || ndim > 7 || desclen > 255) {
+	if (!name_ok(name) || !dims_ok(ndim, dims) || desclen > 255) {
 		free(data);
 		return BP_EINVAL;
 	}
-	for (k = 0; k < ndim; k++)
-		if (dims[k] < 0 || dims[k] > 255) {
-			free(data);
-			return BP_EINVAL;
-		}
 	if (size + 2 + 2 + 1 + 1 + (size_t)ndim + 1 + desclen > 32767) {
 		free(data);
 		return BP_ERANGE;
@@ -301,9 +284,12 @@ static size_t count(int ndim, const int *dims)
 int bp_c3dw_ints(struct bp_c3dw *w, const char *group, const char *name,
                  const char *desc, int ndim, const int *dims, const long *v)
 {
-	size_t n = ndim >= 0 && ndim <= 7 ? count(ndim, dims) : 0, i;
-	unsigned char *d = malloc(2 * n + 1);
-	if (!d)
+	size_t n, i;
+	unsigned char *d;
+	if (!dims_ok(ndim, dims))
+		return BP_EINVAL;
+	n = count(ndim, dims);
+	if (!(d = malloc(2 * n + 1)))
 		return BP_ENOMEM;
 	for (i = 0; i < n; i++) {
 		if (v[i] < -32768 || v[i] > 65535) {
@@ -320,9 +306,12 @@ int bp_c3dw_reals(struct bp_c3dw *w, const char *group, const char *name,
                   const char *desc, int ndim, const int *dims,
                   const double *v)
 {
-	size_t n = ndim >= 0 && ndim <= 7 ? count(ndim, dims) : 0, i;
-	unsigned char *d = malloc(4 * n + 1);
-	if (!d)
+	size_t n, i;
+	unsigned char *d;
+	if (!dims_ok(ndim, dims))
+		return BP_EINVAL;
+	n = count(ndim, dims);
+	if (!(d = malloc(4 * n + 1)))
 		return BP_ENOMEM;
 	for (i = 0; i < n; i++)
 		bp_c3dw_float(w->proc, v[i], d + 4 * i);
@@ -405,11 +394,12 @@ int bp_c3dw_copy(struct bp_c3dw *w, const struct bp_c3d_param *p)
 		if (es == 1)
 			d[i] = s[0];
 		else if (es == 2)
-			put16(w->proc, get16(p->processor, s), d + 2 * i);
+			put16(w->proc, bp_c3d_word(p->processor, s), d + 2 * i);
 		else if (p->processor == w->proc)
 			memcpy(d + 4 * i, s, 4);
 		else
-			bp_c3dw_float(w->proc, getf(p->processor, s), d + 4 * i);
+			bp_c3dw_float(w->proc, bp_c3d_real(p->processor, s),
+			              d + 4 * i);
 	}
 	return add(w, p->group, p->name, p->desc, p->desclen, p->type, p->ndim,
 	           p->dims, d, n * es);

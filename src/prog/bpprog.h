@@ -206,6 +206,10 @@ long bp_reader_trial_or_die(struct bp_reader *r, long first);
 /* The side of the current table's '# side:' (BP_RIGHT, BP_LEFT), or def
  * without one; any other value is fatal, located at its line. */
 int bp_reader_side_or_die(const struct bp_reader *r, int def);
+/* The current table's '# KEY:' as a finite number, or def when it is
+ * absent or not one. */
+double bp_reader_meta_number(const struct bp_reader *r, const char *key,
+                             double def);
 /* Append the header's point names to names (bp_reader_points()); returns
  * names->n. */
 size_t bp_reader_points_or_die(const struct bp_reader *r,

@@ -7,6 +7,7 @@
  * the list, with every file the program reads and writes).
  */
 #include "bpprog.h"
+#include <math.h>
 
 #include <stdlib.h>
 #include <string.h>
@@ -86,6 +87,16 @@ int bp_reader_side_or_die(const struct bp_reader *r, int def)
 		return BP_LEFT;
 	bp_fatal_at(bp_reader_name(r), bp_reader_meta_line(r, "side"),
 	            "'# side:' must be 'right' or 'left', not '%s'", s);
+}
+
+double bp_reader_meta_number(const struct bp_reader *r, const char *key,
+                             double def)
+{
+	const char *v = bp_meta_get(bp_reader_meta(r), key);
+	double x;
+	if (!v || bp_num_parse(v, strlen(v), &x) != BP_OK || !isfinite(x))
+		return def;
+	return x;
 }
 
 void bp_reader_single_table_or_die(struct bp_reader *r, const char *opt)
