@@ -101,7 +101,8 @@ int bp_c3dw_begin(struct bp_c3dw *w, FILE *f, const struct bp_c3dw_layout *L);
  * analog, analog_per_frame x analog_channels stored values (sample by
  * sample, as bp_c3d_read_analog_raw() gives them; NULL: zeros).  Integer
  * storage rounds coordinates / scale and the analog values to 16-bit
- * integers.  BP_OK; BP_ERANGE for a coordinate or value that does not
+ * integers (analog values of 32768 to 65535 as their unsigned reading,
+ * for ANALOG:FORMAT UNSIGNED).  BP_OK; BP_ERANGE for a coordinate or value that does not
  * fit (integer storage) or a frame beyond the layout's count; BP_EIO.
  */
 int bp_c3dw_frame(struct bp_c3dw *w, FILE *f, const double *xyz,

@@ -560,11 +560,13 @@ int bp_c3dw_begin(struct bp_c3dw *w, FILE *f, const struct bp_c3dw_layout *L)
 	return st;
 }
 
-/* A value as a 16-bit integer: BP_ERANGE when it does not fit. */
-static int put_int(int proc, double x, unsigned char *b)
+/* A value as a 16-bit integer, up to hi (32767; 65535 for analog
+ * samples, which ANALOG:FORMAT UNSIGNED reads unsigned): BP_ERANGE when
+ * it does not fit. */
+static int put_int(int proc, double x, double hi, unsigned char *b)
 {
 	double r = floor(x + 0.5);
-	if (!(r >= -32768 && r <= 32767))
+	if (!(r >= -32768 && r <= hi))
 		return BP_ERANGE;
 	put16(proc, (unsigned)((long)r & 0xffff), b);
 	return BP_OK;
@@ -586,7 +588,8 @@ int bp_c3dw_frame(struct bp_c3dw *w, FILE *f, const double *xyz,
 			double x = valid ? q[j] : 0.0;
 			if (fl)
 				bp_c3dw_float(w->proc, x, b);
-			else if ((st = put_int(w->proc, x / L->scale, b)) != BP_OK)
+			else if ((st = put_int(w->proc, x / L->scale, 32767, b)) !=
+			         BP_OK)
 				return st;
 			b += fl ? 4 : 2;
 		}
@@ -600,7 +603,7 @@ int bp_c3dw_frame(struct bp_c3dw *w, FILE *f, const double *xyz,
 		double x = analog ? analog[i] : 0.0;
 		if (fl)
 			bp_c3dw_float(w->proc, x, b);
-		else if ((st = put_int(w->proc, x, b)) != BP_OK)
+		else if ((st = put_int(w->proc, x, 65535, b)) != BP_OK)
 			return st;
 		b += fl ? 4 : 2;
 	}

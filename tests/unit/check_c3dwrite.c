@@ -190,6 +190,65 @@ START_TEST(test_copy)
 }
 END_TEST
 
+START_TEST(test_analog)
+{
+	/* Integer storage, two channels of ANALOG:FORMAT UNSIGNED, two
+	 * samples a frame: 40000 (above the signed range) and 7 read back as
+	 * stored, and through OFFSET 2048 and SCALE 0.5. */
+	static const char *const lab[] = {"Fz", "EMG"};
+	char path[] = "/tmp/check_c3dwrite_XXXXXX";
+	struct bp_c3dw *w;
+	struct bp_c3dw_layout L;
+	struct bp_c3d *c;
+	struct bp_error err;
+	const struct bp_c3d_analog *a;
+	double xyz[3] = {1, 2, 3}, an[4] = {40000, 7, 65535, 0}, v[4];
+	double scale[2] = {0.5, 0.5}, gen = 1;
+	long off[2] = {2048, 2048};
+	int two = 2, fd = mkstemp(path);
+	FILE *f = fdopen(fd, "wb");
+	ck_assert_ptr_nonnull(f);
+	ck_assert_int_eq(bp_c3dw_new(&w, BP_C3D_MIPS), BP_OK);
+	ck_assert_int_eq(bp_c3dw_strings(w, "ANALOG", "LABELS", NULL, lab, 2),
+	                 BP_OK);
+	ck_assert_int_eq(bp_c3dw_string(w, "ANALOG", "FORMAT", NULL,
+	                                "UNSIGNED"), BP_OK);
+	ck_assert_int_eq(bp_c3dw_reals(w, "ANALOG", "SCALE", NULL, 1, &two,
+	                               scale), BP_OK);
+	ck_assert_int_eq(bp_c3dw_real(w, "ANALOG", "GEN_SCALE", NULL, gen),
+	                 BP_OK);
+	ck_assert_int_eq(bp_c3dw_ints(w, "ANALOG", "OFFSET", NULL, 1, &two, off),
+	                 BP_OK);
+	ck_assert_int_eq(bp_c3dw_real(w, "ANALOG", "RATE", NULL, 200), BP_OK);
+	memset(&L, 0, sizeof L);
+	L.npoints = 1;
+	L.analog_channels = 2;
+	L.analog_per_frame = 2;
+	L.scale = 0.1;
+	L.rate = 100;
+	L.first_frame = 1;
+	L.nframes = 1;
+	ck_assert_int_eq(bp_c3dw_begin(w, f, &L), BP_OK);
+	ck_assert_int_eq(bp_c3dw_frame(w, f, xyz, an), BP_OK);
+	ck_assert_int_eq(bp_c3dw_end(w, f), BP_OK);
+	fclose(f);
+	bp_c3dw_free(w);
+	ck_assert_int_eq(bp_c3d_open(&c, path, &err), BP_OK);
+	ck_assert_int_eq(bp_c3d_analog(c, &a), BP_OK);
+	ck_assert_uint_eq(a->nchannels, 2);
+	ck_assert_uint_eq(a->per_frame, 2);
+	ck_assert_int_eq(bp_c3d_read_analog_raw(c, 0, v), BP_OK);
+	ck_assert_double_eq(v[0], 40000);
+	ck_assert_double_eq(v[1], 7);
+	ck_assert_double_eq(v[2], 65535);
+	ck_assert_int_eq(bp_c3d_read_analog(c, 0, v), BP_OK);
+	ck_assert_double_eq(v[0], (40000 - 2048) * 0.5);
+	ck_assert_double_eq(v[1], (7 - 2048) * 0.5);
+	bp_c3d_close(c);
+	remove(path);
+}
+END_TEST
+
 START_TEST(test_bounds)
 {
 	struct bp_c3dw *w;
@@ -225,6 +284,7 @@ int main(void)
 	tcase_add_test(tc, test_reals);
 	tcase_add_test(tc, test_files);
 	tcase_add_test(tc, test_copy);
+	tcase_add_test(tc, test_analog);
 	tcase_add_test(tc, test_bounds);
 	suite_add_tcase(s, tc);
 	return tu_run(s);
