@@ -38,11 +38,13 @@ struct param {
 	int dims[7];
 	size_t nelem;        /* product of the dimensions (1 for a scalar) */
 	size_t data;         /* offset of the data in the section buffer */
+	size_t desc, desclen;/* its description's offset and length */
 };
 
 struct group {
 	char name[128];
 	int id;
+	size_t desc, desclen;
 };
 
 struct bp_c3d {
@@ -133,6 +135,16 @@ static double f32(int proc, const unsigned char *b)
 	return (double)f;
 }
 
+double bp_c3d_real(int processor, const unsigned char b[4])
+{
+	return f32(processor, b);
+}
+
+unsigned bp_c3d_word(int processor, const unsigned char b[2])
+{
+	return u16(processor, b);
+}
+
 /* ---- file access ----------------------------------------------------- */
 
 static int read_at(struct bp_c3d *c, long long off, void *buf, size_t n,
@@ -185,6 +197,17 @@ static void copy_name(char *dst, const unsigned char *src, size_t n)
 	for (i = 0; i < n; i++)
 		dst[i] = (src[i] >= 32 && src[i] < 127) ? (char)src[i] : '?';
 	dst[n] = '\0';
+}
+
+/* The description whose length byte is at at (none when it runs past
+ * the section). */
+static void describe(const unsigned char *b, size_t size, size_t at,
+                     size_t *desc, size_t *len)
+{
+	*desc = at + 1;
+	*len = at < size ? b[at] : 0;
+	if (at >= size || *len > size - *desc)
+		*len = 0;
 }
 
 /* The record of a parameter (id > 0, its name alen bytes) at offset p of
@@ -252,6 +275,7 @@ static int param_record(struct bp_c3d *c, size_t p, size_t alen, int id,
 	}
 	if (pr->data + d > c->psused)
 		c->psused = pr->data + d;
+	describe(b, c->pssize, pr->data + d, &pr->desc, &pr->desclen);
 	c->npar++;
 	return BP_OK;
 }
@@ -288,6 +312,8 @@ static int parse_params(struct bp_c3d *c, char *msg, size_t msgsize)
 			}
 			copy_name(c->grp[c->ngrp].name, b + p + 2, alen);
 			c->grp[c->ngrp].id = -id;
+			describe(b, c->pssize, q + 2, &c->grp[c->ngrp].desc,
+			         &c->grp[c->ngrp].desclen);
 			c->ngrp++;
 			if (q + 2 > c->psused)
 				c->psused = q + 2;
@@ -1492,7 +1518,8 @@ int bp_c3d_analog(struct bp_c3d *c, const struct bp_c3d_analog **a)
 	return BP_OK;
 }
 
-int bp_c3d_read_analog(struct bp_c3d *c, unsigned long k, double *v)
+static int read_analog(struct bp_c3d *c, unsigned long k, double *v,
+                       int raw_only)
 {
 	const struct bp_c3d_info *in = &c->info;
 	const struct bp_c3d_analog *a;
@@ -1525,10 +1552,58 @@ int bp_c3d_read_analog(struct bp_c3d *c, unsigned long k, double *v)
 		             a->is_unsigned ? (double)u16(proc, b) :
 		             (double)i16(proc, b);
 		ch = i % a->nchannels;
-		v[i] = (raw - a->offset[ch]) * a->scale[ch];
+		v[i] = raw_only ? raw : (raw - a->offset[ch]) * a->scale[ch];
 		if (!isfinite(v[i]))
 			v[i] = NAN;
 	}
+	return BP_OK;
+}
+
+int bp_c3d_read_analog(struct bp_c3d *c, unsigned long k, double *v)
+{
+	return read_analog(c, k, v, 0);
+}
+
+int bp_c3d_read_analog_raw(struct bp_c3d *c, unsigned long k, double *v)
+{
+	return read_analog(c, k, v, 1);
+}
+
+/* ---- the parameters as stored ---------------------------------------- */
+
+size_t bp_c3d_nparams(const struct bp_c3d *c)
+{
+	return c->npar;
+}
+
+int bp_c3d_param_at(const struct bp_c3d *c, size_t i, struct bp_c3d_param *p)
+{
+	const struct param *q;
+	size_t g;
+	int k;
+	if (i >= c->npar)
+		return BP_EINVAL;
+	q = &c->par[i];
+	memset(p, 0, sizeof *p);
+	p->group = "";
+	p->group_desc = "";
+	for (g = 0; g < c->ngrp; g++)
+		if (c->grp[g].id == q->group) {
+			p->group = c->grp[g].name;
+			p->group_desc = (const char *)c->ps + c->grp[g].desc;
+			p->group_desclen = c->grp[g].desclen;
+			break;
+		}
+	p->name = q->name;
+	p->desc = (const char *)c->ps + q->desc;
+	p->desclen = q->desclen;
+	p->type = q->type;
+	p->ndim = q->ndim;
+	for (k = 0; k < q->ndim; k++)
+		p->dims[k] = q->dims[k];
+	p->nelem = q->nelem;
+	p->data = c->ps + q->data;
+	p->processor = c->info.processor;
 	return BP_OK;
 }
 

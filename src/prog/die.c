@@ -14,6 +14,8 @@
 #include "bonepose/meta.h"
 #include "bonepose/table.h"
 
+#include <math.h>
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -88,6 +90,16 @@ int bp_reader_side_or_die(const struct bp_reader *r, int def)
 	if (bp_table_side(r, def, &side, &e) != BP_OK)
 		bp_fatal_error(&e);
 	return side;
+}
+
+double bp_reader_meta_number(const struct bp_reader *r, const char *key,
+                             double def)
+{
+	const char *v = bp_meta_get(bp_reader_meta(r), key);
+	double x;
+	if (!v || bp_num_parse(v, strlen(v), &x) != BP_OK || !isfinite(x))
+		return def;
+	return x;
 }
 
 void bp_reader_single_table_or_die(struct bp_reader *r, const char *opt)
