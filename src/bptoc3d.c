@@ -400,199 +400,228 @@ static void template_or_die(struct bp_c3dw *w, const struct bp_c3d *t)
 	}
 }
 
-int main(int argc, char **argv)
-{
-	struct cmdline c;
+/* What main() hands from step to step. */
+struct job {
+	struct cmdline *c;
 	struct bp_reader *r;
-	struct bp_strv pts = BP_STRV_INIT, labels = BP_STRV_INIT,
-	               descs = BP_STRV_INIT, angs = BP_STRV_INIT;
-	struct bp_c3d *tpl = NULL;
-	const struct bp_c3d_analog *an = NULL;
-	struct bp_c3dw *w;
-	struct bp_c3dw_layout L;
+	struct bp_strv pts;         /* the stream's points */
+	size_t npts;
+	long (*idx)[3];
+	double *xyz, *ana;          /* a frame's points; its analog samples */
+	double first_meta;          /* '# c3d.first-frame:' [1] */
 	struct pass p;
-	struct bp_error err;
-	FILE *out;
-	size_t i, npts;
-	long (*idx)[3], tcol, fcol;
-	double *xyz, *ana = NULL, first_meta, t0;
-	const char *lm;
-	int st;
+	struct bp_c3dw_layout L;
+	struct bp_c3dw *w;
+	struct bp_c3d *tpl;         /* --template, or NULL */
+	const struct bp_c3d_analog *an;
+};
 
-	bp_cli_init(argv[0]);
-	parse_args(&c, argc, argv);
-	r = bp_reader_open_or_die(c.input, BP_READ_REWINDABLE);
-	bp_reader_next_table_or_die(r);
-	bp_reader_expect_kind_or_die(r, "markers");
-	tcol = bp_reader_find(r, "time");
-	fcol = bp_reader_find(r, "frame");
-	bp_reader_points_or_die(r, &pts);
-	npts = pts.n;
-	for (i = 0; i < c.nkin; i++)
-		if (bp_strv_find(&pts, c.kin[i].name) >= 0)
+/* The stream's points, checked against what a C3D label holds. */
+static void points_or_die(struct job *j)
+{
+	struct bp_reader *r = j->r;
+	struct cmdline *c = j->c;
+	size_t i;
+	bp_reader_points_or_die(r, &j->pts);
+	j->npts = j->pts.n;
+	for (i = 0; i < c->nkin; i++)
+		if (bp_strv_find(&j->pts, c->kin[i].name) >= 0)
 			bp_fatal_usage("--kinematics: '%s' is a point of the marker "
-			               "stream", c.kin[i].name);
-	if (npts + c.nkin > 65535)
+			               "stream", c->kin[i].name);
+	if (j->npts + c->nkin > 65535)
 		bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r), "%zu "
-		            "points: a C3D file holds at most 65535", npts + c.nkin);
-	for (i = 0; i < npts; i++) {
-		size_t l = strlen(pts.v[i]);
+		            "points: a C3D file holds at most 65535",
+		            j->npts + c->nkin);
+	for (i = 0; i < j->npts; i++) {
+		const char *v = j->pts.v[i];
+		size_t l = strlen(v);
 		if (l > 255)
 			bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r),
 			            "point '%.40s...': a name of %zu bytes, and a C3D "
-			            "label holds at most 255", pts.v[i], l);
-		if (pts.v[i][l - 1] == ' ' || pts.v[i][0] == ' ')
+			            "label holds at most 255", v, l);
+		if (v[l - 1] == ' ' || v[0] == ' ')
 			bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r),
 			            "point '%s': a C3D label's blanks at either end "
-			            "are not read back", pts.v[i]);
-		if (strchr(pts.v[i], ' ') && !bp_quiet())
+			            "are not read back", v);
+		if (strchr(v, ' ') && !bp_quiet())
 			bp_warn_at(bp_reader_name(r), bp_reader_header_line(r),
 			           "point '%s': written as it is; c3dtobp reads the "
-			           "blanks of a label as '_'", pts.v[i]);
+			           "blanks of a label as '_'", v);
 	}
-	idx = malloc((npts + 1) * sizeof *idx);
-	xyz = malloc((3 * (npts + c.nkin) + 1) * sizeof *xyz);
-	if (!idx || !xyz)
+	j->idx = malloc((j->npts + 1) * sizeof *j->idx);
+	j->xyz = malloc((3 * (j->npts + c->nkin) + 1) * sizeof *j->xyz);
+	if (!j->idx || !j->xyz)
 		bp_fatal_nomem();
-	for (i = 0; i < npts; i++)
-		bp_reader_find_point(r, pts.v[i], idx[i]);
-	first_pass(&c, r, idx, npts, fcol, tcol, xyz, &p);
-	kin_open(&c, &p);
+	for (i = 0; i < j->npts; i++)
+		bp_reader_find_point(r, j->pts.v[i], j->idx[i]);
+}
 
-	memset(&L, 0, sizeof L);
-	L.rate = c.rate > 0 ? c.rate : bp_reader_meta_number(r, "rate", NAN);
-	if (!(L.rate > 0) && p.t1 > p.t0)
-		L.rate = 1.0 / (p.t1 - p.t0);
-	if (!(L.rate > 0) || !isfinite(L.rate))
+/* --integer: the best resolution that holds the largest coordinate (and
+ * the angles, which share the scale); a stream read from an integer file
+ * keeps its scale, when its coordinates fit: they are then whole
+ * multiples of it, and are written back as they were. */
+static double integer_scale(struct job *j)
+{
+	struct cmdline *c = j->c;
+	struct bp_reader *r = j->r;
+	size_t k;
+	double scale, s;
+	const char *sto, *u;
+	for (k = 0; k < c->nkin; k++) {
+		while (bp_reader_row_or_die(c->kin[k].r)) {
+			double a[3];
+			size_t i;
+			angles(c, &c->kin[k], bp_reader_values(c->kin[k].r), a);
+			for (i = 0; i < 3; i++)
+				if (fabs(a[i]) > j->p.maxabs)
+					j->p.maxabs = fabs(a[i]);
+		}
+		bp_reader_rewind_or_die(c->kin[k].r);
+	}
+	scale = j->p.maxabs > 0 ? j->p.maxabs / 32767 : 1;
+	s = bp_reader_meta_number(r, "c3d.scale", NAN);
+	sto = bp_meta_get(bp_reader_meta(r), "c3d.storage");
+	u = bp_meta_get(bp_reader_meta(r), "c3d.units");
+	if (sto && strcmp(sto, "integer") == 0 && s > 0 && u &&
+	    strcmp(u, "mm") == 0 && c->unit_mm == 1 && j->p.maxabs / s <= 32767)
+		scale = s;
+	return scale;
+}
+
+/* The file's layout: rate, first frame, frames, points, storage. */
+static void layout_or_die(struct job *j)
+{
+	struct cmdline *c = j->c;
+	struct bp_reader *r = j->r;
+	struct bp_c3dw_layout *L = &j->L;
+	memset(L, 0, sizeof *L);
+	L->rate = c->rate > 0 ? c->rate : bp_reader_meta_number(r, "rate", NAN);
+	if (!(L->rate > 0) && j->p.t1 > j->p.t0)
+		L->rate = 1.0 / (j->p.t1 - j->p.t0);
+	if (!(L->rate > 0) || !isfinite(L->rate))
 		bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r), "no "
 		            "'# rate:' and no time step to take POINT:RATE from: "
 		            "give --rate");
-	first_meta = bp_reader_meta_number(r, "c3d.first-frame", 1);
-	if (!(first_meta >= 1 && first_meta <= 4294967295.0) ||
-	    first_meta != floor(first_meta))
+	j->first_meta = bp_reader_meta_number(r, "c3d.first-frame", 1);
+	if (!(j->first_meta >= 1 && j->first_meta <= 4294967295.0) ||
+	    j->first_meta != floor(j->first_meta))
 		bp_fatal_at(bp_reader_name(r), bp_reader_meta_line(r,
 		            "c3d.first-frame"), "'# c3d.first-frame:' is not a "
 		            "frame number from 1");
-	if (!(first_meta + p.f0 >= 1))
+	if (!(j->first_meta + j->p.f0 >= 1))
 		bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r) + 1,
 		            "the first frame, %.0f, would be before the capture's "
-		            "frame 1 ('# c3d.first-frame:' %.0f)", p.f0, first_meta);
-	L.first_frame = (unsigned long)(first_meta + p.f0);
-	L.nframes = p.nrows;
-	L.npoints = npts + c.nkin;
-	L.is_float = !c.is_integer;
-	L.scale = 0.1;
-	if (c.is_integer) {
-		/* The best resolution that holds the largest coordinate (and the
-		 * angles, which share the scale). */
-		size_t k;
-		for (k = 0; k < c.nkin; k++) {
-			while (bp_reader_row_or_die(c.kin[k].r)) {
-				double a[3];
-				size_t j;
-				angles(&c, &c.kin[k], bp_reader_values(c.kin[k].r), a);
-				for (j = 0; j < 3; j++)
-					if (fabs(a[j]) > p.maxabs)
-						p.maxabs = fabs(a[j]);
-			}
-			bp_reader_rewind_or_die(c.kin[k].r);
-		}
-		L.scale = p.maxabs > 0 ? p.maxabs / 32767 : 1;
-		/* A stream read from an integer file keeps its scale, when its
-		 * coordinates fit: they are then whole multiples of it, and are
-		 * written back as they were. */
-		{
-			double s = bp_reader_meta_number(r, "c3d.scale", NAN);
-			const char *sto = bp_meta_get(bp_reader_meta(r), "c3d.storage");
-			const char *u = bp_meta_get(bp_reader_meta(r), "c3d.units");
-			if (sto && strcmp(sto, "integer") == 0 && s > 0 && u &&
-			    strcmp(u, "mm") == 0 && c.unit_mm == 1 &&
-			    p.maxabs / s <= 32767)
-				L.scale = s;
-		}
-	}
+		            "frame 1 ('# c3d.first-frame:' %.0f)", j->p.f0,
+		            j->first_meta);
+	L->first_frame = (unsigned long)(j->first_meta + j->p.f0);
+	L->nframes = j->p.nrows;
+	L->npoints = j->npts + c->nkin;
+	L->is_float = !c->is_integer;
+	L->scale = c->is_integer ? integer_scale(j) : 0.1;
+}
 
-	if (bp_c3dw_new(&w, c.processor) != BP_OK)
-		bp_fatal_nomem();
-	if (c.template) {
-		const struct bp_c3d_info *ti;
-		bp_input_note_or_die(c.template);
-		if (bp_c3d_open(&tpl, c.template, &err) != BP_OK)
-			bp_fatal("%s", err.msg);
-		ti = bp_c3d_info(tpl);
-		if (ti->nframes != p.nrows || ti->first_frame != L.first_frame)
-			bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r),
-			            "frames %lu to %lu, and the template %s holds "
-			            "frames %lu to %lu: the stream must be of the "
-			            "template's frames", L.first_frame,
-			            L.first_frame + p.nrows - 1, c.template,
-			            ti->first_frame,
-			            ti->first_frame + ti->nframes - 1);
-		if (fabs(ti->rate - L.rate) > 1e-6 * L.rate)
-			bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r),
-			            "rate %g Hz, and the template %s %g Hz", L.rate,
-			            c.template, ti->rate);
-		if (ti->analog_per_frame && c.is_integer && ti->is_float)
-			bp_fatal_usage("--integer: the template %s stores its "
-			               "analog samples as reals, which 16-bit integers "
-			               "cannot hold", c.template);
-		if (ti->analog_per_frame) {
-			if (bp_c3d_analog(tpl, &an) != BP_OK)
-				bp_fatal("%s", bp_c3d_error(tpl));
-			L.analog_channels = an->nchannels;
-			L.analog_per_frame = an->per_frame;
-			ana = malloc((an->nchannels * an->per_frame + 1) *
-			             sizeof *ana);
-			if (!ana)
-				bp_fatal_nomem();
-		}
-		template_or_die(w, tpl);
+/* --template: the template's frames must be the stream's; its groups and
+ * its analog channels are copied. */
+static void template_open_or_die(struct job *j)
+{
+	struct cmdline *c = j->c;
+	struct bp_reader *r = j->r;
+	struct bp_c3dw_layout *L = &j->L;
+	const struct bp_c3d_info *ti;
+	struct bp_error err;
+	bp_input_note_or_die(c->template);
+	if (bp_c3d_open(&j->tpl, c->template, &err) != BP_OK)
+		bp_fatal("%s", err.msg);
+	ti = bp_c3d_info(j->tpl);
+	if (ti->nframes != j->p.nrows || ti->first_frame != L->first_frame)
+		bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r),
+		            "frames %lu to %lu, and the template %s holds frames "
+		            "%lu to %lu: the stream must be of the template's "
+		            "frames", L->first_frame,
+		            L->first_frame + j->p.nrows - 1, c->template,
+		            ti->first_frame, ti->first_frame + ti->nframes - 1);
+	if (fabs(ti->rate - L->rate) > 1e-6 * L->rate)
+		bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r),
+		            "rate %g Hz, and the template %s %g Hz", L->rate,
+		            c->template, ti->rate);
+	if (ti->analog_per_frame && c->is_integer && ti->is_float)
+		bp_fatal_usage("--integer: the template %s stores its analog "
+		               "samples as reals, which 16-bit integers cannot "
+		               "hold", c->template);
+	if (ti->analog_per_frame) {
+		if (bp_c3d_analog(j->tpl, &j->an) != BP_OK)
+			bp_fatal("%s", bp_c3d_error(j->tpl));
+		L->analog_channels = j->an->nchannels;
+		L->analog_per_frame = j->an->per_frame;
+		j->ana = malloc((j->an->nchannels * j->an->per_frame + 1) *
+		                sizeof *j->ana);
+		if (!j->ana)
+			bp_fatal_nomem();
 	}
+	template_or_die(j->w, j->tpl);
+}
 
-	/* POINT: the markers, then the model outputs. */
-	lm = bp_meta_get(bp_reader_meta(r), "landmarks");
-	for (i = 0; i < npts; i++) {
-		int is_lm = 0;
-		if (lm) {
-			size_t l = strlen(pts.v[i]);
-			const char *s = lm;
-			while ((s = strstr(s, pts.v[i])) != NULL) {
-				if ((s == lm || s[-1] == ' ') &&
-				    (s[l] == ' ' || s[l] == '\0'))
-					is_lm = 1;
-				s += l;
-			}
-		}
-		bp_nomem_or_die(bp_strv_push(&labels, pts.v[i]));
-		bp_nomem_or_die(bp_strv_push(&descs, is_lm ? "landmark" : ""));
+/* Whether name is a word of the '# landmarks:' line lm. */
+static int is_landmark(const char *lm, const char *name)
+{
+	size_t l = strlen(name);
+	const char *s = lm;
+	while (lm && (s = strstr(s, name)) != NULL) {
+		if ((s == lm || s[-1] == ' ') && (s[l] == ' ' || s[l] == '\0'))
+			return 1;
+		s += l;
 	}
-	for (i = 0; i < c.nkin; i++) {
-		bp_nomem_or_die(bp_strv_push(&labels, c.kin[i].name));
-		bp_nomem_or_die(bp_strv_push(&descs, c.pig ? "knee angles: "
+	return 0;
+}
+
+/* POINT: the markers, then the model outputs. */
+static void point_group_or_die(struct job *j)
+{
+	struct cmdline *c = j->c;
+	struct bp_strv labels = BP_STRV_INIT, descs = BP_STRV_INIT,
+	               angs = BP_STRV_INIT;
+	const char *lm = bp_meta_get(bp_reader_meta(j->r), "landmarks");
+	size_t i;
+	for (i = 0; i < j->npts; i++) {
+		bp_nomem_or_die(bp_strv_push(&labels, j->pts.v[i]));
+		bp_nomem_or_die(bp_strv_push(&descs, is_landmark(lm, j->pts.v[i])
+		                             ? "landmark" : ""));
+	}
+	for (i = 0; i < c->nkin; i++) {
+		bp_nomem_or_die(bp_strv_push(&labels, c->kin[i].name));
+		bp_nomem_or_die(bp_strv_push(&descs, c->pig ? "knee angles: "
 		                             "flexion, adduction, internal rotation"
 		                             : "knee angles: flexion, abduction, "
 		                             "internal rotation"));
-		bp_nomem_or_die(bp_strv_push(&angs, c.kin[i].name));
+		bp_nomem_or_die(bp_strv_push(&angs, c->kin[i].name));
 	}
-	par_or_die(bp_c3dw_group(w, "POINT", "3D point parameters"), "POINT");
-	labels_or_die(w, "LABELS", "point labels",
+	par_or_die(bp_c3dw_group(j->w, "POINT", "3D point parameters"), "POINT");
+	labels_or_die(j->w, "LABELS", "point labels",
 	              (const char *const *)labels.v, labels.n);
-	labels_or_die(w, "DESCRIPTIONS", "point descriptions",
+	labels_or_die(j->w, "DESCRIPTIONS", "point descriptions",
 	              (const char *const *)descs.v, descs.n);
-	par_or_die(bp_c3dw_string(w, "POINT", "UNITS", "3D units", c.units),
+	par_or_die(bp_c3dw_string(j->w, "POINT", "UNITS", "3D units", c->units),
 	           "POINT:UNITS");
-	if (c.nkin) {
-		par_or_die(bp_c3dw_strings(w, "POINT", "ANGLES", "angle outputs",
+	if (c->nkin) {
+		par_or_die(bp_c3dw_strings(j->w, "POINT", "ANGLES", "angle outputs",
 		                           (const char *const *)angs.v, angs.n),
 		           "POINT:ANGLES");
-		par_or_die(bp_c3dw_string(w, "POINT", "ANGLE_UNITS", "angle units",
-		                          "deg"), "POINT:ANGLE_UNITS");
+		par_or_die(bp_c3dw_string(j->w, "POINT", "ANGLE_UNITS",
+		                          "angle units", "deg"), "POINT:ANGLE_UNITS");
 	}
-	t0 = (first_meta - 1) / L.rate;
-	events_or_die(w, r, t0);
+	bp_strv_free(&labels);
+	bp_strv_free(&descs);
+	bp_strv_free(&angs);
+}
 
-	out = bp_output_open_or_die(c.output);
-	st = bp_c3dw_begin(w, out, &L);
+/* The header and parameter section, then every frame. */
+static void write_or_die(struct job *j, FILE *out)
+{
+	struct cmdline *c = j->c;
+	struct bp_reader *r = j->r;
+	const struct bp_c3dw_layout *L = &j->L;
+	unsigned long k = 0;
+	int st = bp_c3dw_begin(j->w, out, L);
 	if (st == BP_ERANGE)
 		bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r), "the "
 		            "parameters need more than 255 blocks, a C3D file's "
@@ -601,59 +630,83 @@ int main(int argc, char **argv)
 		bp_fatal_nomem();
 	else if (st == BP_EINVAL)
 		bp_fatal_at(bp_reader_name(r), bp_reader_header_line(r), "frames "
-		            "%lu to %lu at %g Hz: not a C3D file's", L.first_frame,
-		            L.first_frame + L.nframes - 1, L.rate);
+		            "%lu to %lu at %g Hz: not a C3D file's", L->first_frame,
+		            L->first_frame + L->nframes - 1, L->rate);
 	else if (st != BP_OK)
 		write_failed(out);
 	bp_reader_rewind_or_die(r);
-	{
-		unsigned long k = 0;
-		while (bp_reader_row_or_die(r)) {
-			size_t j;
-			file_xyz(&c, bp_reader_values(r), idx, npts, xyz);
-			for (j = 0; j < c.nkin; j++) {
-				if (!bp_reader_row_or_die(c.kin[j].r))
-					bp_fatal("internal error: kinematics rows");
-				angles(&c, &c.kin[j], bp_reader_values(c.kin[j].r),
-				       xyz + 3 * (npts + j));
-			}
-			if (ana && bp_c3d_read_analog_raw(tpl, k, ana) != BP_OK)
-				bp_fatal("%s", bp_c3d_error(tpl));
-			st = bp_c3dw_frame(w, out, xyz, ana);
-			if (st == BP_ERANGE)
-				bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "a "
-				            "value does not fit a 16-bit integer "
-				            "(--integer)");
-			if (st != BP_OK)
-				write_failed(out);
-			k++;
+	while (bp_reader_row_or_die(r)) {
+		size_t i;
+		file_xyz(c, bp_reader_values(r), j->idx, j->npts, j->xyz);
+		for (i = 0; i < c->nkin; i++) {
+			if (!bp_reader_row_or_die(c->kin[i].r))
+				bp_fatal("internal error: kinematics rows");
+			angles(c, &c->kin[i], bp_reader_values(c->kin[i].r),
+			       j->xyz + 3 * (j->npts + i));
 		}
+		if (j->ana && bp_c3d_read_analog_raw(j->tpl, k, j->ana) != BP_OK)
+			bp_fatal("%s", bp_c3d_error(j->tpl));
+		st = bp_c3dw_frame(j->w, out, j->xyz, j->ana);
+		if (st == BP_ERANGE)
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "a value "
+			            "does not fit a 16-bit integer (--integer)");
+		if (st != BP_OK)
+			write_failed(out);
+		k++;
 	}
-	if (bp_c3dw_end(w, out) != BP_OK)
+	if (bp_c3dw_end(j->w, out) != BP_OK)
 		write_failed(out);
+}
+
+int main(int argc, char **argv)
+{
+	struct cmdline c;
+	struct job j;
+	FILE *out;
+	size_t i;
+	int st;
+
+	bp_cli_init(argv[0]);
+	parse_args(&c, argc, argv);
+	memset(&j, 0, sizeof j);
+	j.c = &c;
+	bp_strv_init(&j.pts);
+	j.r = bp_reader_open_or_die(c.input, BP_READ_REWINDABLE);
+	bp_reader_next_table_or_die(j.r);
+	bp_reader_expect_kind_or_die(j.r, "markers");
+	points_or_die(&j);
+	first_pass(&c, j.r, j.idx, j.npts, bp_reader_find(j.r, "frame"),
+	           bp_reader_find(j.r, "time"), j.xyz, &j.p);
+	kin_open(&c, &j.p);
+	layout_or_die(&j);
+	if (bp_c3dw_new(&j.w, c.processor) != BP_OK)
+		bp_fatal_nomem();
+	if (c.template)
+		template_open_or_die(&j);
+	point_group_or_die(&j);
+	events_or_die(j.w, j.r, (j.first_meta - 1) / j.L.rate);
+	out = bp_output_open_or_die(c.output);
+	write_or_die(&j, out);
 	bp_output_close_or_die(out);
 
-	bp_c3dw_free(w);
-	if (tpl)
-		bp_c3d_close(tpl);
-	free(ana);
-	free(idx);
-	free(xyz);
+	bp_c3dw_free(j.w);
+	if (j.tpl)
+		bp_c3d_close(j.tpl);
+	free(j.ana);
+	free(j.idx);
+	free(j.xyz);
 	for (i = 0; i < c.nkin; i++) {
 		bp_reader_close(c.kin[i].r);
 		free((char *)c.kin[i].name);
 	}
 	free(c.kin);
-	bp_strv_free(&pts);
-	bp_strv_free(&labels);
-	bp_strv_free(&descs);
-	bp_strv_free(&angs);
-	st = bp_reader_next_table(r);
+	bp_strv_free(&j.pts);
+	st = bp_reader_next_table(j.r);
 	if (st == BP_OK && !bp_quiet())
-		bp_warn_at(bp_reader_name(r), bp_reader_line(r), "the stream has "
-		           "more tables: only table 0 was written");
+		bp_warn_at(bp_reader_name(j.r), bp_reader_line(j.r), "the stream "
+		           "has more tables: only table 0 was written");
 	else if (st != BP_OK && st != BP_EOF)
-		bp_reader_die(r);
-	bp_reader_close(r);
+		bp_reader_die(j.r);
+	bp_reader_close(j.r);
 	return BP_EXIT_OK;
 }

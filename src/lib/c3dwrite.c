@@ -16,7 +16,9 @@
  * number, then the type, the dimensions and the data before the
  * description.  The last record's offset is 0.
  */
+#include "bonepose/c3d.h"
 #include "bonepose/c3dwrite.h"
+#include "bonepose/error.h"
 
 #include <ctype.h>
 #include <math.h>

@@ -12,6 +12,7 @@
 #include "bonepose/stream.h"
 #include "bonepose/strv.h"
 #include "bonepose/meta.h"
+#include "bonepose/num.h"
 #include "bonepose/table.h"
 
 #include <math.h>
