@@ -69,24 +69,175 @@ static void shank_point(const struct bp_pose *J,
  * parameters too), and (dist) each marker's residual distance.  Returns
  * the status of bp_knee_eval().
  */
+/* The sums of a frame's normal equations as its markers add to them. */
+struct eval_sums {
+	double S0, S1[3], S2[6];   /* the isotropic markers' moments */
+	double gr[3], gt[3];       /* the gradient's rotation and translation */
+	/* The per-coordinate weighted thigh markers' blocks: dd, dtau
+	 * (full 3 x 3) and tau-tau (diagonal). */
+	double Add[9], Adt[9], Dtt[3];
+	double r2max;              /* the largest |p|^2 */
+};
+
+/* A thigh marker weighted per femoral axis (D; the residual weighted,
+ * De; the marker in the femur frame, yt) added to the sums. */
+static void thigh_block(struct eval_sums *s, const double yt[3],
+                        const double *D, const double De[3])
+{
+	/* A = [yt]x: H_dd += A^T D A, H_dtau += A D, H_tautau += D; g_d +=
+	 * yt x De, g_tau += De.  Written out without A's zeros (the sums and
+	 * products are those of the loops over A that the lower triangle
+	 * had, to the bit; the upper triangle mirrors it). */
+	const double x0 = yt[0], x1 = yt[1], x2 = yt[2];
+	double t;
+	int j;
+	s->Add[0] += D[1] * x2 * x2 + D[2] * x1 * x1;
+	s->Add[4] += D[0] * x2 * x2 + D[2] * x0 * x0;
+	s->Add[8] += D[0] * x1 * x1 + D[1] * x0 * x0;
+	t = -(D[2] * x0 * x1);
+	s->Add[3] += t;
+	s->Add[1] += t;
+	t = -(D[1] * x0 * x2);
+	s->Add[6] += t;
+	s->Add[2] += t;
+	t = -(D[0] * x1 * x2);
+	s->Add[7] += t;
+	s->Add[5] += t;
+	s->Adt[1] += -x2 * D[1];
+	s->Adt[2] += x1 * D[2];
+	s->Adt[3] += x2 * D[0];
+	s->Adt[5] += -x0 * D[2];
+	s->Adt[6] += -x1 * D[0];
+	s->Adt[7] += x0 * D[1];
+	for (j = 0; j < 3; j++)
+		s->Dtt[j] += D[j];
+	s->gr[0] += yt[1] * De[2] - yt[2] * De[1];
+	s->gr[1] += yt[2] * De[0] - yt[0] * De[2];
+	s->gr[2] += yt[0] * De[1] - yt[1] * De[0];
+	s->gt[0] += De[0];
+	s->gt[1] += De[1];
+	s->gt[2] += De[2];
+}
+
+/* A shank marker's share of the joint's columns (Hx, nx rows of P):
+ * rows d (p x b), tau (b), and among themselves (b_k . b_l); gradient
+ * b_k . e into g; c2max the largest |b_k|^2. */
+static void joint_columns(double *Hx, double *g, double *c2max, int nx,
+                          int P, double w, const double p[3],
+                          const double e[3], const double (*b3)[3])
+{
+	int a, b;
+	for (a = 0; a < nx; a++) {
+		const double *ba = b3[a];
+		double *row = Hx + a * P,
+		       nb = ba[0] * ba[0] + ba[1] * ba[1] + ba[2] * ba[2];
+		row[0] += w * (p[1] * ba[2] - p[2] * ba[1]);
+		row[1] += w * (p[2] * ba[0] - p[0] * ba[2]);
+		row[2] += w * (p[0] * ba[1] - p[1] * ba[0]);
+		row[3] += w * ba[0];
+		row[4] += w * ba[1];
+		row[5] += w * ba[2];
+		for (b = a; b < nx; b++)
+			row[6 + b] += w * (ba[0] * b3[b][0] +
+			                   ba[1] * b3[b][1] +
+			                   ba[2] * b3[b][2]);
+		g[6 + a] += w * (ba[0] * e[0] + ba[1] * e[1] +
+		                     ba[2] * e[2]);
+		if (nb > c2max[a])
+			c2max[a] = nb;
+	}
+}
+
+/* The frame's normal matrix ne->H (P x P, both triangles) and gradient
+ * from the sums and the joint's columns Hx: J_i = [-[p]x, I, b], H_dd =
+ * tr(S2) I - S2, H_dtau = [S1]x, H_tautau = S0 I, plus the thigh's
+ * per-axis blocks. */
+static void normal_matrix(struct neq *ne, const struct eval_sums *s,
+                          const double *Hx, int nx, int P)
+{
+	int a, b;
+	double *H = ne->H, tr = s->S2[0] + s->S2[3] + s->S2[5];
+	const double Sfull[9] = {s->S2[0], s->S2[1], s->S2[2],
+	                         s->S2[1], s->S2[3], s->S2[4],
+	                         s->S2[2], s->S2[4], s->S2[5]};
+	for (a = 0; a < 3; a++)
+		for (b = 0; b < 3; b++) {
+			H[a * P + b] = (a == b ? tr : 0) - Sfull[3 * a + b];
+			H[(3 + a) * P + 3 + b] = a == b ? s->S0 : 0;
+		}
+	H[0 * P + 3] = 0;
+	H[0 * P + 4] = -s->S1[2];
+	H[0 * P + 5] = s->S1[1];
+	H[1 * P + 3] = s->S1[2];
+	H[1 * P + 4] = 0;
+	H[1 * P + 5] = -s->S1[0];
+	H[2 * P + 3] = -s->S1[1];
+	H[2 * P + 4] = s->S1[0];
+	H[2 * P + 5] = 0;
+	for (a = 0; a < 3; a++) {
+		for (b = 0; b < 3; b++) {
+			H[a * P + b] += s->Add[3 * a + b];
+			H[a * P + 3 + b] += s->Adt[3 * a + b];
+		}
+		H[(3 + a) * P + 3 + a] += s->Dtt[a];
+	}
+	for (a = 0; a < 3; a++)
+		for (b = 0; b < 3; b++)
+			H[(3 + b) * P + a] = H[a * P + 3 + b];
+	for (a = 0; a < nx; a++) {
+		const double *row = Hx + a * P;
+		for (b = 0; b < 6; b++)
+			H[(6 + a) * P + b] = H[b * P + 6 + a] = row[b];
+		for (b = a; b < nx; b++)
+			H[(6 + a) * P + 6 + b] = H[(6 + b) * P + 6 + a] =
+			    row[6 + b];
+	}
+	for (a = 0; a < 3; a++) {
+		ne->g[a] = s->gr[a];
+		ne->g[3 + a] = s->gt[a];
+	}
+}
+
+/* A marker of weight w at p (femur frame, residual e) added to the
+ * isotropic sums: its moments, g_d = sum w p x e, g_tau = sum w e. */
+static void marker_sums(struct eval_sums *s, double w, const double p[3],
+                        const double e[3])
+{
+	double r2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+	if (r2 > s->r2max)
+		s->r2max = r2;
+	s->S0 += w;
+	s->S1[0] += w * p[0];
+	s->S1[1] += w * p[1];
+	s->S1[2] += w * p[2];
+	s->S2[0] += w * p[0] * p[0];
+	s->S2[1] += w * p[0] * p[1];
+	s->S2[2] += w * p[0] * p[2];
+	s->S2[3] += w * p[1] * p[1];
+	s->S2[4] += w * p[1] * p[2];
+	s->S2[5] += w * p[2] * p[2];
+	s->gr[0] += w * (p[1] * e[2] - p[2] * e[1]);
+	s->gr[1] += w * (p[2] * e[0] - p[0] * e[2]);
+	s->gr[2] += w * (p[0] * e[1] - p[1] * e[0]);
+	s->gt[0] += w * e[0];
+	s->gt[1] += w * e[1];
+	s->gt[2] += w * e[2];
+}
+
 int bpi_chain_eval(struct bp_knee *k, int nq, int nth,
                     const struct fitdata *d, const struct bp_pose *F,
                     const double *q, struct neq *ne, int want_h, double *dist)
 {
 	struct bp_pose J;
 	struct bp_knee_deriv dv[BP_KNEE_MAXDOF + BP_KNEE_MAXTHETA];
-	double S0 = 0, S1[3] = {0, 0, 0}, S2[6] = {0, 0, 0, 0, 0, 0};
-	double gr[3] = {0, 0, 0}, gt[3] = {0, 0, 0};
-	/* The per-coordinate weighted thigh markers' blocks: dd, dtau
-	 * (full 3 x 3) and tau-tau (diagonal). */
-	double Add[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0},
-	       Adt[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, Dtt[3] = {0, 0, 0};
+	struct eval_sums sa;
 	double Hx[P_MAX * P_MAX]; /* columns of the joint part, below */
-	double r2max = 0, c2max[BP_KNEE_MAXDOF + BP_KNEE_MAXTHETA];
+	double c2max[BP_KNEE_MAXDOF + BP_KNEE_MAXTHETA];
 	double cost = 0, sw = 0;
 	const int nx = nq + nth, P = 6 + nx;
-	int st, a, b;
+	int st, a;
 	size_t i, n = 0;
+	memset(&sa, 0, sizeof sa);
 	st = bp_knee_eval(k, q, &J, dv, nth ? dv + nq : NULL);
 	if (st != BP_OK)
 		return st;
@@ -127,45 +278,9 @@ int bpi_chain_eval(struct bp_knee *k, int nq, int nth,
 			r2 = d->x[3 * i] * d->x[3 * i] +
 			     d->x[3 * i + 1] * d->x[3 * i + 1] +
 			     d->x[3 * i + 2] * d->x[3 * i + 2];
-			if (r2 > r2max)
-				r2max = r2;
-			{
-				/* A = [yt]x: H_dd += A^T D A, H_dtau += A D,
-				 * H_tautau += D; g_d += yt x De, g_tau +=
-				 * De. */
-				/* Written out without A's zeros (the sums and
-				 * products are those of the loops over A that the
-				 * lower triangle had, to the bit; the upper
-				 * triangle mirrors it). */
-				const double x0 = yt[0], x1 = yt[1], x2 = yt[2];
-				double t;
-				Add[0] += D[1] * x2 * x2 + D[2] * x1 * x1;
-				Add[4] += D[0] * x2 * x2 + D[2] * x0 * x0;
-				Add[8] += D[0] * x1 * x1 + D[1] * x0 * x0;
-				t = -(D[2] * x0 * x1);
-				Add[3] += t;
-				Add[1] += t;
-				t = -(D[1] * x0 * x2);
-				Add[6] += t;
-				Add[2] += t;
-				t = -(D[0] * x1 * x2);
-				Add[7] += t;
-				Add[5] += t;
-				Adt[1] += -x2 * D[1];
-				Adt[2] += x1 * D[2];
-				Adt[3] += x2 * D[0];
-				Adt[5] += -x0 * D[2];
-				Adt[6] += -x1 * D[0];
-				Adt[7] += x0 * D[1];
-				for (j = 0; j < 3; j++)
-					Dtt[j] += D[j];
-				gr[0] += yt[1] * De[2] - yt[2] * De[1];
-				gr[1] += yt[2] * De[0] - yt[0] * De[2];
-				gr[2] += yt[0] * De[1] - yt[1] * De[0];
-				gt[0] += De[0];
-				gt[1] += De[1];
-				gt[2] += De[2];
-			}
+			if (r2 > sa.r2max)
+				sa.r2max = r2;
+			thigh_block(&sa, yt, D, De);
 			continue;
 		}
 		if (!shank) {
@@ -191,105 +306,23 @@ int bpi_chain_eval(struct bp_knee *k, int nq, int nth,
 			dist[i] = sqrt(ee);
 		if (!want_h)
 			continue;
-		{
-			double r2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
-			if (r2 > r2max)
-				r2max = r2;
-		}
-		S0 += w;
-		S1[0] += w * p[0];
-		S1[1] += w * p[1];
-		S1[2] += w * p[2];
-		S2[0] += w * p[0] * p[0];
-		S2[1] += w * p[0] * p[1];
-		S2[2] += w * p[0] * p[2];
-		S2[3] += w * p[1] * p[1];
-		S2[4] += w * p[1] * p[2];
-		S2[5] += w * p[2] * p[2];
-		/* g_d = sum w p x e, g_tau = sum w e. */
-		gr[0] += w * (p[1] * e[2] - p[2] * e[1]);
-		gr[1] += w * (p[2] * e[0] - p[0] * e[2]);
-		gr[2] += w * (p[0] * e[1] - p[1] * e[0]);
-		gt[0] += w * e[0];
-		gt[1] += w * e[1];
-		gt[2] += w * e[2];
+		marker_sums(&sa, w, p, e);
 		if (!shank)
 			continue;
-		/* The joint's columns: rows d (p x b), tau (b), and among
-		 * themselves (b_k . b_l); gradient b_k . e. */
-		for (a = 0; a < nx; a++) {
-			const double *ba = b3[a];
-			double *row = Hx + a * P,
-			       nb = ba[0] * ba[0] + ba[1] * ba[1] + ba[2] * ba[2];
-			row[0] += w * (p[1] * ba[2] - p[2] * ba[1]);
-			row[1] += w * (p[2] * ba[0] - p[0] * ba[2]);
-			row[2] += w * (p[0] * ba[1] - p[1] * ba[0]);
-			row[3] += w * ba[0];
-			row[4] += w * ba[1];
-			row[5] += w * ba[2];
-			for (b = a; b < nx; b++)
-				row[6 + b] += w * (ba[0] * b3[b][0] +
-				                   ba[1] * b3[b][1] +
-				                   ba[2] * b3[b][2]);
-			ne->g[6 + a] += w * (ba[0] * e[0] + ba[1] * e[1] +
-			                     ba[2] * e[2]);
-			if (nb > c2max[a])
-				c2max[a] = nb;
-		}
+		joint_columns(Hx, ne->g, c2max, nx, P, w, p, e,
+		              (const double (*)[3])b3);
 	}
 	ne->cost = cost;
 	ne->sw = sw;
 	ne->n = n;
 	if (want_h) {
-		ne->rmax = sqrt(r2max);
+		ne->rmax = sqrt(sa.r2max);
 		for (a = 0; a < nx; a++)
 			ne->cmax[6 + a] = sqrt(c2max[a]);
 	}
 	if (!want_h)
 		return BP_OK;
-	{
-		/* J_i = [-[p]x, I, b]: H_dd = tr(S2) I - S2, H_dtau = [S1]x,
-		 * H_tautau = S0 I. */
-		double *H = ne->H, tr = S2[0] + S2[3] + S2[5];
-		const double Sfull[9] = {S2[0], S2[1], S2[2], S2[1], S2[3],
-		                         S2[4], S2[2], S2[4], S2[5]};
-		for (a = 0; a < 3; a++)
-			for (b = 0; b < 3; b++) {
-				H[a * P + b] = (a == b ? tr : 0) - Sfull[3 * a + b];
-				H[(3 + a) * P + 3 + b] = a == b ? S0 : 0;
-			}
-		H[0 * P + 3] = 0;
-		H[0 * P + 4] = -S1[2];
-		H[0 * P + 5] = S1[1];
-		H[1 * P + 3] = S1[2];
-		H[1 * P + 4] = 0;
-		H[1 * P + 5] = -S1[0];
-		H[2 * P + 3] = -S1[1];
-		H[2 * P + 4] = S1[0];
-		H[2 * P + 5] = 0;
-		for (a = 0; a < 3; a++) {
-			for (b = 0; b < 3; b++) {
-				H[a * P + b] += Add[3 * a + b];
-				H[a * P + 3 + b] += Adt[3 * a + b];
-			}
-			H[(3 + a) * P + 3 + a] += Dtt[a];
-		}
-		for (a = 0; a < 3; a++)
-			for (b = 0; b < 3; b++)
-				H[(3 + b) * P + a] = H[a * P + 3 + b];
-		for (a = 0; a < nx; a++) {
-			const double *row = Hx + a * P;
-			for (b = 0; b < 6; b++)
-				H[(6 + a) * P + b] = H[b * P + 6 + a] = row[b];
-			for (b = a; b < nx; b++)
-				H[(6 + a) * P + 6 + b] = H[(6 + b) * P + 6 + a] =
-				    row[6 + b];
-		}
-		for (a = 0; a < 3; a++) {
-			ne->g[a] = gr[a];
-			ne->g[3 + a] = gt[a];
-		}
-	}
+	normal_matrix(ne, &sa, Hx, nx, P);
 	return BP_OK;
 }
 

@@ -1036,6 +1036,139 @@ static void matmul(int n, const double *A, const double *B, double *C)
  * tmp (nf + 3 nt) are work space.  *change: the largest |log| ratio of a
  * new variance to the old.
  */
+/* The used thigh coordinates' Jacobian rows [-[yt]x, I, 0] of a frame
+ * (rows of J, stride NP_MAX; their weights w, their squared residuals r)
+ * and H less their share (Sm, np x np): the shank's. */
+static void thigh_rows(const struct fitdata *d, const struct bp_pose *F,
+                       size_t nt, int np, double *J, double *w, double *r,
+                       double *Sm)
+{
+	size_t i, j;
+	int a, b;
+	for (i = 0; i < nt; i++) {
+		double yt[3];
+		if (!d->use[i])
+			continue;
+		bpi_to_femur(yt, F, d->y + 3 * i);
+		for (j = 0; j < 3; j++) {
+			double *row = J + (3 * i + j) * NP_MAX,
+			       e = d->x[3 * i + j] - yt[j];
+			for (a = 0; a < np; a++)
+				row[a] = 0;
+			row[0] = j == 0 ? 0 : j == 1 ? -yt[2] : yt[1];
+			row[1] = j == 0 ? yt[2] : j == 1 ? 0 : -yt[0];
+			row[2] = j == 0 ? -yt[1] : j == 1 ? yt[0] : 0;
+			row[3 + j] = 1;
+			w[3 * i + j] = d->wt3 ? d->wt3[3 * i + j] : d->wt[i];
+			r[3 * i + j] = e * e;
+			for (a = 0; a < 6; a++)
+				for (b = 0; b < 6; b++)
+					Sm[a * np + b] -= w[3 * i + j] * row[a] * row[b];
+		}
+	}
+}
+
+/* A frame's share of the reweighting's sums: the shank's error carried
+ * into each thigh residual, J M Hs M J^T (Sm = M Hs M; the shank's
+ * weights the inverse of its variance), into sbar and cnt; and E e_c^2 =
+ * sum_k (delta_ck - P_ck)^2 var_k + the shank's, P = J M J^T W the fit's
+ * hat matrix, into G (n3 x n3).  V: work space, n3 rows of NP_MAX. */
+static void hat_terms(size_t n3, int np, const double *J, const double *M,
+                      const double *Sm, const double *w, const double *r,
+                      double *V, double *sbar, double *cnt, double *G)
+{
+	size_t ci, ck;
+	int a, b;
+	for (ci = 0; ci < n3; ci++) {
+		const double *row = J + ci * NP_MAX;
+		double *v = V + ci * NP_MAX, sc = 0;
+		if (isnan(r[ci]))
+			continue;
+		for (a = 0; a < np; a++) {
+			double t = 0, u = 0;
+			for (b = 0; b < np; b++) {
+				t += row[b] * M[b * np + a];
+				u += row[b] * Sm[b * np + a];
+			}
+			v[a] = t;
+			sc += u * row[a];
+		}
+		sbar[ci] += sc;
+		cnt[ci] += 1;
+	}
+	for (ci = 0; ci < n3; ci++) {
+		const double *v = V + ci * NP_MAX;
+		if (isnan(r[ci]))
+			continue;
+		/* J M J^T is symmetric: each pair once. */
+		for (ck = ci; ck < n3; ck++) {
+			const double *row = J + ck * NP_MAX;
+			double h = v[0] * row[0] + v[1] * row[1] + v[2] * row[2] +
+			           v[3] * row[3] + v[4] * row[4] + v[5] * row[5],
+			       p, q;
+			if (isnan(r[ck]))
+				continue;
+			p = (ci == ck) - w[ck] * h;
+			q = (ci == ck) - w[ci] * h;
+			G[ci * n3 + ck] += p * p;
+			if (ck != ci)
+				G[ck * n3 + ci] += q * q;
+		}
+	}
+}
+
+/* G x = vnew by Gauss-Seidel from x = var (into x; each x_i at least
+ * 1e-12 var_i), over the coordinates with a value and a positive
+ * diagonal, to 1e-9 relative or 100 rounds. */
+static void gauss_seidel(double *x, const double *G, const double *vnew,
+                         const double *var, size_t n3)
+{
+	size_t i, j;
+	int it;
+	for (i = 0; i < n3; i++)
+		x[i] = var[i];
+	for (it = 0; it < 100; it++) {
+		double dmax = 0;
+		for (i = 0; i < n3; i++) {
+			double rhs;
+			if (isnan(vnew[i]) || !(G[i * n3 + i] > 0))
+				continue;
+			rhs = vnew[i];
+			for (j = 0; j < n3; j++)
+				if (j != i && !isnan(vnew[j]))
+					rhs -= G[i * n3 + j] * x[j];
+			rhs /= G[i * n3 + i];
+			if (!(rhs > 1e-12 * var[i]))
+				rhs = 1e-12 * var[i];
+			if (fabs(rhs - x[i]) > dmax * x[i])
+				dmax = fabs(rhs - x[i]) / x[i];
+			x[i] = rhs;
+		}
+		if (dmax < 1e-9)
+			break;
+	}
+}
+
+/* The chain's weights from the variances: each thigh coordinate's its
+ * unit weight wu3 over its variance var (anisotropic), each shank
+ * marker's its weight over the shank's variance. */
+static void set_weights(struct bp_chain *c, const double *wu3,
+                        const double *var, double shank_var)
+{
+	size_t i, j;
+	for (i = 0; i < c->nt; i++) {
+		double m = 0;
+		for (j = 0; j < 3; j++) {
+			c->wt3[3 * i + j] = wu3[3 * i + j] / var[3 * i + j];
+			m += c->wt3[3 * i + j] / 3;
+		}
+		c->wte[i] = m;
+	}
+	c->aniso = 1;
+	for (j = 0; j < c->ns; j++)
+		c->wse[j] = c->ws[j] / shank_var;
+}
+
 static int calib_reweight(struct calib *cb, struct bp_knee *k,
                           const struct bp_chain_calib_opts *o,
                           const double *wu3, double shank_var0, double *var,
@@ -1043,7 +1176,7 @@ static int calib_reweight(struct calib *cb, struct bp_knee *k,
                           struct bp_chain_calib_info *info, double *change)
 {
 	struct bp_chain *c = cb->c;
-	const size_t nt = c->nt, ns = c->ns, n3 = 3 * nt;
+	const size_t nt = c->nt, n3 = 3 * nt;
 	const int np = cb->np;
 	struct neq *ne = &c->ne[0];
 	struct fitdata d;
@@ -1051,8 +1184,8 @@ static int calib_reweight(struct calib *cb, struct bp_knee *k,
 	       T[NP_MAX * NP_MAX], col[NP_MAX], vmin = INFINITY, vmed;
 	double *G = calloc(n3 * n3 + 3 * n3 + 1, sizeof *G), *sbar = G + n3 * n3,
 	       *cnt = sbar + n3, *J = cnt + n3, *V, *w;
-	size_t f, i, j, n, ci, ck;
-	int a, b, it;
+	size_t f, i, j, n;
+	int a, b;
 	if (!G)
 		return BP_ENOMEM;
 	V = malloc((2 * n3 * NP_MAX + n3 + 1) * sizeof *V);
@@ -1087,70 +1220,12 @@ static int calib_reweight(struct calib *cb, struct bp_knee *k,
 		/* The used thigh coordinates' Jacobian rows [-[yt]x, I, 0]
 		 * (J, w their weights), and H less their share: the shank's. */
 		memcpy(Sm, ne->H, sizeof(double) * (size_t)(np * np));
-		for (i = 0; i < nt; i++) {
-			double yt[3];
-			if (!d.use[i])
-				continue;
-			bpi_to_femur(yt, F, d.y + 3 * i);
-			for (j = 0; j < 3; j++) {
-				double *row = J + (3 * i + j) * NP_MAX,
-				       e = d.x[3 * i + j] - yt[j];
-				for (a = 0; a < np; a++)
-					row[a] = 0;
-				row[0] = j == 0 ? 0 : j == 1 ? -yt[2] : yt[1];
-				row[1] = j == 0 ? yt[2] : j == 1 ? 0 : -yt[0];
-				row[2] = j == 0 ? -yt[1] : j == 1 ? yt[0] : 0;
-				row[3 + j] = 1;
-				w[3 * i + j] = d.wt3 ? d.wt3[3 * i + j] : d.wt[i];
-				r[3 * i + j] = e * e;
-				for (a = 0; a < 6; a++)
-					for (b = 0; b < 6; b++)
-						Sm[a * np + b] -= w[3 * i + j] * row[a] *
-						                  row[b];
-			}
-		}
+		thigh_rows(&d, F, nt, np, J, w, r, Sm);
 		/* The shank's error carried into a thigh residual: J M Hs M
 		 * J^T (the shank's weights the inverse of its variance). */
 		matmul(np, Sm, M, T);
 		matmul(np, M, T, Sm);
-		for (ci = 0; ci < n3; ci++) {
-			const double *row = J + ci * NP_MAX;
-			double *v = V + ci * NP_MAX, sc = 0;
-			if (isnan(r[ci]))
-				continue;
-			for (a = 0; a < np; a++) {
-				double t = 0, u = 0;
-				for (b = 0; b < np; b++) {
-					t += row[b] * M[b * np + a];
-					u += row[b] * Sm[b * np + a];
-				}
-				v[a] = t;
-				sc += u * row[a];
-			}
-			sbar[ci] += sc;
-			cnt[ci] += 1;
-		}
-		/* E e_c^2 = sum_k (delta_ck - P_ck)^2 var_k + the shank's,
-		 * P = J M J^T W the fit's hat matrix. */
-		for (ci = 0; ci < n3; ci++) {
-			const double *v = V + ci * NP_MAX;
-			if (isnan(r[ci]))
-				continue;
-			/* J M J^T is symmetric: each pair once. */
-			for (ck = ci; ck < n3; ck++) {
-				const double *row = J + ck * NP_MAX;
-				double h = v[0] * row[0] + v[1] * row[1] + v[2] * row[2] +
-				           v[3] * row[3] + v[4] * row[4] + v[5] * row[5],
-				       p, q;
-				if (isnan(r[ck]))
-					continue;
-				p = (ci == ck) - w[ck] * h;
-				q = (ci == ck) - w[ci] * h;
-				G[ci * n3 + ck] += p * p;
-				if (ck != ci)
-					G[ck * n3 + ci] += q * q;
-			}
-		}
+		hat_terms(n3, np, J, M, Sm, w, r, V, sbar, cnt, G);
 	}
 	/* The variances: the robust mean squares less what the shank and
 	 * the other coordinates carry into them through the fit, solved by
@@ -1166,28 +1241,7 @@ static int calib_reweight(struct calib *cb, struct bp_knee *k,
 		for (j = 0; j < n3 && cnt[i] > 0; j++)
 			G[i * n3 + j] /= cnt[i];
 	}
-	for (i = 0; i < n3; i++)
-		tmp[i] = var[i];
-	for (it = 0; it < 100; it++) {
-		double dmax = 0;
-		for (i = 0; i < n3; i++) {
-			double rhs;
-			if (isnan(vnew[i]) || !(G[i * n3 + i] > 0))
-				continue;
-			rhs = vnew[i];
-			for (j = 0; j < n3; j++)
-				if (j != i && !isnan(vnew[j]))
-					rhs -= G[i * n3 + j] * tmp[j];
-			rhs /= G[i * n3 + i];
-			if (!(rhs > 1e-12 * var[i]))
-				rhs = 1e-12 * var[i];
-			if (fabs(rhs - tmp[i]) > dmax * tmp[i])
-				dmax = fabs(rhs - tmp[i]) / tmp[i];
-			tmp[i] = rhs;
-		}
-		if (dmax < 1e-9)
-			break;
-	}
+	gauss_seidel(tmp, G, vnew, var, n3);
 	for (i = 0; i < n3; i++)
 		vnew[i] = isnan(vnew[i]) || !(G[i * n3 + i] > 0) ? NAN : tmp[i];
 	free(G);
@@ -1214,17 +1268,7 @@ static int calib_reweight(struct calib *cb, struct bp_knee *k,
 	info->shank_var = isnan(shank_var0)
 	                          ? vmed
 	                          : fmax(shank_var0, W_SHANK_FLOOR * vmin);
-	for (i = 0; i < nt; i++) {
-		double m = 0;
-		for (j = 0; j < 3; j++) {
-			c->wt3[3 * i + j] = wu3[3 * i + j] / var[3 * i + j];
-			m += c->wt3[3 * i + j] / 3;
-		}
-		c->wte[i] = m;
-	}
-	c->aniso = 1;
-	for (j = 0; j < ns; j++)
-		c->wse[j] = c->ws[j] / info->shank_var;
+	set_weights(c, wu3, var, info->shank_var);
 	return BP_OK;
 }
 
@@ -1376,38 +1420,15 @@ size_t bp_chain_subsample(size_t nframes, size_t max_frames, size_t i)
 	return f < nframes ? f : nframes - 1;
 }
 
-int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
-                       const double *s, size_t ns, const double *Y,
-                       const double *Z, size_t nframes,
-                       const struct bp_chain_opts *copts,
-                       const struct bp_chain_calib_opts *o,
-                       struct bp_chain_calib_info *info, struct bp_error *err)
+/* The options of a calibration checked; *m the parameters it fits. */
+static int calib_check(const struct bp_chain_calib_opts *o,
+                       const struct bp_knee *knee, size_t nt, int *m,
+                       struct bp_error *err)
 {
-	struct bp_chain_calib_opts def;
-	struct bp_chain_calib_info dummy;
-	struct calib cb;
-	struct wspace ws;
-	struct bp_knee k;
-	struct bp_pose *poses = NULL;
-	double c0[3], *mem = NULL, sw0 = 0;
-	size_t f, per, nsel, sel, stride, bstart[BLOCKS_MAX + 1], nb;
-	int st, trial;
-	if (!info)
-		info = &dummy;
-	memset(info, 0, sizeof *info);
-	memset(&ws, 0, sizeof ws);
-	memset(&cb, 0, sizeof cb);
-	info->cost0 = info->cost = info->rms0 = info->rms = NAN;
-	info->shank_var = info->shrink = NAN;
-	for (f = 0; f < BP_KNEE_MAXTHETA; f++)
-		info->se[f] = info->se_noise[f] = NAN;
-	if (!o) {
-		bp_chain_calib_opts_default(&def);
-		o = &def;
-	}
-	trial = o->weighting == BP_CHAIN_W_TRIAL;
-	cb.m = o->fit_theta ? bp_knee_ntheta(knee->par.model) : 0;
-	if (o->fit_theta && cb.m == 0)
+	const int trial = o->weighting == BP_CHAIN_W_TRIAL;
+	size_t f;
+	*m = o->fit_theta ? bp_knee_ntheta(knee->par.model) : 0;
+	if (o->fit_theta && *m == 0)
 		return bp_error_set(err, BP_EINVAL,
 		                    "the %s model has no parameters to calibrate",
 		                    bp_knee_model_name(knee->par.model)
@@ -1429,6 +1450,156 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 		if (!(o->prior[f] > 0) && !isnan(o->prior[f]))
 			return bp_error_set(err, BP_EINVAL, "a prior variance is not "
 			                    "positive (%g)", o->prior[f]);
+	return BP_OK;
+}
+
+/* The start: every one of the nsel frames of the subsample fitted in
+ * order at the start parameters (into cb's frames; those that fail left
+ * out, info->nfailed), info->cost0 their cost, *sw0 their weights. */
+static void calib_start(struct calib *cb, size_t nframes, size_t nsel,
+                        const struct bp_chain_calib_opts *o,
+                        struct bp_chain_calib_info *info, double *sw0)
+{
+	const size_t nt = cb->c->nt, ns = cb->c->ns;
+	const double *Y = cb->Y, *Z = cb->Z;
+	size_t sel, f;
+	info->cost0 = 0;
+	for (sel = 0; sel < nsel; sel++) {
+		struct bp_chain_result res;
+		struct bp_chain_diag dg;
+		f = bp_chain_subsample(nframes, o->max_frames, sel);
+		if (bp_chain_frame(cb->c, Y + 3 * nt * f, Z + 3 * ns * f, &res,
+		                   NULL, &dg) != BP_EST_OK) {
+			info->nfailed++;
+			info->inner += dg.iter;
+			continue;
+		}
+		info->inner += dg.iter;
+		info->cost0 += dg.cost;
+		if (dg.rms > 0)
+			*sw0 += dg.cost / (dg.rms * dg.rms);
+		cb->idx[cb->nf] = f;
+		cb->F[cb->nf] = res.femur;
+		memcpy(cb->q + cb->nf * (size_t)cb->nq, res.q,
+		       sizeof(double) * (size_t)cb->nq);
+		memcpy(cb->use + cb->nf * (nt + ns), cb->c->use, nt + ns);
+		cb->nf++;
+	}
+}
+
+/* The standard errors of the fitted parameters: the noise's alone, and
+ * from the variation between the trial's cycles (a jackknife over its
+ * blocks), at least the noise's. */
+static void calib_errors(struct calib *cb, struct bp_knee *k,
+                         const struct bp_chain_calib_opts *o,
+                         struct bp_chain_calib_info *info)
+{
+	size_t f, bstart[BLOCKS_MAX + 1], nb;
+	if (calib_se(cb, k, info->se_noise) != BP_OK)
+		for (f = 0; f < BP_KNEE_MAXTHETA; f++)
+			info->se_noise[f] = NAN;
+	nb = calib_cycles(cb, o, bstart, &info->blocks);
+	info->nblocks = nb;
+	if (nb >= 3 &&
+	    calib_jackknife(cb, k, bstart, nb, info->se) == BP_OK) {
+		/* The noise's share is in the blocks' variation;
+		 * a jackknife below it (blocks that agree by
+		 * chance) gives way to it. */
+		for (f = 0; f < (size_t)cb->m; f++)
+			info->se[f] = fmax(info->se[f], info->se_noise[f]);
+	} else {
+		info->blocks = BP_CHAIN_BLOCKS_NONE;
+		info->nblocks = 0;
+		memcpy(info->se, info->se_noise, sizeof info->se);
+	}
+}
+
+/* What a calibration gives out: the parameters (a hinge's point the
+ * axis point nearest the start's c0) into knee, and, weighted by the
+ * trial, its weights, displacements and artifact coefficients. */
+static void calib_outputs(const struct calib *cb, struct bp_knee *k,
+                          const double c0[3], struct bp_knee *knee,
+                          const struct bp_chain_calib_opts *o, int trial,
+                          struct bp_chain_calib_info *info)
+{
+	const size_t nt = cb->c->nt;
+	if (k->par.model == BP_KNEE_HINGE) {
+		/* The point of the axis nearest the start point. */
+		double dc[3];
+		bp_vec_sub(dc, c0, k->par.c);
+		bp_vec_axpy(k->par.c, k->par.c, bp_vec_dot(dc, k->par.u),
+		            k->par.u);
+	}
+	knee->par = k->par;
+	if (trial && o->wc_out)
+		memcpy(o->wc_out, cb->c->wt3, 3 * nt * sizeof(double));
+	if (trial && o->x_out)
+		memcpy(o->x_out, cb->c->x, 3 * nt * sizeof(double));
+	if (trial && o->coef_out) {
+		if (cb->c->coef)
+			memcpy(o->coef_out, cb->c->coef,
+			       3 * BP_CHAIN_NDRV * nt * sizeof(double));
+		else
+			memset(o->coef_out, 0,
+			       3 * BP_CHAIN_NDRV * nt * sizeof(double));
+	}
+	memcpy(info->sta_ref, cb->ref, sizeof info->sta_ref);
+	if (cb->c->coef)
+		memcpy(info->sta_on, cb->drv_on, sizeof info->sta_on);
+}
+
+/* The words of a calibration that failed (BP_EDEGEN) or did not
+ * converge (BP_ENOCONV). */
+static void calib_message(int st, const struct bp_chain_calib_opts *o,
+                          const struct bp_knee *k,
+                          const struct bp_chain_calib_info *info,
+                          struct bp_error *err)
+{
+	if (st == BP_EDEGEN)
+		bp_error_set(err, st,
+		             o->fit_theta ? "the trial does not determine the %s's "
+		                            "parameters (too little motion of the "
+		                            "knee)"
+		                          : "the %s's frames could not be fitted",
+		             bp_knee_model_name(k->par.model));
+	else if (st == BP_ENOCONV)
+		bp_error_set(err, st,
+		             "the calibration did not converge in %d iterations",
+		             info->iter);
+}
+
+int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
+                       const double *s, size_t ns, const double *Y,
+                       const double *Z, size_t nframes,
+                       const struct bp_chain_opts *copts,
+                       const struct bp_chain_calib_opts *o,
+                       struct bp_chain_calib_info *info, struct bp_error *err)
+{
+	struct bp_chain_calib_opts def;
+	struct bp_chain_calib_info dummy;
+	struct calib cb;
+	struct wspace ws;
+	struct bp_knee k;
+	struct bp_pose *poses = NULL;
+	double c0[3], *mem = NULL, sw0 = 0;
+	size_t f, per, nsel, stride;
+	int st, trial;
+	if (!info)
+		info = &dummy;
+	memset(info, 0, sizeof *info);
+	memset(&ws, 0, sizeof ws);
+	memset(&cb, 0, sizeof cb);
+	info->cost0 = info->cost = info->rms0 = info->rms = NAN;
+	info->shank_var = info->shrink = NAN;
+	for (f = 0; f < BP_KNEE_MAXTHETA; f++)
+		info->se[f] = info->se_noise[f] = NAN;
+	if (!o) {
+		bp_chain_calib_opts_default(&def);
+		o = &def;
+	}
+	trial = o->weighting == BP_CHAIN_W_TRIAL;
+	if ((st = calib_check(o, knee, nt, &cb.m, err)) != BP_OK)
+		return st;
 	st = bp_chain_create(&cb.c, knee, x, nt, s, ns, copts, err);
 	if (st != BP_OK)
 		return st;
@@ -1459,29 +1630,7 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	cb.yv = cb.g + nsel * (size_t)cb.np;
 	cb.q = cb.yv + nsel * (size_t)cb.np;
 	cb.q2 = cb.q + nsel * (size_t)cb.nq;
-	/* The start: every frame fitted in order at the start parameters. */
-	info->cost0 = 0;
-	for (sel = 0; sel < nsel; sel++) {
-		struct bp_chain_result res;
-		struct bp_chain_diag dg;
-		f = bp_chain_subsample(nframes, o->max_frames, sel);
-		if (bp_chain_frame(cb.c, Y + 3 * nt * f, Z + 3 * ns * f, &res,
-		                   NULL, &dg) != BP_EST_OK) {
-			info->nfailed++;
-			info->inner += dg.iter;
-			continue;
-		}
-		info->inner += dg.iter;
-		info->cost0 += dg.cost;
-		if (dg.rms > 0)
-			sw0 += dg.cost / (dg.rms * dg.rms);
-		cb.idx[cb.nf] = f;
-		cb.F[cb.nf] = res.femur;
-		memcpy(cb.q + cb.nf * (size_t)cb.nq, res.q,
-		       sizeof(double) * (size_t)cb.nq);
-		memcpy(cb.use + cb.nf * (nt + ns), cb.c->use, nt + ns);
-		cb.nf++;
-	}
+	calib_start(&cb, nframes, nsel, o, info, &sw0);
 	info->nframes = cb.nf;
 	if (cb.nf == 0) {
 		info->cost0 = NAN;
@@ -1502,60 +1651,11 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	} else {
 		st = calib_fit(&cb, &k, o, info);
 	}
-	if (st == BP_EDEGEN)
-		bp_error_set(err, st,
-		             o->fit_theta ? "the trial does not determine the %s's "
-		                            "parameters (too little motion of the "
-		                            "knee)"
-		                          : "the %s's frames could not be fitted",
-		             bp_knee_model_name(k.par.model));
-	else if (st == BP_ENOCONV)
-		bp_error_set(err, st,
-		             "the calibration did not converge in %d iterations",
-		             info->iter);
+	calib_message(st, o, &k, info, err);
 	if (st == BP_OK || st == BP_ENOCONV) {
-		if (k.par.model == BP_KNEE_HINGE) {
-			/* The point of the axis nearest the start point. */
-			double dc[3];
-			bp_vec_sub(dc, c0, k.par.c);
-			bp_vec_axpy(k.par.c, k.par.c, bp_vec_dot(dc, k.par.u),
-			            k.par.u);
-		}
-		knee->par = k.par;
-		if (trial && o->wc_out)
-			memcpy(o->wc_out, cb.c->wt3, 3 * nt * sizeof(double));
-		if (trial && o->x_out)
-			memcpy(o->x_out, cb.c->x, 3 * nt * sizeof(double));
-		if (trial && o->coef_out) {
-			if (cb.c->coef)
-				memcpy(o->coef_out, cb.c->coef,
-				       3 * BP_CHAIN_NDRV * nt * sizeof(double));
-			else
-				memset(o->coef_out, 0,
-				       3 * BP_CHAIN_NDRV * nt * sizeof(double));
-		}
-		memcpy(info->sta_ref, cb.ref, sizeof info->sta_ref);
-		if (cb.c->coef)
-			memcpy(info->sta_on, cb.drv_on, sizeof info->sta_on);
-		if (o->fit_theta) {
-			if (calib_se(&cb, &k, info->se_noise) != BP_OK)
-				for (f = 0; f < BP_KNEE_MAXTHETA; f++)
-					info->se_noise[f] = NAN;
-			nb = calib_cycles(&cb, o, bstart, &info->blocks);
-			info->nblocks = nb;
-			if (nb >= 3 &&
-			    calib_jackknife(&cb, &k, bstart, nb, info->se) == BP_OK) {
-				/* The noise's share is in the blocks' variation;
-				 * a jackknife below it (blocks that agree by
-				 * chance) gives way to it. */
-				for (f = 0; f < (size_t)cb.m; f++)
-					info->se[f] = fmax(info->se[f], info->se_noise[f]);
-			} else {
-				info->blocks = BP_CHAIN_BLOCKS_NONE;
-				info->nblocks = 0;
-				memcpy(info->se, info->se_noise, sizeof info->se);
-			}
-		}
+		calib_outputs(&cb, &k, c0, knee, o, trial, info);
+		if (o->fit_theta)
+			calib_errors(&cb, &k, o, info);
 		info->rms0 = sqrt(info->cost0 / (trial ? sw0 : cb.sw));
 		info->rms = sqrt(info->cost / cb.sw);
 	} else {

@@ -1,19 +1,11 @@
 #!/bin/bash
 # No function in src/ is over 100 lines: the lines of a function's body,
 # between the line of its opening brace and that of its closing one (the
-# house style puts both alone in column 0).  The functions still over it
-# are listed below with their length: one of them may only shrink (and
-# leaves the list when it is 100 or less), and any other over 100 lines
-# fails the test.
+# house style puts both alone in column 0).  A longer one is split where
+# its parts have names.
 . "$(dirname "$0")/lib.sh"
 cd "$BP_SRC"
 command -v perl > /dev/null || skip "no perl"
-# FILE FUNCTION LINES: not yet split
-cat > "$T/known" <<'KNOWN'
-src/lib/chain.c bpi_chain_eval 218
-src/lib/chaincal.c bp_chain_calibrate 187
-src/lib/chaincal.c calib_reweight 184
-KNOWN
 # FILE FUNCTION LINES of every function definition
 lengths() {
 	perl -e '
@@ -34,17 +26,9 @@ lengths() {
 }
 lengths src/*.c src/lib/*.c src/prog/*.c > "$T/all"
 [ "$(wc -l < "$T/all")" -gt 500 ] || fail "only $(wc -l < "$T/all") functions found in src/"; ok
-awk 'NR == FNR { max[$1 " " $2] = $3; next }
-	$3 > 100 { k = $1 " " $2
-		if (!(k in max)) print k ": " $3 " lines (at most 100)"
-		else if ($3 > max[k]) print k ": " $3 " lines, grown from " max[k] }
-	' "$T/known" "$T/all" > "$T/long"
+awk '$3 > 100 { print $1 " " $2 ": " $3 " lines (at most 100)" }' "$T/all" > "$T/long"
 [ ! -s "$T/long" ] || fail "functions over 100 lines:
 $(cat "$T/long")"; ok
-# The list holds only what is still over 100 lines.
-awk 'NR == FNR { n[$1 " " $2] = $3; next } !(($1 " " $2) in n) || n[$1 " " $2] <= 100 { print $1 " " $2 }' \
-	"$T/all" "$T/known" > "$T/stale"
-[ ! -s "$T/stale" ] || fail "split now, take out of the list: $(tr '\n' ' ' < "$T/stale")"; ok
 # The scan must count a body: 102 lines between the braces.
 { printf 'static int f(void)\n{\n'; for i in $(seq 102); do printf '\tx();\n'; done; printf '}\n'; } > "$T/probe.c"
 assert_eq "$(lengths "$T/probe.c" | sed "s|^$T/||")" "probe.c f 102" "the probe"
