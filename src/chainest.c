@@ -593,33 +593,31 @@ static void landmarks(struct bp_reader *r, const struct ref *f,
 	seg_data(r, f, g, P, "landmark");
 }
 
+/* An artifact table, "default" the shipped one. */
+static void sta_table_or_die(struct bp_sta_table *tab, const char *path)
+{
+	struct bp_error err;
+	char *def = NULL;
+	if (strcmp(path, "default") == 0 &&
+	    bp_sta_default_table_path(&def, &err) != BP_OK)
+		bp_fatal_error(&err);
+	if (bp_sta_table_load(tab, def ? def : path, &err) != BP_OK)
+		bp_fatal_error(&err);
+	free(def);
+}
+
 /* --sta-prior: each thigh marker's error variance along each femoral axis
  * about its mean position (which the trial's weighting fits), noise^2 +
  * SD^2, NaN for a marker the table does not have. */
 static void prior_table(const struct cmdline *c, struct table *t)
 {
 	struct bp_sta_table tab;
-	struct bp_error err;
-	char *def = NULL;
-	size_t i;
-	int j;
-	if (strcmp(c->sta_prior, "default") == 0 &&
-	    bp_sta_default_table_path(&def, &err) != BP_OK)
-		bp_fatal_error(&err);
-	if (bp_sta_table_load(&tab, def ? def : c->sta_prior, &err) != BP_OK)
-		bp_fatal_error(&err);
-	free(def);
+	sta_table_or_die(&tab, c->sta_prior);
 	t->prior = malloc((3 * t->th.names.n + 1) * sizeof *t->prior);
 	if (!t->prior)
 		bp_fatal_nomem();
-	for (i = 0; i < t->th.names.n; i++) {
-		long m = bp_sta_table_find(&tab, t->th.names.v[i]);
-		for (j = 0; j < 3; j++)
-			t->prior[3 * i + j] =
-			        m < 0 ? NAN
-			              : c->noise_sd * c->noise_sd +
-			                    tab.m[m].sd[j] * tab.m[m].sd[j];
-	}
+	bp_sta_variances(&tab, (const char *const *)t->th.names.v, t->th.names.n,
+	                 c->noise_sd, 0, 0, t->prior);
 	bp_sta_table_free(&tab);
 }
 
@@ -644,30 +642,20 @@ static void weights(const struct cmdline *c, struct bp_reader *r,
 	int j;
 	if (c->sta) {
 		struct bp_sta_table tab;
-		struct bp_error err;
-		char *def = NULL;
-		if (strcmp(c->sta, "default") == 0 &&
-		    bp_sta_default_table_path(&def, &err) != BP_OK)
-			bp_fatal_error(&err);
-		if (bp_sta_table_load(&tab, def ? def : c->sta, &err) != BP_OK)
-			bp_fatal_error(&err);
-		free(def);
-		for (k = 0; k < 2; k++)
-			for (i = 0; i < g[k]->names.n; i++) {
-				long m = bp_sta_table_find(&tab, g[k]->names.v[i]);
-				double sd = k ? c->shank_sd : c->noise_sd, v[3],
-				       va = 0;
-				for (j = 0; j < 3; j++) {
-					const struct bp_sta_marker *a =
-					        m >= 0 ? &tab.m[m] : NULL;
-					v[j] = sd * sd;
-					if (a)
-						v[j] += a->sd[j] * a->sd[j] +
-						        (c->sta_mean ? a->mean[j] *
-						                       a->mean[j]
-						                     : 0);
+		sta_table_or_die(&tab, c->sta);
+		for (k = 0; k < 2; k++) {
+			size_t n = g[k]->names.n;
+			double *var = malloc((3 * n + 1) * sizeof *var);
+			if (!var)
+				bp_fatal_nomem();
+			bp_sta_variances(&tab, (const char *const *)g[k]->names.v, n,
+			                 k ? c->shank_sd : c->noise_sd, c->sta_mean,
+			                 1, var);
+			for (i = 0; i < n; i++) {
+				const double *v = var + 3 * i;
+				double va = 0;
+				for (j = 0; j < 3; j++)
 					va += v[j] / 3;
-				}
 				if (k == 0 && !c->sta_iso) {
 					g[k]->w[i] = 1;
 					for (j = 0; j < 3; j++)
@@ -676,6 +664,8 @@ static void weights(const struct cmdline *c, struct bp_reader *r,
 					g[k]->w[i] = 1 / va;
 				}
 			}
+			free(var);
+		}
 		bp_sta_table_free(&tab);
 	}
 	if (c->sta_prior)

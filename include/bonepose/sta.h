@@ -60,6 +60,20 @@ void bp_sta_table_free(struct bp_sta_table *t);
 long bp_sta_table_find(const struct bp_sta_table *t, const char *name);
 
 /*
+ * The error variance (mm^2) of each of the n markers names[] along each
+ * femoral axis, var[3 i + j]: noise_sd^2 (the instrument's) plus the
+ * table's SD^2, and with mean_square its mean^2 too (the error about the
+ * marker's static position, where a model puts it, rather than about its
+ * mean position).  A marker the table does not have: noise_sd^2 alone
+ * when absent_noise, else NaN.  The inverse is a weight table for the
+ * estimators (bp_chain_opts, bp_est_opts); chainest(1) --sta-weights and
+ * --sta-prior.
+ */
+void bp_sta_variances(const struct bp_sta_table *t, const char *const *names,
+                      size_t n, double noise_sd, int mean_square,
+                      int absent_noise, double *var);
+
+/*
  * The default table's path, malloc'd in *path: BP_STA_DEFAULT_TABLE found
  * by bp_datafile_find() ($BONEPOSE_DATADIR, else the data directory
  * relative to the running program, else the installed one).  Returns

@@ -46,6 +46,27 @@ long bp_sta_table_find(const struct bp_sta_table *t, const char *name)
 	return -1;
 }
 
+void bp_sta_variances(const struct bp_sta_table *t, const char *const *names,
+                      size_t n, double noise_sd, int mean_square,
+                      int absent_noise, double *var)
+{
+	size_t i;
+	int j;
+	for (i = 0; i < n; i++) {
+		long m = bp_sta_table_find(t, names[i]);
+		const struct bp_sta_marker *a = m >= 0 ? &t->m[m] : NULL;
+		for (j = 0; j < 3; j++) {
+			double v = noise_sd * noise_sd;
+			if (a)
+				v += a->sd[j] * a->sd[j] +
+				     (mean_square ? a->mean[j] * a->mean[j] : 0);
+			else if (!absent_noise)
+				v = NAN;
+			var[3 * i + j] = v;
+		}
+	}
+}
+
 /* A row of an artifact table (the marker's name, then the six columns
  * cols[] in v) of file at line as t's next marker. */
 static int take_marker(struct bp_sta_table *t, const char *name,

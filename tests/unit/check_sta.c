@@ -88,6 +88,22 @@ START_TEST(test_table_bad)
 	ck_assert_int_eq(bp_sta_table_load(&t, tmpwrite(buf), &e), BP_OK);
 	ck_assert_int_eq(t.side, BP_LEFT);
 	ck_assert_double_eq(t.m[0].sd[2], 6);
+	{
+		/* A: means 1, 3, 5, SDs 2, 4, 6; B not in the table */
+		static const char *const names[2] = {"B", "A"};
+		double v[6];
+		bp_sta_variances(&t, names, 2, 0.5, 0, 0, v);
+		ck_assert(isnan(v[0]) && isnan(v[1]) && isnan(v[2]));
+		ck_assert_double_eq(v[3], 0.25 + 4);
+		ck_assert_double_eq(v[4], 0.25 + 16);
+		ck_assert_double_eq(v[5], 0.25 + 36);
+		bp_sta_variances(&t, names, 2, 0.5, 1, 1, v);
+		ck_assert_double_eq(v[0], 0.25);
+		ck_assert_double_eq(v[2], 0.25);
+		ck_assert_double_eq(v[3], 0.25 + 4 + 1);
+		ck_assert_double_eq(v[4], 0.25 + 16 + 9);
+		ck_assert_double_eq(v[5], 0.25 + 36 + 25);
+	}
 	bp_sta_table_free(&t);
 	/* the side by the streams' one rule, located at its line */
 	snprintf(buf, sizeof buf, "# bonepose artifacts-table 1\n# source: x\n"
