@@ -69,6 +69,20 @@ expect_err 2 "session: no DIR of C3D files given" "$S"
 expect_err 1 "session: nodir: not a directory" "$S" nodir
 "$S" --version | grep -q '^session (bonepose) ' || fail "--version"; ok
 "$S" --help | grep -q '^  tools/session \[OPTION\]... DIR' || fail "--help"; ok
+# --c3d-out: the walk annotated, read back: its knee angles are the
+# session's flexion (Plug-in Gait's x) to float precision, its platforms
+# the file's own reaction.
+mkdir one && cp "$D/walk.c3d" one/
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X --c3d-out -o oneout one
+A=oneout/trials/walk/annotated.c3d
+c3dtobp -q --model-outputs -p RKneeAngles "$A" > ka.tsv
+d=$(paste <(col ka.tsv RKneeAngles.x) <(col oneout/trials/walk/knee-right.tsv flexion) |
+	awk '{ d = $1 - $2; if (d < 0) d = -d; if (d > m) m = d } END { printf "%.3g", m }')
+assert_close "$d" 0 1e-4 "--c3d-out: RKneeAngles.x is the knee's flexion"
+c3dtobp -q --forces "$A" | grep -v '^#' > fa.txt
+c3dtobp -q --forces "$D/walk.c3d" | grep -v '^#' > fb.txt
+cmp -s fa.txt fb.txt || fail "--c3d-out: the platforms' reactions are not the file's"; ok
+assert_eq "$(c3dtobp -q "$A" | grep -c '^# events\.')" 4 "--c3d-out: the events"
 # bonepose(7)'s block (Force platforms, parameters, slices and a
 # session) runs after the block before it, whose files it takes.
 mkdir man7 && cd man7
