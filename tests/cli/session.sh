@@ -40,7 +40,7 @@ awk -F '\t' '!/^#/ && $1 == "in/walk.c3d"' out/params.tsv | cut -f 2- > q.txt
 cmp -s p.txt q.txt || fail "params.tsv: not the programs' own"; ok
 jointfit -q --hip harrington e.tsv | gskin -q --side right --femur RHJC,RKNE,RKJC --tibia RKJC,RKNE,RAJC,RANK |
 	gaitcycles -q | grep -v '^#' | tail -n +2 | cut -f 3- > k.txt
-awk -F '\t' '!/^#/ && $3 == "in/walk.c3d" && $4 == "right"' out/cycles.tsv | cut -f 7- > l.txt
+awk -F '\t' '!/^#/ && $3 == "in/walk.c3d" && $4 == "right"' out/cycles.tsv | cut -f 8- > l.txt
 cmp -s k.txt l.txt || fail "cycles.tsv: not the programs' own right knee"; ok
 if command -v gnuplot > /dev/null; then
 	[ -s out/session.png ] || fail "session.png"; ok
@@ -83,6 +83,78 @@ c3dtobp -q --forces "$A" | grep -v '^#' > fa.txt
 c3dtobp -q --forces "$D/walk.c3d" | grep -v '^#' > fb.txt
 cmp -s fa.txt fb.txt || fail "--c3d-out: the platforms' reactions are not the file's"; ok
 assert_eq "$(c3dtobp -q "$A" | grep -c '^# events\.')" 4 "--c3d-out: the events"
+assert_eq "$(awk -F '\t' '!/^#/ && $1 != "trial" { print $5 }' oneout/cycles.tsv | sort -u | tr '\n' ' ')" "skin " "--knee skin: the knee column"
+# --knee both: each side's knee also by the chain (chainest, a hinge,
+# its static the walk's frame at the side's first foot strike, no static
+# trial in the directory), beside the skin's, in the tables and the C3D.
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X --knee both --c3d-out -o chainout one
+CY=chainout/cycles.tsv TW=chainout/trials/walk
+assert_eq "$(awk -F '\t' '!/^#/ && $1 != "trial" { n[$4 " " $5]++ } END { for (k in n) print k, n[k] }' $CY | sort | tr '\n' ,)" \
+	"left chain 101,left skin 101,right chain 101,right skin 101," "--knee both: a cycle per side and knee"
+grep -q "session: the right chain's static: the walk at right.foot-strike#1" $TW/log || fail "--knee both: the static's source in the log"; ok
+# The skin's rows as without the chain.
+cmp -s <(awk -F '\t' '!/^#/ && $5 == "skin"' oneout/cycles.tsv | cut -f 4-) <(awk -F '\t' '!/^#/ && $5 == "skin"' $CY | cut -f 4-) ||
+	fail "--knee both: the skin's cycles changed"; ok
+# The chain by hand: the static a frame of the walk's, its chain points
+# the knee's points of that frame, chainest and gskin on it.
+bpslice -q --at right.foot-strike#1 $TW/centres.tsv > st.tsv
+for p in FH=RHJC LE=RKNE ME=RKJC MC=RKJC LC=RKNE MM=RAJC LM=RANK; do
+	for a in x y z; do
+		assert_eq "$(col $TW/static-chain-right.tsv chain${p%=*}.$a)" "$(col st.tsv ${p#*=}.$a)" "the chain's static: chain${p%=*}.$a"
+	done
+done
+chainest -q --static $TW/static-chain-right.tsv --thigh 'RHJC,RTHI*,RKNE' --shank 'RTIB*,RANK' \
+	--femur chainFH,chainLE,chainME --tibia chainMC,chainLC,chainMM,chainLM $TW/centres.tsv |
+	gskin -q --side right --femur chainFH,chainLE,chainME --tibia chainMC,chainLC,chainMM,chainLM | gaitcycles -q |
+	grep -v '^#' | tail -n +2 | cut -f 3- > kc.txt
+awk -F '\t' '!/^#/ && $4 == "right" && $5 == "chain"' $CY | cut -f 8- > lc.txt
+cmp -s kc.txt lc.txt || fail "--knee both: not the programs' own chain"; ok
+# Against the file's own Plug-in Gait knee angles, frame by frame: the
+# chain's flexion (r 0.9997 right, 0.9995 left; the skin's 0.9997,
+# 0.9996) and the hinge's fixed abduction (a range of 0.2 deg where the
+# skin's is 5.4 and 7.5).
+c3dtobp -q --model-outputs --axes Y,Z,X -p RKneeAngles,LKneeAngles "$D/walk.c3d" > pig.tsv
+corr() { paste <(col "$1" "$2") <(col "$3" "$4") | awk '{ n++; a += $1; b += $2; aa += $1 * $1; bb += $2 * $2; ab += $1 * $2 }
+	END { printf "%.4f", (ab - a * b / n) / sqrt((aa - a * a / n) * (bb - b * b / n)) }'; }
+range() { col "$1" "$2" | awk 'NR == 1 || $1 < a { a = $1 } NR == 1 || $1 > b { b = $1 } END { printf "%.1f", b - a }'; }
+for side in right left; do
+	L=$(printf %s $side | cut -c1 | tr rl RL)
+	r=$(corr $TW/knee-chain-$side.tsv flexion pig.tsv ${L}KneeAngles.x)
+	awk -v r="$r" 'BEGIN { exit !(r > 0.999) }' || fail "$side chain: flexion r $r with Plug-in Gait's"; ok
+	awk -v a="$(range $TW/knee-chain-$side.tsv flexion)" -v b="$(range $TW/knee-$side.tsv flexion)" 'BEGIN { exit !(a - b < 2 && b - a < 2) }' ||
+		fail "$side chain: flexion's range $(range $TW/knee-chain-$side.tsv flexion) deg, the skin's $(range $TW/knee-$side.tsv flexion)"; ok
+	awk -v a="$(range $TW/knee-chain-$side.tsv abduction)" 'BEGIN { exit !(a < 0.5) }' || fail "$side chain: not a hinge's abduction"; ok
+done
+# The annotated C3D: the chain's angles as RKneeAnglesChain.
+c3dtobp -q --model-outputs -p RKneeAnglesChain,LKneeAnglesChain,RKneeAngles $TW/annotated.c3d > kca.tsv
+d=$(paste <(col kca.tsv LKneeAnglesChain.x) <(col $TW/knee-chain-left.tsv flexion) |
+	awk '{ d = $1 - $2; if (d < 0) d = -d; if (d > m) m = d } END { printf "%.3g", m }')
+assert_close "$d" 0 1e-4 "--knee both --c3d-out: LKneeAnglesChain.x is the chain's flexion"
+assert_close "$(maxabsdiff <(col kca.tsv RKneeAngles.x | sed 1iflexion) <(col ka.tsv RKneeAngles.x | sed 1iflexion) flexion)" 0 0 "--knee both --c3d-out: RKneeAngles the skin's"
+# A static trial in the directory: the frame of the right strike made a
+# C3D file of 5 frames (the static's mean is the frame): the right chain
+# as from the walk's frame, to the file's 32-bit precision (1.5e-6 deg);
+# a static that is none (Sample01's markers) gives way to the walk's
+# frame.
+mkdir st
+cp "$D/walk.c3d" st/walk.c3d
+bpslice -q --at right.foot-strike#1 $TW/smooth.tsv | awk -F '\t' -v OFS='\t' '/^# end/ { print "# end 5"; next }
+	/^#/ || !h { h = h || !/^#/; print; next } { for (i = 0; i < 5; i++) { print; $1++; $2 += 0.01 } }' > st5.tsv
+bptoc3d -q -a Y,Z,X -o st/walk-static.c3d st5.tsv
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X --knee chain -o stout st
+grep -q "session: the static trial: st/walk-static.c3d" stout/trials/walk/log || fail "the static trial: not used"; ok
+assert_eq "$(awk -F '\t' '!/^#/ && $1 != "trial" { print $5 }' stout/cycles.tsv | sort -u)" chain "--knee chain: the chain's alone"
+assert_close "$(maxabsdiff stout/trials/walk/knee-chain-right.tsv $TW/knee-chain-right.tsv flexion abduction internal)" 0 1e-4 \
+	"the static trial: the right chain as from the walk's frame"
+cp "$D/Sample01-Eb015pi.c3d" st/walk-static.c3d
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X --knee chain --fresh -o stout st
+grep -q "session: st/walk-static.c3d: not a static for the chain; the walk's frame instead" stout/trials/walk/log ||
+	grep -q "the static trial is no static for the right chain; the walk's frame instead" stout/trials/walk/log || fail "a static that is none: $(cat stout/trials/walk/log)"; ok
+assert_close "$(maxabsdiff stout/trials/walk/knee-chain-right.tsv $TW/knee-chain-right.tsv flexion abduction internal)" 0 0 \
+	"a static that is none: the walk's frame"
+expect_err 2 "session: --knee: 'bone' is not skin, chain or both" "$S" --knee bone one
+expect_err 2 "session: --joint: 'ball' is not free" "$S" --joint ball one
+expect_err 2 "session: --femur: 'RHJC,RKNE' is not three points" "$S" --femur RHJC,RKNE one
 # bonepose(7)'s block (Force platforms, parameters, slices and a
 # session) runs after the block before it, whose files it takes.
 mkdir man7 && cd man7
