@@ -172,5 +172,6 @@ S=$S bash -eu -o pipefail block.sh 2> log.txt || fail "bonepose(7) block: $(tail
 assert_eq "$(awk -F '\t' '!/^#/ && $3 == "right" { printf "%.3f %.1f %.0f %.0f %.1f", $6, $7, $8, $9, $13 }' params.tsv)" "1.086 110.5 921 1000 64.8" "bonepose(7): the right cycle's parameters"
 assert_eq "$(grep -vc '^#' static.tsv)" 2 "bonepose(7): the static"
 assert_eq "$(awk -F '\t' '!/^#/ && $1 != "source"' lab-out/params.tsv | wc -l)" 4 "bonepose(7): the session's parameters"
+assert_eq "$(awk -F '\t' '!/^#/ && $1 != "trial" { n[$3 " " $4 " " $5]++ } END { for (k in n) if (n[k] == 101) c++; print c }' lab-out/cycles.tsv)" 8 "bonepose(7): the session's cycles, skin and chain"
 cd ..
 done_ok
