@@ -125,6 +125,33 @@ awk '/^# end/ { print "# end 5"; exit } /^#/ || !h { print; if (!/^#/) h = 1; ne
 expect_err 1 "bptoc3d: k10.tsv:" bptoc3d -k RKneeAngles=k10.tsv w.tsv
 grep -q '5 rows, the marker stream 221: the knee angles must be of the markers' "$T/.err" || fail "k10: $(cat "$T/.err")"; ok
 
+# 3b. Plug-in Gait's signs, measured on both knees (the left's rotation
+# and ab/adduction were the mirror convention's until measured): a
+# spherical chain on Plug-in Gait's own segments of each leg (SCoRE's
+# centre; realsubject-chain.sh does the right) through bptoc3d reproduces
+# the file's RKneeAngles and LKneeAngles, each component within 0.3 deg
+# RMS (0.07 to 0.09 deg on the left; a sign turned in y or z: 5.5 or 29
+# deg), with correlations of 0.99 and more.
+for side in right left; do
+	S=$(printf %s $side | cut -c1 | tr rl RL)
+	c3dtobp -q --model-outputs --axes Y,Z,X -p "${S}FEO,${S}FEA,${S}FEL,${S}FEP,${S}TIO,${S}TIA,${S}TIL,${S}TIP" "$D/walk.c3d" |
+		awk -F '\t' -v OFS='\t' -v side=$side -f "$BP_SRC/tests/cli/pig-landmarks.awk" > pl.tsv
+	awk '/^#/ { print; next } !h { print; h = 1; next } n++ == 40 { print; print "# end 1"; exit }' pl.tsv > ps.tsv
+	chainest -q --static ps.tsv --thigh "${S}FEO,${S}FEA,${S}FEL,${S}FEP" --shank "${S}TIO,${S}TIA,${S}TIL,${S}TIP" \
+		--joint spherical --axis functional pl.tsv | gskin -q --side $side --femur FH,LE,ME --tibia MC,LC,MM,LM > pk-$side.tsv
+	bptoc3d -q -a Y,Z,X -k ${S}KneeAngles=pk-$side.tsv -o pk.c3d pl.tsv
+	c3dtobp -q --model-outputs -p ${S}KneeAngles pk.c3d > pkb.tsv
+	c3dtobp -q --model-outputs -p ${S}KneeAngles "$D/walk.c3d" > pka.tsv
+	for a in x y z; do
+		paste <(col pkb.tsv ${S}KneeAngles.$a) <(col pka.tsv ${S}KneeAngles.$a) | awk '{ d = $1 - $2; q += d * d; n++
+			sa += $1; sb += $2; aa += $1 * $1; bb += $2 * $2; ab += $1 * $2 }
+			END { printf "%.4f %.5f\n", sqrt(q / n), (ab - sa * sb / n) / sqrt((aa - sa * sa / n) * (bb - sb * sb / n)) }' > rr.txt
+		read -r rms r < rr.txt
+		assert_close "$rms" 0 0.3 "Plug-in Gait's signs: ${S}KneeAngles.$a RMS (deg)"
+		awk -v r="$r" 'BEGIN { exit !(r > 0.99) }' || fail "Plug-in Gait's signs: ${S}KneeAngles.$a r $r"; ok
+	done
+done
+
 # 4. Synthetic streams.  fblgen: 32-bit reals.
 fblgen > f.tsv
 bptoc3d -o f.c3d f.tsv
