@@ -9,6 +9,7 @@
 #include "bonepose/c3dwrite.h"
 #include "events.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -291,8 +292,43 @@ static void labels_or_die(struct bp_c3dw *w, const char *name,
 	} while (k < n);
 }
 
+/* The header's 4-character label of event ev, when one gives its side and
+ * kind back through the built-in rules: 1, else 0. */
+static int header_code(const struct bp_event *ev, char code[5])
+{
+	struct bp_event_map m;
+	char side[BP_EVENT_SIDE_MAX], kind[BP_EVENT_LABEL_MAX];
+	size_t i, len = strlen(ev->label);
+	int foot = strcmp(ev->label, "foot-strike") == 0 ||
+	           strcmp(ev->label, "foot-off") == 0, ok;
+	if (foot && (strcmp(ev->side, "right") == 0 ||
+	             strcmp(ev->side, "left") == 0)) {
+		snprintf(code, 5, "%c%s", ev->side[0] == 'r' ? 'R' : 'L',
+		         ev->label[5] == 's' ? "HS" : "TO");
+	} else {
+		if (strcmp(ev->side, "general") != 0 || len < 1 || len > 4)
+			return 0;
+		for (i = 0; i < len; i++) {
+			if (!isalnum((unsigned char)ev->label[i]))
+				return 0;
+			code[i] = (char)toupper((unsigned char)ev->label[i]);
+		}
+		code[len] = '\0';
+	}
+	bp_event_map_init(&m);
+	ok = bp_event_map_apply(&m, "", code, side, kind) >= 0 &&
+	     strcmp(side, ev->side) == 0 && strcmp(kind, ev->label) == 0;
+	bp_event_map_free(&m);
+	return ok;
+}
+
 /* The events of the stream's metadata as the EVENT group: the capture's
- * frame 1 at time 0, the stream's time 0 at its first frame. */
+ * frame 1 at time 0, the stream's time 0 at its first frame.  The
+ * header's event block holds them too when that loses none: at most 18,
+ * each labelled in 4 characters that give its side and kind back (the
+ * built-in rules of c3dtobp's reading): RHS, RTO, LHS, LTO for the feet's
+ * strikes and offs, a general event's kind of 1 to 4 letters or digits
+ * in capitals (STRT); else the block is left empty. */
 static void events_or_die(struct bp_c3dw *w, const struct bp_reader *r,
                           double t0)
 {
@@ -303,7 +339,8 @@ static void events_or_die(struct bp_c3dw *w, const struct bp_reader *r,
 	long *icons, *flags;
 	char (*buf)[2][BP_EVENT_LABEL_MAX];
 	size_t i, n;
-	int dims[2];
+	int dims[2], header = 1;
+	char hcode[BP_C3DW_HEADER_EVENTS][5];
 	bp_events_init(&e);
 	if (bp_events_from_meta(&e, bp_reader_meta(r), &err) != BP_OK)
 		bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r), "%s",
@@ -352,6 +389,18 @@ static void events_or_die(struct bp_c3dw *w, const struct bp_reader *r,
 		lab[i] = lb;
 		times[2 * i] = m;
 		times[2 * i + 1] = t - 60 * m;
+		if (header && i < BP_C3DW_HEADER_EVENTS)
+			header = header_code(ev, hcode[i]);
+	}
+	if (header && n <= BP_C3DW_HEADER_EVENTS) {
+		double ht[BP_C3DW_HEADER_EVENTS];
+		const char *hl[BP_C3DW_HEADER_EVENTS];
+		for (i = 0; i < n; i++) {
+			ht[i] = e.v[i].time + t0;
+			hl[i] = hcode[i];
+		}
+		par_or_die(bp_c3dw_header_events(w, n, ht, hl),
+		           "the header's event block");
 	}
 	par_or_die(bp_c3dw_int(w, "EVENT", "USED", "number of events",
 	                       (long)n), "EVENT:USED");

@@ -72,6 +72,19 @@ int bp_c3dw_copy(struct bp_c3dw *w, const struct bp_c3d_param *p);
 /* Whether the set holds group:name (name NULL: the group). */
 int bp_c3dw_has(const struct bp_c3dw *w, const char *group, const char *name);
 
+/*
+ * The header's event block (words 150 to 234): n events, at most
+ * BP_C3DW_HEADER_EVENTS, each a time in seconds on the capture's axis
+ * (frame f at (f - 1) / rate) written as a 4-byte real, a label of 1 to 4
+ * printable characters (blank-padded; key 12345, 4-character labels) and
+ * the display flag 0 (on).  bp_c3dw_begin() writes them; n = 0 (the
+ * default) leaves the block empty.  BP_OK; BP_EINVAL for more events, a
+ * time not finite, a label empty, longer or not printable.
+ */
+#define BP_C3DW_HEADER_EVENTS 18
+int bp_c3dw_header_events(struct bp_c3dw *w, size_t n, const double *times,
+                          const char *const *labels);
+
 /* The frames' layout. */
 struct bp_c3dw_layout {
 	size_t npoints;            /* points per frame */

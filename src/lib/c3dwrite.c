@@ -7,7 +7,8 @@
  * frame, all channels, 4 and 5 the first and last frames, 6 the largest
  * gap interpolated, 7-8 POINT:SCALE, 9 the first data block, 10 the
  * analog samples of a channel per frame, 11-12 the rate, 150 the key
- * 12345 of 4-character event labels), then the parameter section from
+ * 12345 of 4-character event labels, 151 the events' count, 153-188 their
+ * times, 199-234 their labels), then the parameter section from
  * block 2 (its first four bytes: two reserved, the number of blocks, the
  * processor, 83 + 1, 2 or 3), then the frames from POINT:DATA_START.  A
  * group record is a name length, the group's negative number, the name, a
@@ -53,6 +54,9 @@ struct bp_c3dw {
 	unsigned long long bytes;  /* written since the header */
 	unsigned char *rec;
 	size_t recsize;
+	size_t nhev;               /* the header's events */
+	double hev_time[BP_C3DW_HEADER_EVENTS];
+	char hev_label[BP_C3DW_HEADER_EVENTS][4];
 };
 
 int bp_c3dw_new(struct bp_c3dw **w, int processor)
@@ -487,6 +491,29 @@ static int set_layout(struct bp_c3dw *w, const struct bp_c3dw_layout *L,
 	return BP_OK;
 }
 
+int bp_c3dw_header_events(struct bp_c3dw *w, size_t n, const double *times,
+                          const char *const *labels)
+{
+	size_t i, k, len;
+	if (n > BP_C3DW_HEADER_EVENTS)
+		return BP_EINVAL;
+	for (i = 0; i < n; i++) {
+		len = strlen(labels[i]);
+		if (!isfinite(times[i]) || len < 1 || len > 4)
+			return BP_EINVAL;
+		for (k = 0; k < len; k++)
+			if (labels[i][k] < 32 || labels[i][k] > 126)
+				return BP_EINVAL;
+	}
+	for (i = 0; i < n; i++) {
+		w->hev_time[i] = times[i];
+		memset(w->hev_label[i], ' ', 4);
+		memcpy(w->hev_label[i], labels[i], strlen(labels[i]));
+	}
+	w->nhev = n;
+	return BP_OK;
+}
+
 int bp_c3dw_begin(struct bp_c3dw *w, FILE *f, const struct bp_c3dw_layout *L)
 {
 	unsigned char hdr[BLOCK], *ps, *b;
@@ -545,7 +572,14 @@ int bp_c3dw_begin(struct bp_c3dw *w, FILE *f, const struct bp_c3dw_layout *L)
 	put16(w->proc, (unsigned)(data_start > 65535 ? 0 : data_start), hdr + 16);
 	put16(w->proc, (unsigned)L->analog_per_frame, hdr + 18);
 	bp_c3dw_float(w->proc, L->rate, hdr + 20);
+	/* The event block: the key, the count (word 151), the times (words
+	 * 153-188), the display flags (189-197: 0, on), the labels (199-234). */
 	put16(w->proc, 12345, hdr + 298);
+	put16(w->proc, (unsigned)w->nhev, hdr + 300);
+	for (i = 0; i < w->nhev; i++) {
+		bp_c3dw_float(w->proc, w->hev_time[i], hdr + 304 + 4 * i);
+		memcpy(hdr + 396 + 4 * i, w->hev_label[i], 4);
+	}
 	w->recsize = (L->npoints * 4 + L->analog_channels * L->analog_per_frame) *
 	             (L->is_float ? 4 : 2);
 	free(w->rec);

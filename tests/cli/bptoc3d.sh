@@ -52,6 +52,14 @@ for p in intel dec mips; do
 	assert_eq "$(fact wt-$p.c3d whole_blocks)" yes "walk, $p: whole blocks"
 	assert_eq "$(fact wt-$p.c3d contexts)" "Left Left Left Left Right Right Right Right" "walk, $p: contexts"
 	assert_eq "$(fact wt-$p.c3d first_point)" "17.8946304 -807.263428 799.347717 0" "walk, $p: the first point"
+	# The header's event block: the EVENT group's 8 events, their times
+	# and codes (read apart from bonepose), and read back by c3dtobp as
+	# the same 8 (the same side, kind and time within half a frame).
+	assert_eq "$(fact wt-$p.c3d header_events)" 8 "walk, $p: the header's events"
+	assert_eq "$(fact wt-$p.c3d header_event_times)" "$(fact wt-$p.c3d event_times)" "walk, $p: the header's event times"
+	assert_eq "$(fact wt-$p.c3d header_event_labels)" "$(fact wt-$p.c3d event_codes)" "walk, $p: the header's event labels"
+	grep -q '^# c3d.events: 8 (EVENT group 8, the header.s event block 8, 8 of them in both' w2.tsv ||
+		fail "walk, $p: the header's events read back: $(grep '^# c3d.events' w2.tsv)"; ok
 done
 # The same bytes from standard input.
 bptoc3d < w.tsv | cmp -s - w-intel.c3d || fail "standard input"; ok
@@ -98,6 +106,11 @@ for f in Sample01-Eb015pi Sample01-Eb015pr Sample01-Eb015vi Sample01-Eb015vr \
 		assert_eq "$(fact s.c3d list_end)" zero-offset "$f, $p: the last record's offset 0"
 	done
 	[ -z "$I" ] || assert_eq "$(fact s.c3d scale)" "$(fact "$D/$f.c3d" scale)" "$f: the integer scale kept"
+	# The header's event block as the file's own (its events all have a
+	# code: Sample01's RIC, a right foot strike, becomes RHS).
+	srt() { tr ' ' '\n' | sort | tr '\n' ' '; }
+	assert_eq "$(fact s.c3d header_event_times | srt)" "$(fact "$D/$f.c3d" header_event_times | srt)" "$f: the header's event times"
+	assert_eq "$(fact s.c3d header_event_labels | srt)" "$(fact "$D/$f.c3d" header_event_labels | sed 's/RIC/RHS/' | srt)" "$f: the header's event labels"
 done
 
 # 3. Knee angles as model outputs (Plug-in Gait's components: x flexion,
@@ -210,6 +223,18 @@ c3dtobp -q ev.c3d > ev2.tsv
 assert_eq "$(grep '^# events' ev2.tsv | sort)" "$(grep '^# events' ev.tsv | sort)" "events: other kinds, past a minute"
 assert_eq "$(fact ev.c3d contexts)" "Right Right General Left" "events: contexts"
 assert_eq "$(fact ev.c3d first)" 6001 "events: the first frame"
+assert_eq "$(fact ev.c3d header_event_times) $(fact ev.c3d header_event_labels)" "60.5 121.25 60 62.03 RHS RHS STRT LTO" \
+	"events: the header's, on the capture's axis"
+# Events that 4 characters cannot give back, or more than 18: the header
+# left empty, the EVENT group holding them all.
+for e in 'general.start: 0' 'right.toe-touch: 1' 'left.foot-strike: 0.2\n# events.general.x-y: 0.1' \
+	"right.foot-strike: $(awk 'BEGIN { for (i = 1; i <= 19; i++) printf "%s%g", (i > 1 ? " " : ""), i / 10 }')"; do
+	printf "# bonepose markers 1\n# rate: 10\n# events.$e\nframe\ttime\tA.x\tA.y\tA.z\n0\t0\t1\t2\t3\n# end 1\n" > eh.tsv
+	bptoc3d -o eh.c3d eh.tsv
+	assert_eq "$(fact eh.c3d header_events)" 0 "events $e: the header's block empty"
+	c3dtobp -q eh.c3d > eh2.tsv
+	assert_eq "$(grep '^# events' eh2.tsv | sort)" "$(grep '^# events' eh.tsv | sort)" "events $e: all of them in the EVENT group"
+done
 
 # 5. What a C3D file cannot hold, refused before anything is written.
 perl -e 'print "# bonepose markers 1\n# rate: 10\nframe\ttime\t", join("\t", map { ("A" x 256) . ".$_" } qw(x y z)), "\n0\t0\t1\t2\t3\n# end 1\n"' > long.tsv

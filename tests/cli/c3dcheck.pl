@@ -6,7 +6,11 @@
 # parameter section (its block count, processor byte 84, 85 or 86, every
 # group and parameter record and its offset to the next), POINT:USED,
 # POINT:DATA_START, POINT:SCALE and POINT:RATE against the header, the
-# frames' size against the file's, and the events' contexts.  Prints one
+# frames' size against the file's, the events' contexts, and the
+# header's event block (words 150-234: key 12345 or 0, at most 18 events,
+# finite times, printable labels) beside the EVENT group's times (minutes
+# x 60 + seconds) and the 4-character codes its contexts and labels
+# make (RHS, RTO, LHS, LTO; ? for others).  Prints one
 # "key value" line per fact (the tests compare them); exits 1 with "BAD:
 # what" at the first violation.
 use strict;
@@ -118,6 +122,31 @@ printf "%s %s\n", $_, $h{$_} for sort keys %h;
 print "frames $nf\nwhole_blocks $whole\n";
 print "events ", scalar(@ctx), "\n";
 print "contexts @ctx\n" if @ctx;
+# The header's event block, and the EVENT group's times and codes.
+my $hkey = hw(150);
+bad("header event key $hkey, not 12345 or 0") if $hkey != 12345 && $hkey != 0;
+my $nhe = hw(151);
+bad("header events $nhe, more than 18") if $nhe > 18;
+my $lw = $hkey == 12345 ? 4 : 2;
+my (@het, @hel);
+for my $k (0 .. $nhe - 1) {
+	my $t = real(substr($b, 304 + 4 * $k, 4));
+	bad("header event $k: time $t") unless $t == $t && abs($t) < 1e30;
+	my $l = substr($b, 396 + $lw * $k, $lw);
+	bad("header event $k: label not printable") if $l =~ /[^\x20-\x7e]/;
+	$l =~ s/ +$//;
+	push @het, sprintf('%.7g', $t);
+	push @hel, $l;
+}
+print "header_events $nhe\n";
+print "header_event_times @het\nheader_event_labels @hel\n" if $nhe;
+my @elab = rows('EVENT:LABELS');
+my $net = num('EVENT:USED') // 0;
+if ($net) {
+	print "event_times ", join(' ', map { sprintf '%.7g', num('EVENT:TIMES', 2 * $_) * 60 + num('EVENT:TIMES', 2 * $_ + 1) } 0 .. $net - 1), "\n";
+	print "event_codes ", join(' ', map { my $c = $ctx[$_] // ''; my $l = $elab[$_] // '';
+		$c =~ /^(Right|Left)$/ && $l =~ /^Foot (Strike|Off)$/ ? substr($c, 0, 1) . ($l eq 'Foot Strike' ? 'HS' : 'TO') : '?' } 0 .. $net - 1), "\n";
+}
 print "labels ", join(',', rows('POINT:LABELS'), map { rows("POINT:LABELS$_") } 2 .. 9), "\n";
 print "angles ", join(',', rows('POINT:ANGLES')), "\n" if $P{'POINT:ANGLES'};
 print "first_point ", join(' ', map { sprintf '%.9g', $_ } ($ws == 4

@@ -4,7 +4,8 @@
  * exact for every 32-bit real of its range, hand-worked bytes of 1.0),
  * small files of each format and storage read back by the reader
  * (points, invalid points, frame numbers past 65535, the parameters
- * copied from one format to another), and the bounds the format sets.
+ * copied from one format to another, the header's event block), and the
+ * bounds the format sets.
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/c3d.h"
@@ -62,6 +63,10 @@ static void one_file(int proc, int is_float, unsigned long first,
                      unsigned long nf)
 {
 	static const char *const lab[] = {"FH", "A_long_label"};
+	static const char *const hl[] = {"RHS", "STRT", "L"};
+	static const double ht[] = {0.5, 61.25, 1e-3};
+	struct bp_c3d_event *hv;
+	size_t nh;
 	struct bp_c3dw *w;
 	struct bp_c3dw_layout L;
 	struct bp_c3d *c;
@@ -79,6 +84,7 @@ static void one_file(int proc, int is_float, unsigned long first,
 	ck_assert_int_eq(bp_c3dw_strings(w, "POINT", "LABELS", "labels", lab, 2),
 	                 BP_OK);
 	ck_assert_int_eq(bp_c3dw_string(w, "POINT", "UNITS", NULL, "mm"), BP_OK);
+	ck_assert_int_eq(bp_c3dw_header_events(w, 3, ht, hl), BP_OK);
 	memset(&L, 0, sizeof L);
 	L.npoints = 2;
 	L.is_float = is_float;
@@ -111,6 +117,13 @@ static void one_file(int proc, int is_float, unsigned long first,
 	ck_assert_uint_eq(in->nframes, nf);
 	ck_assert_double_eq_tol(in->rate, 120, 1e-9);
 	ck_assert_uint_eq(in->nwarnings, 0);
+	ck_assert_int_eq(bp_c3d_header_events(c, &hv, &nh, &err), BP_OK);
+	ck_assert_uint_eq(nh, 3);
+	for (k = 0; k < 3; k++) {
+		ck_assert_str_eq(hv[k].label, hl[k]);
+		ck_assert_double_eq_tol(hv[k].time, ht[k], 1e-6 * ht[k]);
+	}
+	free(hv);
 	for (k = 0; k < nf; k += nf > 10 ? 7919 : 1) {
 		ck_assert_int_eq(bp_c3d_read_frame(c, k, got), BP_OK);
 		ck_assert_double_eq_tol(got[0], 1.5 + (double)(k % 100),
@@ -272,6 +285,26 @@ START_TEST(test_bounds)
 	ck_assert_int_eq(bp_c3dw_int(w, "G", "I", NULL, -2), BP_OK);
 	ck_assert(bp_c3dw_has(w, "g", "i"));
 	ck_assert(!bp_c3dw_has(w, "G", "J"));
+	{
+		/* The header's event block: at most 18 events, labels of 1 to
+		 * 4 printable characters, finite times. */
+		double t[19] = {0};
+		const char *l[19];
+		for (v = 0; v < 19; v++)
+			l[v] = "RHS";
+		ck_assert_int_eq(bp_c3dw_header_events(w, 18, t, l), BP_OK);
+		ck_assert_int_eq(bp_c3dw_header_events(w, 19, t, l), BP_EINVAL);
+		l[3] = "RHS1X";
+		ck_assert_int_eq(bp_c3dw_header_events(w, 4, t, l), BP_EINVAL);
+		l[3] = "";
+		ck_assert_int_eq(bp_c3dw_header_events(w, 4, t, l), BP_EINVAL);
+		l[3] = "R\tS";
+		ck_assert_int_eq(bp_c3dw_header_events(w, 4, t, l), BP_EINVAL);
+		l[3] = "RTO";
+		t[2] = NAN;
+		ck_assert_int_eq(bp_c3dw_header_events(w, 4, t, l), BP_EINVAL);
+		ck_assert_int_eq(bp_c3dw_header_events(w, 0, t, l), BP_OK);
+	}
 	bp_c3dw_free(w);
 }
 END_TEST
