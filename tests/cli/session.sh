@@ -84,6 +84,12 @@ c3dtobp -q --forces "$D/walk.c3d" | grep -v '^#' > fb.txt
 cmp -s fa.txt fb.txt || fail "--c3d-out: the platforms' reactions are not the file's"; ok
 assert_eq "$(c3dtobp -q "$A" | grep -c '^# events\.')" 4 "--c3d-out: the events"
 assert_eq "$(awk -F '\t' '!/^#/ && $1 != "trial" { print $5 }' oneout/cycles.tsv | sort -u | tr '\n' ' ')" "skin " "--knee skin: the knee column"
+# Other options: the walk done again without --fresh; the same: not.
+"$S" --bindir "$BP_BIN" -a Y,Z,X --c3d-out --cutoff 5 -o oneout one 2> o5.err
+grep -q '^session: 1 walks, 1 to do' o5.err || fail "other options: not done again: $(head -n 1 o5.err)"; ok
+"$S" --bindir "$BP_BIN" -a Y,Z,X --c3d-out --cutoff 5 -o oneout one 2> o5.err
+grep -q '^session: 1 walks, 0 to do' o5.err || fail "the same options: done again: $(head -n 1 o5.err)"; ok
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X --c3d-out -o oneout one
 # --knee both: each side's knee also by the chain (chainest, a hinge,
 # its static the walk's frame at the side's first foot strike, no static
 # trial in the directory), beside the skin's, in the tables and the C3D.
@@ -146,6 +152,18 @@ grep -q "session: the static trial: st/walk-static.c3d" stout/trials/walk/log ||
 assert_eq "$(awk -F '\t' '!/^#/ && $1 != "trial" { print $5 }' stout/cycles.tsv | sort -u)" chain "--knee chain: the chain's alone"
 assert_close "$(maxabsdiff stout/trials/walk/knee-chain-right.tsv $TW/knee-chain-right.tsv flexion abduction internal)" 0 1e-4 \
 	"the static trial: the right chain as from the walk's frame"
+# A static trial without the right thigh's markers: chainest refuses
+# it for the right chain, which takes the walk's frame; the left's is the
+# static trial's.
+awk -F '\t' -v OFS='\t' '/^#/ { print; next } !h { for (i = 1; i <= NF; i++) if ($i !~ /^RTHI/) k[++n] = i; h = 1 }
+	{ o = $(k[1]); for (j = 2; j <= n; j++) o = o OFS $(k[j]); print o }' st5.tsv > st5b.tsv
+bptoc3d -q -a Y,Z,X -o st/walk-static.c3d st5b.tsv
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X --knee chain --fresh -o stout st
+assert_eq "$(grep "^session: the .* chain's static: " stout/trials/walk/log)" \
+	"session: the right chain's static: the walk at right.foot-strike#1
+session: the left chain's static: the static trial's mean" "a static trial of no right thigh: the statics"
+assert_close "$(maxabsdiff stout/trials/walk/knee-chain-right.tsv $TW/knee-chain-right.tsv flexion abduction internal)" 0 0 \
+	"a static trial of no right thigh: the right chain from the walk's frame"
 cp "$D/Sample01-Eb015pi.c3d" st/walk-static.c3d
 "$S" -q --bindir "$BP_BIN" -a Y,Z,X --knee chain --fresh -o stout st
 grep -q "session: st/walk-static.c3d: not a static for the chain; the walk's frame instead" stout/trials/walk/log ||
