@@ -170,6 +170,11 @@ grep -q "session: st/walk-static.c3d: not a static for the chain; the walk's fra
 	grep -q "the static trial is no static for the right chain; the walk's frame instead" stout/trials/walk/log || fail "a static that is none: $(cat stout/trials/walk/log)"; ok
 assert_close "$(maxabsdiff stout/trials/walk/knee-chain-right.tsv $TW/knee-chain-right.tsv flexion abduction internal)" 0 0 \
 	"a static that is none: the walk's frame"
+# Of two statics, the one whose name begins most like the walk's.
+mv st/walk-static.c3d st/other-static.c3d
+bptoc3d -q -a Y,Z,X -o st/walk-static.c3d st5.tsv
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X --knee chain --fresh -o stout st
+grep -q "session: the static trial: st/walk-static.c3d" stout/trials/walk/log || fail "of two statics: $(grep 'static trial' stout/trials/walk/log)"; ok
 expect_err 2 "session: --knee: 'bone' is not skin, chain or both" "$S" --knee bone one
 expect_err 2 "session: --joint: 'ball' is not free" "$S" --joint ball one
 expect_err 2 "session: --femur: 'RHJC,RKNE' is not three points" "$S" --femur RHJC,RKNE one
