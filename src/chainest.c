@@ -714,44 +714,22 @@ static void table_free(struct table *t)
 
 /* ---- the knee's parameters ------------------------------------------ */
 
-/* The rows of --params, read once. */
-struct paramfile {
-	size_t n;
-	struct bp_knee_params *p;
-};
-
-static void params_read(const struct cmdline *c, struct paramfile *pf)
+/* --params, read once: the program's words for a file of another
+ * model, the library's for the rest. */
+static void params_read(const struct cmdline *c,
+                        struct bp_chain_paramfile *pf)
 {
-	struct bp_reader *r = bp_reader_open_or_die(c->params, 0);
-	const char *model;
-	bp_reader_next_table_or_die(r);
-	bp_reader_expect_kind_or_die(r, "kneeparams");
-	model = bp_meta_get(bp_reader_meta(r), "model");
-	if (!model || strcmp(model, bp_knee_model_name(c->joint)) != 0)
+	struct bp_error err;
+	int st;
+	bp_input_note_or_die(c->params);
+	st = bp_chain_params_read(pf, c->params, c->joint, &err);
+	if (st == BP_EINVAL)
 		bp_fatal_at(c->params, 0, "the parameters are of the '%s' model, "
-		            "not of --joint=%s", model ? model : "(no # model:)",
+		            "not of --joint=%s",
+		            pf->model ? pf->model : "(no # model:)",
 		            bp_knee_model_name(c->joint));
-	while (bp_reader_row_or_die(r)) {
-		const double *v = bp_reader_values(r);
-		struct bp_knee_params *q;
-		size_t k;
-		pf->p = realloc(pf->p, (pf->n + 1) * sizeof *pf->p);
-		if (!pf->p)
-			bp_fatal_nomem();
-		q = &pf->p[pf->n++];
-		bp_knee_params_default(q, c->joint);
-		for (k = 0; k < bp_knee_params_count(q); k++) {
-			const char *name = bp_knee_params_name(q, k);
-			long col = bp_reader_find(r, name);
-			if (col < 0 || !isfinite(v[col]))
-				bp_fatal_at(c->params, bp_reader_line(r), "parameter "
-				            "'%s' is missing", name);
-			bp_knee_params_set(q, name, v[col]);
-		}
-	}
-	if (pf->n == 0)
-		bp_fatal_at(c->params, 0, "no row of parameters");
-	bp_reader_close(r);
+	if (st != BP_OK)
+		bp_fatal_error(&err);
 }
 
 /* What the knee's set-up tells the metadata, --verbose and
@@ -1052,8 +1030,9 @@ static void linkage_knee(const struct cmdline *c, const struct ref *f,
 
 /* The table's knee model, from the source of its parameters. */
 static void knee_setup(const struct cmdline *c, struct bp_reader *r,
-                       const struct ref *f, const struct paramfile *pf,
-                       size_t tabno, struct table *t, struct kneeinfo *ki)
+                       const struct ref *f,
+                       const struct bp_chain_paramfile *pf, size_t tabno,
+                       struct table *t, struct kneeinfo *ki)
 {
 	struct bp_knee_params p;
 	struct bp_error err;
@@ -1298,63 +1277,12 @@ static void begin_outputs(const struct cmdline *c, struct bp_reader *r,
 static void save_params(const struct cmdline *c, const struct table *t,
                         const struct kneeinfo *ki, struct outputs *o)
 {
-	const struct bp_knee_params *p = &t->knee.par;
-	size_t k, np = bp_knee_params_count(p);
-	int nth = bp_knee_ntheta(c->joint);
 	if (!o->saved) {
-		struct bp_meta meta;
-		struct bp_strv n = BP_STRV_INIT;
-		bp_meta_init(&meta);
-		bp_meta_set(&meta, "model", bp_knee_model_name(c->joint));
-		bp_meta_set(&meta, "frame", "femur anatomical frame, mm; se: the "
-		            "calibration's standard errors in its local "
-		            "coordinates (knee.h: rad for the hinge's direction, "
-		            "mm), from the variation between the trial's cycles "
-		            "(runs of frames when it has fewer than 3: cycles "
-		            "0); se_noise: the noise's alone");
-		bp_meta_add(&meta, "provenance", o->prov);
-		bp_nomem_or_die(bp_strv_push(&n, "trial"));
-		for (k = 0; k < np; k++)
-			bp_nomem_or_die(bp_strv_push(&n, bp_knee_params_name(p, k)));
-		for (k = 0; k < (size_t)nth; k++) {
-			char b[32];
-			snprintf(b, sizeof b, "se%d", (int)k + 1);
-			bp_nomem_or_die(bp_strv_push(&n, b));
-		}
-		bp_nomem_or_die(bp_strv_push(&n, "rms0"));
-		bp_nomem_or_die(bp_strv_push(&n, "rms"));
-		bp_nomem_or_die(bp_strv_push(&n, "frames"));
-		for (k = 0; k < (size_t)nth; k++) {
-			char b[32];
-			snprintf(b, sizeof b, "se_noise%d", (int)k + 1);
-			bp_nomem_or_die(bp_strv_push(&n, b));
-		}
-		bp_nomem_or_die(bp_strv_push(&n, "cycles"));
-		bp_writer_begin(o->sw, "kneeparams", &meta, n.n,
-		                (const char *const *)n.v);
-		bp_strv_free(&n);
-		bp_meta_free(&meta);
+		bp_nomem_or_die(bp_chain_params_begin(o->sw, c->joint, o->prov));
 		o->saved = 1;
 	}
-	bp_writer_num(o->sw, (double)t->trial);
-	for (k = 0; k < np; k++)
-		bp_writer_num(o->sw, bp_knee_params_value(p, k));
-	for (k = 0; k < (size_t)nth; k++)
-		bp_writer_num(o->sw, ki->calibrated && !ki->kept_start ? ki->cal.se[k]
-		                                                   : NAN);
-	bp_writer_num(o->sw, ki->calibrated ? ki->cal.rms0 : NAN);
-	bp_writer_num(o->sw, ki->calibrated ? ki->cal.rms : NAN);
-	bp_writer_num(o->sw, ki->calibrated ? (double)ki->cal.nframes : NAN);
-	for (k = 0; k < (size_t)nth; k++)
-		bp_writer_num(o->sw, ki->calibrated && !ki->kept_start
-		                             ? ki->cal.se_noise[k]
-		                             : NAN);
-	bp_writer_num(o->sw, ki->calibrated && !ki->kept_start
-	                             ? (ki->cal.blocks == BP_CHAIN_BLOCKS_CYCLES
-	                                        ? (double)ki->cal.nblocks
-	                                        : 0)
-	                             : NAN);
-	bp_writer_endrow(o->sw);
+	bp_chain_params_row(o->sw, t->trial, &t->knee.par,
+	                    ki->calibrated ? &ki->cal : NULL, !ki->kept_start);
 }
 
 /* ---- the frames ------------------------------------------------------ */
@@ -1551,8 +1479,9 @@ static void end_outputs(struct outputs *o)
 }
 
 static void process_table(const struct cmdline *c, struct bp_reader *r,
-                          const struct ref *f, const struct paramfile *pf,
-                          size_t tabno, struct outputs *o)
+                          const struct ref *f,
+                          const struct bp_chain_paramfile *pf, size_t tabno,
+                          struct outputs *o)
 {
 	struct table t;
 	struct kneeinfo ki;
@@ -1607,7 +1536,7 @@ int main(int argc, char **argv)
 {
 	struct cmdline c;
 	struct ref f;
-	struct paramfile pf = {0, NULL};
+	struct bp_chain_paramfile pf = {0, NULL, NULL};
 	struct bp_reader *r;
 	struct outputs o;
 	size_t tabno = 0;
@@ -1637,7 +1566,7 @@ int main(int argc, char **argv)
 		bp_reader_die(r);
 	bp_reader_close(r);
 	ref_free(&f);
-	free(pf.p);
+	bp_chain_paramfile_free(&pf);
 	free(prov);
 	if (o.sw) {
 		bp_writer_end(o.sw);

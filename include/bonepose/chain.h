@@ -482,6 +482,50 @@ int bp_chain_functional(struct bp_knee_params *p, enum bp_knee_model m,
                         struct bp_chain_functional_info *info,
                         struct bp_error *err);
 
+/* ---- the parameters' file (chainest --save-params, --params) --------- */
+
+/*
+ * A 'kneeparams' table: one row per trial, the trial's number ("trial"),
+ * the knee's parameters by their names (bp_knee_params_name()), the
+ * calibration's standard errors se1..seK (K = bp_knee_ntheta()), rms0,
+ * rms, frames, se_noise1..se_noiseK and cycles (its blocks, 0 for runs of
+ * frames), NaN where no calibration gave them; '# model:' names the model.
+ * bp_chain_params_begin() writes the header on w (provenance, may be NULL:
+ * a '# provenance:' line), bp_chain_params_row() one row (cal NULL: no
+ * calibration ran; se_known 0: it ran and its result was refused, so that
+ * its standard errors are NaN).  They return the writer's status.
+ */
+struct bp_writer;
+int bp_chain_params_begin(struct bp_writer *w, enum bp_knee_model model,
+                          const char *provenance);
+int bp_chain_params_row(struct bp_writer *w, long trial,
+                        const struct bp_knee_params *p,
+                        const struct bp_chain_calib_info *cal, int se_known);
+
+/* A 'kneeparams' file read whole: its rows' parameters. */
+struct bp_chain_paramfile {
+	size_t n;                   /* rows */
+	struct bp_knee_params *p;   /* n of them, of the model asked for */
+	char *model;                /* the file's '# model:' (NULL: none) */
+};
+
+/*
+ * Read the parameters of model m from the 'kneeparams' file path (NULL or
+ * "-": standard input); the messages name path as given.  BP_OK: f holds
+ * at least one row.  BP_EINVAL: the file's model is not m (f->model holds
+ * the file's, NULL when it names none; err: "PATH: the parameters are of
+ * the 'X' model, not of the 'Y' model"); BP_EPARSE, BP_ETRUNC, BP_EIO:
+ * the file cannot be read as one ("PATH:LINE: expected a 'kneeparams'
+ * stream, got a 'K' stream"; "PATH:LINE: parameter 'cx' is missing", a
+ * row without that column or with a value that is not finite; "PATH: no
+ * row of parameters"; the reader's own); BP_ENOMEM.  err (may be NULL)
+ * says which; f->n is 0 on failure.  Free f with bp_chain_paramfile_free()
+ * in either case.
+ */
+int bp_chain_params_read(struct bp_chain_paramfile *f, const char *path,
+                         enum bp_knee_model m, struct bp_error *err);
+void bp_chain_paramfile_free(struct bp_chain_paramfile *f);
+
 #pragma GCC visibility pop
 
 #endif
