@@ -643,29 +643,12 @@ static void weights(const struct cmdline *c, struct bp_reader *r,
 	if (c->sta) {
 		struct bp_sta_table tab;
 		sta_table_or_die(&tab, c->sta);
-		for (k = 0; k < 2; k++) {
-			size_t n = g[k]->names.n;
-			double *var = malloc((3 * n + 1) * sizeof *var);
-			if (!var)
-				bp_fatal_nomem();
-			bp_sta_variances(&tab, (const char *const *)g[k]->names.v, n,
-			                 k ? c->shank_sd : c->noise_sd, c->sta_mean,
-			                 1, var);
-			for (i = 0; i < n; i++) {
-				const double *v = var + 3 * i;
-				double va = 0;
-				for (j = 0; j < 3; j++)
-					va += v[j] / 3;
-				if (k == 0 && !c->sta_iso) {
-					g[k]->w[i] = 1;
-					for (j = 0; j < 3; j++)
-						g[k]->wc[3 * i + j] = 1 / v[j];
-				} else {
-					g[k]->w[i] = 1 / va;
-				}
-			}
-			free(var);
-		}
+		for (k = 0; k < 2; k++)
+			bp_nomem_or_die(bp_sta_marker_weights(
+			        &tab, (const char *const *)g[k]->names.v,
+			        g[k]->names.n, k ? c->shank_sd : c->noise_sd,
+			        c->sta_mean, k == 0 && !c->sta_iso, g[k]->w,
+			        g[k]->wc));
 		bp_sta_table_free(&tab);
 	}
 	if (c->sta_prior)
@@ -755,14 +738,8 @@ static void static_params(const struct cmdline *c, const struct ref *f,
 	                                                     "landmark"));
 	bp_pose_apply_inv(me, &f->F0, bp_static_point_or_die(&f->st, f->fl.v[2],
 	                                                     "landmark"));
-	bp_knee_params_default(p, c->joint);
-	bp_vec_add(p->c, le, me);
-	bp_vec_scale(p->c, p->c, 0.5);
-	bp_vec_sub(p->u, le, me);
-	if (bp_vec_normalize(p->u) == 0)
+	if (bp_knee_params_epicondyles(p, c->joint, le, me) != BP_OK)
 		bp_fatal_at(c->static_path, 0, "the epicondyles coincide");
-	if (p->u[2] < 0)
-		bp_vec_scale(p->u, p->u, -1);
 }
 
 /* The markers of a row into y (thigh) and z (shank). */

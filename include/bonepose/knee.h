@@ -121,6 +121,14 @@ int bp_knee_params_set(struct bp_knee_params *p, const char *name, double v);
 /* c = 0, u = Z (the femoral medio-lateral axis through the origin). */
 void bp_knee_params_default(struct bp_knee_params *p,
                             enum bp_knee_model model);
+/* The parameters of model from the femoral epicondyles le and me (femur
+ * anatomical frame, mm), as a static posture gives them: the centre c at
+ * their midpoint, the hinge's axis u along le - me, signed to point to the
+ * right (u_z >= 0).  BP_OK, or BP_EDEGEN when they coincide (u is then
+ * not a direction). */
+int bp_knee_params_epicondyles(struct bp_knee_params *p,
+                               enum bp_knee_model model, const double le[3],
+                               const double me[3]);
 
 struct bp_knee {
 	struct bp_knee_params par;

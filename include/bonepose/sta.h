@@ -86,6 +86,18 @@ long bp_sta_table_find(const struct bp_sta_table *t, const char *name);
 void bp_sta_variances(const struct bp_sta_table *t, const char *const *names,
                       size_t n, double noise_sd, int mean_square,
                       int absent_noise, double *var);
+/*
+ * Weights from those variances (a marker the table does not have: the
+ * noise alone).  per_axis: w[i] = 1 and wc[3 i + j] = 1 / var, one weight
+ * per femoral axis (bp_chain_opts.wc_thigh); otherwise w[i] = 1 / the
+ * mean of the three and wc (may be NULL) untouched: a segment whose frame
+ * is not the table's (the shank) or an isotropic estimator.  BP_OK or
+ * BP_ENOMEM (w and wc untouched).  chainest(1) --sta-weights.
+ */
+int bp_sta_marker_weights(const struct bp_sta_table *t,
+                          const char *const *names, size_t n,
+                          double noise_sd, int mean_square, int per_axis,
+                          double *w, double *wc);
 
 /*
  * The default table's path, malloc'd in *path: BP_STA_DEFAULT_TABLE found

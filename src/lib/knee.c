@@ -109,6 +109,21 @@ void bp_knee_params_default(struct bp_knee_params *p, enum bp_knee_model model)
 	bp_vec_set(p->u, 0, 0, 1);
 }
 
+int bp_knee_params_epicondyles(struct bp_knee_params *p,
+                               enum bp_knee_model model, const double le[3],
+                               const double me[3])
+{
+	bp_knee_params_default(p, model);
+	bp_vec_add(p->c, le, me);
+	bp_vec_scale(p->c, p->c, 0.5);
+	bp_vec_sub(p->u, le, me);
+	if (bp_vec_normalize(p->u) == 0)
+		return BP_EDEGEN;
+	if (p->u[2] < 0)
+		bp_vec_scale(p->u, p->u, -1);
+	return BP_OK;
+}
+
 /* ---- set-up ----------------------------------------------------------- */
 
 static int pose_ok(const struct bp_pose *P)

@@ -67,6 +67,34 @@ void bp_sta_variances(const struct bp_sta_table *t, const char *const *names,
 	}
 }
 
+int bp_sta_marker_weights(const struct bp_sta_table *t,
+                          const char *const *names, size_t n,
+                          double noise_sd, int mean_square, int per_axis,
+                          double *w, double *wc)
+{
+	double *var = malloc((3 * n + 1) * sizeof *var);
+	size_t i;
+	int j;
+	if (!var)
+		return BP_ENOMEM;
+	bp_sta_variances(t, names, n, noise_sd, mean_square, 1, var);
+	for (i = 0; i < n; i++) {
+		const double *v = var + 3 * i;
+		double va = 0;
+		for (j = 0; j < 3; j++)
+			va += v[j] / 3;
+		if (per_axis) {
+			w[i] = 1;
+			for (j = 0; j < 3; j++)
+				wc[3 * i + j] = 1 / v[j];
+		} else {
+			w[i] = 1 / va;
+		}
+	}
+	free(var);
+	return BP_OK;
+}
+
 /* A row of an artifact table (the marker's name, then the six columns
  * cols[] in v) of file at line as t's next marker. */
 static int take_marker(struct bp_sta_table *t, const char *name,

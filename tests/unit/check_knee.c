@@ -399,6 +399,31 @@ START_TEST(test_linkage_static)
 }
 END_TEST
 
+/* The static's parameters from the epicondyles: the midpoint, the unit
+ * direction from ME to LE signed to the right, whichever way they lie. */
+START_TEST(test_epicondyles)
+{
+	struct bp_knee_params p;
+	const double le[3] = {3, 4, 50}, me[3] = {1, 2, -50};
+	const double s = 1 / sqrt(4 + 4 + 10000.0);
+	ck_assert_int_eq(bp_knee_params_epicondyles(&p, BP_KNEE_HINGE, le, me),
+	                 BP_OK);
+	ck_assert_int_eq(p.model, BP_KNEE_HINGE);
+	ck_assert(p.c[0] == 2 && p.c[1] == 3 && p.c[2] == 0);
+	ck_assert_double_eq_tol(p.u[0], 2 * s, 1e-15);
+	ck_assert_double_eq_tol(p.u[1], 2 * s, 1e-15);
+	ck_assert_double_eq_tol(p.u[2], 100 * s, 1e-15);
+	/* a left leg's lateral epicondyle is at -Z: u still points right */
+	ck_assert_int_eq(bp_knee_params_epicondyles(&p, BP_KNEE_SPHERICAL, me,
+	                                            le), BP_OK);
+	ck_assert_int_eq(p.model, BP_KNEE_SPHERICAL);
+	ck_assert(p.c[0] == 2 && p.c[1] == 3 && p.c[2] == 0);
+	ck_assert_double_eq_tol(p.u[2], 100 * s, 1e-15);
+	ck_assert_int_eq(bp_knee_params_epicondyles(&p, BP_KNEE_HINGE, le, le),
+	                 BP_EDEGEN);
+}
+END_TEST
+
 START_TEST(test_params)
 {
 	struct bp_knee_params p;
@@ -522,6 +547,7 @@ static Suite *knee_suite(void)
 	tcase_add_test(tc, test_project);
 	tcase_add_test(tc, test_hinge_along_axis);
 	tcase_add_test(tc, test_linkage_static);
+	tcase_add_test(tc, test_epicondyles);
 	tcase_add_test(tc, test_params);
 	tcase_add_test(tc, test_bad_input);
 	suite_add_tcase(s, tc);

@@ -2,9 +2,10 @@
  * check_sta.c - unit tests of the soft tissue artifact module (sta.h):
  * table loading (the shipped Table 2 and malformed files), the exactness
  * of the unit-SD waveforms (shaped or not), the population of
- * realisations against Table 2, the weights, the hip driver, and the landmark
- * mislocation with its effect on the Grood & Suntay angles (closed forms of
- * a hinge knee seen through a femoral frame turned about its long axis).
+ * realisations against Table 2, the weights, the markers' variances and
+ * weights from a table, the hip driver, and the landmark mislocation
+ * with its effect on the Grood & Suntay angles (closed forms of a hinge
+ * knee seen through a femoral frame turned about its long axis).
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/sta.h"
@@ -104,6 +105,27 @@ START_TEST(test_table_bad)
 		ck_assert_double_eq(v[3], 0.25 + 4 + 1);
 		ck_assert_double_eq(v[4], 0.25 + 16 + 9);
 		ck_assert_double_eq(v[5], 0.25 + 36 + 25);
+	}
+	{
+		/* The weights: the inverse variances per axis, or the inverse
+		 * of their mean; B (not in the table) by the noise alone. */
+		static const char *const names[2] = {"B", "A"};
+		double w[2] = {-1, -1}, wc[6] = {-1, -1, -1, -1, -1, -1};
+		ck_assert_int_eq(bp_sta_marker_weights(&t, names, 2, 0.5, 0, 1, w, wc),
+		                 BP_OK);
+		ck_assert(w[0] == 1 && w[1] == 1);
+		ck_assert(wc[0] == 4 && wc[1] == 4 && wc[2] == 4);
+		ck_assert_double_eq(wc[3], 1 / 4.25);
+		ck_assert_double_eq(wc[5], 1 / 36.25);
+		wc[0] = -1;
+		ck_assert_int_eq(bp_sta_marker_weights(&t, names, 2, 0.5, 1, 0, w, wc),
+		                 BP_OK);
+		ck_assert_double_eq_tol(w[0], 4, 1e-15);
+		ck_assert_double_eq_tol(w[1], 3 / (5.25 + 25.25 + 61.25), 1e-15);
+		ck_assert(wc[0] == -1);  /* untouched */
+		ck_assert_int_eq(bp_sta_marker_weights(&t, names, 2, 0.5, 0, 0, w, NULL),
+		                 BP_OK);
+		ck_assert_double_eq_tol(w[1], 3 / (4.25 + 16.25 + 36.25), 1e-15);
 	}
 	bp_sta_table_free(&t);
 	/* the side by the streams' one rule, located at its line */
