@@ -802,11 +802,11 @@ static void functional_params(const struct cmdline *c, struct bp_reader *r,
 /* Whether the calibration's standard errors are within --max-se. */
 static int se_ok(const struct cmdline *c, const struct bp_chain_calib_info *i)
 {
+	double dir, pos;
+	bp_chain_calib_se_size(i, c->joint, &dir, &pos);
 	if (c->joint == BP_KNEE_HINGE)
-		return hypot(i->se[0], i->se[1]) <= c->max_se_deg * RAD &&
-		       hypot(i->se[2], i->se[3]) <= c->max_se_mm;
-	return sqrt(i->se[0] * i->se[0] + i->se[1] * i->se[1] +
-	            i->se[2] * i->se[2]) <= c->max_se_mm;
+		return dir <= c->max_se_deg * RAD && pos <= c->max_se_mm;
+	return pos <= c->max_se_mm;
 }
 
 /* The calibration's options for the table: with the trial's weights
@@ -942,23 +942,19 @@ static void calibrate(const struct cmdline *c, struct bp_reader *r,
 		return;
 	}
 	if (!se_ok(c, &ki->cal)) {
+		double dir, pos;
+		bp_chain_calib_se_size(&ki->cal, c->joint, &dir, &pos);
 		if (c->joint == BP_KNEE_HINGE)
 			bp_warn_at(file, line, "calibration: standard errors %.3g "
 			           "deg (direction), %.3g mm (position) beyond "
 			           "--max-se: the trial hardly determines the axis "
 			           "(too little motion?): the %s parameters are used",
-			           hypot(ki->cal.se[0], ki->cal.se[1]) / RAD,
-			           hypot(ki->cal.se[2], ki->cal.se[3]),
-			           source_names[c->start]);
+			           dir / RAD, pos, source_names[c->start]);
 		else
 			bp_warn_at(file, line, "calibration: standard error %.3g mm "
 			           "beyond --max-se: the trial hardly determines the "
 			           "centre (motion about one axis only?): the %s "
-			           "parameters are used",
-			           sqrt(ki->cal.se[0] * ki->cal.se[0] +
-			                ki->cal.se[1] * ki->cal.se[1] +
-			                ki->cal.se[2] * ki->cal.se[2]),
-			           source_names[c->start]);
+			           "parameters are used", pos, source_names[c->start]);
 		ki->kept_start = 1;
 		return;
 	}
@@ -968,14 +964,12 @@ static void calibrate(const struct cmdline *c, struct bp_reader *r,
 static void linkage_knee(const struct cmdline *c, const struct ref *f,
                          struct table *t, struct kneeinfo *ki)
 {
-	static const char *const att[4] = {"ACLF", "PCLF", "ACLT", "PCLT"};
 	struct bp_subject subj;
 	struct bp_fbl_params par;
 	struct bp_fbl fbl;
 	struct bp_error err;
-	const double *a[4];
 	char *path = c->subject ? NULL : bp_datafile_or_die("subject-male-1.8m.tsv");
-	size_t n = t->sh.names.n + t->lt.names.n, i;
+	size_t n = t->sh.names.n + t->lt.names.n;
 	double *pts = malloc(3 * n * sizeof *pts);
 	const char *sp = c->subject ? c->subject : path;
 	if (!pts)
@@ -985,14 +979,8 @@ static void linkage_knee(const struct cmdline *c, const struct ref *f,
 		bp_fbl_params_read_or_die(&par, c->fbl_params);
 	if (bp_subject_read(&subj, sp, &err) != BP_OK)
 		bp_fatal_error(&err);
-	for (i = 0; i < 4; i++) {
-		const struct bp_subject_point *q = bp_subject_find(&subj, att[i]);
-		if (!q)
-			bp_fatal("%s: no linkage attachment point '%s'", sp, att[i]);
-		a[i] = q->p;
-	}
-	if (bp_fbl_init(&fbl, &par, a[0], a[1], a[2], a[3], &err) != BP_OK)
-		bp_fatal("%s: %s", sp, err.msg);
+	if (bp_subject_fbl(&fbl, &par, &subj, sp, &err) != BP_OK)
+		bp_fatal_error(&err);
 	memcpy(pts, t->sh.loc, 3 * t->sh.names.n * sizeof *pts);
 	memcpy(pts + 3 * t->sh.names.n, t->lt.loc,
 	       3 * t->lt.names.n * sizeof *pts);

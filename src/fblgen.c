@@ -338,11 +338,9 @@ static void load_model(const struct cmdline *c, struct model *m)
 			bp_warn("%s: no 'hip' column: the thigh stays upright",
 			        m->pattern_path);
 	}
-	if (bp_fbl_init(&m->fbl, &c->par, bp_subject_find(&m->subj, "ACLF")->p,
-	                bp_subject_find(&m->subj, "PCLF")->p,
-	                bp_subject_find(&m->subj, "ACLT")->p,
-	                bp_subject_find(&m->subj, "PCLT")->p, &err) != BP_OK)
-		bp_fatal("%s: %s", m->subject_path, err.msg);
+	if (bp_subject_fbl(&m->fbl, &c->par, &m->subj, m->subject_path, &err) !=
+	    BP_OK)
+		bp_fatal_error(&err);
 	bp_fbl_attachments(&m->fbl, m->att[0], m->att[1], m->att[2],
 	                   m->att[3]);
 	if (c->knee != KNEE_LINKAGE)

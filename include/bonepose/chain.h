@@ -482,6 +482,13 @@ int bp_chain_functional(struct bp_knee_params *p, enum bp_knee_model m,
                         struct bp_chain_functional_info *info,
                         struct bp_error *err);
 
+/* How well a calibration determined the knee (info->se): the hinge's
+ * direction (rad, the hypotenuse of its two standard errors) in *dir and
+ * position (mm, of its two) in *pos; a centre's position (mm, of its
+ * three) in *pos and *dir NaN.  NaN where the standard errors are. */
+void bp_chain_calib_se_size(const struct bp_chain_calib_info *info,
+                            enum bp_knee_model m, double *dir, double *pos);
+
 /* ---- the parameters' file (chainest --save-params, --params) --------- */
 
 /*

@@ -1,7 +1,7 @@
 /*
  * chainfile.c - the knee's parameters as a 'kneeparams' table: written
- * one row per trial with the calibration's figures, read back whole
- * (chain.h).
+ * one row per trial with the calibration's figures, read back whole; and
+ * the size of the calibration's standard errors (chain.h).
  */
 #include "bonepose/chain.h"
 #include "bonepose/error.h"
@@ -14,6 +14,19 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+void bp_chain_calib_se_size(const struct bp_chain_calib_info *info,
+                            enum bp_knee_model m, double *dir, double *pos)
+{
+	const double *se = info->se;
+	if (m == BP_KNEE_HINGE) {
+		*dir = hypot(se[0], se[1]);
+		*pos = hypot(se[2], se[3]);
+	} else {
+		*dir = NAN;
+		*pos = sqrt(se[0] * se[0] + se[1] * se[1] + se[2] * se[2]);
+	}
+}
 
 /* "PREFIX1" .. "PREFIXn" onto v. */
 static int push_numbered(struct bp_strv *v, const char *prefix, int n)

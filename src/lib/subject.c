@@ -3,6 +3,7 @@
  */
 #include "bonepose/anat.h"
 #include "bonepose/error.h"
+#include "bonepose/fbl.h"
 #include "bonepose/geom.h"
 #include "bonepose/stream.h"
 #include "subject.h"
@@ -31,6 +32,26 @@ const struct bp_subject_point *bp_subject_find(const struct bp_subject *s,
 		if (strcmp(s->pt[i].name, name) == 0)
 			return &s->pt[i];
 	return NULL;
+}
+
+int bp_subject_fbl(struct bp_fbl *m, const struct bp_fbl_params *p,
+                   const struct bp_subject *s, const char *path,
+                   struct bp_error *err)
+{
+	static const char *const att[4] = {"ACLF", "PCLF", "ACLT", "PCLT"};
+	const double *a[4];
+	struct bp_error e;
+	size_t i;
+	for (i = 0; i < 4; i++) {
+		const struct bp_subject_point *q = bp_subject_find(s, att[i]);
+		if (!q)
+			return bp_error_set(err, BP_EINVAL, "%s: no linkage "
+			                    "attachment point '%s'", path, att[i]);
+		a[i] = q->p;
+	}
+	if (bp_fbl_init(m, p, a[0], a[1], a[2], a[3], &e) != BP_OK)
+		return bp_error_set(err, BP_EINVAL, "%s: %s", path, e.msg);
+	return BP_OK;
 }
 
 static const char *const required[] = {"FH", "LE", "ME", "MC", "LC", "MM",

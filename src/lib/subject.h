@@ -22,6 +22,7 @@
 #define BONEPOSE_SUBJECT_H
 
 #include "bonepose/error.h"
+#include "bonepose/fbl.h"
 
 #include <stddef.h>
 
@@ -59,5 +60,13 @@ void bp_subject_free(struct bp_subject *s);
 /* The point called name, or NULL. */
 const struct bp_subject_point *bp_subject_find(const struct bp_subject *s,
                                                const char *name);
+
+/* The four-bar linkage of parameters p on the subject's attachment points
+ * (ACLF, PCLF on the femur, ACLT, PCLT on the tibia: bp_fbl_init()).
+ * BP_OK, or BP_EINVAL with "PATH: what is wrong" in err (path: the
+ * subject file's name, for the message). */
+int bp_subject_fbl(struct bp_fbl *m, const struct bp_fbl_params *p,
+                   const struct bp_subject *s, const char *path,
+                   struct bp_error *err);
 
 #endif

@@ -2,7 +2,8 @@
  * check_chainfile.c - unit tests of the knee parameters' file (chain.h:
  * bp_chain_params_begin(), _row(), _read()): a round trip through the
  * writer, the calibration's figures as written, and malformed files, each
- * refused with its status and located message.
+ * refused with its status and located message; the size of a
+ * calibration's standard errors (bp_chain_calib_se_size()).
  */
 #include "bonepose/chain.h"
 #include "bonepose/error.h"
@@ -222,6 +223,31 @@ START_TEST(test_malformed)
 }
 END_TEST
 
+/* Pythagorean triples: the sizes exact. */
+START_TEST(test_se_size)
+{
+	struct bp_chain_calib_info c;
+	double dir, pos;
+	memset(&c, 0, sizeof c);
+	c.se[0] = 0.003;
+	c.se[1] = 0.004;
+	c.se[2] = 6;
+	c.se[3] = 8;
+	bp_chain_calib_se_size(&c, BP_KNEE_HINGE, &dir, &pos);
+	ck_assert_double_eq_tol(dir, 0.005, 1e-17);
+	ck_assert_double_eq_tol(pos, 10, 1e-14);
+	c.se[0] = 2;
+	c.se[1] = 3;
+	c.se[2] = 6;
+	bp_chain_calib_se_size(&c, BP_KNEE_SPHERICAL, &dir, &pos);
+	ck_assert(isnan(dir));
+	ck_assert_double_eq_tol(pos, 7, 1e-14);
+	c.se[1] = NAN;
+	bp_chain_calib_se_size(&c, BP_KNEE_UNIVERSAL, &dir, &pos);
+	ck_assert(isnan(pos));
+}
+END_TEST
+
 static Suite *suite(void)
 {
 	Suite *s = suite_create("chainfile");
@@ -229,6 +255,7 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_round_trip);
 	tcase_add_test(tc, test_centre);
 	tcase_add_test(tc, test_malformed);
+	tcase_add_test(tc, test_se_size);
 	suite_add_tcase(s, tc);
 	return s;
 }

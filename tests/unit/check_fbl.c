@@ -431,6 +431,32 @@ START_TEST(test_subject)
 }
 END_TEST
 
+/* The linkage on the subject's attachment points: the one bp_fbl_init()
+ * builds on them, bit for bit; bad parameters named with the file. */
+START_TEST(test_subject_fbl)
+{
+	struct bp_fbl_params par;
+	struct bp_fbl a, b;
+	struct bp_pose Ta, Tb;
+	struct bp_error err;
+	int k;
+	bp_fbl_params_default(&par);
+	init(&a, &par);
+	ck_assert_int_eq(bp_subject_fbl(&b, &par, &subj, "s.tsv", &err), BP_OK);
+	ck_assert_int_eq(bp_fbl_solve(&a, 30, &Ta), BP_OK);
+	ck_assert_int_eq(bp_fbl_solve(&b, 30, &Tb), BP_OK);
+	for (k = 0; k < 9; k++)
+		ck_assert(Ta.R[k] == Tb.R[k]);
+	for (k = 0; k < 3; k++)
+		ck_assert(Ta.o[k] == Tb.o[k]);
+	par.l_acl = -1;
+	ck_assert_int_eq(bp_subject_fbl(&b, &par, &subj, "s.tsv", &err),
+	                 BP_EINVAL);
+	ck_assert_int_eq(strncmp(err.msg, "s.tsv: ", 7), 0);
+	ck_assert_ptr_nonnull(strstr(err.msg, "L_ACL"));
+}
+END_TEST
+
 static const char *tmpwrite(const char *text)
 {
 	static char path[64];
@@ -502,6 +528,7 @@ static Suite *suite(void)
 	tcase_add_test(tc, test_cluster_inertia);
 	tcase_add_test(tc, test_cluster4_inertia);
 	tcase_add_test(tc, test_subject);
+	tcase_add_test(tc, test_subject_fbl);
 	tcase_add_test(tc, test_bad_files);
 	tcase_set_timeout(tc, 60);
 	suite_add_tcase(s, tc);
