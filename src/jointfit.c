@@ -500,16 +500,12 @@ static void regression_setup(const struct cmdline *c, const struct dataset *d,
 		size_t nl = gsize(d, G_LEG);
 		double *pa = malloc(3 * (d->n + 1) * sizeof *pa);
 		double *pb = malloc(3 * (d->n + 1) * sizeof *pb);
-		size_t k, used;
+		size_t used;
 		if (!pa || !pb)
 			bp_fatal_nomem();
 		for (s = 0; 2 * s < (int)nl; s++) {
-			for (k = 0; k < d->n; k++) {
-				memcpy(pa + 3 * k, a + 3 * (k * nl + 2 * s),
-				       3 * sizeof *pa);
-				memcpy(pb + 3 * k, a + 3 * (k * nl + 2 * s + 1),
-				       3 * sizeof *pb);
-			}
+			bp_jfit_point(pa, a, nl, (size_t)(2 * s), d->n);
+			bp_jfit_point(pb, a, nl, (size_t)(2 * s + 1), d->n);
 			if (bp_jfit_mean_distance(&g->p[s].leg_length, pa, pb, d->n,
 			                          &used) != BP_OK)
 				bp_fatal_at(d->name, 0, "--leg-points: '%s' and '%s' "
@@ -532,9 +528,7 @@ static void regress_frame(const struct cmdline *c, struct regression *g,
 {
 	struct bp_pelvis pel;
 	double dummy[3];
-	int st = c->pelvis.n == 4
-	                 ? bp_hjc_pelvis(&pel, y, y + 3, y + 6, y + 9, NULL)
-	                 : bp_hjc_pelvis(&pel, y, y + 3, NULL, NULL, y + 6);
+	int st = bp_hjc_pelvis_markers(&pel, y, c->pelvis.n);
 	bp_vec_set(right, NAN, NAN, NAN);
 	bp_vec_set(left, NAN, NAN, NAN);
 	if (st != BP_OK)
@@ -571,33 +565,6 @@ static void die_fit(const struct dataset *d, int side, const char *what,
 	            method, err->msg);
 }
 
-/* The subject's right in the laboratory: from the left to the right ASIS
- * when the pelvis is seen, else the laboratory's +Z. */
-static void subject_right(const struct dataset *d, double right[3])
-{
-	double *p;
-	size_t k, m = gsize(d, G_PELVIS);
-	bp_vec_set(right, 0, 0, 1);
-	if (m == 0)
-		return;
-	p = group_array(d, G_PELVIS);
-	{
-		double *a = malloc(3 * (d->n + 1) * sizeof *a);
-		double *b = malloc(3 * (d->n + 1) * sizeof *b);
-		if (!a || !b)
-			bp_fatal_nomem();
-		for (k = 0; k < d->n; k++) {
-			memcpy(a + 3 * k, p + 3 * k * m, 3 * sizeof *a);
-			memcpy(b + 3 * k, p + 3 * (k * m + 1), 3 * sizeof *b);
-		}
-		if (bp_jfit_mean_direction(right, a, b, d->n) != BP_OK)
-			bp_vec_set(right, 0, 0, 1);
-		free(a);
-		free(b);
-	}
-	free(p);
-}
-
 static void describe_rom(char *buf, size_t size, const struct bp_jfit *f)
 {
 	snprintf(buf, size, "range of motion %.1f, %.1f, %.1f deg",
@@ -612,29 +579,6 @@ static void describe_rom(char *buf, size_t size, const struct bp_jfit *f)
  * turns about. */
 #define FUNCTIONAL_GAP 50.0
 
-/* The mean distance over the frames from the centres hjc (n x 3) to the
- * regression centre of Harrington et al. 2007 of the pelvis pel (n x m x
- * 3) on the side given; NaN if no frame has both. */
-static double regression_gap(const double *pel, size_t m, const double *hjc,
-                             size_t n, int side)
-{
-	double s = 0;
-	size_t k, used = 0;
-	for (k = 0; k < n; k++) {
-		const double *y = pel + 3 * k * m;
-		struct bp_pelvis pv;
-		double r[3], l[3];
-		int st = m == 4 ? bp_hjc_pelvis(&pv, y, y + 3, y + 6, y + 9, NULL)
-		                : bp_hjc_pelvis(&pv, y, y + 3, NULL, NULL, y + 6);
-		if (st != BP_OK || !bp_vec_isfinite(hjc + 3 * k) ||
-		    bp_hjc_regress(r, l, &pv, BP_HJC_HARRINGTON, NULL) != BP_OK)
-			continue;
-		s += bp_vec_dist(side == BP_LEFT ? l : r, hjc + 3 * k);
-		used++;
-	}
-	return used ? s / (double)used : NAN;
-}
-
 static void fit_hip(const struct cmdline *c, struct dataset *d,
                     struct fits *F, int side)
 {
@@ -643,7 +587,6 @@ static void fit_hip(const struct cmdline *c, struct dataset *d,
 	double *pel = group_array(d, G_PELVIS), *thi = group_array(d, G_THIGH);
 	char rom[128], *pn, *tn;
 	double gap;
-	size_t k;
 	bp_jfit_opts_default(&o);
 	o.f.min_rom = c->min_rom;
 	o.name1 = "pelvis";
@@ -657,13 +600,9 @@ static void fit_hip(const struct cmdline *c, struct dataset *d,
 	d->hjc = malloc(3 * (d->n + 1) * sizeof *d->hjc);
 	if (!d->hjc)
 		bp_fatal_nomem();
-	for (k = 0; k < d->n; k++) {
-		struct bp_jfit_frame fr;
-		bp_jfit_frame(&fr, &F->hip, pel + 3 * k * gsize(d, G_PELVIS),
-		              thi + 3 * k * gsize(d, G_THIGH));
-		bp_vec_copy(d->hjc + 3 * k, fr.centre);
-	}
-	gap = regression_gap(pel, gsize(d, G_PELVIS), d->hjc, d->n, side);
+	bp_jfit_centres(d->hjc, &F->hip, pel, thi, d->n);
+	gap = bp_hjc_regression_gap(pel, gsize(d, G_PELVIS), d->hjc, d->n,
+	                            side);
 	if (gap > FUNCTIONAL_GAP)
 		bp_warn_at(d->name, 0, "the %s hip centre by %s is %.0f mm from "
 		           "the regression centre of Harrington et al. 2007: the "
@@ -725,7 +664,12 @@ static void fit_knee(const struct cmdline *c, struct dataset *d,
 	o.f.side = side;
 	o.f.half_length = c->half_width;
 	o.f.max_ratio = c->max_ratio;
-	subject_right(d, o.f.right);
+	{
+		double *pel = group_array(d, G_PELVIS);
+		bp_nomem_or_die(bp_jfit_subject_right(o.f.right, pel,
+		                                      gsize(d, G_PELVIS), d->n));
+		free(pel);
+	}
 	o.name1 = "thigh";
 	o.name2 = "shank";
 	if (c->knee_ref)
@@ -737,11 +681,10 @@ static void fit_knee(const struct cmdline *c, struct dataset *d,
 	F->have_knee = 1;
 	if (c->mall) {
 		double *ma = group_array(d, G_MALL);
-		if (bp_jfit_local_mean(F->mall, &F->knee.c2, sha, ma, d->n, NULL) !=
-		    BP_OK)
+		if (bp_jfit_medial_point(F->mall, &F->knee, sha, ma, d->n,
+		                         c->mall_width) != BP_OK)
 			bp_fatal_at(d->name, 0, "--malleolus: '%s' is never seen "
 			            "with the shank's cluster", c->mall);
-		bp_vec_axpy(F->mall, F->mall, -c->mall_width, F->knee.axis2);
 		snprintf(mall, sizeof mall, "; medial malleolus %g mm medial of "
 		         "%s along the axis, carried by the shank", c->mall_width,
 		         c->mall);

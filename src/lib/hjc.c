@@ -5,6 +5,7 @@
  * of hjc.h (X anterior, Y up, Z right); the laboratory positions follow
  * by the frame's pose, the left side by mirroring z.
  */
+#include "bonepose/anat.h"
 #include "bonepose/error.h"
 #include "bonepose/geom.h"
 #include "hjc.h"
@@ -151,6 +152,33 @@ int bp_hjc_regress(double right[3], double left[3],
 	bp_pose_apply(right, &pel->frame, r);
 	bp_pose_apply(left, &pel->frame, l);
 	return BP_OK;
+}
+
+int bp_hjc_pelvis_markers(struct bp_pelvis *pel, const double *y, size_t m)
+{
+	if (m == 4)
+		return bp_hjc_pelvis(pel, y, y + 3, y + 6, y + 9, NULL);
+	if (m == 3)
+		return bp_hjc_pelvis(pel, y, y + 3, NULL, NULL, y + 6);
+	return bp_hjc_pelvis(pel, NULL, NULL, NULL, NULL, NULL);
+}
+
+double bp_hjc_regression_gap(const double *pel, size_t m, const double *c,
+                             size_t n, int side)
+{
+	double s = 0;
+	size_t k, used = 0;
+	for (k = 0; k < n; k++) {
+		struct bp_pelvis pv;
+		double r[3], l[3];
+		if (bp_hjc_pelvis_markers(&pv, pel + 3 * k * m, m) != BP_OK ||
+		    !bp_vec_isfinite(c + 3 * k) ||
+		    bp_hjc_regress(r, l, &pv, BP_HJC_HARRINGTON, NULL) != BP_OK)
+			continue;
+		s += bp_vec_dist(side == BP_LEFT ? l : r, c + 3 * k);
+		used++;
+	}
+	return used ? s / (double)used : NAN;
 }
 
 static const char *const method_names[] = {"harrington", "harrington-ll",

@@ -53,6 +53,10 @@ int bp_hjc_pelvis(struct bp_pelvis *pel, const double lasi[3],
                   const double rasi[3], const double lpsi[3],
                   const double rpsi[3], const double sacr[3]);
 
+/* bp_hjc_pelvis() of m markers y (m x 3): LASI, RASI, then LPSI, RPSI (m
+ * 4) or SACR (m 3); BP_EINVAL for another m. */
+int bp_hjc_pelvis_markers(struct bp_pelvis *pel, const double *y, size_t m);
+
 enum bp_hjc_method {
 	/*
 	 * Harrington, Zavatsky, Lawson, Yuan & Theologis 2007, J Biomech
@@ -151,6 +155,17 @@ int bp_hjc_local(double right[3], enum bp_hjc_method m, double pw,
 int bp_hjc_regress(double right[3], double left[3],
                    const struct bp_pelvis *pel, enum bp_hjc_method m,
                    const struct bp_hjc_params *p);
+
+/*
+ * How far centres c (n x 3, lab, mm; NaN where unknown) of one side
+ * (BP_RIGHT, BP_LEFT) lie from the regression of Harrington et al. 2007
+ * on the pelvic markers pel (n x m x 3, bp_hjc_pelvis_markers()): the
+ * mean distance over the frames with both, NaN when none has.  A
+ * functional centre far from it (the regressions err by 1 to 3 cm) was
+ * fitted on a motion that does not define it.
+ */
+double bp_hjc_regression_gap(const double *pel, size_t m, const double *c,
+                             size_t n, int side);
 
 /* The method's name ("harrington", "harrington-ll", "bell", "davis"), or
  * NULL for an unknown value. */

@@ -436,3 +436,54 @@ int bp_jfit_mean_direction(double dir[3], const double *a, const double *b,
 	bp_vec_copy(dir, s);
 	return BP_OK;
 }
+
+void bp_jfit_point(double *p, const double *x, size_t m, size_t j, size_t n)
+{
+	size_t k;
+	for (k = 0; k < n; k++)
+		memcpy(p + 3 * k, x + 3 * (k * m + j), 3 * sizeof *p);
+}
+
+void bp_jfit_centres(double *c, const struct bp_jfit *f, const double *x1,
+                     const double *x2, size_t n)
+{
+	size_t k;
+	for (k = 0; k < n; k++) {
+		struct bp_jfit_frame fr;
+		bp_jfit_frame(&fr, f, x1 + 3 * k * f->c1.m, x2 + 3 * k * f->c2.m);
+		bp_vec_copy(c + 3 * k, fr.centre);
+	}
+}
+
+int bp_jfit_subject_right(double right[3], const double *pel, size_t m,
+                          size_t n)
+{
+	double *a, *b;
+	bp_vec_set(right, 0, 0, 1);
+	if (m == 0)
+		return BP_OK;
+	a = malloc(3 * (n + 1) * sizeof *a);
+	b = malloc(3 * (n + 1) * sizeof *b);
+	if (!a || !b) {
+		free(a);
+		free(b);
+		return BP_ENOMEM;
+	}
+	bp_jfit_point(a, pel, m, 0, n);
+	bp_jfit_point(b, pel, m, 1, n);
+	if (bp_jfit_mean_direction(right, a, b, n) != BP_OK)
+		bp_vec_set(right, 0, 0, 1);
+	free(a);
+	free(b);
+	return BP_OK;
+}
+
+int bp_jfit_medial_point(double local[3], const struct bp_jfit *f,
+                         const double *x2, const double *p, size_t n,
+                         double medial)
+{
+	if (bp_jfit_local_mean(local, &f->c2, x2, p, n, NULL) != BP_OK)
+		return BP_EDEGEN;
+	bp_vec_axpy(local, local, -medial, f->axis2);
+	return BP_OK;
+}

@@ -183,4 +183,30 @@ int bp_jfit_mean_distance(double *d, const double *a, const double *b,
 int bp_jfit_mean_direction(double dir[3], const double *a, const double *b,
                            size_t n);
 
+/* Point j of each of the n frames of x (n x m x 3) into p (n x 3). */
+void bp_jfit_point(double *p, const double *x, size_t m, size_t j, size_t n);
+
+/* The centre of f (bp_jfit_frame()) in each of the n frames of x1 (n x
+ * m1 x 3) and x2 (n x m2 x 3) into c (n x 3, NaN where neither segment
+ * can be posed). */
+void bp_jfit_centres(double *c, const struct bp_jfit *f, const double *x1,
+                     const double *x2, size_t n);
+
+/* The subject's right in the laboratory over the n frames of the pelvic
+ * markers pel (n x m x 3, LASI and RASI first): the mean direction from
+ * LASI to RASI, or the laboratory's +Z when m is 0 or the two are never
+ * seen together.  BP_OK or BP_ENOMEM (right +Z). */
+int bp_jfit_subject_right(double right[3], const double *pel, size_t m,
+                          size_t n);
+
+/* A point of segment 2 of the axis fit f (SARA) from its trajectory p (n
+ * x 3) in the trial whose segment 2 markers are x2 (n x m2 x 3): its mean
+ * in segment 2's technical frame (bp_jfit_local_mean()), moved medial mm
+ * along -axis2 (to the medial side: the medial malleolus from the
+ * lateral).  BP_OK, or BP_EDEGEN (never seen with the cluster: local
+ * NaN). */
+int bp_jfit_medial_point(double local[3], const struct bp_jfit *f,
+                         const double *x2, const double *p, size_t n,
+                         double medial);
+
 #endif

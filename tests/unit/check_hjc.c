@@ -13,6 +13,7 @@
 #include <check.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define PI 3.14159265358979323846
 #define TOL 1e-9
@@ -332,12 +333,56 @@ START_TEST(test_method_names)
 }
 END_TEST
 
+/* The pelvis of a marker array is bp_hjc_pelvis() of its markers, bit for
+ * bit; how far centres lie from the regression of Harrington et al.
+ * 2007: the mean of known offsets, over the frames with both. */
+START_TEST(test_markers_gap)
+{
+	struct bp_pelvis a, b;
+	double y[12], pel[3 * 12], c[3 * 3], r[3], l[3];
+	const double off[2][3] = {{3, 4, 0}, {0, 12, 0}};
+	size_t k;
+	int side;
+	lab_setup();
+	to_lab(y, L_LASI);
+	to_lab(y + 3, L_RASI);
+	to_lab(y + 6, L_LPSI);
+	to_lab(y + 9, L_RPSI);
+	lab_pelvis(&a, 0);
+	ck_assert_int_eq(bp_hjc_pelvis_markers(&b, y, 4), BP_OK);
+	ck_assert(memcmp(&a, &b, sizeof a) == 0);
+	to_lab(y + 6, L_SACR);
+	lab_pelvis(&a, 1);
+	ck_assert_int_eq(bp_hjc_pelvis_markers(&b, y, 3), BP_OK);
+	ck_assert(memcmp(&a, &b, sizeof a) == 0);
+	ck_assert_int_eq(bp_hjc_pelvis_markers(&b, y, 5), BP_EINVAL);
+	ck_assert(isnan(b.pw));
+	/* three frames of the 4-marker pelvis; the third's centre unknown */
+	to_lab(y + 6, L_LPSI);
+	for (k = 0; k < 3; k++)
+		memcpy(pel + 12 * k, y, sizeof y);
+	ck_assert_int_eq(bp_hjc_regress(r, l, &a, BP_HJC_HARRINGTON, NULL),
+	                 BP_OK);
+	for (side = BP_LEFT; side <= BP_RIGHT; side += 2) {
+		for (k = 0; k < 2; k++)
+			bp_vec_add(c + 3 * k, side == BP_LEFT ? l : r, off[k]);
+		bp_vec_set(c + 6, NAN, NAN, NAN);
+		ck_assert_double_eq_tol(bp_hjc_regression_gap(pel, 4, c, 3, side),
+		                        8.5, 1e-9);
+	}
+	bp_vec_set(c, NAN, NAN, NAN);
+	bp_vec_set(c + 3, NAN, NAN, NAN);
+	ck_assert(isnan(bp_hjc_regression_gap(pel, 4, c, 3, BP_RIGHT)));
+}
+END_TEST
+
 static Suite *hjc_suite(void)
 {
 	Suite *s = suite_create("hjc");
 	TCase *tc = tcase_create("core");
 	tcase_add_test(tc, test_pelvis_frame);
 	tcase_add_test(tc, test_pelvis_invalid);
+	tcase_add_test(tc, test_markers_gap);
 	tcase_add_test(tc, test_harrington);
 	tcase_add_test(tc, test_harrington_ll);
 	tcase_add_test(tc, test_bell);

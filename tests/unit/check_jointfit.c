@@ -377,6 +377,78 @@ START_TEST(test_sara)
 }
 END_TEST
 
+/* The helpers of the programs' fits: a point's trajectory out of a
+ * cluster's array, the centre in every frame, the subject's right, a
+ * point carried medially along the axis. */
+START_TEST(test_helpers)
+{
+	static struct trial tr;
+	static double p[NF * 3], c[NF * 3];
+	struct bp_jfit f;
+	struct bp_jfit_opts o;
+	struct bp_error err;
+	double right[3], loc[3];
+	const double pel[3 * 6] = {0, 0, 0, 3, 0, 4, 1, 1, 1, 7, 1, 9,
+	                           NAN, 0, 0, 1, 1, 1};
+	size_t k;
+	make_trial(&tr, 30 * DEG, 60 * DEG, 0, 0);
+	bp_jfit_point(p, tr.sha, 4, 2, NF);
+	for (k = 0; k < NF; k++)
+		ck_assert(memcmp(p + 3 * k, tr.sha + 12 * k + 6, 3 * sizeof *p) ==
+		          0);
+	/* the centre of each frame, NaN where neither cluster is seen */
+	knee_opts(&o, &tr);
+	ck_assert_int_eq(bp_jfit_run(&f, BP_JFIT_SARA, tr.thi, 4, tr.sha, 4, NF,
+	                             &o, &err), BP_OK);
+	for (k = 0; k < 12; k++)
+		tr.thi[12 * 5 + k] = tr.sha[12 * 5 + k] = NAN;
+	bp_jfit_centres(c, &f, tr.thi, tr.sha, NF);
+	for (k = 0; k < NF; k++) {
+		struct bp_jfit_frame fr;
+		double tc[3], ta[3];
+		bp_jfit_frame(&fr, &f, tr.thi + 12 * k, tr.sha + 12 * k);
+		ck_assert(memcmp(c + 3 * k, fr.centre, sizeof fr.centre) == 0);
+		if (k == 5)
+			continue;
+		knee_truth(tc, ta, k);
+		ck_assert_double_le(bp_vec_dist(c + 3 * k, tc), 1e-6);
+	}
+	ck_assert(isnan(c[15]) && isnan(c[16]) && isnan(c[17]));
+	/* shank marker 2 carried 25 mm medially: 25 mm from the marker,
+	 * along the axis */
+	ck_assert_int_eq(bp_jfit_medial_point(loc, &f, tr.sha, p, NF, 25),
+	                 BP_OK);
+	for (k = 0; k < NF; k += 7) {
+		struct bp_pose P;
+		double q[3], d[3], ax[3];
+		if (k == 5)
+			continue;
+		ck_assert_int_eq(bp_jfit_cluster_pose(&P, &f.c2, tr.sha + 12 * k),
+		                 BP_OK);
+		bp_pose_apply(q, &P, loc);
+		bp_mat_vec(ax, P.R, f.axis2);
+		bp_vec_sub(d, p + 3 * k, q);
+		ck_assert_double_eq_tol(bp_vec_dist(q, p + 3 * k), 25, 1e-9);
+		ck_assert_double_eq_tol(bp_vec_dot(d, ax), 25, 1e-9);
+	}
+	for (k = 0; k < 3 * NF; k++)
+		p[k] = NAN;
+	ck_assert_int_eq(bp_jfit_medial_point(loc, &f, tr.sha, p, NF, 25),
+	                 BP_EDEGEN);
+	bp_jfit_free(&f);
+	/* the right: LASI to RASI, (3, 0, 4) / 5 twice, a frame without
+	 * LASI left out; +Z without a pelvis or when never seen */
+	ck_assert_int_eq(bp_jfit_subject_right(right, pel, 2, 3), BP_OK);
+	ck_assert_double_eq_tol(right[0], 0.6, 1e-15);
+	ck_assert_double_eq_tol(right[1], 0, 1e-15);
+	ck_assert_double_eq_tol(right[2], 0.8, 1e-15);
+	ck_assert_int_eq(bp_jfit_subject_right(right, pel, 0, 3), BP_OK);
+	ck_assert(right[0] == 0 && right[1] == 0 && right[2] == 1);
+	ck_assert_int_eq(bp_jfit_subject_right(right, pel + 12, 2, 1), BP_OK);
+	ck_assert(right[0] == 0 && right[1] == 0 && right[2] == 1);
+}
+END_TEST
+
 /* A rigid change of the laboratory carries every estimate with it. */
 START_TEST(test_invariance)
 {
@@ -607,6 +679,7 @@ static Suite *jointfit_suite(void)
 	tcase_add_test(tc, test_sphere_exact);
 	tcase_add_test(tc, test_hip_noise);
 	tcase_add_test(tc, test_sara);
+	tcase_add_test(tc, test_helpers);
 	tcase_add_test(tc, test_invariance);
 	tcase_add_test(tc, test_missing);
 	tcase_add_test(tc, test_refused);
