@@ -478,7 +478,6 @@ static void dataset_free(struct dataset *d)
 struct regression {
 	struct bp_hjc_params p[2];   /* right, left */
 	const char *leg_src;         /* "given" or "measured ..." */
-	double pw, pd;               /* sums over the frames, for the means */
 	size_t npel;                 /* frames with a pelvis */
 };
 
@@ -521,27 +520,14 @@ static void regression_setup(const struct cmdline *c, const struct dataset *d,
 	}
 }
 
-/* Both centres from one frame's pelvic markers y (3 or 4 x 3); NaN where
- * the pelvis cannot be built. */
+/* Both centres from one frame's pelvic markers y, counted in g when the
+ * pelvis is built. */
 static void regress_frame(const struct cmdline *c, struct regression *g,
                           const double *y, double right[3], double left[3])
 {
-	struct bp_pelvis pel;
-	double dummy[3];
-	int st = bp_hjc_pelvis_markers(&pel, y, c->pelvis.n);
-	bp_vec_set(right, NAN, NAN, NAN);
-	bp_vec_set(left, NAN, NAN, NAN);
-	if (st != BP_OK)
-		return;
-	/* A width measured on the subject replaces the markers' (as the
-	 * conventional gait model's InterAsisDistance does). */
-	if (!isnan(c->pw))
-		pel.pw = c->pw;
-	g->pw += pel.pw;
-	g->pd += pel.pd;
-	g->npel++;
-	bp_hjc_regress(right, dummy, &pel, c->regress, &g->p[0]);
-	bp_hjc_regress(dummy, left, &pel, c->regress, &g->p[1]);
+	if (bp_hjc_regress_markers(right, left, y, c->pelvis.n, c->pw,
+	                           c->regress, g->p) == BP_OK)
+		g->npel++;
 }
 
 /* ---- the fits --------------------------------------------------------- */

@@ -163,6 +163,24 @@ int bp_hjc_pelvis_markers(struct bp_pelvis *pel, const double *y, size_t m)
 	return bp_hjc_pelvis(pel, NULL, NULL, NULL, NULL, NULL);
 }
 
+int bp_hjc_regress_markers(double right[3], double left[3], const double *y,
+                           size_t m, double pw, enum bp_hjc_method method,
+                           const struct bp_hjc_params p[2])
+{
+	struct bp_pelvis pel;
+	double dummy[3];
+	int st = bp_hjc_pelvis_markers(&pel, y, m);
+	bp_vec_set(right, NAN, NAN, NAN);
+	bp_vec_set(left, NAN, NAN, NAN);
+	if (st != BP_OK)
+		return st;
+	if (!isnan(pw))
+		pel.pw = pw;
+	bp_hjc_regress(right, dummy, &pel, method, &p[0]);
+	bp_hjc_regress(dummy, left, &pel, method, &p[1]);
+	return BP_OK;
+}
+
 double bp_hjc_regression_gap(const double *pel, size_t m, const double *c,
                              size_t n, int side)
 {

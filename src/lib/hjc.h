@@ -157,6 +157,19 @@ int bp_hjc_regress(double right[3], double left[3],
                    const struct bp_hjc_params *p);
 
 /*
+ * Both centres of one frame from its pelvic markers y (m x 3,
+ * bp_hjc_pelvis_markers()): the right by p[0]'s parameters, the left by
+ * p[1]'s (each leg its own length); pw, unless NaN, replaces the markers'
+ * pelvic width (a width measured on the subject, as the conventional
+ * gait model's InterAsisDistance).  NaN where the pelvis cannot be built
+ * or a side cannot be regressed.  Returns bp_hjc_pelvis_markers()'s
+ * status.
+ */
+int bp_hjc_regress_markers(double right[3], double left[3], const double *y,
+                           size_t m, double pw, enum bp_hjc_method method,
+                           const struct bp_hjc_params p[2]);
+
+/*
  * How far centres c (n x 3, lab, mm; NaN where unknown) of one side
  * (BP_RIGHT, BP_LEFT) lie from the regression of Harrington et al. 2007
  * on the pelvic markers pel (n x m x 3, bp_hjc_pelvis_markers()): the

@@ -376,6 +376,48 @@ START_TEST(test_markers_gap)
 }
 END_TEST
 
+/* Each side by its own parameters, a measured width in place of the
+ * markers': the centres bp_hjc_regress() gives on that pelvis. */
+START_TEST(test_regress_markers)
+{
+	struct bp_pelvis a;
+	struct bp_hjc_params p[2];
+	double y[12], r[3], l[3], er[3], el[3], dummy[3];
+	double pw;
+	lab_setup();
+	to_lab(y, L_LASI);
+	to_lab(y + 3, L_RASI);
+	to_lab(y + 6, L_LPSI);
+	to_lab(y + 9, L_RPSI);
+	bp_hjc_params_default(&p[0]);
+	bp_hjc_params_default(&p[1]);
+	p[0].leg_length = 900;
+	p[1].leg_length = 800;
+	for (pw = 240; pw <= 300; pw += 60) {
+		lab_pelvis(&a, 0);
+		if (pw != 240)   /* 240: the markers' own */
+			a.pw = pw;
+		ck_assert_int_eq(bp_hjc_regress(er, dummy, &a,
+		                                BP_HJC_HARRINGTON_LL, &p[0]), BP_OK);
+		ck_assert_int_eq(bp_hjc_regress(dummy, el, &a,
+		                                BP_HJC_HARRINGTON_LL, &p[1]), BP_OK);
+		ck_assert_int_eq(bp_hjc_regress_markers(r, l, y, 4,
+		                                        pw == 240 ? NAN : pw,
+		                                        BP_HJC_HARRINGTON_LL, p),
+		                 BP_OK);
+		ck_assert(memcmp(r, er, sizeof r) == 0);
+		ck_assert(memcmp(l, el, sizeof l) == 0);
+	}
+	/* the two legs differ: not one centre mirrored */
+	ck_assert_double_gt(fabs(bp_vec_dist(r, y + 3) - bp_vec_dist(l, y)),
+	                    1);
+	ck_assert_int_eq(bp_hjc_regress_markers(r, l, y, 2, NAN,
+	                                        BP_HJC_HARRINGTON, p),
+	                 BP_EINVAL);
+	ck_assert(isnan(r[0]) && isnan(l[2]));
+}
+END_TEST
+
 static Suite *hjc_suite(void)
 {
 	Suite *s = suite_create("hjc");
@@ -383,6 +425,7 @@ static Suite *hjc_suite(void)
 	tcase_add_test(tc, test_pelvis_frame);
 	tcase_add_test(tc, test_pelvis_invalid);
 	tcase_add_test(tc, test_markers_gap);
+	tcase_add_test(tc, test_regress_markers);
 	tcase_add_test(tc, test_harrington);
 	tcase_add_test(tc, test_harrington_ll);
 	tcase_add_test(tc, test_bell);
