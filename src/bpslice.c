@@ -445,21 +445,14 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 int main(int argc, char **argv)
 {
 	struct cmdline c;
-	struct bp_reader *r;
-	struct bp_writer *w;
-	char *prov;
+	struct bp_filter f;
 
 	bp_cli_init(argv[0]);
 	parse_args(&c, argc, argv);
-	prov = bp_cli_provenance_or_die(argc, argv);
-	r = bp_reader_open_or_die(c.input, BP_READ_REWINDABLE);
-	w = bp_writer_open_or_die(c.output);
-	bp_reader_next_table_or_die(r);
-	do
-		process_table(&c, r, w, prov);
-	while (bp_reader_another_table_or_die(r, 0));
-	bp_reader_close(r);
-	bp_writer_close_or_die(w);
-	free(prov);
+	bp_filter_open_or_die(&f, argc, argv, c.input, BP_READ_REWINDABLE,
+	                      c.output);
+	while (bp_filter_table_or_die(&f))
+		process_table(&c, f.r, f.w, f.prov);
+	bp_filter_close_or_die(&f);
 	return BP_EXIT_OK;
 }

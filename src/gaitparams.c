@@ -301,26 +301,17 @@ static size_t process_table(const struct cmdline *c, struct bp_reader *r,
 int main(int argc, char **argv)
 {
 	struct cmdline c;
-	struct bp_reader *r;
-	struct bp_writer *w;
-	char *prov;
-	int first = 1;
+	struct bp_filter f;
 
 	bp_cli_init(argv[0]);
 	parse_args(&c, argc, argv);
-	prov = bp_cli_provenance_or_die(argc, argv);
-	r = bp_reader_open_or_die(c.input, 0);
-	w = bp_writer_open_or_die(c.output);
-	bp_reader_next_table_or_die(r);
-	do {
-		bp_reader_expect_kind_or_die(r, "markers");
-		process_table(&c, r, w, prov, first);
-		first = 0;
-	} while (bp_reader_another_table_or_die(r, 0));
-	bp_writer_end(w);
-	bp_reader_close(r);
-	bp_writer_close_or_die(w);
-	free(prov);
+	bp_filter_open_or_die(&f, argc, argv, c.input, 0, c.output);
+	while (bp_filter_table_or_die(&f)) {
+		bp_reader_expect_kind_or_die(f.r, "markers");
+		process_table(&c, f.r, f.w, f.prov, f.first);
+	}
+	bp_writer_end(f.w);
+	bp_filter_close_or_die(&f);
 	free(c.keep);
 	return BP_EXIT_OK;
 }

@@ -378,28 +378,20 @@ static void residual_table(const struct cmdline *c, struct bp_reader *r,
 int main(int argc, char **argv)
 {
 	struct cmdline c;
-	struct bp_reader *r;
-	struct bp_writer *w;
-	char *prov;
-	int first = 1;
+	struct bp_filter f;
 
 	bp_cli_init(argv[0]);
 	parse_args(&c, argc, argv);
-	prov = bp_cli_provenance_or_die(argc, argv);
-	r = bp_reader_open_or_die(c.input, c.residual ? 0 : BP_READ_REWINDABLE);
-	w = bp_writer_open_or_die(c.output);
-	bp_reader_next_table_or_die(r);
-	do {
+	bp_filter_open_or_die(&f, argc, argv, c.input,
+	                      c.residual ? 0 : BP_READ_REWINDABLE, c.output);
+	while (bp_filter_table_or_die(&f)) {
 		if (c.residual)
-			residual_table(&c, r, w, prov, first);
+			residual_table(&c, f.r, f.w, f.prov, f.first);
 		else
-			filter_table(&c, r, w, prov);
-		first = 0;
-	} while (bp_reader_another_table_or_die(r, 0));
+			filter_table(&c, f.r, f.w, f.prov);
+	}
 	if (c.residual)
-		bp_writer_end(w);
-	bp_reader_close(r);
-	free(prov);
-	bp_writer_close_or_die(w);
+		bp_writer_end(f.w);
+	bp_filter_close_or_die(&f);
 	return BP_EXIT_OK;
 }

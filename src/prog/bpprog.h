@@ -232,6 +232,32 @@ struct bp_writer *bp_writer_open_or_die(const char *path);
 /* Close a writer of bp_writer_open_or_die(): a write error is fatal. */
 void bp_writer_close_or_die(struct bp_writer *w);
 
+/* ---- a filter's loop over its tables (filter.c) --------------------- */
+
+/* A program that reads a stream and writes one, a table at a time:
+ *   bp_filter_open_or_die(&f, argc, argv, c.input, flags, c.output);
+ *   while (bp_filter_table_or_die(&f))
+ *           process_table(&c, f.r, f.w, f.prov);
+ *   bp_filter_close_or_die(&f); */
+struct bp_filter {
+	struct bp_reader *r;
+	struct bp_writer *w;
+	char *prov;   /* the provenance (bp_cli_provenance_or_die()) */
+	int first;    /* 1 while at the input's first table */
+	int started;
+};
+/* The provenance, then the input (flags as bp_reader_open()) and the
+ * output opened, a failure fatal. */
+void bp_filter_open_or_die(struct bp_filter *f, int argc, char **argv,
+                           const char *input, unsigned flags,
+                           const char *output);
+/* 1 when the input's next table is ready (the first call: its first, an
+ * input without one fatal), 0 at its clean end; an error is fatal. */
+int bp_filter_table_or_die(struct bp_filter *f);
+/* Close the input, free the provenance, close the output (a write error
+ * fatal). */
+void bp_filter_close_or_die(struct bp_filter *f);
+
 /* ---- the files a program uses (files.c) ----------------------------- */
 
 /*
