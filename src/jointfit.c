@@ -496,17 +496,14 @@ static void regression_setup(const struct cmdline *c, const struct dataset *d,
 	g->leg_src = "given";
 	if (c->legpts.n && d) {
 		double *a = group_array(d, G_LEG);
-		size_t nl = gsize(d, G_LEG);
-		double *pa = malloc(3 * (d->n + 1) * sizeof *pa);
-		double *pb = malloc(3 * (d->n + 1) * sizeof *pb);
-		size_t used;
-		if (!pa || !pb)
-			bp_fatal_nomem();
+		size_t nl = gsize(d, G_LEG), used;
 		for (s = 0; 2 * s < (int)nl; s++) {
-			bp_jfit_point(pa, a, nl, (size_t)(2 * s), d->n);
-			bp_jfit_point(pb, a, nl, (size_t)(2 * s + 1), d->n);
-			if (bp_jfit_mean_distance(&g->p[s].leg_length, pa, pb, d->n,
-			                          &used) != BP_OK)
+			int st = bp_jfit_points_distance(&g->p[s].leg_length, a, nl,
+			                                 (size_t)(2 * s),
+			                                 (size_t)(2 * s + 1), d->n,
+			                                 &used);
+			bp_nomem_or_die(st);
+			if (st != BP_OK)
 				bp_fatal_at(d->name, 0, "--leg-points: '%s' and '%s' "
 				            "are never both seen", c->legpts.v[2 * s],
 				            c->legpts.v[2 * s + 1]);
@@ -515,8 +512,6 @@ static void regression_setup(const struct cmdline *c, const struct dataset *d,
 			g->p[1].leg_length = g->p[0].leg_length;
 		g->leg_src = "measured";
 		free(a);
-		free(pa);
-		free(pb);
 	}
 }
 

@@ -444,6 +444,23 @@ void bp_jfit_point(double *p, const double *x, size_t m, size_t j, size_t n)
 		memcpy(p + 3 * k, x + 3 * (k * m + j), 3 * sizeof *p);
 }
 
+int bp_jfit_points_distance(double *d, const double *x, size_t m, size_t a,
+                            size_t b, size_t n, size_t *used)
+{
+	double *pa = malloc(3 * (n + 1) * sizeof *pa);
+	double *pb = malloc(3 * (n + 1) * sizeof *pb);
+	int st = BP_ENOMEM;
+	*d = NAN;
+	if (pa && pb) {
+		bp_jfit_point(pa, x, m, a, n);
+		bp_jfit_point(pb, x, m, b, n);
+		st = bp_jfit_mean_distance(d, pa, pb, n, used);
+	}
+	free(pa);
+	free(pb);
+	return st;
+}
+
 void bp_jfit_centres(double *c, const struct bp_jfit *f, const double *x1,
                      const double *x2, size_t n)
 {

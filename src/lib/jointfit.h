@@ -186,6 +186,12 @@ int bp_jfit_mean_direction(double dir[3], const double *a, const double *b,
 /* Point j of each of the n frames of x (n x m x 3) into p (n x 3). */
 void bp_jfit_point(double *p, const double *x, size_t m, size_t j, size_t n);
 
+/* bp_jfit_mean_distance() from point a to point b of the n frames of x
+ * (n x m x 3): a leg's length from two of its markers, say.  BP_OK,
+ * BP_EDEGEN (never both seen: *d NaN) or BP_ENOMEM. */
+int bp_jfit_points_distance(double *d, const double *x, size_t m, size_t a,
+                            size_t b, size_t n, size_t *used);
+
 /* The centre of f (bp_jfit_frame()) in each of the n frames of x1 (n x
  * m1 x 3) and x2 (n x m2 x 3) into c (n x 3, NaN where neither segment
  * can be posed). */

@@ -379,7 +379,7 @@ END_TEST
 
 /* The helpers of the programs' fits: a point's trajectory out of a
  * cluster's array, the centre in every frame, the subject's right, a
- * point carried medially along the axis. */
+ * point carried medially along the axis, the distance of two points. */
 START_TEST(test_helpers)
 {
 	static struct trial tr;
@@ -446,6 +446,18 @@ START_TEST(test_helpers)
 	ck_assert(right[0] == 0 && right[1] == 0 && right[2] == 1);
 	ck_assert_int_eq(bp_jfit_subject_right(right, pel + 12, 2, 1), BP_OK);
 	ck_assert(right[0] == 0 && right[1] == 0 && right[2] == 1);
+	/* from LASI to RASI: 5 and 10 mm, the third frame left out */
+	{
+		double d;
+		size_t used;
+		ck_assert_int_eq(bp_jfit_points_distance(&d, pel, 2, 0, 1, 3,
+		                                         &used), BP_OK);
+		ck_assert_uint_eq(used, 2);
+		ck_assert_double_eq_tol(d, 7.5, 1e-15);
+		ck_assert_int_eq(bp_jfit_points_distance(&d, pel + 12, 2, 0, 1, 1,
+		                                         &used), BP_EDEGEN);
+		ck_assert(isnan(d) && used == 0);
+	}
 }
 END_TEST
 
