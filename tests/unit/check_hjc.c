@@ -333,6 +333,16 @@ START_TEST(test_method_names)
 }
 END_TEST
 
+/* The four pelvic markers in the laboratory, as a marker array. */
+static void lab_markers(double y[12])
+{
+	lab_setup();
+	to_lab(y, L_LASI);
+	to_lab(y + 3, L_RASI);
+	to_lab(y + 6, L_LPSI);
+	to_lab(y + 9, L_RPSI);
+}
+
 /* The pelvis of a marker array is bp_hjc_pelvis() of its markers, bit for
  * bit; how far centres lie from the regression of Harrington et al.
  * 2007: the mean of known offsets, over the frames with both. */
@@ -343,11 +353,7 @@ START_TEST(test_markers_gap)
 	const double off[2][3] = {{3, 4, 0}, {0, 12, 0}};
 	size_t k;
 	int side;
-	lab_setup();
-	to_lab(y, L_LASI);
-	to_lab(y + 3, L_RASI);
-	to_lab(y + 6, L_LPSI);
-	to_lab(y + 9, L_RPSI);
+	lab_markers(y);
 	lab_pelvis(&a, 0);
 	ck_assert_int_eq(bp_hjc_pelvis_markers(&b, y, 4), BP_OK);
 	ck_assert(memcmp(&a, &b, sizeof a) == 0);
@@ -384,11 +390,7 @@ START_TEST(test_regress_markers)
 	struct bp_hjc_params p[2];
 	double y[12], r[3], l[3], er[3], el[3], dummy[3];
 	double pw;
-	lab_setup();
-	to_lab(y, L_LASI);
-	to_lab(y + 3, L_RASI);
-	to_lab(y + 6, L_LPSI);
-	to_lab(y + 9, L_RPSI);
+	lab_markers(y);
 	bp_hjc_params_default(&p[0]);
 	bp_hjc_params_default(&p[1]);
 	p[0].leg_length = 900;
