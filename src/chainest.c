@@ -1492,6 +1492,17 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	table_free(&t);
 }
 
+/* The files read for every table, noted as inputs before any output is
+ * opened, so that none is written over ("default": the shipped one). */
+static void note_inputs(const struct cmdline *c)
+{
+	const char *in[3] = {c->sta, c->sta_prior, c->subject};
+	size_t i;
+	for (i = 0; i < 3; i++)
+		if (in[i] && (i == 2 || strcmp(in[i], "default") != 0))
+			bp_input_note_or_die(in[i]);
+}
+
 static struct bp_writer *open_opt(const char *path)
 {
 	return path ? bp_writer_open_or_die(path) : NULL;
@@ -1514,6 +1525,7 @@ int main(int argc, char **argv)
 	ref_read(&c, &f);
 	if (c.params)
 		params_read(&c, &pf);
+	note_inputs(&c);
 	r = bp_reader_open_or_die(c.input, 0);
 	memset(&o, 0, sizeof o);
 	o.w = bp_writer_open_or_die(c.output);

@@ -272,4 +272,15 @@ expect_err 2 "chainest: --joint: unknown" chainest --joint knee -s static.tsv
 expect_err 2 "chainest: --axis=functional: the free model" chainest --joint free --axis functional -s static.tsv
 expect_err 2 "chainest: --axis=file needs --params" chainest --axis file -s static.tsv
 expect_err_in 1 "chainest: hinge.tsv: the parameters are of the 'hinge' model" hnoisy.tsv chainest --joint spherical --params hinge.tsv -s static.tsv
+# The tables and the subject it reads are inputs: an output onto one is
+# refused before anything is written, the file left as it was.
+cp "$BP_SRC/data/stagen-table2.tsv" tab.tsv
+cp "$BP_SRC/data/subject-male-1.8m.tsv" subj.tsv
+cp tab.tsv tab0.tsv
+cp subj.tsv subj0.tsv
+expect_err_in 1 "chainest: tab.tsv: the output file is an input" hnoisy.tsv chainest -s static.tsv --sta-weights tab.tsv -o tab.tsv
+expect_err_in 1 "chainest: ./tab.tsv: the output file is an input" hnoisy.tsv chainest -s static.tsv --sta-prior tab.tsv -R ./tab.tsv
+expect_err_in 1 "chainest: subj.tsv: the output file is an input" hnoisy.tsv chainest -s static.tsv --joint linkage --subject subj.tsv -p subj.tsv
+cmp -s tab.tsv tab0.tsv || fail "--sta-weights FILE -o FILE: the table clobbered"; ok
+cmp -s subj.tsv subj0.tsv || fail "--subject FILE -p FILE: the subject clobbered"; ok
 done_ok
