@@ -643,29 +643,12 @@ static void weights(const struct cmdline *c, struct bp_reader *r,
 	if (c->sta) {
 		struct bp_sta_table tab;
 		sta_table_or_die(&tab, c->sta);
-		for (k = 0; k < 2; k++) {
-			size_t n = g[k]->names.n;
-			double *var = malloc((3 * n + 1) * sizeof *var);
-			if (!var)
-				bp_fatal_nomem();
-			bp_sta_variances(&tab, (const char *const *)g[k]->names.v, n,
-			                 k ? c->shank_sd : c->noise_sd, c->sta_mean,
-			                 1, var);
-			for (i = 0; i < n; i++) {
-				const double *v = var + 3 * i;
-				double va = 0;
-				for (j = 0; j < 3; j++)
-					va += v[j] / 3;
-				if (k == 0 && !c->sta_iso) {
-					g[k]->w[i] = 1;
-					for (j = 0; j < 3; j++)
-						g[k]->wc[3 * i + j] = 1 / v[j];
-				} else {
-					g[k]->w[i] = 1 / va;
-				}
-			}
-			free(var);
-		}
+		for (k = 0; k < 2; k++)
+			bp_nomem_or_die(bp_sta_marker_weights(
+			        &tab, (const char *const *)g[k]->names.v,
+			        g[k]->names.n, k ? c->shank_sd : c->noise_sd,
+			        c->sta_mean, k == 0 && !c->sta_iso, g[k]->w,
+			        g[k]->wc));
 		bp_sta_table_free(&tab);
 	}
 	if (c->sta_prior)
@@ -714,44 +697,22 @@ static void table_free(struct table *t)
 
 /* ---- the knee's parameters ------------------------------------------ */
 
-/* The rows of --params, read once. */
-struct paramfile {
-	size_t n;
-	struct bp_knee_params *p;
-};
-
-static void params_read(const struct cmdline *c, struct paramfile *pf)
+/* --params, read once: the program's words for a file of another
+ * model, the library's for the rest. */
+static void params_read(const struct cmdline *c,
+                        struct bp_chain_paramfile *pf)
 {
-	struct bp_reader *r = bp_reader_open_or_die(c->params, 0);
-	const char *model;
-	bp_reader_next_table_or_die(r);
-	bp_reader_expect_kind_or_die(r, "kneeparams");
-	model = bp_meta_get(bp_reader_meta(r), "model");
-	if (!model || strcmp(model, bp_knee_model_name(c->joint)) != 0)
+	struct bp_error err;
+	int st;
+	bp_input_note_or_die(c->params);
+	st = bp_chain_params_read(pf, c->params, c->joint, &err);
+	if (st == BP_EINVAL)
 		bp_fatal_at(c->params, 0, "the parameters are of the '%s' model, "
-		            "not of --joint=%s", model ? model : "(no # model:)",
+		            "not of --joint=%s",
+		            pf->model ? pf->model : "(no # model:)",
 		            bp_knee_model_name(c->joint));
-	while (bp_reader_row_or_die(r)) {
-		const double *v = bp_reader_values(r);
-		struct bp_knee_params *q;
-		size_t k;
-		pf->p = realloc(pf->p, (pf->n + 1) * sizeof *pf->p);
-		if (!pf->p)
-			bp_fatal_nomem();
-		q = &pf->p[pf->n++];
-		bp_knee_params_default(q, c->joint);
-		for (k = 0; k < bp_knee_params_count(q); k++) {
-			const char *name = bp_knee_params_name(q, k);
-			long col = bp_reader_find(r, name);
-			if (col < 0 || !isfinite(v[col]))
-				bp_fatal_at(c->params, bp_reader_line(r), "parameter "
-				            "'%s' is missing", name);
-			bp_knee_params_set(q, name, v[col]);
-		}
-	}
-	if (pf->n == 0)
-		bp_fatal_at(c->params, 0, "no row of parameters");
-	bp_reader_close(r);
+	if (st != BP_OK)
+		bp_fatal_error(&err);
 }
 
 /* What the knee's set-up tells the metadata, --verbose and
@@ -777,14 +738,8 @@ static void static_params(const struct cmdline *c, const struct ref *f,
 	                                                     "landmark"));
 	bp_pose_apply_inv(me, &f->F0, bp_static_point_or_die(&f->st, f->fl.v[2],
 	                                                     "landmark"));
-	bp_knee_params_default(p, c->joint);
-	bp_vec_add(p->c, le, me);
-	bp_vec_scale(p->c, p->c, 0.5);
-	bp_vec_sub(p->u, le, me);
-	if (bp_vec_normalize(p->u) == 0)
+	if (bp_knee_params_epicondyles(p, c->joint, le, me) != BP_OK)
 		bp_fatal_at(c->static_path, 0, "the epicondyles coincide");
-	if (p->u[2] < 0)
-		bp_vec_scale(p->u, p->u, -1);
 }
 
 /* The markers of a row into y (thigh) and z (shank). */
@@ -847,11 +802,11 @@ static void functional_params(const struct cmdline *c, struct bp_reader *r,
 /* Whether the calibration's standard errors are within --max-se. */
 static int se_ok(const struct cmdline *c, const struct bp_chain_calib_info *i)
 {
+	double dir, pos;
+	bp_chain_calib_se_size(i, c->joint, &dir, &pos);
 	if (c->joint == BP_KNEE_HINGE)
-		return hypot(i->se[0], i->se[1]) <= c->max_se_deg * RAD &&
-		       hypot(i->se[2], i->se[3]) <= c->max_se_mm;
-	return sqrt(i->se[0] * i->se[0] + i->se[1] * i->se[1] +
-	            i->se[2] * i->se[2]) <= c->max_se_mm;
+		return dir <= c->max_se_deg * RAD && pos <= c->max_se_mm;
+	return pos <= c->max_se_mm;
 }
 
 /* The calibration's options for the table: with the trial's weights
@@ -987,23 +942,19 @@ static void calibrate(const struct cmdline *c, struct bp_reader *r,
 		return;
 	}
 	if (!se_ok(c, &ki->cal)) {
+		double dir, pos;
+		bp_chain_calib_se_size(&ki->cal, c->joint, &dir, &pos);
 		if (c->joint == BP_KNEE_HINGE)
 			bp_warn_at(file, line, "calibration: standard errors %.3g "
 			           "deg (direction), %.3g mm (position) beyond "
 			           "--max-se: the trial hardly determines the axis "
 			           "(too little motion?): the %s parameters are used",
-			           hypot(ki->cal.se[0], ki->cal.se[1]) / RAD,
-			           hypot(ki->cal.se[2], ki->cal.se[3]),
-			           source_names[c->start]);
+			           dir / RAD, pos, source_names[c->start]);
 		else
 			bp_warn_at(file, line, "calibration: standard error %.3g mm "
 			           "beyond --max-se: the trial hardly determines the "
 			           "centre (motion about one axis only?): the %s "
-			           "parameters are used",
-			           sqrt(ki->cal.se[0] * ki->cal.se[0] +
-			                ki->cal.se[1] * ki->cal.se[1] +
-			                ki->cal.se[2] * ki->cal.se[2]),
-			           source_names[c->start]);
+			           "parameters are used", pos, source_names[c->start]);
 		ki->kept_start = 1;
 		return;
 	}
@@ -1013,14 +964,12 @@ static void calibrate(const struct cmdline *c, struct bp_reader *r,
 static void linkage_knee(const struct cmdline *c, const struct ref *f,
                          struct table *t, struct kneeinfo *ki)
 {
-	static const char *const att[4] = {"ACLF", "PCLF", "ACLT", "PCLT"};
 	struct bp_subject subj;
 	struct bp_fbl_params par;
 	struct bp_fbl fbl;
 	struct bp_error err;
-	const double *a[4];
 	char *path = c->subject ? NULL : bp_datafile_or_die("subject-male-1.8m.tsv");
-	size_t n = t->sh.names.n + t->lt.names.n, i;
+	size_t n = t->sh.names.n + t->lt.names.n;
 	double *pts = malloc(3 * n * sizeof *pts);
 	const char *sp = c->subject ? c->subject : path;
 	if (!pts)
@@ -1030,14 +979,8 @@ static void linkage_knee(const struct cmdline *c, const struct ref *f,
 		bp_fbl_params_read_or_die(&par, c->fbl_params);
 	if (bp_subject_read(&subj, sp, &err) != BP_OK)
 		bp_fatal_error(&err);
-	for (i = 0; i < 4; i++) {
-		const struct bp_subject_point *q = bp_subject_find(&subj, att[i]);
-		if (!q)
-			bp_fatal("%s: no linkage attachment point '%s'", sp, att[i]);
-		a[i] = q->p;
-	}
-	if (bp_fbl_init(&fbl, &par, a[0], a[1], a[2], a[3], &err) != BP_OK)
-		bp_fatal("%s: %s", sp, err.msg);
+	if (bp_subject_fbl(&fbl, &par, &subj, sp, &err) != BP_OK)
+		bp_fatal_error(&err);
 	memcpy(pts, t->sh.loc, 3 * t->sh.names.n * sizeof *pts);
 	memcpy(pts + 3 * t->sh.names.n, t->lt.loc,
 	       3 * t->lt.names.n * sizeof *pts);
@@ -1052,8 +995,9 @@ static void linkage_knee(const struct cmdline *c, const struct ref *f,
 
 /* The table's knee model, from the source of its parameters. */
 static void knee_setup(const struct cmdline *c, struct bp_reader *r,
-                       const struct ref *f, const struct paramfile *pf,
-                       size_t tabno, struct table *t, struct kneeinfo *ki)
+                       const struct ref *f,
+                       const struct bp_chain_paramfile *pf, size_t tabno,
+                       struct table *t, struct kneeinfo *ki)
 {
 	struct bp_knee_params p;
 	struct bp_error err;
@@ -1298,63 +1242,12 @@ static void begin_outputs(const struct cmdline *c, struct bp_reader *r,
 static void save_params(const struct cmdline *c, const struct table *t,
                         const struct kneeinfo *ki, struct outputs *o)
 {
-	const struct bp_knee_params *p = &t->knee.par;
-	size_t k, np = bp_knee_params_count(p);
-	int nth = bp_knee_ntheta(c->joint);
 	if (!o->saved) {
-		struct bp_meta meta;
-		struct bp_strv n = BP_STRV_INIT;
-		bp_meta_init(&meta);
-		bp_meta_set(&meta, "model", bp_knee_model_name(c->joint));
-		bp_meta_set(&meta, "frame", "femur anatomical frame, mm; se: the "
-		            "calibration's standard errors in its local "
-		            "coordinates (knee.h: rad for the hinge's direction, "
-		            "mm), from the variation between the trial's cycles "
-		            "(runs of frames when it has fewer than 3: cycles "
-		            "0); se_noise: the noise's alone");
-		bp_meta_add(&meta, "provenance", o->prov);
-		bp_nomem_or_die(bp_strv_push(&n, "trial"));
-		for (k = 0; k < np; k++)
-			bp_nomem_or_die(bp_strv_push(&n, bp_knee_params_name(p, k)));
-		for (k = 0; k < (size_t)nth; k++) {
-			char b[32];
-			snprintf(b, sizeof b, "se%d", (int)k + 1);
-			bp_nomem_or_die(bp_strv_push(&n, b));
-		}
-		bp_nomem_or_die(bp_strv_push(&n, "rms0"));
-		bp_nomem_or_die(bp_strv_push(&n, "rms"));
-		bp_nomem_or_die(bp_strv_push(&n, "frames"));
-		for (k = 0; k < (size_t)nth; k++) {
-			char b[32];
-			snprintf(b, sizeof b, "se_noise%d", (int)k + 1);
-			bp_nomem_or_die(bp_strv_push(&n, b));
-		}
-		bp_nomem_or_die(bp_strv_push(&n, "cycles"));
-		bp_writer_begin(o->sw, "kneeparams", &meta, n.n,
-		                (const char *const *)n.v);
-		bp_strv_free(&n);
-		bp_meta_free(&meta);
+		bp_nomem_or_die(bp_chain_params_begin(o->sw, c->joint, o->prov));
 		o->saved = 1;
 	}
-	bp_writer_num(o->sw, (double)t->trial);
-	for (k = 0; k < np; k++)
-		bp_writer_num(o->sw, bp_knee_params_value(p, k));
-	for (k = 0; k < (size_t)nth; k++)
-		bp_writer_num(o->sw, ki->calibrated && !ki->kept_start ? ki->cal.se[k]
-		                                                   : NAN);
-	bp_writer_num(o->sw, ki->calibrated ? ki->cal.rms0 : NAN);
-	bp_writer_num(o->sw, ki->calibrated ? ki->cal.rms : NAN);
-	bp_writer_num(o->sw, ki->calibrated ? (double)ki->cal.nframes : NAN);
-	for (k = 0; k < (size_t)nth; k++)
-		bp_writer_num(o->sw, ki->calibrated && !ki->kept_start
-		                             ? ki->cal.se_noise[k]
-		                             : NAN);
-	bp_writer_num(o->sw, ki->calibrated && !ki->kept_start
-	                             ? (ki->cal.blocks == BP_CHAIN_BLOCKS_CYCLES
-	                                        ? (double)ki->cal.nblocks
-	                                        : 0)
-	                             : NAN);
-	bp_writer_endrow(o->sw);
+	bp_chain_params_row(o->sw, t->trial, &t->knee.par,
+	                    ki->calibrated ? &ki->cal : NULL, !ki->kept_start);
 }
 
 /* ---- the frames ------------------------------------------------------ */
@@ -1551,8 +1444,9 @@ static void end_outputs(struct outputs *o)
 }
 
 static void process_table(const struct cmdline *c, struct bp_reader *r,
-                          const struct ref *f, const struct paramfile *pf,
-                          size_t tabno, struct outputs *o)
+                          const struct ref *f,
+                          const struct bp_chain_paramfile *pf, size_t tabno,
+                          struct outputs *o)
 {
 	struct table t;
 	struct kneeinfo ki;
@@ -1598,6 +1492,17 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	table_free(&t);
 }
 
+/* The files read for every table, noted as inputs before any output is
+ * opened, so that none is written over ("default": the shipped one). */
+static void note_inputs(const struct cmdline *c)
+{
+	const char *in[3] = {c->sta, c->sta_prior, c->subject};
+	size_t i;
+	for (i = 0; i < 3; i++)
+		if (in[i] && (i == 2 || strcmp(in[i], "default") != 0))
+			bp_input_note_or_die(in[i]);
+}
+
 static struct bp_writer *open_opt(const char *path)
 {
 	return path ? bp_writer_open_or_die(path) : NULL;
@@ -1607,7 +1512,7 @@ int main(int argc, char **argv)
 {
 	struct cmdline c;
 	struct ref f;
-	struct paramfile pf = {0, NULL};
+	struct bp_chain_paramfile pf = {0, NULL, NULL};
 	struct bp_reader *r;
 	struct outputs o;
 	size_t tabno = 0;
@@ -1620,6 +1525,7 @@ int main(int argc, char **argv)
 	ref_read(&c, &f);
 	if (c.params)
 		params_read(&c, &pf);
+	note_inputs(&c);
 	r = bp_reader_open_or_die(c.input, 0);
 	memset(&o, 0, sizeof o);
 	o.w = bp_writer_open_or_die(c.output);
@@ -1637,7 +1543,7 @@ int main(int argc, char **argv)
 		bp_reader_die(r);
 	bp_reader_close(r);
 	ref_free(&f);
-	free(pf.p);
+	bp_chain_paramfile_free(&pf);
 	free(prov);
 	if (o.sw) {
 		bp_writer_end(o.sw);
