@@ -5,6 +5,8 @@
 #   make check SANITIZE=1   the same under AddressSanitizer and UBSan
 #   make check-slurm  tools/sweep on a real single-node Slurm (root; ~20 s)
 #   make check-ssh    tools/sweep over real ssh logins to this machine (root)
+#   make check-external BP_TRC_DIR=DIR   the tests of recordings not in the
+#                     tree (tests/external: the OpenSim Rajagopal TRC trials)
 #   make paper        the paper's study, end to end, with 10 artifact
 #                     realisations per driver model (see README.md)
 #   make paper-full   the same with 400 realisations per driver model,
@@ -50,7 +52,7 @@ FUZZ ?=
 FUZZ_JOBS ?= 1
 
 .PHONY: all deps deps-test deps-plot configure build check \
-	check-slurm check-ssh check-valgrind test paper paper-full paper-frequencies install bench fuzz \
+	check-slurm check-ssh check-external check-valgrind test paper paper-full paper-frequencies install bench fuzz \
 	fuzz-smoke clean distclean
 
 all: build
@@ -71,7 +73,7 @@ $(BUILD)/CMakeCache.txt: | deps
 
 # The goals that run tests have their packages (Check) installed before
 # the configure that looks for them, also under make -j.
-CHECK_GOALS = check test check-valgrind check-slurm check-ssh
+CHECK_GOALS = check test check-valgrind check-slurm check-ssh check-external
 configure: deps $(if $(filter $(CHECK_GOALS),$(MAKECMDGOALS)),deps-test)
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 
@@ -96,6 +98,18 @@ check-ssh: deps-test build
 	@tools/install-deps --check --ssh >/dev/null 2>&1 || tools/install-deps --ssh \
 		|| echo "check-ssh: openssh-server could not be installed: the test skips"
 	BP_BIN="$(BIN)" BP_SRC="$(CURDIR)" bash tests/ssh/ssh.sh; st=$$?; [ $$st = 0 ] || [ $$st = 77 ]
+
+# The tests of recordings that cannot be in the tree, their licence being
+# unstated (tests/external): BP_TRC_DIR must name the folder of the OpenSim
+# Rajagopal trials (rajagopal-static_walk_1.trc,
+# rajagopal-motion_capture_walk.trc); each test fails, saying so, when it
+# does not.  Not part of make check, whose every test has its data here.
+check-external: deps-test build
+	@st=0; for t in tests/external/*.sh; do \
+		case $$t in */lib.sh) continue ;; esac; \
+		BP_BIN="$(BIN)" BP_SRC="$(CURDIR)" BP_TRC_DIR="$(BP_TRC_DIR)" bash $$t \
+			&& echo "PASS: $$t" || { echo "FAIL: $$t"; st=1; }; \
+	done; exit $$st
 
 # The end-to-end tests with every program under valgrind memcheck
 # (tests/tools/vgrun): a memory error fails a test on any path, a definite

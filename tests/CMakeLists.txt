@@ -44,8 +44,8 @@ endforeach()
 set(BP_CLI_TIMEOUT 1500)
 
 # BP_BIN: the programs (BUILD/bin); BP_BUILD: the build tree (the install
-# test installs it); BP_TRC_DIR: the optional OpenSim TRC trials, passed
-# through from the environment of ctest.
+# test installs it).  Every test here has its data in the tree; the tests
+# of recordings that cannot be (tests/external) run in make check-external.
 file(GLOB BP_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 list(FILTER BP_CLI_TESTS EXCLUDE REGEX "/lib\\.sh$")
 # The bad-input catalogue runs as BP_BADINPUT_SHARDS tests of every

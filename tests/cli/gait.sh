@@ -181,20 +181,18 @@ grep -q '^# cycle.start: 0.05 s (frame 5.0000)$' ec.tsv || fail "cycle from C3D 
 
 # The walking trial: the events found against the file's EVENT group.
 W=$BP_SRC/tests/data/walk.c3d
-[ -f "$W" ] || W=$BP_SHARED/data/c3d/walk.c3d
-if [ -f "$W" ]; then
-	# (the knee angles are a model output, kept in the file's axes:
-	# flexion is x)
-	c3dtobp --model-outputs --axes Y,Z,X -p '?ASI,?PSI,?HEE,?TOE,?KneeAngles' "$W" > w.tsv
-	assert_eq "$(grep -c '^# events\.' w.tsv)" 4 "walk.c3d: four event lines"
-	grep -q '^# events.right.foot-strike: 0.1405 1.22$' w.tsv || fail "walk.c3d right strikes"; ok
-	lowpass -q -f 6 -c '?ASI.*,?PSI.*,?HEE.*,?TOE.*' w.tsv | gaitevents -k -l > cmp.tsv 2> err.txt
-	cat err.txt
-	assert_eq "$(grep -vc '^#' cmp.tsv)" 9 "walk.c3d: 8 events matched"
-	col cmp.tsv difference | awk '{ d = $1 < 0 ? -$1 : $1; if (d > 5) exit 1 }' || fail "walk.c3d: an event more than 5 frames off: $(col cmp.tsv difference | tr '\n' ' ')"; ok
-	# One right and one left cycle, at the events found.
-	lowpass -q -f 6 -c '?ASI.*,?PSI.*,?HEE.*,?TOE.*' w.tsv | gaitevents -q | gaitcycles -q -c 'RKneeAngles.x' > rk.tsv
-	assert_eq "$(grep -c '^# end 101$' rk.tsv)" 1 "walk.c3d: one right cycle"
-	col rk.tsv RKneeAngles.x | awk 'NR > 60 && $1 > m { m = $1 } END { exit !(m > 50 && m < 70) }' || fail "walk.c3d: swing knee flexion"; ok
-fi
+[ -f "$W" ] || fail "$W is missing"
+# (the knee angles are a model output, kept in the file's axes:
+# flexion is x)
+c3dtobp --model-outputs --axes Y,Z,X -p '?ASI,?PSI,?HEE,?TOE,?KneeAngles' "$W" > w.tsv
+assert_eq "$(grep -c '^# events\.' w.tsv)" 4 "walk.c3d: four event lines"
+grep -q '^# events.right.foot-strike: 0.1405 1.22$' w.tsv || fail "walk.c3d right strikes"; ok
+lowpass -q -f 6 -c '?ASI.*,?PSI.*,?HEE.*,?TOE.*' w.tsv | gaitevents -k -l > cmp.tsv 2> err.txt
+cat err.txt
+assert_eq "$(grep -vc '^#' cmp.tsv)" 9 "walk.c3d: 8 events matched"
+col cmp.tsv difference | awk '{ d = $1 < 0 ? -$1 : $1; if (d > 5) exit 1 }' || fail "walk.c3d: an event more than 5 frames off: $(col cmp.tsv difference | tr '\n' ' ')"; ok
+# One right and one left cycle, at the events found.
+lowpass -q -f 6 -c '?ASI.*,?PSI.*,?HEE.*,?TOE.*' w.tsv | gaitevents -q | gaitcycles -q -c 'RKneeAngles.x' > rk.tsv
+assert_eq "$(grep -c '^# end 101$' rk.tsv)" 1 "walk.c3d: one right cycle"
+col rk.tsv RKneeAngles.x | awk 'NR > 60 && $1 > m { m = $1 } END { exit !(m > 50 && m < 70) }' || fail "walk.c3d: swing knee flexion"; ok
 done_ok

@@ -72,24 +72,20 @@ assert_eq "$(grep -vc "^#" s.tsv)" "$(grep -vc "^#" trial.tsv)" "as many rows"
 # 2. A walking marker of the shipped trial (gapfill(1), ACCURACY): RASI
 # within 0.25 mm (measured 0.18), a heel within 2.5 mm (1.4).
 W=$BP_SRC/tests/data/walk.c3d
-[ -f "$W" ] || W=$BP_SHARED/data/c3d/walk.c3d
-if [ -f "$W" ]; then
-	c3dtobp --axes Y,Z,X -p 'LASI,RASI,LPSI,RPSI,RHEE' "$W" > walk.tsv
-	for mt in RASI:0.25 RHEE:2.5; do
-		m=${mt%:*} tol=${mt#*:}
-		awk -F '\t' -v OFS='\t' -v m=$m '/^#/ { print; next } !h { for (i = 1; i <= NF; i++)
-			if ($i == m ".x") c = i; h = 1; print; next }
-			{ f = $1; if (f % 30 >= 10 && f % 30 < 20 && f > 5 && f < 210) { $c = "NaN"; $(c + 1) = "NaN"; $(c + 2) = "NaN" } print }' \
-			walk.tsv > wcut.tsv
-		gapfill -p $m wcut.tsv > wf.tsv 2> err.txt
-		grep -q "^# gapfill.gaps: 7 found, 7 filled (spline 7, linear 0), 0 left" wf.tsv || fail "$m: 7 gaps"; ok
-		e=$(err walk.tsv wf.tsv $m)
-		printf 'walk.c3d %s, seven 10-frame gaps: spline %s mm\n' $m "$e"
-		assert_close "$e" 0 "$tol" "walk.c3d $m spline"
-	done
-else
-	printf 'no walk.c3d: the real-marker check is skipped\n'
-fi
+[ -f "$W" ] || fail "$W is missing"
+c3dtobp --axes Y,Z,X -p 'LASI,RASI,LPSI,RPSI,RHEE' "$W" > walk.tsv
+for mt in RASI:0.25 RHEE:2.5; do
+	m=${mt%:*} tol=${mt#*:}
+	awk -F '\t' -v OFS='\t' -v m=$m '/^#/ { print; next } !h { for (i = 1; i <= NF; i++)
+		if ($i == m ".x") c = i; h = 1; print; next }
+		{ f = $1; if (f % 30 >= 10 && f % 30 < 20 && f > 5 && f < 210) { $c = "NaN"; $(c + 1) = "NaN"; $(c + 2) = "NaN" } print }' \
+		walk.tsv > wcut.tsv
+	gapfill -p $m wcut.tsv > wf.tsv 2> err.txt
+	grep -q "^# gapfill.gaps: 7 found, 7 filled (spline 7, linear 0), 0 left" wf.tsv || fail "$m: 7 gaps"; ok
+	e=$(err walk.tsv wf.tsv $m)
+	printf 'walk.c3d %s, seven 10-frame gaps: spline %s mm\n' $m "$e"
+	assert_close "$e" 0 "$tol" "walk.c3d $m spline"
+done
 
 # 3. The rigid fill is exact on a rigid cluster (to the printed 1e-9 mm,
 # plus the generator's rounding), even across a 30-frame gap.

@@ -1,12 +1,11 @@
 # lib.sh - shared helpers of the end-to-end tests in tests/cli/.
 # Source it first thing:  . "$(dirname "$0")/lib.sh"
 # Environment (set by ctest): BP_BIN (the built programs, BUILD/bin),
-# BP_BUILD (the build tree), BP_SRC (the source tree); BP_TRC_DIR, when
-# the user sets it, names a folder of the OpenSim Rajagopal TRC trials
-# (rajagopal-static_walk_1.trc, rajagopal-motion_capture_walk.trc; not
-# in the tree, their licence being unstated) for the tests that can also
-# run on them.  Samples in the tree: $BP_DATA (tests/data, see its
-# README.md).  Each script runs in a fresh
+# BP_BUILD (the build tree), BP_SRC (the source tree); BP_TRC_DIR, for
+# the tests of tests/external/ (make check-external) that source this
+# too, a folder of the OpenSim Rajagopal TRC trials (not in the tree,
+# their licence being unstated).  Samples in the tree: $BP_DATA
+# (tests/data, see its README.md).  Each script runs in a fresh
 # temporary directory ($T), removed at exit; it exits 0 on success, 1 on
 # the first failure, 77 to be reported as skipped.
 set -eu

@@ -6,7 +6,7 @@
 . "$(dirname "$0")/lib.sh"
 
 W=$BP_SRC/tests/data/walk.c3d
-[ -f "$W" ] || W=$BP_SHARED/data/c3d/walk.c3d
+[ -f "$W" ] || fail "$W is missing"
 have_gp=0; command -v gnuplot > /dev/null && have_gp=1
 
 # The simulated examples need no recording.
@@ -39,7 +39,6 @@ if [ $have_gp = 1 ]; then
 	tail -n 2 nominal.svg | grep -qx '</svg>' || fail "nominal.svg on standard output"; ok
 fi
 
-[ -f "$W" ] || skip "no walk.c3d (tests/data or ../shared/data/c3d): the walking examples are skipped"
 cp "$W" walk.c3d
 run c3dtobp "c3dtobp --model-outputs --axes Y,Z,X -p '?ASI,?PSI,?HEE,?TOE,?KneeAngles' walk.c3d > walk.tsv"
 run c3dtobp "grep '^# events' walk.tsv" > ev.txt

@@ -3,8 +3,8 @@
 # the printed precision), missing markers included; units and axes round
 # trip; real recordings (the C3D samples of tests/data) written as TRC and
 # read back are the same numbers, and a TRC file read then written gives
-# the same file's numbers (also on the OpenSim Rajagopal trials when
-# BP_TRC_DIR names their folder); bptomot writes OpenSim's storage layout;
+# the same file's numbers (on the OpenSim Rajagopal trials too, in
+# tests/external/trc-roundtrip.sh); bptomot writes OpenSim's storage layout;
 # bad input is located.
 . "$(dirname "$0")/lib.sh"
 
@@ -154,28 +154,4 @@ done
 assert_eq "$(data c.tsv | grep -c NaN)" "$(data cr.tsv | grep -c NaN)" "tennis: missing markers through TRC"
 [ "$(data cr.tsv | grep -c NaN)" -gt 0 ] || fail "tennis: missing markers expected"; ok
 
-# The OpenSim Rajagopal trials (not in the tree: their licence is
-# unstated), when BP_TRC_DIR names their folder: read then written gives
-# the same numbers, and the right thigh cluster is there.
-D=$BP_TRC_DIR
-if [ -n "$D" ] && [ -f "$D/rajagopal-static_walk_1.trc" ]; then
-	for f in rajagopal-static_walk_1.trc rajagopal-motion_capture_walk.trc; do
-		trctobp "$D/$f" > r.tsv
-		bptotrc r.tsv > r.trc
-		nm=$(sed -n 3p "$D/$f" | awk '{ print $4 }')
-		nf=$(sed -n 3p "$D/$f" | awk '{ print $3 }')
-		assert_eq "$(grep '^# end' r.tsv)" "# end $nf" "$f: frames"
-		assert_eq "$(grep -v '^#' r.tsv | head -n 1 | tr '\t' '\n' | grep -c '\.x$')" "$nm" "$f: markers"
-		for p in R.TH1 R.TH2 R.TH3 R.Knee R.Ankle; do
-			grep -v '^#' r.tsv | head -n 1 | grep -q "	$p\.x	" || fail "$f: $p"
-		done; ok
-		m=$(paste <(grep -v '^[[:space:]]*$' "$D/$f" | tail -n +6) <(grep -v '^[[:space:]]*$' r.trc | tail -n +6) |
-			awk -F '\t' -v n=$((2 + 3 * nm)) '{ for (i = 1; i <= n; i++) { a = $i; b = $(i + n)
-				if ((a ~ /^ *$/) != (b ~ /^ *$/)) { print "empty"; exit }
-				d = a - b; if (d < 0) d = -d; if (d > m) m = d } } END { print m + 0 }')
-		assert_eq "$m" 0 "$f: read then written, same numbers"
-	done
-else
-	echo "note: BP_TRC_DIR does not name a folder of the Rajagopal TRC trials: their round trips are skipped (the C3D ones above ran)"
-fi
 done_ok

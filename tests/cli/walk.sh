@@ -6,8 +6,7 @@
 . "$(dirname "$0")/lib.sh"
 
 W=$BP_SRC/tests/data/walk.c3d
-[ -f "$W" ] || W=$BP_SHARED/data/c3d/walk.c3d
-[ -f "$W" ] || skip "no walk.c3d (tests/data or ../shared/data/c3d)"
+[ -f "$W" ] || fail "$W is missing"
 fig=--no-figures
 command -v gnuplot > /dev/null && fig=
 "$BP_SRC/tools/plot-walk" --bindir "$BP_BIN" --c3d "$W" --work work $fig out 2> log.txt ||

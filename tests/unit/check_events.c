@@ -288,21 +288,15 @@ START_TEST(test_c3d_walk)
 	             {"Right", "Foot Strike", 1.6605}, {"Right", "Foot Off", 2.364},
 	             {"Left", "Foot Strike", 3.33}, {"Left", "Foot Off", 1.81},
 	             {"Right", "Foot Strike", 2.74}, {"Right", "Foot Off", 3.5}};
-	const char *src = getenv("BP_SRC"), *shared = getenv("BP_SHARED");
+	const char *src = getenv("BP_SRC");
 	char path[4096];
 	struct bp_c3d *c;
 	struct bp_c3d_event *ev;
 	struct bp_error err;
 	size_t n, i;
 	snprintf(path, sizeof path, "%s/tests/data/walk.c3d", src ? src : ".");
-	if (access(path, R_OK) != 0)
-		snprintf(path, sizeof path, "%s/data/c3d/walk.c3d",
-		         shared ? shared : "../shared");
-	if (access(path, R_OK) != 0) {
-		fprintf(stderr, "check_events: no walk.c3d: the C3D event test is "
-		                "skipped\n");
-		return;
-	}
+	/* (in the tree: a missing file is a failure, not a skip) */
+	ck_assert_msg(access(path, R_OK) == 0, "%s is missing", path);
 	ck_assert_int_eq(bp_c3d_open(&c, path, &err), BP_OK);
 	ck_assert_int_eq(bp_c3d_events(c, &ev, &n, &err), BP_OK);
 	ck_assert_uint_eq(n, 8);

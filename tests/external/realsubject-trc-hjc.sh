@@ -1,7 +1,8 @@
 #!/bin/bash
 # The real-subject workflow without a hip-centre marker, on the Rajagopal
 # static and walking trials (out of the tree, their licence being
-# unstated: run when BP_TRC_DIR names their folder, skipped otherwise):
+# unstated: make check-external, BP_TRC_DIR naming their folder; in every
+# make check, tests/cli/walkc3d.sh and jointfit.sh cover jointfit):
 # the femoral head centre FH by regression from the static's pelvic
 # markers (jointfit), ignoring the trial's own R_HJC marker; the distance
 # between the two, per method, against its documented bound
@@ -11,10 +12,7 @@
 # data set's own model (Rajagopal).
 . "$(dirname "$0")/lib.sh"
 
-D=$BP_TRC_DIR
-[ -n "$D" ] || skip "BP_TRC_DIR is not set: set it to the folder of the OpenSim Rajagopal trials (rajagopal-static_walk_1.trc, rajagopal-motion_capture_walk.trc) to run this test"
-[ -f "$D/rajagopal-static_walk_1.trc" ] && [ -f "$D/rajagopal-motion_capture_walk.trc" ] \
-	|| skip "BP_TRC_DIR=$D does not hold rajagopal-static_walk_1.trc and rajagopal-motion_capture_walk.trc"
+D=$(trc_dir)
 PEL=L.ASIS,R.ASIS,L.PSIS,R.PSIS
 
 # The static: clusters, pelvis, landmarks; R_HJC kept under its own name,

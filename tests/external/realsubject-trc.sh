@@ -1,24 +1,18 @@
 #!/bin/bash
 # The real-subject workflow of doc/real-subject.md on the Rajagopal static
 # and walking trials, distributed with OpenSim's Rajagopal model and kept
-# out of the tree (their licence is unstated): run when BP_TRC_DIR names
-# the folder that holds rajagopal-static_walk_1.trc and
-# rajagopal-motion_capture_walk.trc, skipped otherwise (realsubject-c3d.sh
-# runs the same workflow on a trial in tests/data).  TRC -> marker streams
-# -> poseest (SVD, thigh and shank clusters, calibrated on the static) ->
-# gskin (tibial
-# frame from the shank-tracked femoral epicondyles and the malleoli) -> knee
+# out of the tree (their licence is unstated): make check-external, with
+# BP_TRC_DIR naming the folder that holds rajagopal-static_walk_1.trc and
+# rajagopal-motion_capture_walk.trc (tests/cli/realsubject-c3d.sh runs the
+# same workflow on a trial in tests/data in every make check).  TRC ->
+# marker streams -> poseest (SVD, thigh and shank clusters, calibrated on
+# the static) -> gskin (tibial frame from the shank-tracked femoral
+# epicondyles and the malleoli) -> knee
 # flexion over the right stride with the shape of normal walking.
 # Hip centre: the static trial's R_HJC marker as FH.
 . "$(dirname "$0")/lib.sh"
 
-D=$BP_TRC_DIR
-[ -n "$D" ] || skip "BP_TRC_DIR is not set: set it to the folder of the OpenSim Rajagopal trials (rajagopal-static_walk_1.trc, rajagopal-motion_capture_walk.trc) to run this test"
-[ -f "$D/rajagopal-static_walk_1.trc" ] && [ -f "$D/rajagopal-motion_capture_walk.trc" ] \
-	|| skip "BP_TRC_DIR=$D does not hold rajagopal-static_walk_1.trc and rajagopal-motion_capture_walk.trc"
-for p in poseest gskin; do
-	[ -x "$BP_BIN/$p" ] || skip "$p is not built (the workflow needs poseest and gskin)"
-done
+D=$(trc_dir)
 
 trctobp -r R_HJC=FH,R.Knee=LE,R.MKnee=ME,R.Ankle=LM,R.MAnkle=MM \
 	-A R.Knee=LC,R.MKnee=MC -p 'R.TH*,R.SH*,FH,LE,ME,LC,MC,LM,MM' \
