@@ -288,7 +288,10 @@ static void calib_swap(struct calib *cb)
  * converges with fewer refusals (most of the study's hinge fits: 0 to 2)
  * and is not changed; where the nested method takes over, the result
  * agrees to the tolerance (the study's statistics within 1e-5 mm or deg)
- * at about three quarters of the cost.
+ * at about three quarters of the cost.  (A step is refused only after
+ * its rescue, joint_rescue(), has failed to lower the cost too; what is
+ * still refused then is mostly the theta step itself, after a round's
+ * new weights: the spherical model's second fit in the study.)
  */
 #define JOINT_REFUSALS 5
 
@@ -317,6 +320,50 @@ static double nested_refit(struct calib *cb, struct bp_knee *k2,
 	if (!isnan(c2))
 		c2 = calib_cost(cb, k2, cb->F2, cb->q2);
 	return c2;
+}
+
+/*
+ * The joint method's rescue of a step that raises the cost: one
+ * Gauss-Newton step of every frame's own unknowns at the trial theta of
+ * k2, from the linear prediction (cb->F2, cb->q2), kept where it lowers
+ * that frame's cost.  A stiff trial (the shank weighted far above the
+ * thigh) leaves the predicted frames off the joint to second order, and
+ * that error, not theta's step, is what raised the cost: one step takes
+ * most of it out (the nested method's refit, cut to one iteration).  On
+ * the paper study's calibrations it turns most refusals into accepted
+ * steps, the hinge's fits converge without the nested fallback, and the
+ * spherical and universal ones need it less; the solution is the same
+ * (the joint method's test of convergence is unchanged), to its
+ * tolerance.  Returns the trial's cost after it, or NaN.
+ */
+static double joint_rescue(struct calib *cb, struct bp_knee *k2)
+{
+	const int nq = cb->nq, np = cb->np;
+	struct fitdata d;
+	struct neq *ne = &cb->c->ne[0], *tmp = &cb->c->ne[1];
+	double delta[NP_MAX], cost = 0;
+	size_t f;
+	for (f = 0; f < cb->nf; f++) {
+		struct bp_pose Fc;
+		double qc[BP_KNEE_MAXDOF], *q2 = cb->q2 + f * (size_t)nq;
+		calib_data(cb, f, &d);
+		if (bpi_chain_eval(k2, nq, 0, &d, &cb->F2[f], q2, ne, 1, NULL) !=
+		    BP_OK)
+			return NAN;
+		if (bp_solve_damped(ne->H, ne->g, np, np, 0, delta) == 0) {
+			bpi_chain_step(&Fc, qc, &cb->F2[f], q2, delta, nq);
+			if (bpi_chain_eval(k2, nq, 0, &d, &Fc, qc, tmp, 0, NULL) ==
+			            BP_OK &&
+			    tmp->cost < ne->cost) {
+				cb->F2[f] = Fc;
+				memcpy(q2, qc, sizeof(double) * (size_t)nq);
+				cost += tmp->cost;
+				continue;
+			}
+		}
+		cost += ne->cost;
+	}
+	return cost;
 }
 
 static int calib_run(struct calib *cb, struct bp_knee *k,
@@ -398,6 +445,8 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			c2 = calib_cost(cb, &k2, cb->F2, cb->q2);
 		}
 		bound += theta_bound(cb, dth);
+		if (!nested && bound > o->xtol && !isnan(c2) && c2 > *cost)
+			c2 = joint_rescue(cb, &k2);
 		if (bound <= o->xtol && !isnan(c2)) {
 			*k = k2;
 			calib_swap(cb);

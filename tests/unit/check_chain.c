@@ -1011,19 +1011,21 @@ END_TEST
 
 /* A stiff trial: the true knee a linkage, the model a hinge, 1 mm of
  * noise on the thigh, the shank noise-free and weighted 1e6 times a
- * thigh marker (a noise SD of 0.001 mm against 1 mm).  The joint method
- * alone does not converge (measured: the steps that keep the frames on
- * the stiff joint to first order only are refused, and it gives up after
- * a few refusals);
- * with the fallback the calibration ends BP_OK at the nested method's
- * solution (axis within 1e-6 rad, point within 1e-4 mm), and at the
- * same cost. */
+ * thigh marker (a noise SD of 0.001 mm against 1 mm).  The joint
+ * method's steps keep the frames on the stiff joint to first order only
+ * and raise the cost; its rescue (one Gauss-Newton step of each frame at
+ * the trial parameters) makes them good (measured: without it the joint
+ * method gave up after 5 refused steps and the nested method took over),
+ * and it converges alone, at the nested method's solution (axis within
+ * 1e-6 rad, point within 1e-4 mm) and at the same cost.  Stopped after
+ * 4 iterations (max_iter), the joint method hands over to the nested one
+ * (info.fallback), which ends at the same solution. */
 START_TEST(test_calibrate_stiff)
 {
-	struct bp_knee truth, k0, kn, kj;
+	struct bp_knee truth, k0, kn, kj, kf;
 	struct bp_chain_opts co;
 	struct bp_chain_calib_opts o;
-	struct bp_chain_calib_info ij, in;
+	struct bp_chain_calib_info ij, in, inf;
 	double *Y, *Z, *Y0, *Z0, ang, d;
 	const int n = NFR;
 	truth_knee(&truth, BP_KNEE_LINKAGE);
@@ -1033,7 +1035,7 @@ START_TEST(test_calibrate_stiff)
 	bp_chain_opts_default(&co);
 	co.w_shank_cluster = 1e6;
 	bp_chain_calib_opts_default(&o);
-	kj = kn = k0;
+	kj = kn = kf = k0;
 	ck_assert_int_eq(bp_chain_calibrate(&kj, tr.x[0], NT, tr.s[0], NS, Y, Z0,
 	                                    (size_t)n, &co, &o, &ij, NULL),
 	                 BP_OK);
@@ -1041,19 +1043,28 @@ START_TEST(test_calibrate_stiff)
 	ck_assert_int_eq(bp_chain_calibrate(&kn, tr.x[0], NT, tr.s[0], NS, Y, Z0,
 	                                    (size_t)n, &co, &o, &in, NULL),
 	                 BP_OK);
+	o.method = BP_CALIB_JOINT;
+	o.max_iter = 4;
+	ck_assert_int_eq(bp_chain_calibrate(&kf, tr.x[0], NT, tr.s[0], NS, Y, Z0,
+	                                    (size_t)n, &co, &o, &inf, NULL),
+	                 BP_OK);
 	if (getenv("BP_VERBOSE"))
 		printf("stiff calibration: joint %d iterations (fallback %d), "
-		       "nested %d; cost %.6g vs %.6g\n", ij.iter, ij.fallback,
-		       in.iter, ij.cost, in.cost);
-	ck_assert_int_eq(ij.fallback, 1);
+		       "nested %d, joint stopped at 4 then nested %d; cost "
+		       "%.9g vs %.9g\n", ij.iter, ij.fallback, in.iter, inf.iter,
+		       ij.cost, in.cost);
+	ck_assert_int_eq(ij.fallback, 0);
 	ck_assert_int_eq(in.fallback, 0);
-	/* (the joint method gives up after a few refused steps, not at
-	 * max_iter: both methods' iterations together fewer than it) */
-	ck_assert_int_lt(ij.iter, o.max_iter);
+	ck_assert_int_eq(inf.fallback, 1);
+	ck_assert_int_lt(ij.iter, 20);
 	axis_errors(&kn.par, &kj.par, &ang, &d);
 	ck_assert_double_le(ang * RAD, 1e-6);
 	ck_assert_double_le(d, 1e-4);
 	ck_assert_double_eq_tol(ij.cost, in.cost, 1e-6 * in.cost);
+	axis_errors(&kn.par, &kf.par, &ang, &d);
+	ck_assert_double_le(ang * RAD, 1e-6);
+	ck_assert_double_le(d, 1e-4);
+	ck_assert_double_eq_tol(inf.cost, in.cost, 1e-6 * in.cost);
 	free(Y);
 	free(Z);
 	free(Y0);
