@@ -9,6 +9,7 @@
 #include "bonepose/geom.h"
 #include "bonepose/knee.h"
 #include "bonepose/chain.h"
+#include "bonepose/stats.h"
 #include "pose.h"
 #include "chain_internal.h"
 #include "linalg.h"
@@ -531,10 +532,10 @@ static int cmp_double(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-/* The median of the n values v, sorted in place. */
+/* The median of the n values v (no NaN), sorted in place. */
 static double median_of(double *v, size_t n)
 {
-	qsort(v, n, sizeof *v, cmp_double);
+	bp_sort_numbers(v, n);
 	return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 

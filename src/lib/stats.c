@@ -168,19 +168,111 @@ void bp_twolevel(const struct bp_group *g, size_t ng, struct bp_twolevel *out)
 	}
 }
 
-static int cmp_double(const void *a, const void *b)
+/*
+ * The sort of bp_sort_numbers(), on numbers without NaN: an introsort
+ * (quicksort on the median of three, the smaller part first, runs of
+ * SORT_RUN or fewer left to one insertion sort, heapsort past 2 log2 n
+ * levels), without qsort()'s call of a comparison per pair: several
+ * times faster on the calibration's hundreds of values (chaincal.c's
+ * medians), and the same sorted sequence.
+ */
+#define SORT_RUN 16
+
+static void sift_down(double *a, size_t root, size_t n)
 {
-	double x = *(const double *)a, y = *(const double *)b;
-	return x < y ? -1 : x > y;
+	double v = a[root];
+	size_t c;
+	while ((c = 2 * root + 1) < n) {
+		if (c + 1 < n && a[c] < a[c + 1])
+			c++;
+		if (!(v < a[c]))
+			break;
+		a[root] = a[c];
+		root = c;
+	}
+	a[root] = v;
+}
+
+static void heap_sort(double *a, size_t n)
+{
+	size_t i;
+	for (i = n / 2; i-- > 0;)
+		sift_down(a, i, n);
+	for (i = n; i-- > 1;) {
+		double t = a[0];
+		a[0] = a[i];
+		a[i] = t;
+		sift_down(a, 0, i);
+	}
+}
+
+static void intro_sort(double *a, size_t n, int depth)
+{
+	while (n > SORT_RUN) {
+		double p, t;
+		size_t i, j, m = n / 2;
+		if (depth-- == 0) {
+			heap_sort(a, n);
+			return;
+		}
+		/* the median of a[0], a[m], a[n - 1], which end in order */
+		if (a[m] < a[0]) {
+			t = a[m]; a[m] = a[0]; a[0] = t;
+		}
+		if (a[n - 1] < a[m]) {
+			t = a[n - 1]; a[n - 1] = a[m]; a[m] = t;
+			if (a[m] < a[0]) {
+				t = a[m]; a[m] = a[0]; a[0] = t;
+			}
+		}
+		p = a[m];
+		/* Hoare's partition of a[1 .. n-2]: a[0] <= p <= a[n - 1]
+		 * stop the scans */
+		i = 0;
+		j = n - 1;
+		for (;;) {
+			while (a[++i] < p)
+				;
+			while (p < a[--j])
+				;
+			if (i >= j)
+				break;
+			t = a[i]; a[i] = a[j]; a[j] = t;
+		}
+		/* a[0 .. j] <= p <= a[j + 1 .. n - 1] */
+		if (j + 1 < n - j - 1) {
+			intro_sort(a, j + 1, depth);
+			a += j + 1;
+			n -= j + 1;
+		} else {
+			intro_sort(a + j + 1, n - j - 1, depth);
+			n = j + 1;
+		}
+	}
+}
+
+static void insertion_sort(double *a, size_t n)
+{
+	size_t i, j;
+	for (i = 1; i < n; i++) {
+		double v = a[i];
+		for (j = i; j > 0 && v < a[j - 1]; j--)
+			a[j] = a[j - 1];
+		a[j] = v;
+	}
 }
 
 size_t bp_sort_numbers(double *x, size_t n)
 {
 	size_t i, k = 0;
+	int depth = 0;
 	for (i = 0; i < n; i++)
 		if (!isnan(x[i]))
 			x[k++] = x[i];
-	qsort(x, k, sizeof *x, cmp_double);
+	for (i = k; i > 1; i >>= 1)
+		depth += 2;
+	intro_sort(x, k, depth);
+	insertion_sort(x, k);
 	return k;
 }
 

@@ -41,6 +41,45 @@ START_TEST(test_quantile)
 }
 END_TEST
 
+static int cmp_num(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return x < y ? -1 : x > y;
+}
+
+/* bp_sort_numbers() against qsort() on every length to 300 and some
+ * longer, of random values, few distinct values, sorted, reversed and
+ * organ-pipe runs (its quicksort's bad cases): the same sequence, bit
+ * for bit. */
+START_TEST(test_sort_numbers)
+{
+	static double a[5000], b[5000];
+	size_t lens[] = {1000, 1023, 4096, 5000}, n, i, li;
+	int kind;
+	unsigned long r = 12345;
+	for (kind = 0; kind < 5; kind++)
+		for (li = 0; li < 300 + 4; li++) {
+			n = li < 300 ? li : lens[li - 300];
+			for (i = 0; i < n; i++) {
+				r = r * 6364136223846793005UL + 1442695040888963407UL;
+				switch (kind) {
+				case 0: a[i] = (double)(r >> 11) * 0x1p-53 - 0.5; break;
+				case 1: a[i] = (double)((r >> 33) % 4); break;
+				case 2: a[i] = (double)i; break;
+				case 3: a[i] = -(double)i; break;
+				default: a[i] = (double)(i < n / 2 ? i : n - i); break;
+				}
+				b[i] = a[i];
+			}
+			ck_assert_uint_eq(bp_sort_numbers(a, n), n);
+			qsort(b, n, sizeof *b, cmp_num);
+			for (i = 0; i < n; i++)
+				ck_assert_msg(a[i] == b[i], "kind %d, n %zu, [%zu]: %g vs %g",
+				              kind, n, i, a[i], b[i]);
+		}
+}
+END_TEST
+
 /* Newcombe RG (1998), Two-sided confidence intervals for the single
  * proportion: comparison of seven methods, Stat Med 17:857-872, Table II,
  * methods 3 (Wilson) and 5 (Clopper-Pearson), to four decimals. */
@@ -282,6 +321,7 @@ static Suite *suite(void)
 	Suite *s = suite_create("stats");
 	TCase *tc = tcase_create("core");
 	tcase_add_test(tc, test_quantile);
+	tcase_add_test(tc, test_sort_numbers);
 	tcase_add_test(tc, test_wilson);
 	tcase_add_test(tc, test_clopper_pearson);
 	tcase_add_test(tc, test_twolevel_hand);
