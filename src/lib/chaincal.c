@@ -75,7 +75,53 @@ struct calib {
 	                            when c->coef */
 	double ref[BP_CHAIN_NDRV];
 	int drv_on[BP_CHAIN_NDRV];  /* the drivers that move enough */
+	struct blockset *spare;  /* the blocks of the trial states, or NULL */
 };
+
+/* The sums of calib_blocks() at a set of states: the joint method
+ * evaluates them at its trial states (the cost of a step and, if it is
+ * accepted, the next step's blocks in one pass), kept apart from the
+ * current ones until the step is decided (calib_exchange()). */
+struct blockset {
+	double *A, *B, *g;
+	double C[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], gth[BP_KNEE_MAXTHETA];
+	double rmax, cmax[P_MAX];
+	double sw;
+	size_t nobs;
+};
+
+static void swap_ptr(double **a, double **b)
+{
+	double *t = *a;
+	*a = *b;
+	*b = t;
+}
+
+static void swap_num(double *a, double *b, int n)
+{
+	int i;
+	for (i = 0; i < n; i++) {
+		double t = a[i];
+		a[i] = b[i];
+		b[i] = t;
+	}
+}
+
+/* The current blocks of cb and those of bs exchanged. */
+static void calib_exchange(struct calib *cb, struct blockset *bs)
+{
+	size_t t = cb->nobs;
+	swap_ptr(&cb->A, &bs->A);
+	swap_ptr(&cb->B, &bs->B);
+	swap_ptr(&cb->g, &bs->g);
+	swap_num(cb->C, bs->C, BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA);
+	swap_num(cb->gth, bs->gth, BP_KNEE_MAXTHETA);
+	swap_num(&cb->glob.rmax, &bs->rmax, 1);
+	swap_num(cb->glob.cmax, bs->cmax, P_MAX);
+	swap_num(&cb->sw, &bs->sw, 1);
+	cb->nobs = bs->nobs;
+	bs->nobs = t;
+}
 
 /* Frame f's data, with its markers' flags. */
 static void calib_data(struct calib *cb, size_t f, struct fitdata *d)
@@ -107,8 +153,10 @@ static double calib_cost(struct calib *cb, struct bp_knee *k,
 	return cost;
 }
 
-/* Every frame's blocks at the current states; the total cost. */
-static int calib_blocks(struct calib *cb, struct bp_knee *k, double *cost)
+/* Every frame's blocks at the states (F, q); the total cost. */
+static int calib_blocks_at(struct calib *cb, struct bp_knee *k,
+                           const struct bp_pose *F, const double *q,
+                           double *cost)
 {
 	const int np = cb->np, m = cb->m, P = np + m;
 	struct fitdata d;
@@ -128,8 +176,8 @@ static int calib_blocks(struct calib *cb, struct bp_knee *k, double *cost)
 		       *B = cb->B + f * (size_t)(np * m),
 		       *g = cb->g + f * (size_t)np;
 		calib_data(cb, f, &d);
-		if (bpi_chain_eval(k, cb->nq, m, &d, &cb->F[f],
-		             cb->q + f * (size_t)cb->nq, ne, 1, NULL) != BP_OK)
+		if (bpi_chain_eval(k, cb->nq, m, &d, &F[f],
+		             q + f * (size_t)cb->nq, ne, 1, NULL) != BP_OK)
 			return BP_EDEGEN;
 		*cost += ne->cost;
 		cb->sw += ne->sw;
@@ -153,6 +201,12 @@ static int calib_blocks(struct calib *cb, struct bp_knee *k, double *cost)
 		}
 	}
 	return BP_OK;
+}
+
+/* Every frame's blocks at the current states; the total cost. */
+static int calib_blocks(struct calib *cb, struct bp_knee *k, double *cost)
+{
+	return calib_blocks_at(cb, k, cb->F, cb->q, cost);
 }
 
 /*
@@ -374,10 +428,10 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 	const int np = cb->np, m = cb->m, nq = cb->nq;
 	double S[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], rhs[BP_KNEE_MAXTHETA],
 	       S0[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], rhs0[BP_KNEE_MAXTHETA],
-	       dth[BP_KNEE_MAXTHETA], delta[NP_MAX], lambda = LM_LAMBDA0;
+	       dth[BP_KNEE_MAXTHETA], delta[NP_MAX], lambda = LM_LAMBDA0, tb;
 	struct bp_knee k2;
 	size_t f;
-	int it = 0, have_blocks = 0, refused = 0;
+	int it = 0, have_blocks = 0, refused = 0, fused, refused_last = 0;
 	const int nested = o->method == BP_CALIB_NESTED;
 	*iter = 0;
 	while (it < o->max_iter) {
@@ -439,13 +493,29 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			bpi_chain_step(&cb->F2[f], cb->q2 + f * (size_t)nq, &cb->F[f],
 			           cb->q + f * (size_t)nq, delta, nq);
 		}
+		tb = theta_bound(cb, dth);
+		fused = 0;
 		if (nested) {
 			bound = 0;
 			c2 = nested_refit(cb, &k2, inner);
-		} else {
+		} else if (!cb->spare || bound + tb <= o->xtol || refused_last) {
+			/* (the last step, or one after a refusal, which is
+			 * likely refused too: its cost alone) */
 			c2 = calib_cost(cb, &k2, cb->F2, cb->q2);
+		} else {
+			/* The trial states' blocks and cost in one pass: if the
+			 * step is accepted (below), they are the next step's
+			 * (the numbers calib_blocks() would find there). */
+			calib_exchange(cb, cb->spare);
+			if (calib_blocks_at(cb, &k2, cb->F2, cb->q2, &c2) != BP_OK)
+				c2 = NAN;
+			fused = 1;
+			if (isnan(c2) || c2 > *cost) {
+				calib_exchange(cb, cb->spare);
+				fused = 0;
+			}
 		}
-		bound += theta_bound(cb, dth);
+		bound += tb;
 		if (!nested && bound > o->xtol && !isnan(c2) && c2 > *cost)
 			c2 = joint_rescue(cb, &k2);
 		if (bound <= o->xtol && !isnan(c2)) {
@@ -459,8 +529,10 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			calib_swap(cb);
 			*cost = c2;
 			lambda = fmax(lambda / 10, LM_LAMBDA_MIN);
-			have_blocks = 0;
+			have_blocks = fused;
+			refused_last = 0;
 		} else {
+			refused_last = 1;
 			lambda *= 10;
 			if (!nested && ++refused >= JOINT_REFUSALS)
 				return BP_ENOCONV;
@@ -1652,7 +1724,8 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	struct wspace ws;
 	struct bp_knee k;
 	struct bp_pose *poses = NULL;
-	double c0[3], *mem = NULL, sw0 = 0;
+	struct blockset spare;
+	double c0[3], *mem = NULL, *spare_mem = NULL, sw0 = 0;
 	size_t f, per, nsel, stride;
 	int st, trial;
 	if (!info)
@@ -1701,6 +1774,17 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	cb.yv = cb.g + nsel * (size_t)cb.np;
 	cb.q = cb.yv + nsel * (size_t)cb.np;
 	cb.q2 = cb.q + nsel * (size_t)cb.nq;
+	/* The joint method's blocks at its trial states (without them it
+	 * evaluates the trial's cost alone, and the blocks after). */
+	if (o->fit_theta &&
+	    (spare_mem = malloc((nsel * (size_t)(cb.np * cb.np + cb.np * cb.m +
+	                                         cb.np) + 1) * sizeof(double)))) {
+		memset(&spare, 0, sizeof spare);
+		spare.A = spare_mem;
+		spare.B = spare.A + nsel * (size_t)(cb.np * cb.np);
+		spare.g = spare.B + nsel * (size_t)(cb.np * cb.m);
+		cb.spare = &spare;
+	}
 	calib_start(&cb, nframes, nsel, o, info, &sw0);
 	info->nframes = cb.nf;
 	if (cb.nf == 0) {
@@ -1739,6 +1823,7 @@ out:
 	free(cb.drv);
 	free(poses);
 	free(mem);
+	free(spare_mem);
 	bp_chain_free(cb.c);
 	return st;
 }
