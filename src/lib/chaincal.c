@@ -421,6 +421,39 @@ static double joint_rescue(struct calib *cb, struct bp_knee *k2)
 	return cost;
 }
 
+/* The cost of the joint method's trial states (cb->F2, cb->q2) with the
+ * knee k2, NaN if a frame cannot be evaluated.  Unless cost_only (the
+ * last step, or one after a refusal, which is likely refused too), their
+ * blocks in the same pass: kept as the current ones (*fused 1) if the
+ * cost is at most cost, the step then accepted (they are the numbers
+ * calib_blocks() would find there). */
+static double joint_trial_cost(struct calib *cb, struct bp_knee *k2,
+                               double cost, int cost_only, int *fused)
+{
+	double c2;
+	*fused = 0;
+	if (!cb->spare || cost_only)
+		return calib_cost(cb, k2, cb->F2, cb->q2);
+	calib_exchange(cb, cb->spare);
+	if (calib_blocks_at(cb, k2, cb->F2, cb->q2, &c2) != BP_OK)
+		c2 = NAN;
+	if (isnan(c2) || c2 > cost)
+		calib_exchange(cb, cb->spare);
+	else
+		*fused = 1;
+	return c2;
+}
+
+/* A refused step: lambda 10 times larger; 1 when the method gives up
+ * (the joint one after JOINT_REFUSALS refusals, either past
+ * LM_LAMBDA_MAX). */
+static int refuse(double *lambda, int nested, int *refused)
+{
+	*lambda *= 10;
+	return (!nested && ++*refused >= JOINT_REFUSALS) ||
+	       *lambda > LM_LAMBDA_MAX;
+}
+
 static int calib_run(struct calib *cb, struct bp_knee *k,
                      const struct bp_chain_calib_opts *o, double *cost,
                      int *iter, long *inner)
@@ -461,10 +494,7 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			st = bp_solve_damped(S0, rhs0, m, m, lambda, dth);
 		} else {
 			if (calib_schur(cb, lambda, lambda, S, rhs) != 0) {
-				lambda *= 10;
-				if (!nested && ++refused >= JOINT_REFUSALS)
-					return BP_ENOCONV;
-				if (lambda > LM_LAMBDA_MAX)
+				if (refuse(&lambda, nested, &refused))
 					return BP_ENOCONV;
 				continue;
 			}
@@ -476,10 +506,7 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			return BP_EDEGEN;
 		k2 = *k;
 		if (st > 0 || bp_knee_theta_step(&k2, dth) != BP_OK) {
-			lambda *= 10;
-			if (!nested && ++refused >= JOINT_REFUSALS)
-				return BP_ENOCONV;
-			if (lambda > LM_LAMBDA_MAX)
+			if (refuse(&lambda, nested, &refused))
 				return BP_ENOCONV;
 			continue;
 		}
@@ -498,22 +525,10 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 		if (nested) {
 			bound = 0;
 			c2 = nested_refit(cb, &k2, inner);
-		} else if (!cb->spare || bound + tb <= o->xtol || refused_last) {
-			/* (the last step, or one after a refusal, which is
-			 * likely refused too: its cost alone) */
-			c2 = calib_cost(cb, &k2, cb->F2, cb->q2);
 		} else {
-			/* The trial states' blocks and cost in one pass: if the
-			 * step is accepted (below), they are the next step's
-			 * (the numbers calib_blocks() would find there). */
-			calib_exchange(cb, cb->spare);
-			if (calib_blocks_at(cb, &k2, cb->F2, cb->q2, &c2) != BP_OK)
-				c2 = NAN;
-			fused = 1;
-			if (isnan(c2) || c2 > *cost) {
-				calib_exchange(cb, cb->spare);
-				fused = 0;
-			}
+			c2 = joint_trial_cost(cb, &k2, *cost,
+			                      bound + tb <= o->xtol || refused_last,
+			                      &fused);
 		}
 		bound += tb;
 		if (!nested && bound > o->xtol && !isnan(c2) && c2 > *cost)
@@ -533,10 +548,7 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			refused_last = 0;
 		} else {
 			refused_last = 1;
-			lambda *= 10;
-			if (!nested && ++refused >= JOINT_REFUSALS)
-				return BP_ENOCONV;
-			if (lambda > LM_LAMBDA_MAX)
+			if (refuse(&lambda, nested, &refused))
 				return BP_ENOCONV;
 		}
 	}
@@ -1563,6 +1575,24 @@ size_t bp_chain_subsample(size_t nframes, size_t max_frames, size_t i)
 	return f < nframes ? f : nframes - 1;
 }
 
+/* The joint method's blocks at its trial states, for nsel frames, in bs
+ * (cb->spare); the memory to free, or NULL (none: the method then
+ * evaluates the trial's cost alone, and the blocks after it). */
+static double *calib_spare(struct calib *cb, size_t nsel,
+                           struct blockset *bs)
+{
+	double *mem = malloc((nsel * (size_t)(cb->np * cb->np + cb->np * cb->m +
+	                                      cb->np) + 1) * sizeof(double));
+	if (!mem)
+		return NULL;
+	memset(bs, 0, sizeof *bs);
+	bs->A = mem;
+	bs->B = bs->A + nsel * (size_t)(cb->np * cb->np);
+	bs->g = bs->B + nsel * (size_t)(cb->np * cb->m);
+	cb->spare = bs;
+	return mem;
+}
+
 /* The options of a calibration checked; *m the parameters it fits. */
 static int calib_check(const struct bp_chain_calib_opts *o,
                        const struct bp_knee *knee, size_t nt, int *m,
@@ -1774,17 +1804,8 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	cb.yv = cb.g + nsel * (size_t)cb.np;
 	cb.q = cb.yv + nsel * (size_t)cb.np;
 	cb.q2 = cb.q + nsel * (size_t)cb.nq;
-	/* The joint method's blocks at its trial states (without them it
-	 * evaluates the trial's cost alone, and the blocks after). */
-	if (o->fit_theta &&
-	    (spare_mem = malloc((nsel * (size_t)(cb.np * cb.np + cb.np * cb.m +
-	                                         cb.np) + 1) * sizeof(double)))) {
-		memset(&spare, 0, sizeof spare);
-		spare.A = spare_mem;
-		spare.B = spare.A + nsel * (size_t)(cb.np * cb.np);
-		spare.g = spare.B + nsel * (size_t)(cb.np * cb.m);
-		cb.spare = &spare;
-	}
+	if (o->fit_theta)
+		spare_mem = calib_spare(&cb, nsel, &spare);
 	calib_start(&cb, nframes, nsel, o, info, &sw0);
 	info->nframes = cb.nf;
 	if (cb.nf == 0) {
