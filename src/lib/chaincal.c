@@ -9,6 +9,7 @@
 #include "bonepose/geom.h"
 #include "bonepose/knee.h"
 #include "bonepose/chain.h"
+#include "bonepose/stats.h"
 #include "pose.h"
 #include "chain_internal.h"
 #include "linalg.h"
@@ -74,7 +75,53 @@ struct calib {
 	                            when c->coef */
 	double ref[BP_CHAIN_NDRV];
 	int drv_on[BP_CHAIN_NDRV];  /* the drivers that move enough */
+	struct blockset *spare;  /* the blocks of the trial states, or NULL */
 };
+
+/* The sums of calib_blocks() at a set of states: the joint method
+ * evaluates them at its trial states (the cost of a step and, if it is
+ * accepted, the next step's blocks in one pass), kept apart from the
+ * current ones until the step is decided (calib_exchange()). */
+struct blockset {
+	double *A, *B, *g;
+	double C[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], gth[BP_KNEE_MAXTHETA];
+	double rmax, cmax[P_MAX];
+	double sw;
+	size_t nobs;
+};
+
+static void swap_ptr(double **a, double **b)
+{
+	double *t = *a;
+	*a = *b;
+	*b = t;
+}
+
+static void swap_num(double *a, double *b, int n)
+{
+	int i;
+	for (i = 0; i < n; i++) {
+		double t = a[i];
+		a[i] = b[i];
+		b[i] = t;
+	}
+}
+
+/* The current blocks of cb and those of bs exchanged. */
+static void calib_exchange(struct calib *cb, struct blockset *bs)
+{
+	size_t t = cb->nobs;
+	swap_ptr(&cb->A, &bs->A);
+	swap_ptr(&cb->B, &bs->B);
+	swap_ptr(&cb->g, &bs->g);
+	swap_num(cb->C, bs->C, BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA);
+	swap_num(cb->gth, bs->gth, BP_KNEE_MAXTHETA);
+	swap_num(&cb->glob.rmax, &bs->rmax, 1);
+	swap_num(cb->glob.cmax, bs->cmax, P_MAX);
+	swap_num(&cb->sw, &bs->sw, 1);
+	cb->nobs = bs->nobs;
+	bs->nobs = t;
+}
 
 /* Frame f's data, with its markers' flags. */
 static void calib_data(struct calib *cb, size_t f, struct fitdata *d)
@@ -106,8 +153,10 @@ static double calib_cost(struct calib *cb, struct bp_knee *k,
 	return cost;
 }
 
-/* Every frame's blocks at the current states; the total cost. */
-static int calib_blocks(struct calib *cb, struct bp_knee *k, double *cost)
+/* Every frame's blocks at the states (F, q); the total cost. */
+static int calib_blocks_at(struct calib *cb, struct bp_knee *k,
+                           const struct bp_pose *F, const double *q,
+                           double *cost)
 {
 	const int np = cb->np, m = cb->m, P = np + m;
 	struct fitdata d;
@@ -127,8 +176,8 @@ static int calib_blocks(struct calib *cb, struct bp_knee *k, double *cost)
 		       *B = cb->B + f * (size_t)(np * m),
 		       *g = cb->g + f * (size_t)np;
 		calib_data(cb, f, &d);
-		if (bpi_chain_eval(k, cb->nq, m, &d, &cb->F[f],
-		             cb->q + f * (size_t)cb->nq, ne, 1, NULL) != BP_OK)
+		if (bpi_chain_eval(k, cb->nq, m, &d, &F[f],
+		             q + f * (size_t)cb->nq, ne, 1, NULL) != BP_OK)
 			return BP_EDEGEN;
 		*cost += ne->cost;
 		cb->sw += ne->sw;
@@ -152,6 +201,12 @@ static int calib_blocks(struct calib *cb, struct bp_knee *k, double *cost)
 		}
 	}
 	return BP_OK;
+}
+
+/* Every frame's blocks at the current states; the total cost. */
+static int calib_blocks(struct calib *cb, struct bp_knee *k, double *cost)
+{
+	return calib_blocks_at(cb, k, cb->F, cb->q, cost);
 }
 
 /*
@@ -288,7 +343,10 @@ static void calib_swap(struct calib *cb)
  * converges with fewer refusals (most of the study's hinge fits: 0 to 2)
  * and is not changed; where the nested method takes over, the result
  * agrees to the tolerance (the study's statistics within 1e-5 mm or deg)
- * at about three quarters of the cost.
+ * at about three quarters of the cost.  (A step is refused only after
+ * its rescue, joint_rescue(), has failed to lower the cost too; what is
+ * still refused then is mostly the theta step itself, after a round's
+ * new weights: the spherical model's second fit in the study.)
  */
 #define JOINT_REFUSALS 5
 
@@ -319,6 +377,83 @@ static double nested_refit(struct calib *cb, struct bp_knee *k2,
 	return c2;
 }
 
+/*
+ * The joint method's rescue of a step that raises the cost: one
+ * Gauss-Newton step of every frame's own unknowns at the trial theta of
+ * k2, from the linear prediction (cb->F2, cb->q2), kept where it lowers
+ * that frame's cost.  A stiff trial (the shank weighted far above the
+ * thigh) leaves the predicted frames off the joint to second order, and
+ * that error, not theta's step, is what raised the cost: one step takes
+ * most of it out (the nested method's refit, cut to one iteration).  On
+ * the paper study's calibrations it turns most refusals into accepted
+ * steps, the hinge's fits converge without the nested fallback, and the
+ * spherical and universal ones need it less; the solution is the same
+ * (the joint method's test of convergence is unchanged), to its
+ * tolerance.  Returns the trial's cost after it, or NaN.
+ */
+static double joint_rescue(struct calib *cb, struct bp_knee *k2)
+{
+	const int nq = cb->nq, np = cb->np;
+	struct fitdata d;
+	struct neq *ne = &cb->c->ne[0], *tmp = &cb->c->ne[1];
+	double delta[NP_MAX], cost = 0;
+	size_t f;
+	for (f = 0; f < cb->nf; f++) {
+		struct bp_pose Fc;
+		double qc[BP_KNEE_MAXDOF], *q2 = cb->q2 + f * (size_t)nq;
+		calib_data(cb, f, &d);
+		if (bpi_chain_eval(k2, nq, 0, &d, &cb->F2[f], q2, ne, 1, NULL) !=
+		    BP_OK)
+			return NAN;
+		if (bp_solve_damped(ne->H, ne->g, np, np, 0, delta) == 0) {
+			bpi_chain_step(&Fc, qc, &cb->F2[f], q2, delta, nq);
+			if (bpi_chain_eval(k2, nq, 0, &d, &Fc, qc, tmp, 0, NULL) ==
+			            BP_OK &&
+			    tmp->cost < ne->cost) {
+				cb->F2[f] = Fc;
+				memcpy(q2, qc, sizeof(double) * (size_t)nq);
+				cost += tmp->cost;
+				continue;
+			}
+		}
+		cost += ne->cost;
+	}
+	return cost;
+}
+
+/* The cost of the joint method's trial states (cb->F2, cb->q2) with the
+ * knee k2, NaN if a frame cannot be evaluated.  Unless cost_only (the
+ * last step, or one after a refusal, which is likely refused too), their
+ * blocks in the same pass: kept as the current ones (*fused 1) if the
+ * cost is at most cost, the step then accepted (they are the numbers
+ * calib_blocks() would find there). */
+static double joint_trial_cost(struct calib *cb, struct bp_knee *k2,
+                               double cost, int cost_only, int *fused)
+{
+	double c2;
+	*fused = 0;
+	if (!cb->spare || cost_only)
+		return calib_cost(cb, k2, cb->F2, cb->q2);
+	calib_exchange(cb, cb->spare);
+	if (calib_blocks_at(cb, k2, cb->F2, cb->q2, &c2) != BP_OK)
+		c2 = NAN;
+	if (isnan(c2) || c2 > cost)
+		calib_exchange(cb, cb->spare);
+	else
+		*fused = 1;
+	return c2;
+}
+
+/* A refused step: lambda 10 times larger; 1 when the method gives up
+ * (the joint one after JOINT_REFUSALS refusals, either past
+ * LM_LAMBDA_MAX). */
+static int refuse(double *lambda, int nested, int *refused)
+{
+	*lambda *= 10;
+	return (!nested && ++*refused >= JOINT_REFUSALS) ||
+	       *lambda > LM_LAMBDA_MAX;
+}
+
 static int calib_run(struct calib *cb, struct bp_knee *k,
                      const struct bp_chain_calib_opts *o, double *cost,
                      int *iter, long *inner)
@@ -326,10 +461,10 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 	const int np = cb->np, m = cb->m, nq = cb->nq;
 	double S[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], rhs[BP_KNEE_MAXTHETA],
 	       S0[BP_KNEE_MAXTHETA * BP_KNEE_MAXTHETA], rhs0[BP_KNEE_MAXTHETA],
-	       dth[BP_KNEE_MAXTHETA], delta[NP_MAX], lambda = LM_LAMBDA0;
+	       dth[BP_KNEE_MAXTHETA], delta[NP_MAX], lambda = LM_LAMBDA0, tb;
 	struct bp_knee k2;
 	size_t f;
-	int it = 0, have_blocks = 0, refused = 0;
+	int it = 0, have_blocks = 0, refused = 0, fused, refused_last = 0;
 	const int nested = o->method == BP_CALIB_NESTED;
 	*iter = 0;
 	while (it < o->max_iter) {
@@ -359,10 +494,7 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			st = bp_solve_damped(S0, rhs0, m, m, lambda, dth);
 		} else {
 			if (calib_schur(cb, lambda, lambda, S, rhs) != 0) {
-				lambda *= 10;
-				if (!nested && ++refused >= JOINT_REFUSALS)
-					return BP_ENOCONV;
-				if (lambda > LM_LAMBDA_MAX)
+				if (refuse(&lambda, nested, &refused))
 					return BP_ENOCONV;
 				continue;
 			}
@@ -374,10 +506,7 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			return BP_EDEGEN;
 		k2 = *k;
 		if (st > 0 || bp_knee_theta_step(&k2, dth) != BP_OK) {
-			lambda *= 10;
-			if (!nested && ++refused >= JOINT_REFUSALS)
-				return BP_ENOCONV;
-			if (lambda > LM_LAMBDA_MAX)
+			if (refuse(&lambda, nested, &refused))
 				return BP_ENOCONV;
 			continue;
 		}
@@ -391,13 +520,19 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			bpi_chain_step(&cb->F2[f], cb->q2 + f * (size_t)nq, &cb->F[f],
 			           cb->q + f * (size_t)nq, delta, nq);
 		}
+		tb = theta_bound(cb, dth);
+		fused = 0;
 		if (nested) {
 			bound = 0;
 			c2 = nested_refit(cb, &k2, inner);
 		} else {
-			c2 = calib_cost(cb, &k2, cb->F2, cb->q2);
+			c2 = joint_trial_cost(cb, &k2, *cost,
+			                      bound + tb <= o->xtol || refused_last,
+			                      &fused);
 		}
-		bound += theta_bound(cb, dth);
+		bound += tb;
+		if (!nested && bound > o->xtol && !isnan(c2) && c2 > *cost)
+			c2 = joint_rescue(cb, &k2);
 		if (bound <= o->xtol && !isnan(c2)) {
 			*k = k2;
 			calib_swap(cb);
@@ -409,12 +544,11 @@ static int calib_run(struct calib *cb, struct bp_knee *k,
 			calib_swap(cb);
 			*cost = c2;
 			lambda = fmax(lambda / 10, LM_LAMBDA_MIN);
-			have_blocks = 0;
+			have_blocks = fused;
+			refused_last = 0;
 		} else {
-			lambda *= 10;
-			if (!nested && ++refused >= JOINT_REFUSALS)
-				return BP_ENOCONV;
-			if (lambda > LM_LAMBDA_MAX)
+			refused_last = 1;
+			if (refuse(&lambda, nested, &refused))
 				return BP_ENOCONV;
 		}
 	}
@@ -482,10 +616,10 @@ static int cmp_double(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-/* The median of the n values v, sorted in place. */
+/* The median of the n values v (no NaN), sorted in place. */
 static double median_of(double *v, size_t n)
 {
-	qsort(v, n, sizeof *v, cmp_double);
+	bp_sort_numbers(v, n);
 	return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
@@ -1441,6 +1575,24 @@ size_t bp_chain_subsample(size_t nframes, size_t max_frames, size_t i)
 	return f < nframes ? f : nframes - 1;
 }
 
+/* The joint method's blocks at its trial states, for nsel frames, in bs
+ * (cb->spare); the memory to free, or NULL (none: the method then
+ * evaluates the trial's cost alone, and the blocks after it). */
+static double *calib_spare(struct calib *cb, size_t nsel,
+                           struct blockset *bs)
+{
+	double *mem = malloc((nsel * (size_t)(cb->np * cb->np + cb->np * cb->m +
+	                                      cb->np) + 1) * sizeof(double));
+	if (!mem)
+		return NULL;
+	memset(bs, 0, sizeof *bs);
+	bs->A = mem;
+	bs->B = bs->A + nsel * (size_t)(cb->np * cb->np);
+	bs->g = bs->B + nsel * (size_t)(cb->np * cb->m);
+	cb->spare = bs;
+	return mem;
+}
+
 /* The options of a calibration checked; *m the parameters it fits. */
 static int calib_check(const struct bp_chain_calib_opts *o,
                        const struct bp_knee *knee, size_t nt, int *m,
@@ -1602,7 +1754,8 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	struct wspace ws;
 	struct bp_knee k;
 	struct bp_pose *poses = NULL;
-	double c0[3], *mem = NULL, sw0 = 0;
+	struct blockset spare;
+	double c0[3], *mem = NULL, *spare_mem = NULL, sw0 = 0;
 	size_t f, per, nsel, stride;
 	int st, trial;
 	if (!info)
@@ -1651,6 +1804,8 @@ int bp_chain_calibrate(struct bp_knee *knee, const double *x, size_t nt,
 	cb.yv = cb.g + nsel * (size_t)cb.np;
 	cb.q = cb.yv + nsel * (size_t)cb.np;
 	cb.q2 = cb.q + nsel * (size_t)cb.nq;
+	if (o->fit_theta)
+		spare_mem = calib_spare(&cb, nsel, &spare);
 	calib_start(&cb, nframes, nsel, o, info, &sw0);
 	info->nframes = cb.nf;
 	if (cb.nf == 0) {
@@ -1689,6 +1844,7 @@ out:
 	free(cb.drv);
 	free(poses);
 	free(mem);
+	free(spare_mem);
 	bp_chain_free(cb.c);
 	return st;
 }
