@@ -19,6 +19,7 @@
 #include "bonepose/functional.h"
 #include "bonepose/knee.h"
 #include "bonepose/sta.h"
+#include "chainweights.h"
 #include "subject.h"
 #include "bonepose/estimate.h"
 
@@ -507,12 +508,9 @@ struct table {
 	double *rows;          /* the trial's input rows (buffered tables) */
 	size_t nrows;
 	int tw;                /* 1: weights from the trial */
-	double shank_w;        /* W_s, the shank cluster's weight */
+	struct bp_chain_weights wt;  /* the chain's: th's, then the trial's */
 	double *prior;         /* --sta-prior: the thigh markers' variances
 	                          (nt x 3, NaN: not in the table) */
-	double *coef;          /* the trial's artifact model (nt x
-	                          BP_CHAIN_NDRV x 3), or NULL */
-	double ref[BP_CHAIN_NDRV];
 };
 
 /* A metadata value of the stream, or else of the static. */
@@ -691,7 +689,7 @@ static void table_free(struct table *t)
 	bp_strv_free(&t->out);
 	bp_chain_free(t->ch);
 	free(t->prior);
-	free(t->coef);
+	bp_chain_weights_free(&t->wt);
 	free(t->rows);
 }
 
@@ -809,112 +807,61 @@ static int se_ok(const struct cmdline *c, const struct bp_chain_calib_info *i)
 	return pos <= c->max_se_mm;
 }
 
-/* The calibration's options for the table: with the trial's weights
- * when it gets them (their thigh weights into wc, the markers' moved
- * local coordinates into wc + 3 nt, the artifact model into wc + 6 nt:
- * a buffer of WC_SIZE(nt)). */
-#define WC_SIZE(nt) ((6 + 3 * BP_CHAIN_NDRV) * (nt) + 1)
-static struct bp_chain_calib_opts calib_opts(const struct cmdline *c,
-                                             const struct table *t, double *wc)
-{
-	struct bp_chain_calib_opts o = c->calib;
-	o.max_frames = 0;  /* trial_markers() took the frames */
-	if (t->tw) {
-		o.weighting = BP_CHAIN_W_TRIAL;
-		o.prior = t->prior;
-		o.wc_out = wc;
-		o.x_out = wc + 3 * t->th.names.n;
-		o.model = (enum bp_chain_model)c->trial_model;
-		o.coef_out = wc + 6 * t->th.names.n;
-	}
-	return o;
-}
-
-/* The trial's weights found (calibration info i, calib_opts()'s wc)
- * become the table's: per femoral axis for the thigh markers (the
- * --weights multipliers in them), W_s from the shank's rigidity, and the
- * thigh markers' mean positions. */
-static void keep_weights(struct table *t, const double *wc,
-                         const struct bp_chain_calib_info *i, int model,
-                         struct kneeinfo *ki)
-{
-	size_t k, nt = t->th.names.n;
-	for (k = 0; k < nt; k++)
-		t->th.w[k] = 1;
-	memcpy(t->th.wc, wc, 3 * nt * sizeof *wc);
-	memcpy(t->th.loc, wc + 3 * nt, 3 * nt * sizeof *wc);
-	if (model == BP_CHAIN_MODEL_ANGLES && (i->sta_on[0] || i->sta_on[1])) {
-		free(t->coef);
-		t->coef = malloc(3 * BP_CHAIN_NDRV * nt * sizeof *t->coef);
-		if (!t->coef)
-			bp_fatal_nomem();
-		memcpy(t->coef, wc + 6 * nt, 3 * BP_CHAIN_NDRV * nt * sizeof *wc);
-		memcpy(t->ref, i->sta_ref, sizeof t->ref);
-	}
-	t->shank_w = 1 / i->shank_var;
-	ki->weighted = 1;
-	ki->wcal = *i;
-}
-
 /* The chain's options with the table's weights. */
 static struct bp_chain_opts chain_opts(const struct cmdline *c,
                                        const struct table *t)
 {
 	struct bp_chain_opts o = c->copt;
-	o.w_thigh = t->th.w;
-	o.wc_thigh = t->th.wc;
 	o.w_shank = t->sh.w;
-	o.w_shank_cluster = t->shank_w;
-	o.sta_coef = t->coef;
-	memcpy(o.sta_ref, t->ref, sizeof o.sta_ref);
+	bp_chain_weights_opts(&t->wt, &o);
 	return o;
 }
 
-/* The trial's weights at the table's knee parameters (the frames fitted,
- * the parameters kept), for the sources other than a calibration, and
- * after a calibration that was refused. */
-/* bp_chain_calibrate() on the table's frames (--calib-frames of them)
- * with its weights, the knee k (fit_theta 0: the trial's weights alone);
- * wc: calib_opts()'s buffer (WC_SIZE, to free). */
-static int run_calibration(const struct cmdline *c, const struct table *t,
-                           struct bp_knee *k, int fit_theta, double **wc,
+/* bp_chain_weights_calibrate() on the table's frames (--calib-frames of
+ * them) with its weights, the knee k (fit_theta 0: the trial's weights
+ * alone), finding the trial's weights when the table gets them. */
+static int run_calibration(const struct cmdline *c, struct table *t,
+                           struct bp_knee *k, int fit_theta,
                            struct bp_chain_calib_info *info,
                            struct bp_error *err)
 {
 	struct bp_chain_opts o = chain_opts(c, t);
-	struct bp_chain_calib_opts co;
+	struct bp_chain_calib_opts co = c->calib;
 	double *Y, *Z;
-	size_t n;
+	size_t n = trial_markers(t, c->calib.max_frames, &Y, &Z);
 	int st;
-	*wc = malloc(WC_SIZE(t->th.names.n) * sizeof **wc);
-	if (!*wc)
-		bp_fatal_nomem();
-	n = trial_markers(t, c->calib.max_frames, &Y, &Z);
-	co = calib_opts(c, t, *wc);
+	co.max_frames = 0;  /* trial_markers() took the frames */
 	co.fit_theta = fit_theta;
-	st = bp_chain_calibrate(k, t->th.loc, t->th.names.n, t->sh.loc,
-	                        t->sh.names.n, Y, Z, n, &o, &co, info, err);
+	if (t->tw) {
+		co.weighting = BP_CHAIN_W_TRIAL;
+		co.prior = t->prior;
+		co.model = (enum bp_chain_model)c->trial_model;
+	}
+	st = bp_chain_weights_calibrate(&t->wt, k, t->sh.loc, t->sh.names.n, Y,
+	                                Z, n, &o, &co, info, err);
 	free(Y);
 	free(Z);
 	return st;
 }
 
+/* The trial's weights at the table's knee parameters (the frames fitted,
+ * the parameters kept), for the sources other than a calibration, and
+ * after a calibration that was refused. */
 static void trial_weights(const struct cmdline *c, struct bp_reader *r,
                           struct table *t, struct kneeinfo *ki)
 {
 	struct bp_chain_calib_info info;
 	struct bp_knee k = t->knee;
 	struct bp_error err;
-	double *wc;
-	int st = run_calibration(c, t, &k, 0, &wc, &info, &err);
+	int st = run_calibration(c, t, &k, 0, &info, &err);
 	if (st == BP_ENOMEM)
 		bp_fatal_nomem();
-	if (st == BP_OK || st == BP_ENOCONV)
-		keep_weights(t, wc, &info, c->trial_model, ki);
-	else
+	if (bp_chain_weights_adopt(&t->wt) == BP_OK) {
+		ki->weighted = 1;
+		ki->wcal = info;
+	} else
 		bp_warn_at(bp_reader_name(r), bp_reader_line(r), "the trial's "
 		           "weights: %s: the given weights are used", err.msg);
-	free(wc);
 }
 
 static void calibrate(const struct cmdline *c, struct bp_reader *r,
@@ -924,12 +871,13 @@ static void calibrate(const struct cmdline *c, struct bp_reader *r,
 	struct bp_error err;
 	const char *file = bp_reader_name(r);
 	long line = bp_reader_line(r);
-	double *wc;
-	int st = run_calibration(c, t, &k, 1, &wc, &ki->cal, &err);
+	int st = run_calibration(c, t, &k, 1, &ki->cal, &err);
 	ki->calibrated = 1;
-	if (t->tw && (st == BP_OK || st == BP_ENOCONV) && se_ok(c, &ki->cal))
-		keep_weights(t, wc, &ki->cal, c->trial_model, ki);
-	free(wc);
+	if ((st == BP_OK || st == BP_ENOCONV) && se_ok(c, &ki->cal) &&
+	    bp_chain_weights_adopt(&t->wt) == BP_OK) {
+		ki->weighted = 1;
+		ki->wcal = ki->cal;
+	}
 	if (st == BP_ENOMEM)
 		bp_fatal_nomem();
 	if (st == BP_ENOCONV)
@@ -1086,7 +1034,7 @@ static char *weights_text(const struct cmdline *c, const struct table *t,
 	used = (size_t)snprintf(b, len, "from the trial: %d rounds, model %s%s, "
 	                        "shank SD %.3g mm", ki->wcal.rounds,
 	                        models[c->trial_model],
-	                        c->trial_model == BP_CHAIN_MODEL_ANGLES && !t->coef
+	                        c->trial_model == BP_CHAIN_MODEL_ANGLES && !t->wt.sta_coef
 	                                ? " (refused: too little motion)"
 	                                : "",
 	                        sqrt(ki->wcal.shank_var));
@@ -1099,9 +1047,9 @@ static char *weights_text(const struct cmdline *c, const struct table *t,
 	for (i = 0; i < nt && used < len; i++)
 		used += (size_t)snprintf(b + used, len - used, "%s %s %.3g %.3g "
 		                         "%.3g", i ? "," : "", t->th.names.v[i],
-		                         1 / sqrt(t->th.wc[3 * i]),
-		                         1 / sqrt(t->th.wc[3 * i + 1]),
-		                         1 / sqrt(t->th.wc[3 * i + 2]));
+		                         1 / sqrt(t->wt.wc_thigh[3 * i]),
+		                         1 / sqrt(t->wt.wc_thigh[3 * i + 1]),
+		                         1 / sqrt(t->wt.wc_thigh[3 * i + 2]));
 	return b;
 }
 
@@ -1458,7 +1406,6 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	int buffered = c->source == SRC_FUNCTIONAL || c->source == SRC_CALIBRATE ||
 	               c->trial_w == TW_ON;
 	memset(&t, 0, sizeof t);
-	t.shank_w = c->shank_weight;
 	bp_reader_expect_kind_or_die(r, "markers");
 	if (sd && ss && strcmp(sd, ss) != 0)
 		bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "the stream is "
@@ -1469,6 +1416,8 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	landmarks(r, f, "femur", &f->fl, &t.lf, &f->F0);
 	landmarks(r, f, "tibia", &f->tl, &t.lt, &f->T0);
 	weights(c, r, &t);
+	bp_nomem_or_die(bp_chain_weights_init(&t.wt, t.th.loc, t.th.w, t.th.wc,
+	                                      t.th.names.n, c->shank_weight));
 	plan_columns(r, &t);
 	if (buffered)
 		buffer_rows(r, &t);
@@ -1477,7 +1426,7 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	           t.nrows >= TRIAL_W_MIN_FRAMES);
 	knee_setup(c, r, f, pf, tabno, &t, &ki);
 	co = chain_opts(c, &t);
-	if (bp_chain_create(&t.ch, &t.knee, t.th.loc, t.th.names.n, t.sh.loc,
+	if (bp_chain_create(&t.ch, &t.knee, t.wt.x, t.th.names.n, t.sh.loc,
 	                    t.sh.names.n, &co, &err) != BP_OK)
 		bp_fatal("%s", err.msg);
 	begin_outputs(c, r, &t, &ki, o);
