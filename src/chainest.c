@@ -1029,14 +1029,13 @@ static char *weights_text(const struct cmdline *c, const struct table *t,
 	static const char *const models[] = {"none", "mean", "angles"};
 	size_t nt = t->th.names.n, len = 256 + 64 * nt, used, i;
 	char *b = malloc(len);
+	int refused = c->trial_model == BP_CHAIN_MODEL_ANGLES && !t->wt.sta_coef;
 	if (!b)
 		bp_fatal_nomem();
 	used = (size_t)snprintf(b, len, "from the trial: %d rounds, model %s%s, "
 	                        "shank SD %.3g mm", ki->wcal.rounds,
 	                        models[c->trial_model],
-	                        c->trial_model == BP_CHAIN_MODEL_ANGLES && !t->wt.sta_coef
-	                                ? " (refused: too little motion)"
-	                                : "",
+	                        refused ? " (refused: too little motion)" : "",
 	                        sqrt(ki->wcal.shank_var));
 	if (t->prior && used < len)
 		used += (size_t)snprintf(b + used, len - used, ", the table's "
