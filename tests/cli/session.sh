@@ -62,6 +62,14 @@ cmp -s <(grep -v '^#' cycles-1.tsv) <(grep -v '^#' out/cycles.tsv) || fail "-j 2
 # a pattern matching none.
 expect_err 1 "session: in: no walk matches 'x*.c3d'" "$S" --bindir "$BP_BIN" --walks 'x*.c3d' -o o2 in
 expect_err 1 "session: --out is the directory of the walks" "$S" --bindir "$BP_BIN" -o in in
+# ... by another name too (a link to it, or ./in/.), and nothing is made in
+# it when refused.
+ls in > in.before
+ln -s in inlink
+expect_err 1 "session: --out is the directory of the walks" "$S" --bindir "$BP_BIN" -o inlink in
+expect_err 1 "session: --out is the directory of the walks" "$S" --bindir "$BP_BIN" -o ./in/. in
+ls in | cmp -s - in.before || fail "--out refused: files made in the walks' directory: $(ls in | tr '\n' ' ')"; ok
+expect_err 1 "session: /dev/null: cannot make the session's directory" "$S" --bindir "$BP_BIN" -o /dev/null in
 expect_err 2 "session: --jobs: 'many' is not a number of jobs" "$S" -j many in
 expect_err 2 "session: --cutoff: 'fast' is not a cutoff in Hz" "$S" --cutoff fast in
 expect_err 2 "session: --axes: 'X,X,Y'" "$S" -a X,X,Y in
