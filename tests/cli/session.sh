@@ -73,6 +73,13 @@ expect_err 1 "session: /dev/null: cannot make the session's directory" "$S" --bi
 expect_err 2 "session: --jobs: 'many' is not a number of jobs" "$S" -j many in
 expect_err 2 "session: --cutoff: 'fast' is not a cutoff in Hz" "$S" --cutoff fast in
 expect_err 2 "session: --axes: 'X,X,Y'" "$S" -a X,X,Y in
+# The programs' options judged by the programs, once, before any trial
+# (each trial failed on them before, or, for the chain's, the session
+# passed with no chain cycles).
+expect_err 2 "session: --max-gap: gapfill: --max-gap -5 is out of range" "$S" --bindir "$BP_BIN" --max-gap -5 -o o3 in
+expect_err 2 "session: --hip: jointfit: --hip: unknown 'bogus'" "$S" --bindir "$BP_BIN" --hip bogus -o o3 in
+expect_err 2 "session: --static-at: bpslice: --at: 'soon' is not a time" "$S" --bindir "$BP_BIN" --knee chain --static-at soon -o o3 in
+[ ! -e o3 ] || fail "a usage error made --out"; ok
 expect_err 2 "session: no DIR of C3D files given" "$S"
 expect_err 1 "session: nodir: not a directory" "$S" nodir
 "$S" --version | grep -q '^session (bonepose) ' || fail "--version"; ok
@@ -123,6 +130,20 @@ chainest -q --static $TW/static-chain-right.tsv --thigh 'RHJC,RTHI*,RKNE' --shan
 	grep -v '^#' | tail -n +2 | cut -f 3- > kc.txt
 awk -F '\t' '!/^#/ && $4 == "right" && $5 == "chain"' $CY | cut -f 8- > lc.txt
 cmp -s kc.txt lc.txt || fail "--knee both: not the programs' own chain"; ok
+# A chainest usage error (a list its option refuses, known only on the
+# stream) fails the trial, with chainest's message, not the sides' chain
+# alone; markers the walk lacks leave that side without chain cycles.
+set +e
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X --knee chain --thigh , -o badlist one 2> badlist.err
+rc=$?
+set -e
+assert_eq "$rc" 1 "--thigh ,: the trial fails"
+grep -q "^walk.c3d: session: one/walk.c3d: failed (exit 2): chainest: --thigh: invalid list ','" badlist/session.log ||
+	fail "--thigh ,: the log: $(tail -n 1 badlist/session.log)"; ok
+"$S" -q --bindir "$BP_BIN" -a Y,Z,X --knee both --thigh '{S}NONE*' -o nochain one
+grep -q "^walk.c3d: session: one/walk.c3d: no right knee cycles by the chain" nochain/session.log || fail "no thigh markers: the log"; ok
+assert_eq "$(awk -F '\t' '!/^#/ && $1 != "trial" { n[$5]++ } END { print n["skin"] + 0, n["chain"] + 0 }' nochain/cycles.tsv)" "202 0" \
+	"no thigh markers: the skin's cycles alone"
 # Against the file's own Plug-in Gait knee angles, frame by frame: the
 # chain's flexion (r 0.9997 right, 0.9995 left; the skin's 0.9997,
 # 0.9996) and the hinge's fixed abduction (a range of 0.2 deg where the
