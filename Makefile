@@ -10,7 +10,7 @@
 #   make paper        the paper's study, end to end, with 10 artifact
 #                     realisations per driver model (see README.md)
 #   make paper-full   the same with 400 realisations per driver model,
-#                     through tools/sweep (hours on 2 cores: bonepose(7))
+#                     through tools/sweep (13 minutes on 2 cores: bonepose(7))
 #   make install      install (PREFIX=/usr/local by default; DESTDIR=...)
 #   make bench        benchmarks (not part of check)
 #   make check-valgrind   the end-to-end tests under valgrind memcheck
