@@ -222,9 +222,17 @@ static void first_pass(const struct cmdline *c, struct bp_reader *r,
 		if (tcol >= 0 && p->nrows < 2)
 			*(p->nrows == 0 ? &p->t0 : &p->t1) = v[tcol];
 		file_xyz(c, v, idx, n, xyz);
-		for (i = 0; i < 3 * n; i++)
+		for (i = 0; i < 3 * n; i++) {
+			if (!isfinite(xyz[i]))
+				continue;
+			if (fabs(xyz[i]) > BP_C3D_REAL_MAX)
+				bp_fatal_at(bp_reader_name(r), bp_reader_line(r),
+				            "a coordinate of %g %s: beyond a C3D "
+				            "file's 4-byte reals (%g at most)",
+				            xyz[i], c->units, BP_C3D_REAL_MAX);
 			if (fabs(xyz[i]) > p->maxabs)
 				p->maxabs = fabs(xyz[i]);
+		}
 		p->nrows++;
 	}
 }
@@ -365,6 +373,11 @@ static void events_or_die(struct bp_c3dw *w, const struct bp_reader *r,
 		const struct bp_event *ev = &e.v[i];
 		double t = ev->time + t0, m = floor(t / 60);
 		char *cx = buf[i][0], *lb = buf[i][1];
+		if (!(fabs(t) <= BP_C3D_REAL_MAX))
+			bp_fatal_at(bp_reader_name(r), bp_reader_table_line(r),
+			            "event %s.%s at %g s: beyond a C3D file's "
+			            "4-byte reals (%g at most)", ev->side, ev->label,
+			            ev->time, BP_C3D_REAL_MAX);
 		if (strcmp(ev->side, "right") == 0)
 			strcpy(cx, "Right");
 		else if (strcmp(ev->side, "left") == 0)
@@ -522,7 +535,7 @@ static double integer_scale(struct job *j)
 			size_t i;
 			angles(c, &c->kin[k], bp_reader_values(c->kin[k].r), a);
 			for (i = 0; i < 3; i++)
-				if (fabs(a[i]) > j->p.maxabs)
+				if (isfinite(a[i]) && fabs(a[i]) > j->p.maxabs)
 					j->p.maxabs = fabs(a[i]);
 		}
 		bp_reader_rewind_or_die(c->kin[k].r);
@@ -696,6 +709,10 @@ static void write_or_die(struct job *j, FILE *out)
 		if (j->ana && bp_c3d_read_analog_raw(j->tpl, k, j->ana) != BP_OK)
 			bp_fatal("%s", bp_c3d_error(j->tpl));
 		st = bp_c3dw_frame(j->w, out, j->xyz, j->ana);
+		if (st == BP_ERANGE && L->is_float)
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "a knee "
+			            "angle or an analog value beyond a C3D file's "
+			            "4-byte reals (%g at most)", BP_C3D_REAL_MAX);
 		if (st == BP_ERANGE)
 			bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "a value "
 			            "does not fit a 16-bit integer (--integer)");

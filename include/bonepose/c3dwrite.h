@@ -28,6 +28,13 @@
 
 struct bp_c3dw;
 
+/* The largest magnitude a 4-byte real holds in all three processor
+ * formats (VAX F-floating's, just under 2^127; IEEE single's is twice
+ * that).  A real beyond it, or one not finite, is refused where the
+ * writer would store it (parameters, header, frames) rather than written
+ * as an infinity or a saturated number that a reader takes for invalid. */
+#define BP_C3D_REAL_MAX 1.7e38
+
 /* A new writer of processor format processor (BP_C3D_INTEL, BP_C3D_DEC,
  * BP_C3D_MIPS); BP_OK, BP_EINVAL (a processor unknown), BP_ENOMEM. */
 int bp_c3dw_new(struct bp_c3dw **w, int processor);
@@ -48,7 +55,8 @@ int bp_c3dw_group(struct bp_c3dw *w, const char *group, const char *desc);
 int bp_c3dw_ints(struct bp_c3dw *w, const char *group, const char *name,
                  const char *desc, int ndim, const int *dims,
                  const long *v);
-/* Reals (type 4), each rounded to the 32-bit real of the format. */
+/* Reals (type 4), each rounded to the 32-bit real of the format;
+ * BP_ERANGE for a value not finite or beyond BP_C3D_REAL_MAX. */
 int bp_c3dw_reals(struct bp_c3dw *w, const char *group, const char *name,
                   const char *desc, int ndim, const int *dims,
                   const double *v);
@@ -79,7 +87,8 @@ int bp_c3dw_has(const struct bp_c3dw *w, const char *group, const char *name);
  * printable characters (blank-padded; key 12345, 4-character labels) and
  * the display flag 0 (on).  bp_c3dw_begin() writes them; n = 0 (the
  * default) leaves the block empty.  BP_OK; BP_EINVAL for more events, a
- * time not finite, a label empty, longer or not printable.
+ * time not finite or beyond BP_C3D_REAL_MAX, a label empty, longer or
+ * not printable.
  */
 #define BP_C3DW_HEADER_EVENTS 18
 int bp_c3dw_header_events(struct bp_c3dw *w, size_t n, const double *times,
@@ -103,7 +112,8 @@ struct bp_c3dw_layout {
  * Write the header block and the parameter section to f (at its current
  * position, taken as the file's start), after setting the parameters the
  * layout decides (above).  BP_OK; BP_EINVAL for a layout out of range (a
- * rate not positive and finite, over 65535 points, a first frame of 0 or
+ * rate or a scale not positive or beyond BP_C3D_REAL_MAX, over 65535
+ * points, a first frame of 0 or
  * one whose last frame is beyond 2^32 - 1, integer storage of a scale
  * not positive); BP_ERANGE for a parameter section of more than 255
  * blocks; BP_EIO when writing fails; BP_ENOMEM.
@@ -118,7 +128,10 @@ int bp_c3dw_begin(struct bp_c3dw *w, FILE *f, const struct bp_c3dw_layout *L);
  * storage rounds coordinates / scale and the analog values to 16-bit
  * integers (analog values of 32768 to 65535 as their unsigned reading,
  * for ANALOG:FORMAT UNSIGNED).  BP_OK; BP_ERANGE for a coordinate or value that does not
- * fit (integer storage) or a frame beyond the layout's count; BP_EIO.
+ * fit (a 16-bit integer, integer storage; beyond BP_C3D_REAL_MAX, float
+ * storage: a valid point's coordinate, a finite analog value; an analog
+ * value not finite is copied as it is) or a frame beyond
+ * the layout's count (nothing is written then); BP_EIO.
  */
 int bp_c3dw_frame(struct bp_c3dw *w, FILE *f, const double *xyz,
                   const double *analog);

@@ -144,6 +144,13 @@ void bp_c3dw_float(int proc, double x, unsigned char b[4])
 	}
 }
 
+/* Whether x is a 4-byte real of every format (finite, within
+ * BP_C3D_REAL_MAX). */
+static int real_fits(double x)
+{
+	return fabs(x) <= BP_C3D_REAL_MAX;
+}
+
 /* ---- the parameter set ----------------------------------------------- */
 
 static int name_eq(const char *a, const char *b)
@@ -317,6 +324,9 @@ int bp_c3dw_reals(struct bp_c3dw *w, const char *group, const char *name,
 	if (!dims_ok(ndim, dims))
 		return BP_EINVAL;
 	n = count(ndim, dims);
+	for (i = 0; i < n; i++)
+		if (!real_fits(v[i]))
+			return BP_ERANGE;
 	if (!(d = malloc(4 * n + 1)))
 		return BP_ENOMEM;
 	for (i = 0; i < n; i++)
@@ -499,7 +509,7 @@ int bp_c3dw_header_events(struct bp_c3dw *w, size_t n, const double *times,
 		return BP_EINVAL;
 	for (i = 0; i < n; i++) {
 		len = strlen(labels[i]);
-		if (!isfinite(times[i]) || len < 1 || len > 4)
+		if (!real_fits(times[i]) || len < 1 || len > 4)
 			return BP_EINVAL;
 		for (k = 0; k < len; k++)
 			if (labels[i][k] < 32 || labels[i][k] > 126)
@@ -521,9 +531,9 @@ int bp_c3dw_begin(struct bp_c3dw *w, FILE *f, const struct bp_c3dw_layout *L)
 	long data_start;
 	int st;
 	unsigned long last;
-	if (!(L->rate > 0) || !isfinite(L->rate) || L->npoints > 65535 ||
+	if (!(L->rate > 0) || !real_fits(L->rate) || L->npoints > 65535 ||
 	    L->first_frame < 1 || L->nframes > 4294967295ul - L->first_frame + 1 ||
-	    !(L->scale > 0) || !isfinite(L->scale) ||
+	    !(L->scale > 0) || !real_fits(L->scale) ||
 	    L->analog_channels * L->analog_per_frame > 65535 ||
 	    (L->analog_channels && !L->analog_per_frame))
 		return BP_EINVAL;
@@ -617,6 +627,18 @@ int bp_c3dw_frame(struct bp_c3dw *w, FILE *f, const double *xyz,
 	int fl = L->is_float, st;
 	if (w->written >= L->nframes)
 		return BP_ERANGE;
+	if (fl) {
+		/* Checked first: a frame is written whole or not at all. */
+		for (i = 0; i < L->npoints; i++) {
+			const double *q = xyz + 3 * i;
+			if (isfinite(q[0]) && isfinite(q[1]) && isfinite(q[2]) &&
+			    !(real_fits(q[0]) && real_fits(q[1]) && real_fits(q[2])))
+				return BP_ERANGE;
+		}
+		for (i = 0; analog && i < na; i++)
+			if (isfinite(analog[i]) && !real_fits(analog[i]))
+				return BP_ERANGE;
+	}
 	for (i = 0; i < L->npoints; i++) {
 		const double *q = xyz + 3 * i;
 		int valid = isfinite(q[0]) && isfinite(q[1]) && isfinite(q[2]);

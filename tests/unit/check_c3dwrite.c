@@ -5,7 +5,7 @@
  * small files of each format and storage read back by the reader
  * (points, invalid points, frame numbers past 65535, the parameters
  * copied from one format to another, the header's event block), and the
- * bounds the format sets.
+ * bounds the format sets (the reals' range among them).
  */
 #include "bonepose/bonepose.h"
 #include "bonepose/c3d.h"
@@ -55,6 +55,82 @@ START_TEST(test_reals)
 			ck_assert_double_eq(bp_c3d_dec_float(b), (double)f);
 		}
 	}
+}
+END_TEST
+
+/* Reals beyond every format's range (BP_C3D_REAL_MAX, VAX F's) are
+ * refused where they would be stored, not written as infinities: a
+ * parameter, a header event, the layout's rate and scale, a valid
+ * point's coordinate and a finite analog value (float storage). */
+START_TEST(test_real_range)
+{
+	static const double ok[] = {1.0, BP_C3D_REAL_MAX, -BP_C3D_REAL_MAX};
+	const double bad[] = {2e38, -1e300, INFINITY, NAN};
+	struct bp_c3dw *w;
+	struct bp_c3dw_layout L;
+	unsigned char b[4];
+	double xyz[3], ana[2] = {NAN, 1.0}, t = 1e300;
+	const char *lab = "RHS";
+	FILE *f = tmpfile();
+	int p, dims[1] = {1};
+	size_t i;
+	ck_assert_ptr_nonnull(f);
+	/* The bound is a real of every format, exactly. */
+	for (p = BP_C3D_INTEL; p <= BP_C3D_MIPS; p++)
+		for (i = 0; i < 3; i++) {
+			bp_c3dw_float(p, ok[i], b);
+			ck_assert_double_eq(bp_c3d_real(p, b), (double)(float)ok[i]);
+		}
+	ck_assert_int_eq(bp_c3dw_new(&w, BP_C3D_DEC), BP_OK);
+	dims[0] = 3;
+	ck_assert_int_eq(bp_c3dw_reals(w, "G", "OK", NULL, 1, dims, ok), BP_OK);
+	dims[0] = 1;
+	for (i = 0; i < 4; i++) {
+		ck_assert_int_eq(bp_c3dw_reals(w, "G", "BAD", NULL, 1, dims, bad + i),
+		                 BP_ERANGE);
+		ck_assert_int_eq(bp_c3dw_real(w, "G", "BAD", NULL, bad[i]), BP_ERANGE);
+	}
+	ck_assert(!bp_c3dw_has(w, "G", "BAD"));
+	ck_assert_int_eq(bp_c3dw_header_events(w, 1, &t, &lab), BP_EINVAL);
+	t = -BP_C3D_REAL_MAX;
+	ck_assert_int_eq(bp_c3dw_header_events(w, 1, &t, &lab), BP_OK);
+	memset(&L, 0, sizeof L);
+	L.npoints = 1;
+	L.is_float = 1;
+	L.scale = 0.1;
+	L.rate = 2e38;
+	L.first_frame = 1;
+	L.nframes = 3;
+	ck_assert_int_eq(bp_c3dw_begin(w, f, &L), BP_EINVAL);
+	L.rate = 100;
+	L.is_float = 0;
+	L.scale = 2e38;
+	ck_assert_int_eq(bp_c3dw_begin(w, f, &L), BP_EINVAL);
+	L.is_float = 1;
+	L.scale = 0.1;
+	L.analog_channels = 2;
+	L.analog_per_frame = 1;
+	ck_assert_int_eq(bp_c3dw_begin(w, f, &L), BP_OK);
+	/* A valid point beyond the range is refused; one made invalid by a
+	 * coordinate that is not finite is written (invalid), as is an
+	 * analog NaN. */
+	xyz[0] = 1;
+	xyz[1] = 2e38;
+	xyz[2] = 3;
+	ck_assert_int_eq(bp_c3dw_frame(w, f, xyz, ana), BP_ERANGE);
+	xyz[2] = NAN;
+	ck_assert_int_eq(bp_c3dw_frame(w, f, xyz, ana), BP_OK);
+	xyz[2] = 3;
+	xyz[1] = -BP_C3D_REAL_MAX;
+	ck_assert_int_eq(bp_c3dw_frame(w, f, xyz, ana), BP_OK);
+	ana[1] = -1e39;
+	ck_assert_int_eq(bp_c3dw_frame(w, f, xyz, ana), BP_ERANGE);
+	ana[1] = INFINITY;
+	ck_assert_int_eq(bp_c3dw_frame(w, f, xyz, ana), BP_OK);
+	/* Two frames refused, three written: the file holds its count. */
+	ck_assert_int_eq(bp_c3dw_end(w, f), BP_OK);
+	bp_c3dw_free(w);
+	fclose(f);
 }
 END_TEST
 
@@ -315,6 +391,7 @@ int main(void)
 	TCase *tc = tcase_create("core");
 	tcase_set_timeout(tc, 60);
 	tcase_add_test(tc, test_reals);
+	tcase_add_test(tc, test_real_range);
 	tcase_add_test(tc, test_files);
 	tcase_add_test(tc, test_copy);
 	tcase_add_test(tc, test_analog);

@@ -57,6 +57,9 @@ sed 's/^2\t0.01\t1\t2/2\t0.01\tone\t2/' t.trc > t-text.trc
 sed 's/^100\t100\t2\t2\tmm/100\t100\t2\t2\tfurlongs/' t.trc > t-units.trc
 # C3D files: good (3 points, 3 frames), fewer data bytes than frames
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ok.c3d FH,LE,ME 3
+# bptoc3d: a coordinate and an event time beyond a C3D file's 4-byte reals
+awk -F '\t' -v OFS='\t' 'NR == 10 { $3 = "1e300" } { print }' m.tsv > c3dbig.tsv
+awk 'NR == 3 { print "# events.right.foot-strike: 0.1 1e300" } { print }' m.tsv > c3devt.tsv
 head -c 1100 ok.c3d > c3d-cut.c3d
 head -c 300 ok.c3d > c3d-short.c3d
 printf 'P\120' > c3d-tiny.c3d
