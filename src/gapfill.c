@@ -329,16 +329,56 @@ static void make_plan(const struct cmdline *c, struct bp_reader *r,
 	clusters_free(&cl);
 }
 
-/* Run the filler over the rows of the table; with w, write them. */
+/* The time column of the first pass: a gap is filled over rows taken as
+ * consecutive frames, so rows missing (or uneven) are refused, as the
+ * filters refuse them.  The rate is the plan's, else the first two
+ * finite times' step. */
+struct timecol {
+	long col;
+	double first;
+	struct bp_time_check chk;
+};
+
+static void time_row(struct bp_reader *r, struct timecol *tc, double t)
+{
+	struct bp_error err;
+	int st = BP_OK;
+	if (tc->col < 0 || !isfinite(t))
+		return;
+	if (!(tc->chk.rate > 0)) {
+		if (isnan(tc->first)) {
+			tc->first = t;
+			return;
+		}
+		bp_time_check_init(&tc->chk, 1 / (t - tc->first));
+		if (!(tc->chk.rate > 0) || !isfinite(tc->chk.rate))
+			bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "time %.9g s "
+			            "after %.9g s: rows repeated or out of order", t,
+			            tc->first);
+		st = bp_time_check_row(&tc->chk, tc->first, &err);
+	}
+	if (st == BP_OK)
+		st = bp_time_check_row(&tc->chk, t, &err);
+	if (st != BP_OK)
+		bp_fatal_at(bp_reader_name(r), bp_reader_line(r), "%s (a gap is "
+		            "filled over consecutive frames)", err.msg);
+}
+
+/* Run the filler over the rows of the table; with w, write them (else,
+ * the first pass, check the time column). */
 static void fill_rows(const struct cmdline *c, struct bp_reader *r,
                       const struct plan *p, struct bp_writer *w,
                       struct bp_gapfill_stream **sp)
 {
 	struct bp_gapfill_stream_opts so;
 	struct bp_gapfill_stream *s;
+	struct timecol tc;
 	size_t nc = bp_reader_ncols(r);
 	double *row = malloc((nc + 1) * sizeof *row);
 	int st;
+	tc.col = w ? -1 : bp_reader_find(r, "time");
+	tc.first = NAN;
+	bp_time_check_init(&tc.chk, p->rate);
 	if (!row)
 		bp_fatal_nomem();
 	so.maxlen = p->maxlen;
@@ -349,6 +389,8 @@ static void fill_rows(const struct cmdline *c, struct bp_reader *r,
 	if (st != BP_OK)
 		bp_fatal("internal error: the gap filler refused its plan");
 	while (bp_reader_row_or_die(r)) {
+		if (tc.col >= 0)
+			time_row(r, &tc, bp_reader_values(r)[tc.col]);
 		bp_nomem_or_die(bp_gapfill_stream_push(s, bp_reader_values(r)));
 		while (bp_gapfill_stream_pop(s, row))
 			if (w)
@@ -443,7 +485,10 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	if (p.names.n == 0)
 		bp_warn_at(bp_reader_name(r), bp_reader_header_line(r),
 		           "no point selected: the table passes unchanged");
-	/* First pass: only the columns the filler reads are parsed. */
+	/* First pass: only the columns the filler reads are parsed, and the
+	 * time column (fill_rows() checks it). */
+	if (bp_reader_find(r, "time") >= 0)
+		used[bp_reader_find(r, "time")] = 1;
 	for (k = 0; k < p.names.n; k++) {
 		for (i = 0; i < 3; i++)
 			used[p.pts[k].col + i] = 1;

@@ -118,6 +118,26 @@ int bp_table_check_time(const double *time, size_t n, size_t stride,
                         double rate, size_t *row, struct bp_error *err);
 
 /*
+ * bp_table_check_time()'s test 2 row by row, for a program that streams
+ * and does not keep the table: bp_time_check_init() with the rate (Hz),
+ * then bp_time_check_row() with each row's time, in order (a time that
+ * is not finite is not checked, and counts as a row).  BP_OK; BP_EDEGEN
+ * with bp_table_check_time()'s message for the first row off the grid
+ * ("time T s is K samples (at R Hz) after the previous row's, not 1: rows
+ * missing, or not sampled at a constant rate", ...); BP_EINVAL for a rate
+ * that is not positive and finite.  Test 1 (the median step) is the
+ * caller's, who knows where the rate came from.
+ */
+struct bp_time_check {
+	double rate, t0, tp, k;
+	size_t rows, p;
+	int started;
+};
+void bp_time_check_init(struct bp_time_check *c, double rate);
+int bp_time_check_row(struct bp_time_check *c, double t,
+                      struct bp_error *err);
+
+/*
  * The same check for a table that may lack rows (a recording with
  * dropped frames): each finite time must lie within BP_TABLE_TIME_TOL of
  * a sample of the rate's grid, a whole number of samples (one or more)

@@ -276,6 +276,22 @@ static int off_grid(struct bp_error *err, double t, double rate, int gaps,
 	                    "column's rate is %.9g Hz", t, k, rate, K, K / span);
 }
 
+/* One finite time t of the grid's walk (t0 the first finite row's, tp
+ * the previous one's, rows since it): on the grid of rate from t0, one
+ * sample after tp (gaps 0: rows samples; gaps 1: a whole number of at
+ * least one), *K the samples from t0 so far, updated.  BP_OK, or
+ * BP_EDEGEN with off_grid()'s message. */
+static int grid_step(struct bp_error *err, double t, double t0, double tp,
+                     double rate, int gaps, size_t rows, double *K)
+{
+	double k = (t - t0) * rate, kp = (t - tp) * rate,
+	       want = gaps ? floor(kp + 0.5) : (double)rows;
+	if (!(fabs(k - (*K + want)) <= BP_TABLE_TIME_TOL) || want < 1)
+		return off_grid(err, t, rate, gaps, kp, want, k, *K + want, t - t0);
+	*K += want;
+	return BP_OK;
+}
+
 /* bp_table_check_time() (gaps 0) and bp_table_time_grid() (gaps 1, the
  * samples in kout when not NULL). */
 static int time_grid(const double *time, size_t n, size_t stride,
@@ -307,23 +323,47 @@ static int time_grid(const double *time, size_t n, size_t stride,
 	if (kout)
 		kout[f] = 0;
 	for (i = f + 1, p = f; i < n; i++) {
-		double t = time[i * stride], k, kp, want;
+		double t = time[i * stride];
 		if (!isfinite(t))
 			continue;
-		k = (t - time[f * stride]) * rate;
-		kp = (t - time[p * stride]) * rate;
-		want = gaps ? floor(kp + 0.5) : (double)(i - p);
-		if (!(fabs(k - (Kp + want)) <= BP_TABLE_TIME_TOL) || want < 1) {
+		if (grid_step(err, t, time[f * stride], time[p * stride], rate,
+		              gaps, i - p, &Kp) != BP_OK) {
 			*row = i;
-			return off_grid(err, t, rate, gaps, kp, want, k, Kp + want,
-			                t - time[f * stride]);
+			return BP_EDEGEN;
 		}
-		Kp += want;
 		if (kout)
 			kout[i] = Kp;
 		p = i;
 	}
 	return BP_OK;
+}
+
+void bp_time_check_init(struct bp_time_check *c, double rate)
+{
+	memset(c, 0, sizeof *c);
+	c->rate = rate;
+}
+
+int bp_time_check_row(struct bp_time_check *c, double t,
+                      struct bp_error *err)
+{
+	size_t i = c->rows++;
+	int st;
+	if (!isfinite(t))
+		return BP_OK;
+	if (!(isfinite(c->rate) && c->rate > 0))
+		return bp_error_set(err, BP_EINVAL, "no rate to check the time "
+		                    "column against");
+	if (!c->started) {
+		c->started = 1;
+		c->t0 = c->tp = t;
+		c->p = i;
+		return BP_OK;
+	}
+	st = grid_step(err, t, c->t0, c->tp, c->rate, 0, i - c->p, &c->k);
+	c->tp = t;
+	c->p = i;
+	return st;
 }
 
 int bp_table_check_time(const double *time, size_t n, size_t stride,

@@ -392,6 +392,60 @@ START_TEST(test_time_check)
 }
 END_TEST
 
+/* bp_time_check_row() on the rows of u, one after another: the status,
+ * and the row and message of its first failure, as bp_table_check_time()
+ * on the whole column (whose median test passes here). */
+static void stream_as_table(const double *u, size_t n, double rate)
+{
+	struct bp_time_check c;
+	struct bp_error e1, e2;
+	size_t i, row;
+	int st1 = bp_table_check_time(u, n, 1, rate, &row, &e1), st2 = BP_OK;
+	bp_time_check_init(&c, rate);
+	for (i = 0; i < n && st2 == BP_OK; i++)
+		st2 = bp_time_check_row(&c, u[i], &e2);
+	ck_assert_int_eq(st2, st1);
+	if (st1 == BP_OK)
+		return;
+	ck_assert_uint_eq(i - 1, row);
+	ck_assert_str_eq(e2.msg, e1.msg);
+}
+
+START_TEST(test_time_check_stream)
+{
+	enum { M = 400 };
+	double u[M];
+	struct bp_time_check c;
+	struct bp_error err;
+	size_t i;
+	for (i = 0; i < M; i++)
+		u[i] = 2.5 + (double)i / 100;
+	stream_as_table(u, M, 100);
+	for (i = 0; i < M; i++)
+		u[i] = round((double)i / 120 * 1000) / 1000;
+	u[7] = u[8] = NAN;
+	stream_as_table(u, M, 120);
+	/* Rows dropped, a row repeated, a rate 1 % off, NaN first. */
+	for (i = 0; i < M; i++)
+		u[i] = (double)(i < 100 ? i : i + 10) / 100;
+	stream_as_table(u, M, 100);
+	for (i = 0; i < M; i++)
+		u[i] = 2.5 + (double)i / 100;
+	u[50] = u[49];
+	stream_as_table(u, M, 100);
+	for (i = 0; i < M; i++)
+		u[i] = (double)i / 101;
+	stream_as_table(u, M, 100);
+	for (i = 0; i < M; i++)
+		u[i] = i < 3 ? NAN : (double)(i + 10) / 100;
+	u[200] = 2.5;
+	stream_as_table(u, M, 100);
+	/* No rate. */
+	bp_time_check_init(&c, 0);
+	ck_assert_int_eq(bp_time_check_row(&c, 1, &err), BP_EINVAL);
+}
+END_TEST
+
 /* The grid of a table with rows missing (gaitevents): each row's sample,
  * gaps of whole samples allowed, the rest refused as the uniform check
  * refuses it; and the median step, blind to a dropped stretch. */
@@ -820,6 +874,7 @@ static Suite *filter_suite(void)
 	tcase_add_test(tc, test_scipy);
 	tcase_add_test(tc, test_cutoff_range);
 	tcase_add_test(tc, test_time_check);
+	tcase_add_test(tc, test_time_check_stream);
 	tcase_add_test(tc, test_time_grid);
 	tcase_add_test(tc, test_huge_samples);
 	tcase_add_test(tc, test_sines);

@@ -57,6 +57,8 @@ sed 's/^2\t0.01\t1\t2/2\t0.01\tone\t2/' t.trc > t-text.trc
 sed 's/^100\t100\t2\t2\tmm/100\t100\t2\t2\tfurlongs/' t.trc > t-units.trc
 # C3D files: good (3 points, 3 frames), fewer data bytes than frames
 perl "$BP_SRC/tests/cli/badinput/mkc3d.pl" ok.c3d FH,LE,ME 3
+# gapfill: rows 10 to 19 dropped (the frames of m.tsv, at 100 Hz)
+awk -F '\t' '/^#/ || $1 !~ /^1[0-9]$/' m.tsv | sed 's/^# end 101$/# end 91/' > dropped.tsv
 # bptoc3d: a coordinate and an event time beyond a C3D file's 4-byte reals
 awk -F '\t' -v OFS='\t' 'NR == 10 { $3 = "1e300" } { print }' m.tsv > c3dbig.tsv
 awk 'NR == 3 { print "# events.right.foot-strike: 0.1 1e300" } { print }' m.tsv > c3devt.tsv
