@@ -274,7 +274,9 @@ static struct slice find_rows(const struct cmdline *c, struct bp_reader *r,
 	struct slice s = {0, 0, 0, NAN, NAN, -INFINITY, INFINITY};
 	struct bound from = {-1, 0}, to = {-1, 0}, at = {-1, 0};
 	unsigned long i;
-	double best = INFINITY, tlast = NAN, tfirst = NAN;
+	double best = INFINITY, tlast = NAN, tfirst = NAN, lo = INFINITY,
+	       hi = -INFINITY;
+	unsigned long nfin = 0;
 	int has_first = 0, has_last = 0;
 	if (c->has_at) {
 		at = resolve(r, e, &c->at, fcol);
@@ -294,7 +296,12 @@ static struct slice find_rows(const struct cmdline *c, struct bp_reader *r,
 		if (i == 0)
 			tfirst = t;
 		if (c->has_at) {
-			double d = fabs((at.col == 0 ? t : f) - at.v);
+			double x = at.col == 0 ? t : f, d = fabs(x - at.v);
+			if (isfinite(x)) {
+				lo = fmin(lo, x);
+				hi = fmax(hi, x);
+				nfin++;
+			}
 			if (d < best) {
 				best = d;
 				s.first = s.last = i;
@@ -320,7 +327,14 @@ static struct slice find_rows(const struct cmdline *c, struct bp_reader *r,
 		}
 	}
 	if (c->has_at) {
-		s.n = best < INFINITY;
+		/* Nearest, but within half a sample of the table's span: a
+		 * time or frame beyond it names no row of this table. */
+		double half = at.col == 1 ? 0.5
+		              : nfin > 1 ? 0.5 * (hi - lo) / (double)(nfin - 1) : 0;
+		s.n = best < INFINITY && at.v >= lo - half - TIME_TOL &&
+		      at.v <= hi + half + TIME_TOL;
+		s.e0 = lo;
+		s.e1 = hi;
 		return s;
 	}
 	if (to.col < 0 || (to.col == 0 && !has_last)) {
@@ -392,6 +406,12 @@ static void process_table(const struct cmdline *c, struct bp_reader *r,
 	if (bp_events_from_meta(&e, bp_reader_meta(r), &err) != BP_OK)
 		bp_fatal_at(file, hl, "%s", err.msg);
 	s = find_rows(c, r, &e, tcol, fcol);
+	if (!s.n && c->has_at)
+		bp_fatal_at(file, hl, "table %zu: --at %s: no row within half a "
+		            "sample of it (the table's %s run from %.9g to %.9g%s)",
+		            bp_reader_table_index(r), c->at.text,
+		            c->at.kind == W_FRAME ? "frames" : "times", s.e0, s.e1,
+		            c->at.kind == W_FRAME ? "" : " s");
 	if (!s.n)
 		bp_fatal_at(file, hl, "table %zu: no row from --from %s to --to %s",
 		            bp_reader_table_index(r), c->from.text ? c->from.text :
