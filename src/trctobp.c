@@ -4,6 +4,7 @@
  */
 #include "bpprog.h"
 #include "axes.h"
+#include "bonepose/table.h"
 #include "bonepose/trc.h"
 
 #include <getopt.h>
@@ -37,7 +38,8 @@ int main(int argc, char **argv)
 	const char *fname;
 	double *xyz, frame, time;
 	long nrows = 0;
-	int st;
+	struct bp_time_check tc;
+	int st, time_warned = 0;
 
 	bp_cli_init(argv[0]);
 	bp_import_args_or_exit(&c, argc, argv, usage, 0, "TRC", 0);
@@ -74,9 +76,18 @@ int main(int argc, char **argv)
 	 * that stopped): the rows are kept, the stream is marked incomplete;
 	 * a last line without its end of line is then no complete row either
 	 * (its last number may be cut).  More rows lose nothing: a warning. */
+	bp_time_check_init(&tc, h->data_rate);
 	while (st == BP_OK) {
 		if (bp_trc_unterminated(t) && nrows + 1 < h->nframes)
 			break;
+		/* Times off DataRate's grid (rows dropped, a time mistyped) are
+		 * kept as the file has them, with a word: the filters refuse
+		 * them downstream, and say where. */
+		if (!time_warned && bp_time_check_row(&tc, time, &err) == BP_EDEGEN) {
+			bp_warn_at(fname, bp_trc_line(t), "Time: %s (at DataRate; "
+			           "the times are kept as the file has them)", err.msg);
+			time_warned = 1;
+		}
 		bp_import_row_or_die(&c, (double)nrows, time, xyz);
 		nrows++;
 		st = bp_trc_read_row(t, &frame, &time, xyz);

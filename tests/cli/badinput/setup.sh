@@ -52,6 +52,7 @@ awk -F '\t' 'BEGIN { OFS = "\t" } /^#/ { print; next } !h { for (i = 1; i <= NF;
 # TRC files: good, cut in the header, a repeated marker name, text data
 printf 'PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t2\t2\tmm\t100\t1\t2\nFrame#\tTime\tFH\t\t\tLE\nX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\t4\t5\t6\n' > t.trc
 head -n 2 t.trc > t-cut.trc
+sed 's/^2\t0.01\t1\t2/2\t0.5\t1\t2/' t.trc > t-time.trc
 sed 's/^Frame#\tTime\tFH\t\t\tLE$/Frame#\tTime\tFH\t\t\tFH/' t.trc > t-dup.trc
 sed 's/^2\t0.01\t1\t2/2\t0.01\tone\t2/' t.trc > t-text.trc
 sed 's/^100\t100\t2\t2\tmm/100\t100\t2\t2\tfurlongs/' t.trc > t-units.trc
