@@ -220,4 +220,13 @@ expect_err 2 "paper-study: --trials must be" "$study" --trials x
 expect_err 2 "paper-study: --models: unknown 'knee-both'" "$study" --models knee-both
 expect_err 2 "paper-study: --sweep must be local or slurm" "$study" --sweep cloud
 expect_err 2 "paper-study: options after -- go to tools/sweep" "$study" -- -j 2
+# A path with a single quote would end the quoting of the pipelines (and
+# of the figures' gnuplot scripts): refused before anything runs or is
+# made, given or as the current directory of a relative --out.
+expect_err 2 "paper-study: --out: 'q'\$(touch pwned)': a path with a single quote" "$study" --trials 2 --out "q'\$(touch pwned)"
+mkdir "cwd'q"
+(cd "cwd'q" && expect_err 2 "paper-study: --out (the current directory): " "$study" --trials 2 --out rel)
+cp "$BP_SRC/tools/paper-chain-rows.tsv" "rows'q.tsv"
+expect_err 2 "paper-study: --rows: " "$study" --trials 2 --rows "rows'q.tsv" --out run4
+[ ! -e pwned ] && [ ! -e "q'\$(touch pwned)" ] && [ ! -e "cwd'q/rel" ] && [ ! -e run4 ] || fail "a quoted path ran or was made"; ok
 done_ok
