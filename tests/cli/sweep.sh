@@ -96,6 +96,14 @@ if command -v gnuplot >/dev/null; then
 	# --where fixes an axis: one line, pctu's two points.
 	sw plot small.grid --dir par --x scale --by none --where method=pctu --name pctu
 	assert_eq "$(grep -c '^[0-9]' par/fig/pctu.dat)" 2 "plot --where"
+	# A name (in the output path) with shell or gnuplot code in it stays a
+	# name: the same figure and data as without.
+	for n in "q'; system('touch pwned'); print '" 'x; touch pwned; y' '$(touch pwned)'; do
+		sw plot small.grid --dir par --x scale --by method --y internal --name "$n"
+		[ ! -e pwned ] && [ ! -e par/pwned ] && [ ! -e par/fig/pwned ] || fail "plot: code ran from --name $n"; ok
+		[ -s "par/fig/$n.png" ] || fail "plot: no figure of the name $n"; ok
+		cmp -s "par/fig/$n.dat" par/fig/internal-rms-vs-scale.dat || fail "plot: other data under the name $n"; ok
+	done
 fi
 
 # ---- the same tasks over ssh logins (a stand-in ssh that runs them here,
