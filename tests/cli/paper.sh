@@ -223,7 +223,9 @@ expect_err 2 "paper-study: options after -- go to tools/sweep" "$study" -- -j 2
 # A path with a single quote would end the quoting of the pipelines (and
 # of the figures' gnuplot scripts): refused before anything runs or is
 # made, given or as the current directory of a relative --out.
-expect_err 2 "paper-study: --out: 'q'\$(touch pwned)': a path with a single quote" "$study" --trials 2 --out "q'\$(touch pwned)"
+expect_err 2 "paper-study: --out: 'q'\$(touch pwned)': a path with a quote or a backslash" "$study" --trials 2 --out "q'\$(touch pwned)"
+expect_err 2 "paper-study: --out: 'q\"; system(\"touch pwned\"); \"': a path with a quote" "$study" --trials 2 --out 'q"; system("touch pwned"); "'
+expect_err 2 "paper-study: --out: 'q\\n': a path with a quote or a backslash" "$study" --trials 2 --out 'q\n'
 mkdir "cwd'q"
 (cd "cwd'q" && expect_err 2 "paper-study: --out (the current directory): " "$study" --trials 2 --out rel)
 cp "$BP_SRC/tools/paper-chain-rows.tsv" "rows'q.tsv"
